@@ -1,0 +1,132 @@
+//! Exact solution of one mount axis, `m x'' + c x' + k x = f`, over one step with constant `f`.
+//!
+//! Solving each axis in closed form (rather than with an explicit scheme) is what makes the default
+//! integrator stable for every parameter the panel allows: the solution decays for any `c, k >= 0`
+//! and any step, and stiff axes (friction or spring 1e6 on a 0.01 kg body) just settle within a step.
+//! The formulas are arranged so that no term overflows or cancels catastrophically: the
+//! over-damped case uses both roots in their stable forms and the near-critical case a series.
+
+/// `(1 - e^{-z}) / z`, accurate for small `z >= 0`.
+fn phi1(z: f64) -> f64 {
+    if z < 1e-4 {
+        1.0 - z / 2.0 + z * z / 6.0
+    } else {
+        -(-z).exp_m1() / z
+    }
+}
+
+/// `(z - 1 + e^{-z}) / z²`, accurate for small `z >= 0`.
+fn phi2(z: f64) -> f64 {
+    if z < 1e-3 {
+        0.5 - z / 6.0 + z * z / 24.0
+    } else {
+        (z + (-z).exp_m1()) / (z * z)
+    }
+}
+
+/// Position and velocity of one axis after `dt` seconds.
+///
+/// `mass` (kg or kg·m², > 0), `damping` (N·s/m or N·m·s/rad, >= 0), `stiffness` (N/m or
+/// N·m/rad, >= 0), `force` (N or N·m) held constant over the step, from `(x0, v0)`.
+#[must_use]
+pub(crate) fn solve(mass: f64, damping: f64, stiffness: f64, force: f64, x0: f64, v0: f64, dt: f64) -> (f64, f64) {
+    let a = damping / mass;
+    let w2 = stiffness / mass;
+    if w2 * dt * dt < 1e-12 {
+        // The spring changes by a negligible fraction over the step: treat its force as constant.
+        let f = (force - stiffness * x0) / mass;
+        let z = a * dt;
+        let v = v0 * (-z).exp() + f * dt * phi1(z);
+        let x = x0 + v0 * dt * phi1(z) + f * dt * dt * phi2(z);
+        return (x, v);
+    }
+    let x_eq = force / stiffness;
+    let u0 = x0 - x_eq;
+    let beta = a / 2.0;
+    let gamma2 = beta * beta - w2;
+    let t = dt;
+    // Transition matrix [[m11, m12], [m21, m22]] of (u, v).
+    let (m11, m12, m22) = if gamma2.abs() * t * t < 1e-6 {
+        let g = gamma2 * t * t;
+        let eb = (-beta * t).exp();
+        let cc = eb * (1.0 + g / 2.0 + g * g / 24.0);
+        let ss = eb * t * (1.0 + g / 6.0 + g * g / 120.0);
+        (cc + beta * ss, ss, cc - beta * ss)
+    } else if gamma2 < 0.0 {
+        let omega = (-gamma2).sqrt();
+        let eb = (-beta * t).exp();
+        let cc = eb * (omega * t).cos();
+        let ss = eb * (omega * t).sin() / omega;
+        (cc + beta * ss, ss, cc - beta * ss)
+    } else {
+        let gamma = gamma2.sqrt();
+        let r1 = -w2 / (beta + gamma); // slow root, in the form that does not cancel
+        let r2 = -(beta + gamma);
+        let e1 = (r1 * t).exp();
+        let e2 = (r2 * t).exp();
+        let inv = 1.0 / (2.0 * gamma);
+        ((-r2 * e1 + r1 * e2) * inv, (e1 - e2) * inv, (r1 * e1 - r2 * e2) * inv)
+    };
+    let m21 = -w2 * m12;
+    (x_eq + m11 * u0 + m12 * v0, m21 * u0 + m22 * v0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solve;
+
+    /// Reference: many tiny RK4 steps of the same ODE.
+    fn rk4(m: f64, c: f64, k: f64, f: f64, x0: f64, v0: f64, dt: f64) -> (f64, f64) {
+        let n = 20_000;
+        let h = dt / f64::from(n);
+        let acc = |x: f64, v: f64| (f - c * v - k * x) / m;
+        let (mut x, mut v) = (x0, v0);
+        for _ in 0..n {
+            let (k1x, k1v) = (v, acc(x, v));
+            let (k2x, k2v) = (v + 0.5 * h * k1v, acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
+            let (k3x, k3v) = (v + 0.5 * h * k2v, acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
+            let (k4x, k4v) = (v + h * k3v, acc(x + h * k3x, v + h * k3v));
+            x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+        (x, v)
+    }
+
+    #[test]
+    fn matches_fine_rk4_in_every_regime() {
+        // (m, c, k): free, viscous, under-damped, critical, near-critical both sides, over-damped.
+        let cases = [
+            (1.0, 0.0, 0.0),
+            (1.0, 3.0, 0.0),
+            (1.0, 0.5, 40.0),
+            (2.0, 2.0 * (2.0f64 * 8.0).sqrt(), 8.0),
+            (1.0, 2.0 * 10f64.sqrt() * (1.0 + 1e-5), 10.0),
+            (1.0, 2.0 * 10f64.sqrt() * (1.0 - 1e-5), 10.0),
+            (0.5, 30.0, 20.0),
+            (1.0, 0.0, 1e-14),
+        ];
+        for &(m, c, k) in &cases {
+            for &(f, x0, v0) in &[(0.0, 1.0, 0.0), (2.0, 0.0, 0.0), (-1.0, 0.3, 2.0)] {
+                let dt = 0.05;
+                let (x, v) = solve(m, c, k, f, x0, v0, dt);
+                let (xr, vr) = rk4(m, c, k, f, x0, v0, dt);
+                assert!((x - xr).abs() < 1e-9, "x {x} vs {xr} for m={m} c={c} k={k}");
+                assert!((v - vr).abs() < 1e-8, "v {v} vs {vr} for m={m} c={c} k={k}");
+            }
+        }
+    }
+
+    #[test]
+    fn extreme_stiffness_settles_without_overflow() {
+        // Heavily over-damped: the velocity's kick (m v0 / c = 1e-6 m) is absorbed at once and the
+        // spring then creeps back with the slow time constant c/k = 1 s.
+        let (x, v) = solve(0.01, 1e6, 1e6, 5.0, 1.0, 100.0, 1.0 / 30.0);
+        let creep = 5e-6 + (1.0 - 5e-6 + 1e-6) * (-1.0f64 / 30.0).exp();
+        assert!((x - creep).abs() < 1e-8 && (v + (creep - 5e-6)).abs() < 1e-6, "x={x} v={v}");
+        let (x, v) = solve(0.01, 0.0, 1e6, 0.0, 1.0, 0.0, 1.0 / 30.0);
+        assert!(x.abs() <= 1.0 + 1e-12 && v.is_finite(), "undamped spring keeps its energy: x={x}");
+        let (x, v) = solve(0.01, 1e6, 0.0, 1.0, 0.0, 3.0, 1.0 / 30.0);
+        assert!((v - 1e-6).abs() < 1e-15, "terminal speed f/c: v={v}");
+        assert!((x - (3.0 * 1e-8 + 1e-6 / 30.0)).abs() < 1e-12, "x={x}");
+    }
+}

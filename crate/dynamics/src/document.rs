@@ -1,0 +1,283 @@
+//! The parameter document: versioned JSON used by presets, saved sets, share URLs and camsim.
+//!
+//! ```json
+//! { "version": 1, "integrator": "stable",
+//!   "mass": 1, "size": [0.3, 0.2, 0.4], "inertia": [0.017, 0.021, 0.011],
+//!   "linear":  { "viscous": [4,4,4], "static_force": [0,0,0], "static_speed": [0,0,0],
+//!                "spring": [0,0,0], "damping": [0,0,0] },
+//!   "angular": { "viscous": [0.1,0.1,0.1], "static_torque": [0,0,0], "static_speed": [0,0,0],
+//!                "spring": [0,0,0], "damping": [0,0,0] },
+//!   "locks": { "linear": [false,false,false], "angular": [false,false,false], "horizon": false },
+//!   "brake": 10,
+//!   "field": { "enabled": false, "near": 0.5, "far": 5, "linear": 20, "angular": 0.2 } }
+//! ```
+//! Every key but `version` is optional and takes its default ([`Params::default`]). An unknown
+//! key, a wrong type or a value out of range is an error that names the key and the allowed range.
+
+use std::fmt;
+
+use glam::DVec3;
+use serde_json::{Map, Value, json};
+
+use crate::params::{
+    AxisFriction, Integrator, Locks, MAX_COEFFICIENT, MAX_INERTIA, MAX_MASS, MIN_INERTIA, MIN_MASS, Params, ViscosityField,
+};
+
+/// The document version this build reads and writes.
+pub const VERSION: u64 = 1;
+
+/// Why a parameter document was refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DocumentError {
+    /// The key path, e.g. `linear.viscous[1]`; empty for the document as a whole.
+    pub path: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl fmt::Display for DocumentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.path.is_empty() { write!(f, "{}", self.message) } else { write!(f, "{}: {}", self.path, self.message) }
+    }
+}
+
+impl std::error::Error for DocumentError {}
+
+fn err(path: &str, message: impl Into<String>) -> DocumentError {
+    DocumentError { path: path.to_owned(), message: message.into() }
+}
+
+fn join(parent: &str, key: &str) -> String {
+    if parent.is_empty() { key.to_owned() } else { format!("{parent}.{key}") }
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// A JSON object being read, which checks that every key it holds was asked for.
+struct Obj<'a> {
+    path: String,
+    map: &'a Map<String, Value>,
+    known: &'static [&'static str],
+}
+
+impl<'a> Obj<'a> {
+    fn new(path: String, v: &'a Value, known: &'static [&'static str]) -> Result<Self, DocumentError> {
+        let map = v.as_object().ok_or_else(|| err(&path, format!("expected an object, got {}", kind(v))))?;
+        if let Some(k) = map.keys().find(|k| !known.contains(&k.as_str())) {
+            let place = if path.is_empty() { "the document".to_owned() } else { format!("`{path}`") };
+            return Err(err(&join(&path, k), format!("unknown key in {place}; known keys: {}", known.join(", "))));
+        }
+        Ok(Self { path, map, known })
+    }
+
+    fn get(&self, key: &str) -> Option<(String, &'a Value)> {
+        debug_assert!(self.known.contains(&key));
+        self.map.get(key).map(|v| (join(&self.path, key), v))
+    }
+
+    fn number(&self, key: &str, min: f64, max: f64, default: f64) -> Result<f64, DocumentError> {
+        match self.get(key) {
+            None => Ok(default),
+            Some((path, v)) => number(&path, v, min, max),
+        }
+    }
+
+    fn vec3(&self, key: &str, min: f64, max: f64, default: DVec3) -> Result<DVec3, DocumentError> {
+        match self.get(key) {
+            None => Ok(default),
+            Some((path, v)) => vec3(&path, v, min, max),
+        }
+    }
+
+    fn boolean(&self, key: &str, default: bool) -> Result<bool, DocumentError> {
+        match self.get(key) {
+            None => Ok(default),
+            Some((path, v)) => v.as_bool().ok_or_else(|| err(&path, format!("expected true or false, got {}", kind(v)))),
+        }
+    }
+
+    fn bools(&self, key: &str, default: [bool; 3]) -> Result<[bool; 3], DocumentError> {
+        let Some((path, v)) = self.get(key) else { return Ok(default) };
+        let items = triple(&path, v)?;
+        let mut out = [false; 3];
+        for (i, item) in items.iter().enumerate() {
+            out[i] = item.as_bool().ok_or_else(|| err(&format!("{path}[{i}]"), format!("expected true or false, got {}", kind(item))))?;
+        }
+        Ok(out)
+    }
+}
+
+fn range_text(min: f64, max: f64) -> String {
+    format!("must be a number from {min} to {max}")
+}
+
+fn number(path: &str, v: &Value, min: f64, max: f64) -> Result<f64, DocumentError> {
+    let x = v.as_f64().ok_or_else(|| err(path, format!("{}, got {}", range_text(min, max), kind(v))))?;
+    if !(min..=max).contains(&x) {
+        return Err(err(path, format!("{} (got {x})", range_text(min, max))));
+    }
+    Ok(x)
+}
+
+fn triple<'a>(path: &str, v: &'a Value) -> Result<&'a [Value], DocumentError> {
+    let items = v.as_array().ok_or_else(|| err(path, format!("expected an array of 3 values [x, y, z], got {}", kind(v))))?;
+    if items.len() != 3 {
+        return Err(err(path, format!("expected 3 values [x, y, z], got {}", items.len())));
+    }
+    Ok(items)
+}
+
+fn vec3(path: &str, v: &Value, min: f64, max: f64) -> Result<DVec3, DocumentError> {
+    let items = triple(path, v)?;
+    let mut out = DVec3::ZERO;
+    for (i, item) in items.iter().enumerate() {
+        out[i] = number(&format!("{path}[{i}]"), item, min, max)?;
+    }
+    Ok(out)
+}
+
+fn friction(parent: &Obj<'_>, key: &str, threshold_key: &'static str, default: &AxisFriction) -> Result<AxisFriction, DocumentError> {
+    let Some((path, v)) = parent.get(key) else { return Ok(*default) };
+    let known: &'static [&'static str] = if threshold_key == "static_force" {
+        &["viscous", "static_force", "static_speed", "spring", "damping"]
+    } else {
+        &["viscous", "static_torque", "static_speed", "spring", "damping"]
+    };
+    let o = Obj::new(path, v, known)?;
+    let m = MAX_COEFFICIENT;
+    Ok(AxisFriction {
+        viscous: o.vec3("viscous", 0.0, m, default.viscous)?,
+        static_threshold: o.vec3(threshold_key, 0.0, m, default.static_threshold)?,
+        static_speed: o.vec3("static_speed", 0.0, m, default.static_speed)?,
+        spring: o.vec3("spring", 0.0, m, default.spring)?,
+        damping: o.vec3("damping", 0.0, m, default.damping)?,
+    })
+}
+
+impl Params {
+    /// Reads a parameter document. Missing keys take the defaults of [`Params::default`].
+    ///
+    /// # Errors
+    /// Malformed JSON, a missing or unsupported `version`, an unknown key, a wrong type or a value
+    /// out of range; the error names the key and what is allowed.
+    pub fn from_json(text: &str) -> Result<Self, DocumentError> {
+        let value: Value = serde_json::from_str(text).map_err(|e| err("", format!("not a valid JSON document: {e}")))?;
+        Self::from_value(&value)
+    }
+
+    /// Reads a parameter document already parsed as JSON. See [`Params::from_json`].
+    ///
+    /// # Errors
+    /// As [`Params::from_json`].
+    pub fn from_value(value: &Value) -> Result<Self, DocumentError> {
+        let top = Obj::new(
+            String::new(),
+            value,
+            &["version", "integrator", "mass", "size", "inertia", "linear", "angular", "locks", "brake", "field"],
+        )?;
+        match top.get("version") {
+            None => return Err(err("version", format!("missing; a parameter document starts with \"version\": {VERSION}"))),
+            Some((path, v)) => match v.as_u64() {
+                Some(VERSION) => {}
+                Some(n) if n > VERSION => {
+                    return Err(err(&path, format!("this document is version {n}, from a newer physcam; this one reads version {VERSION}")));
+                }
+                _ => return Err(err(&path, format!("must be {VERSION}, got {v}"))),
+            },
+        }
+        let d = Params::default();
+        let integrator = match top.get("integrator") {
+            None => d.integrator,
+            Some((path, v)) => match v.as_str() {
+                Some("stable") => Integrator::Stable,
+                Some("paper") => Integrator::Paper,
+                _ => return Err(err(&path, format!("must be \"stable\" or \"paper\", got {v}"))),
+            },
+        };
+        let mass = top.number("mass", MIN_MASS, MAX_MASS, d.mass)?;
+        let size = top.vec3("size", 1e-3, 1e3, d.size)?;
+        let inertia = match top.get("inertia") {
+            None => None,
+            Some((path, v)) => Some(vec3(&path, v, MIN_INERTIA, MAX_INERTIA)?),
+        };
+        let linear = friction(&top, "linear", "static_force", &d.linear)?;
+        let angular = friction(&top, "angular", "static_torque", &d.angular)?;
+        let locks = match top.get("locks") {
+            None => d.locks,
+            Some((path, v)) => {
+                let o = Obj::new(path, v, &["linear", "angular", "horizon"])?;
+                Locks {
+                    linear: o.bools("linear", d.locks.linear)?,
+                    angular: o.bools("angular", d.locks.angular)?,
+                    horizon: o.boolean("horizon", d.locks.horizon)?,
+                }
+            }
+        };
+        let brake = top.number("brake", 1.0, 1e3, d.brake)?;
+        let field = match top.get("field") {
+            None => d.field,
+            Some((path, v)) => {
+                let o = Obj::new(path.clone(), v, &["enabled", "near", "far", "linear", "angular"])?;
+                let df = ViscosityField::default();
+                let field = ViscosityField {
+                    enabled: o.boolean("enabled", df.enabled)?,
+                    near: o.number("near", 1e-6, 1e6, df.near)?,
+                    far: o.number("far", 1e-6, 1e6, df.far)?,
+                    linear: o.number("linear", 0.0, MAX_COEFFICIENT, df.linear)?,
+                    angular: o.number("angular", 0.0, MAX_COEFFICIENT, df.angular)?,
+                };
+                if field.far <= field.near {
+                    return Err(err(&join(&path, "far"), format!("must be greater than near ({}), got {}", field.near, field.far)));
+                }
+                field
+            }
+        };
+        Ok(Params { integrator, mass, size, inertia, linear, angular, locks, brake, field })
+    }
+
+    /// The full document (every key written) as a JSON value.
+    #[must_use]
+    pub fn to_value(&self) -> Value {
+        let v = |x: DVec3| json!([x.x, x.y, x.z]);
+        let fr = |f: &AxisFriction, threshold: &str| {
+            let mut m = Map::new();
+            m.insert("viscous".into(), v(f.viscous));
+            m.insert(threshold.into(), v(f.static_threshold));
+            m.insert("static_speed".into(), v(f.static_speed));
+            m.insert("spring".into(), v(f.spring));
+            m.insert("damping".into(), v(f.damping));
+            Value::Object(m)
+        };
+        let mut doc = json!({
+            "version": VERSION,
+            "integrator": self.integrator.name(),
+            "mass": self.mass,
+            "size": v(self.size),
+            "linear": fr(&self.linear, "static_force"),
+            "angular": fr(&self.angular, "static_torque"),
+            "locks": { "linear": self.locks.linear, "angular": self.locks.angular, "horizon": self.locks.horizon },
+            "brake": self.brake,
+            "field": { "enabled": self.field.enabled, "near": self.field.near, "far": self.field.far,
+                       "linear": self.field.linear, "angular": self.field.angular },
+        });
+        if let (Some(i), Some(map)) = (self.inertia, doc.as_object_mut()) {
+            map.insert("inertia".into(), v(i));
+        }
+        doc
+    }
+
+    /// The full document as pretty-printed JSON.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(&self.to_value()).unwrap_or_default()
+    }
+}

@@ -1,0 +1,269 @@
+//! Named parameter sets for the paper's camera metaphors, and continuous blending between any two
+//! (§4). All presets use a 1 kg camera unless said otherwise, so input gains of a few newtons fly
+//! at walking-to-running speeds; the viewer scales forces to the scene's size.
+
+use glam::DVec3;
+
+use crate::params::{AxisFriction, Integrator, Locks, Params, ViscosityField};
+
+/// A named preset with a one-line reason for its values.
+#[derive(Clone, Copy, Debug)]
+pub struct Preset {
+    /// Name used by the panel, camsim and share URLs (kebab-case).
+    pub name: &'static str,
+    /// Why the values are what they are.
+    pub comment: &'static str,
+    /// Builds the parameter set.
+    pub build: fn() -> Params,
+}
+
+/// Every preset, in the order the panel lists them.
+pub const PRESETS: [Preset; 9] = [
+    Preset {
+        name: "acceleration-control",
+        comment: "§3.1: every parameter but mass and inertia is zero, so the camera keeps its velocity and input changes it: pure acceleration control.",
+        build: acceleration_control,
+    },
+    Preset {
+        name: "velocity-control",
+        comment: "§3.2: viscous friction dominates mass (time constant m/k_vd = 0.25 s, about I/k = 0.2 s in rotation), so speed follows force: pure velocity control for close work.",
+        build: velocity_control,
+    },
+    Preset {
+        name: "position-control",
+        comment: "§3.4: static thresholds of 1e6 keep every axis static, so the critically damped springs (k = 10 N/m, 0.5 N·m/rad) make displacement proportional to force: position control.",
+        build: position_control,
+    },
+    Preset {
+        name: "flying-vehicle",
+        comment: "§3.3: rails x and y locked so the camera only moves along its view; heavy (2 kg) with little friction so it coasts like a vehicle; damped rotation steers.",
+        build: flying_vehicle,
+    },
+    Preset {
+        name: "walkthrough",
+        comment: "§3.2-3.3: level horizon, height rail locked (eye height fixed), roll locked; viscous 6 N·s/m on 1 kg mixes mostly velocity with a little acceleration control.",
+        build: walkthrough,
+    },
+    Preset {
+        name: "tripod",
+        comment: "§2.1: all three rails locked (no translation); level horizon; damped pan and tilt with a small static torque so the view rests where you leave it.",
+        build: tripod,
+    },
+    Preset {
+        name: "dolly",
+        comment: "§2.1: translation in the ground plane only (level rails, height locked); a 10 kg camera with 5 N·s/m gives smooth 2 s glides.",
+        build: dolly,
+    },
+    Preset {
+        name: "rail",
+        comment: "§2.1: one rail (forward/back along the start view) and no rotation at all; 5 kg for steady tracking shots.",
+        build: rail,
+    },
+    Preset {
+        name: "hand-held",
+        comment: "§3.4: static thresholds with stiff, lightly damped springs (damping ratio about 0.1) so small pushes bob and pop back: a bouncy hand-held camera.",
+        build: hand_held,
+    },
+];
+
+/// Finds a preset by name.
+#[must_use]
+pub fn preset(name: &str) -> Option<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name)
+}
+
+fn base() -> Params {
+    Params {
+        integrator: Integrator::Stable,
+        mass: 1.0,
+        size: DVec3::new(0.3, 0.2, 0.4),
+        inertia: None,
+        linear: AxisFriction::FREE,
+        angular: AxisFriction::FREE,
+        locks: Locks::default(),
+        brake: 10.0,
+        field: ViscosityField::default(),
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn acceleration_control() -> Params {
+    base()
+}
+
+/// See [`PRESETS`]. Also the default parameter set.
+#[must_use]
+pub fn velocity_control() -> Params {
+    Params { linear: AxisFriction::viscous(4.0), angular: AxisFriction::viscous(0.1), ..base() }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn position_control() -> Params {
+    let p = base();
+    let i = p.principal_inertia();
+    let k_rot = 0.5;
+    Params {
+        linear: AxisFriction {
+            viscous: DVec3::splat(4.0),
+            static_threshold: DVec3::splat(1e6),
+            static_speed: DVec3::splat(1e6),
+            spring: DVec3::splat(10.0),
+            damping: DVec3::splat(2.0 * (10.0 * p.mass).sqrt()),
+        },
+        angular: AxisFriction {
+            viscous: DVec3::splat(0.1),
+            static_threshold: DVec3::splat(1e6),
+            static_speed: DVec3::splat(1e6),
+            spring: DVec3::splat(k_rot),
+            damping: (i * k_rot * 4.0).powf(0.5),
+        },
+        ..p
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn flying_vehicle() -> Params {
+    Params {
+        mass: 2.0,
+        linear: AxisFriction { viscous: DVec3::new(0.0, 0.0, 0.4), ..AxisFriction::FREE },
+        angular: AxisFriction::viscous(0.15),
+        locks: Locks { linear: [true, true, false], ..Locks::default() },
+        ..base()
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn walkthrough() -> Params {
+    Params {
+        linear: AxisFriction::viscous(6.0),
+        angular: AxisFriction::viscous(0.12),
+        locks: Locks { linear: [false, true, false], angular: [false, false, true], horizon: true },
+        ..base()
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn tripod() -> Params {
+    Params {
+        angular: AxisFriction {
+            viscous: DVec3::splat(0.15),
+            static_threshold: DVec3::splat(0.01),
+            static_speed: DVec3::splat(0.02),
+            spring: DVec3::splat(0.2),
+            damping: DVec3::splat(0.15),
+        },
+        locks: Locks { linear: [true; 3], angular: [false, false, true], horizon: true },
+        ..base()
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn dolly() -> Params {
+    Params {
+        mass: 10.0,
+        linear: AxisFriction::viscous(5.0),
+        angular: AxisFriction::viscous(0.6),
+        locks: Locks { linear: [false, true, false], angular: [false, false, true], horizon: true },
+        ..base()
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn rail() -> Params {
+    Params {
+        mass: 5.0,
+        linear: AxisFriction::viscous(2.0),
+        locks: Locks { linear: [true, true, false], angular: [true; 3], horizon: false },
+        ..base()
+    }
+}
+
+/// See [`PRESETS`].
+#[must_use]
+pub fn hand_held() -> Params {
+    Params {
+        mass: 0.8,
+        linear: AxisFriction {
+            viscous: DVec3::splat(3.0),
+            static_threshold: DVec3::splat(2.0),
+            static_speed: DVec3::splat(0.3),
+            spring: DVec3::splat(30.0),
+            damping: DVec3::splat(1.0),
+        },
+        angular: AxisFriction {
+            viscous: DVec3::splat(0.1),
+            static_threshold: DVec3::splat(0.05),
+            static_speed: DVec3::splat(0.5),
+            spring: DVec3::splat(1.0),
+            damping: DVec3::splat(0.01),
+        },
+        ..base()
+    }
+}
+
+/// Reference below which a non-negative coefficient counts as "about zero" when blending, so that
+/// a sweep from 0 to 1e6 moves through every decade instead of jumping at the end.
+const BLEND_FLOOR: f64 = 1e-3;
+
+/// Geometric blend of non-negative quantities: linear in `ln(1 + x/floor)`.
+fn blend_positive(a: f64, b: f64, s: f64) -> f64 {
+    let la = (a / BLEND_FLOOR).ln_1p();
+    let lb = (b / BLEND_FLOOR).ln_1p();
+    (la + (lb - la) * s).exp_m1() * BLEND_FLOOR
+}
+
+fn blend_vec(a: DVec3, b: DVec3, s: f64) -> DVec3 {
+    DVec3::new(blend_positive(a.x, b.x, s), blend_positive(a.y, b.y, s), blend_positive(a.z, b.z, s))
+}
+
+fn blend_friction(a: &AxisFriction, b: &AxisFriction, s: f64) -> AxisFriction {
+    AxisFriction {
+        viscous: blend_vec(a.viscous, b.viscous, s),
+        static_threshold: blend_vec(a.static_threshold, b.static_threshold, s),
+        static_speed: blend_vec(a.static_speed, b.static_speed, s),
+        spring: blend_vec(a.spring, b.spring, s),
+        damping: blend_vec(a.damping, b.damping, s),
+    }
+}
+
+/// A parameter set a fraction `s` (clamped to 0..=1) of the way from `a` to `b` (§4, continuous
+/// variation). Positive quantities blend geometrically (mass and inertia purely, coefficients in
+/// `ln(1 + x/1e-3)`), so a friction sweep from 0 to 1e6 passes smoothly through each decade.
+/// Discrete choices (locks, integrator, field on/off) take the nearer end's value.
+#[must_use]
+pub fn blend(a: &Params, b: &Params, s: f64) -> Params {
+    let s = if s.is_finite() { s.clamp(0.0, 1.0) } else { 0.0 };
+    let near = if s < 0.5 { a } else { b };
+    let geo = |x: f64, y: f64| x.powf(1.0 - s) * y.powf(s);
+    let inertia = match (a.inertia, b.inertia) {
+        (None, None) => None,
+        _ => {
+            let (ia, ib) = (a.principal_inertia(), b.principal_inertia());
+            Some(DVec3::new(geo(ia.x, ib.x), geo(ia.y, ib.y), geo(ia.z, ib.z)))
+        }
+    };
+    Params {
+        integrator: near.integrator,
+        mass: geo(a.mass, b.mass),
+        size: DVec3::new(geo(a.size.x, b.size.x), geo(a.size.y, b.size.y), geo(a.size.z, b.size.z)),
+        inertia,
+        linear: blend_friction(&a.linear, &b.linear, s),
+        angular: blend_friction(&a.angular, &b.angular, s),
+        locks: near.locks,
+        brake: geo(a.brake, b.brake),
+        field: ViscosityField {
+            enabled: near.field.enabled,
+            near: geo(a.field.near, b.field.near),
+            far: geo(a.field.far, b.field.far).max(geo(a.field.near, b.field.near) * 1.0001),
+            linear: blend_positive(a.field.linear, b.field.linear, s),
+            angular: blend_positive(a.field.angular, b.field.angular, s),
+        },
+    }
+}

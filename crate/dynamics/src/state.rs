@@ -1,0 +1,143 @@
+//! The camera's state and the input that drives it.
+
+use glam::{DQuat, DVec3};
+
+/// Bit of [`CameraState::static_mask`] for linear axis `i` (0 = x, 1 = y, 2 = z).
+#[must_use]
+pub const fn linear_bit(i: usize) -> u8 {
+    1 << i
+}
+
+/// Bit of [`CameraState::static_mask`] for angular axis `i` (0 = x, 1 = y, 2 = z).
+#[must_use]
+pub const fn angular_bit(i: usize) -> u8 {
+    1 << (i + 3)
+}
+
+/// Where the camera is and how it moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraState {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Position of the centre of mass in the world, m.
+    pub position: DVec3,
+    /// Orientation, a unit quaternion taking body vectors to world vectors.
+    pub orientation: DQuat,
+    /// Linear velocity in the world frame, m/s.
+    pub linear_velocity: DVec3,
+    /// Angular velocity in the body frame, rad/s.
+    pub angular_velocity: DVec3,
+    /// Spring deflection of each static rail from where it entered the static state (`X − X₀` of
+    /// eq. 2), m, along the mount's rail axes. Zero on dynamic axes.
+    pub linear_deflection: DVec3,
+    /// Spring deflection of each static gimbal (`θ − θ₀` of eq. 5), rad. Zero on dynamic axes.
+    pub angular_deflection: DVec3,
+    /// Static axes: bits 0–2 linear x, y, z; bits 3–5 angular x, y, z. Locked axes count as static.
+    pub static_mask: u8,
+}
+
+impl Default for CameraState {
+    fn default() -> Self {
+        Self::at_rest(DVec3::ZERO, DQuat::IDENTITY)
+    }
+}
+
+impl CameraState {
+    /// A camera at rest at `position` with `orientation`, time zero.
+    #[must_use]
+    pub fn at_rest(position: DVec3, orientation: DQuat) -> Self {
+        Self {
+            time: 0.0,
+            position,
+            orientation,
+            linear_velocity: DVec3::ZERO,
+            angular_velocity: DVec3::ZERO,
+            linear_deflection: DVec3::ZERO,
+            angular_deflection: DVec3::ZERO,
+            static_mask: 0,
+        }
+    }
+
+    /// The view direction (body −z) in the world.
+    #[must_use]
+    pub fn forward(&self) -> DVec3 {
+        self.orientation * DVec3::NEG_Z
+    }
+
+    /// Speed, m/s.
+    #[must_use]
+    pub fn speed(&self) -> f64 {
+        self.linear_velocity.length()
+    }
+
+    /// Whether every component is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.position.is_finite()
+            && self.orientation.is_finite()
+            && self.linear_velocity.is_finite()
+            && self.angular_velocity.is_finite()
+            && self.linear_deflection.is_finite()
+            && self.angular_deflection.is_finite()
+    }
+
+    /// The pose a fraction `s` (0..=1) of the way from `self` to `next`, for display between steps.
+    #[must_use]
+    pub fn interpolate(&self, next: &Self, s: f64) -> Self {
+        Self {
+            time: self.time + (next.time - self.time) * s,
+            position: self.position.lerp(next.position, s),
+            orientation: self.orientation.slerp(next.orientation, s),
+            linear_velocity: self.linear_velocity.lerp(next.linear_velocity, s),
+            angular_velocity: self.angular_velocity.lerp(next.angular_velocity, s),
+            ..*next
+        }
+    }
+}
+
+/// A force and a torque on the camera, both in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Wrench {
+    /// Force, N, body frame (+x right, +y up, −z forward).
+    pub force: DVec3,
+    /// Torque, N·m, body frame (about +x pitches up, about +y yaws left, about +z rolls left).
+    pub torque: DVec3,
+}
+
+impl Wrench {
+    /// No force, no torque.
+    pub const ZERO: Self = Self { force: DVec3::ZERO, torque: DVec3::ZERO };
+
+    /// Sum of two wrenches.
+    #[must_use]
+    pub fn plus(self, other: Self) -> Self {
+        Self { force: self.force + other.force, torque: self.torque + other.torque }
+    }
+
+    /// Whether both vectors are finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.force.is_finite() && self.torque.is_finite()
+    }
+}
+
+/// Everything the user does to the camera during one step: the summed wrench of all input
+/// sources and whether the brake (§4) is held.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Drive {
+    /// The summed body-frame wrench.
+    pub wrench: Wrench,
+    /// Whether the momentary brake is held.
+    pub brake: bool,
+}
+
+impl Drive {
+    /// No input.
+    pub const IDLE: Self = Self { wrench: Wrench::ZERO, brake: false };
+
+    /// A wrench with the brake released.
+    #[must_use]
+    pub fn new(force: DVec3, torque: DVec3) -> Self {
+        Self { wrench: Wrench { force, torque }, brake: false }
+    }
+}
