@@ -30,6 +30,7 @@ mod axis;
 pub mod document;
 mod params;
 pub mod presets;
+pub mod replay;
 mod state;
 mod step;
 mod stepper;

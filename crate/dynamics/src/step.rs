@@ -59,7 +59,7 @@ pub fn step(state: &CameraState, params: &Params, drive: &Drive, dt: f64) -> Cam
 /// [`step`] in a scene whose distance query drives the viscosity field.
 #[must_use]
 pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, scene: &dyn DistanceField) -> CameraState {
-    if !(dt > 0.0 && dt.is_finite()) || !drive.wrench.is_finite() {
+    if !(dt > 0.0 && dt.is_finite() && drive.wrench.is_finite()) {
         return *state;
     }
     let weight = if params.field.enabled { params.field.weight(scene.distance(state.position)) } else { 0.0 };

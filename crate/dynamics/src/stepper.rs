@@ -61,7 +61,7 @@ impl FixedStepper {
         scene: &dyn DistanceField,
         mut on_step: impl FnMut(f64, &CameraState),
     ) -> u32 {
-        if !(frame_dt > 0.0) {
+        if frame_dt.is_nan() || frame_dt <= 0.0 {
             return 0;
         }
         let frame_dt = frame_dt.min(MAX_FRAME);

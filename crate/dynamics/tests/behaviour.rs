@@ -3,7 +3,7 @@
 //! Each test drives the camera with a constant wrench and compares against the analytic solution of
 //! the per-axis equation `m x'' + c x' + k x = F` (or its rotational analogue), or against an
 //! invariant: world angular momentum and energy of a torque-free body, the level horizon, locks.
-#![allow(missing_docs, clippy::unwrap_used)]
+#![allow(missing_docs, clippy::unwrap_used, clippy::field_reassign_with_default)]
 
 use glam::{DQuat, DVec3};
 use physcam_dynamics::{

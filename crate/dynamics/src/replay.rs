@@ -1,0 +1,171 @@
+//! Recorded input streams: time-stamped drives, their CSV form, and replaying them.
+//!
+//! The browser viewer records what its input sources produced at each physics step; `camsim`
+//! replays the same stream through the same [`crate::step`], so both give the same path.
+//!
+//! CSV: header `t,fx,fy,fz,tx,ty,tz` with an optional eighth column `brake` (0 or 1). Force in N and
+//! torque in N·m, body frame. Each row holds from its `t` until the next row's `t`; the last row's
+//! `t` is the end of the run and its values are not used.
+
+use std::fmt;
+
+use glam::DVec3;
+
+use crate::params::Params;
+use crate::state::{CameraState, Drive};
+use crate::step::{DistanceField, step_in};
+
+/// One row of an input stream: the drive that holds from `t` on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputRow {
+    /// Start time, s.
+    pub t: f64,
+    /// What the user does from `t` until the next row.
+    pub drive: Drive,
+}
+
+/// A CSV input stream that could not be read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StreamError {
+    /// 1-based line number; 0 for the file as a whole.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for StreamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line == 0 { write!(f, "{}", self.message) } else { write!(f, "line {}: {}", self.line, self.message) }
+    }
+}
+
+impl std::error::Error for StreamError {}
+
+/// The CSV header without and with the brake column.
+pub const HEADER: &str = "t,fx,fy,fz,tx,ty,tz";
+/// The CSV header of a stream that records the brake.
+pub const HEADER_WITH_BRAKE: &str = "t,fx,fy,fz,tx,ty,tz,brake";
+
+/// Reads an input stream from CSV text.
+///
+/// # Errors
+/// A missing or wrong header, a row with the wrong number of fields, a field that is not a finite
+/// number, a negative time, times that go backwards, or no rows at all.
+pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let Some((_, header)) = lines.next() else {
+        return Err(StreamError { line: 0, message: format!("empty input; expected the header `{HEADER}`") });
+    };
+    let header = header.trim().trim_start_matches('\u{feff}').replace(' ', "");
+    let columns = match header.as_str() {
+        HEADER => 7,
+        HEADER_WITH_BRAKE => 8,
+        _ => {
+            return Err(StreamError { line: 1, message: format!("expected the header `{HEADER}` (optionally `,brake`), got `{header}`") });
+        }
+    };
+    let mut rows: Vec<InputRow> = Vec::new();
+    for (index, line) in lines {
+        let line_no = index + 1;
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != columns {
+            return Err(StreamError { line: line_no, message: format!("expected {columns} fields, got {}", fields.len()) });
+        }
+        let mut v = [0.0; 8];
+        for (i, field) in fields.iter().enumerate() {
+            let name = HEADER_WITH_BRAKE.split(',').nth(i).unwrap_or("?");
+            v[i] = field
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| StreamError { line: line_no, message: format!("`{name}` is not a finite number: `{field}`") })?;
+        }
+        if v[0] < 0.0 {
+            return Err(StreamError { line: line_no, message: format!("time must not be negative, got {}", v[0]) });
+        }
+        if let Some(prev) = rows.last()
+            && v[0] < prev.t
+        {
+            return Err(StreamError { line: line_no, message: format!("time goes backwards: {} after {}", v[0], prev.t) });
+        }
+        let drive = Drive::new(DVec3::new(v[1], v[2], v[3]), DVec3::new(v[4], v[5], v[6]));
+        rows.push(InputRow { t: v[0], drive: Drive { brake: v[7] != 0.0, ..drive } });
+    }
+    if rows.is_empty() {
+        return Err(StreamError { line: 0, message: "no input rows after the header; the last row's t is the end of the run".into() });
+    }
+    Ok(rows)
+}
+
+/// Writes an input stream as CSV (with the brake column).
+#[must_use]
+pub fn to_csv(rows: &[InputRow]) -> String {
+    let mut out = String::from(HEADER_WITH_BRAKE);
+    out.push('\n');
+    for r in rows {
+        let (f, t) = (r.drive.wrench.force, r.drive.wrench.torque);
+        out.push_str(&format!("{},{},{},{},{},{},{},{}\n", r.t, f.x, f.y, f.z, t.x, t.y, t.z, u8::from(r.drive.brake)));
+    }
+    out
+}
+
+/// The drive in force at time `t` (zero before the first row).
+#[must_use]
+pub fn drive_at(rows: &[InputRow], t: f64) -> Drive {
+    match rows.partition_point(|r| r.t <= t) {
+        0 => Drive::IDLE,
+        n => rows[n - 1].drive,
+    }
+}
+
+/// Replays `rows` from `start` with physics steps of at most `dt` seconds, calling `output` at
+/// t = start time, every `every` seconds (`None`: after every step), and at the end.
+///
+/// Steps end exactly on row boundaries and output times: between two such events the interval is
+/// split into equal steps no longer than `dt`. With `every` a multiple of `dt` and rows on step
+/// boundaries (as the viewer records them) every step is exactly `dt`.
+pub fn replay(
+    params: &Params,
+    rows: &[InputRow],
+    start: CameraState,
+    dt: f64,
+    every: Option<f64>,
+    scene: &dyn DistanceField,
+    mut output: impl FnMut(&CameraState),
+) -> CameraState {
+    let end = rows.last().map_or(0.0, |r| r.t);
+    let mut events: Vec<f64> = rows.iter().map(|r| r.t).filter(|&t| t > 0.0 && t < end).collect();
+    if let Some(every) = every {
+        let n = (end / every).floor() as u64;
+        events.extend((1..=n).map(|k| k as f64 * every).filter(|&t| t < end));
+    }
+    events.push(end);
+    events.sort_by(f64::total_cmp);
+    events.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end.max(1.0));
+    let mut state = start;
+    state.time = 0.0;
+    output(&state);
+    let mut t = 0.0;
+    for &event in &events {
+        let span = event - t;
+        if span <= 0.0 {
+            continue;
+        }
+        let n = (span / dt - 1e-9).ceil().max(1.0);
+        let h = span / n;
+        for k in 0..n as u64 {
+            let t0 = t + k as f64 * h;
+            state = step_in(&state, params, &drive_at(rows, t0 + 1e-12 * h), h, scene);
+            if every.is_none() && (k + 1) < n as u64 {
+                output(&state);
+            }
+        }
+        t = event;
+        state.time = event;
+        let on_output = every.is_none_or(|e| ((event / e) - (event / e).round()).abs() < 1e-9 || event == end);
+        if on_output {
+            output(&state);
+        }
+    }
+    state
+}
