@@ -1,0 +1,128 @@
+//! camsim end to end: the documented output, closed-form trajectories, and every kind of bad input.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn camsim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_camsim")).args(args).output().unwrap()
+}
+
+fn temp(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("camsim-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn rows(out: &Output) -> Vec<Vec<f64>> {
+    let text = String::from_utf8(out.stdout.clone()).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask");
+    lines.map(|l| l.split(',').map(|f| f.parse().unwrap()).collect()).collect()
+}
+
+fn fails_with(args: &[&str], want: &str) {
+    let out = camsim(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains(want), "{args:?}: stderr `{err}` lacks `{want}`");
+    assert_eq!(err.trim().lines().count().min(1), 1);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.stdout.is_empty() || !String::from_utf8_lossy(&out.stdout).contains("panicked"));
+}
+
+#[test]
+fn acceleration_control_trajectory_is_closed_form() {
+    let preset = camsim(&["preset", "acceleration-control"]);
+    assert!(preset.status.success());
+    let params = temp("accel.json", std::str::from_utf8(&preset.stdout).unwrap());
+    let input = temp("push.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,0,-2,0,0,0\n1,0,0,0,0,0,0\n3,0,0,0,0,0,0\n");
+    let out = camsim(&["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--every", "0.5"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = rows(&out);
+    let times: Vec<f64> = r.iter().map(|row| row[0]).collect();
+    assert_eq!(times, vec![0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]);
+    for row in &r {
+        let t = row[0];
+        // 2 N on 1 kg for 1 s, then coasting at 2 m/s.
+        let z = if t <= 1.0 { -t * t } else { -1.0 - 2.0 * (t - 1.0) };
+        assert!((row[3] - z).abs() < 1e-9, "t={t}: pz {} vs {z}", row[3]);
+        assert_eq!(row[14], 0.0);
+    }
+}
+
+#[test]
+fn default_every_prints_every_step_and_the_end() {
+    let params = temp("default.json", r#"{"version": 1}"#);
+    let input = temp("short.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0,0\n0.1,0,0,0,0,0,0\n");
+    let out = camsim(&["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--dt", "0.01"]);
+    let r = rows(&out);
+    assert_eq!(r.len(), 11);
+    assert!((r[10][0] - 0.1).abs() < 1e-12);
+    assert!(r[10][1] > 0.0);
+}
+
+#[test]
+fn static_mask_reports_static_axes() {
+    let p = camsim(&["preset", "position-control"]);
+    let params = temp("pos.json", std::str::from_utf8(&p.stdout).unwrap());
+    let input = temp("hold.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0,0\n5,0,0,0,0,0,0\n");
+    let r = rows(&camsim(&["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--every", "1"]));
+    let last = r.last().unwrap();
+    assert_eq!(last[14], 63.0);
+    // Deflected by F/k = 1/10 m.
+    assert!((last[1] - 0.1).abs() < 1e-4, "{}", last[1]);
+}
+
+#[test]
+fn presets_are_listed_and_printed() {
+    let out = camsim(&["presets"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    for name in ["acceleration-control", "velocity-control", "position-control", "flying-vehicle", "walkthrough", "tripod", "dolly", "rail", "hand-held"] {
+        assert!(text.contains(name), "{name}");
+        let doc = camsim(&["preset", name]);
+        assert!(doc.status.success());
+        assert!(String::from_utf8(doc.stdout).unwrap().contains("\"version\": 1"));
+    }
+}
+
+#[test]
+fn bad_input_gives_one_clear_line() {
+    let good = temp("good.json", r#"{"version": 1}"#);
+    let good = good.to_str().unwrap();
+    let input = temp("good.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n");
+    let input = input.to_str().unwrap();
+    let bad_json = temp("bad.json", r#"{"version": 1, "mass": -1}"#);
+    let truncated = temp("trunc.json", r#"{"version": 1, "mass""#);
+    let newer = temp("newer.json", r#"{"version": 9}"#);
+    let bad_header = temp("h.csv", "time,fx\n0,1\n");
+    let short_row = temp("s.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,2\n");
+    let nan = temp("n.csv", "t,fx,fy,fz,tx,ty,tz\n0,NaN,0,0,0,0,0\n1,0,0,0,0,0,0\n");
+    let back = temp("b.csv", "t,fx,fy,fz,tx,ty,tz\n1,0,0,0,0,0,0\n0.5,0,0,0,0,0,0\n");
+    let empty = temp("e.csv", "");
+    let only_header = temp("o.csv", "t,fx,fy,fz,tx,ty,tz\n");
+    let binary = temp("bin.csv", "\u{0}\u{1}garbage");
+    let p = |x: &PathBuf| x.to_str().unwrap().to_owned();
+    fails_with(&["run", "--params", &p(&bad_json), "--input", input], "mass: must be a number from 0.01");
+    fails_with(&["run", "--params", &p(&truncated), "--input", input], "not a valid JSON document");
+    fails_with(&["run", "--params", &p(&newer), "--input", input], "newer physcam");
+    fails_with(&["run", "--params", "/nonexistent/p.json", "--input", input], "cannot read /nonexistent/p.json");
+    fails_with(&["run", "--params", good, "--input", &p(&bad_header)], "line 1: expected the header");
+    fails_with(&["run", "--params", good, "--input", &p(&short_row)], "line 2: expected 7 fields, got 3");
+    fails_with(&["run", "--params", good, "--input", &p(&nan)], "line 2: `fx` is not a finite number");
+    fails_with(&["run", "--params", good, "--input", &p(&back)], "line 3: time goes backwards");
+    fails_with(&["run", "--params", good, "--input", &p(&empty)], "empty input");
+    fails_with(&["run", "--params", good, "--input", &p(&only_header)], "no input rows");
+    fails_with(&["run", "--params", good, "--input", &p(&binary)], "expected the header");
+    fails_with(&["run", "--params", good, "--input", input, "--dt", "0"], "--dt must be a number of seconds above 0");
+    fails_with(&["run", "--params", good, "--input", input, "--dt", "abc"], "--dt must be");
+    fails_with(&["run", "--params", good, "--input", input, "--every"], "--every needs a value");
+    fails_with(&["run", "--params", good], "run needs --input");
+    fails_with(&["run", "--input", input], "run needs --params");
+    fails_with(&["run", "--params", good, "--input", input, "--bogus"], "unknown argument `--bogus`");
+    fails_with(&["preset", "nope"], "no preset named `nope`");
+    fails_with(&["frobnicate"], "unknown command `frobnicate`");
+    fails_with(&[], "usage: camsim");
+}

@@ -1,0 +1,120 @@
+//! Keyboard: held keys push the camera (W/S forward/back, A/D left/right, R/F up/down, arrows yaw
+//! and pitch, Q/E roll, Space brake).
+
+use glam::DVec3;
+
+use crate::{Gains, Wrench};
+
+/// A key that drives the camera.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Key {
+    /// W: force −z.
+    Forward,
+    /// S: force +z.
+    Back,
+    /// A: force −x.
+    Left,
+    /// D: force +x.
+    Right,
+    /// R: force +y.
+    Up,
+    /// F: force −y.
+    Down,
+    /// Arrow left: torque +y.
+    YawLeft,
+    /// Arrow right: torque −y.
+    YawRight,
+    /// Arrow up: torque +x.
+    PitchUp,
+    /// Arrow down: torque −x.
+    PitchDown,
+    /// Q: torque +z.
+    RollLeft,
+    /// E: torque −z.
+    RollRight,
+    /// Space: the momentary brake.
+    Brake,
+}
+
+impl Key {
+    const ALL: [Key; 13] = [
+        Key::Forward,
+        Key::Back,
+        Key::Left,
+        Key::Right,
+        Key::Up,
+        Key::Down,
+        Key::YawLeft,
+        Key::YawRight,
+        Key::PitchUp,
+        Key::PitchDown,
+        Key::RollLeft,
+        Key::RollRight,
+        Key::Brake,
+    ];
+
+    /// The key for a DOM `KeyboardEvent.code` (layout independent: W is where W is on QWERTY).
+    #[must_use]
+    pub fn from_code(code: &str) -> Option<Self> {
+        Some(match code {
+            "KeyW" => Key::Forward,
+            "KeyS" => Key::Back,
+            "KeyA" => Key::Left,
+            "KeyD" => Key::Right,
+            "KeyR" => Key::Up,
+            "KeyF" => Key::Down,
+            "ArrowLeft" => Key::YawLeft,
+            "ArrowRight" => Key::YawRight,
+            "ArrowUp" => Key::PitchUp,
+            "ArrowDown" => Key::PitchDown,
+            "KeyQ" => Key::RollLeft,
+            "KeyE" => Key::RollRight,
+            "Space" => Key::Brake,
+            _ => return None,
+        })
+    }
+
+    fn index(self) -> usize {
+        Self::ALL.iter().position(|k| *k == self).unwrap_or(0)
+    }
+}
+
+/// Which driving keys are held.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Keyboard {
+    held: u16,
+}
+
+impl Keyboard {
+    /// Records a key going down or up.
+    pub fn set(&mut self, key: Key, down: bool) {
+        let bit = 1 << key.index();
+        if down { self.held |= bit } else { self.held &= !bit }
+    }
+
+    /// Whether `key` is held.
+    #[must_use]
+    pub fn is_held(&self, key: Key) -> bool {
+        self.held & (1 << key.index()) != 0
+    }
+
+    /// Releases every key (on blur: the browser will not tell us about key-ups it did not see).
+    pub fn release_all(&mut self) {
+        self.held = 0;
+    }
+
+    /// Whether the brake key is held.
+    #[must_use]
+    pub fn brake(&self) -> bool {
+        self.is_held(Key::Brake)
+    }
+
+    /// The wrench of the held keys: each adds `gains.key_force` N or `gains.key_torque` N·m.
+    #[must_use]
+    pub fn wrench(&self, gains: &Gains) -> Wrench {
+        let axis = |plus: Key, minus: Key| f64::from(i8::from(self.is_held(plus)) - i8::from(self.is_held(minus)));
+        let force = DVec3::new(axis(Key::Right, Key::Left), axis(Key::Up, Key::Down), axis(Key::Back, Key::Forward));
+        let torque = DVec3::new(axis(Key::PitchUp, Key::PitchDown), axis(Key::YawLeft, Key::YawRight), axis(Key::RollLeft, Key::RollRight));
+        Wrench { force: force * gains.key_force, torque: torque * gains.key_torque }
+    }
+}
