@@ -6,24 +6,6 @@
 //! The formulas are arranged so that no term overflows or cancels catastrophically: the
 //! over-damped case uses both roots in their stable forms and the near-critical case a series.
 
-/// `(1 - e^{-z}) / z`, accurate for small `z >= 0`.
-fn phi1(z: f64) -> f64 {
-    if z < 1e-4 {
-        1.0 - z / 2.0 + z * z / 6.0
-    } else {
-        -(-z).exp_m1() / z
-    }
-}
-
-/// `(z - 1 + e^{-z}) / z²`, accurate for small `z >= 0`.
-fn phi2(z: f64) -> f64 {
-    if z < 1e-3 {
-        0.5 - z / 6.0 + z * z / 24.0
-    } else {
-        (z + (-z).exp_m1()) / (z * z)
-    }
-}
-
 /// Position and velocity of one axis after `dt` seconds.
 ///
 /// `mass` (kg or kg·m², > 0), `damping` (N·s/m or N·m·s/rad, >= 0), `stiffness` (N/m or
@@ -32,12 +14,20 @@ fn phi2(z: f64) -> f64 {
 pub(crate) fn solve(mass: f64, damping: f64, stiffness: f64, force: f64, x0: f64, v0: f64, dt: f64) -> (f64, f64) {
     let a = damping / mass;
     let w2 = stiffness / mass;
+    if stiffness == 0.0 && damping == 0.0 {
+        // Free axis (acceleration control): Newton's second law, no transcendental functions.
+        let acc = force / mass;
+        return (x0 + v0 * dt + 0.5 * acc * dt * dt, v0 + acc * dt);
+    }
     if w2 * dt * dt < 1e-12 {
         // The spring changes by a negligible fraction over the step: treat its force as constant.
         let f = (force - stiffness * x0) / mass;
         let z = a * dt;
-        let v = v0 * (-z).exp() + f * dt * phi1(z);
-        let x = x0 + v0 * dt * phi1(z) + f * dt * dt * phi2(z);
+        let em1 = (-z).exp_m1(); // e^{-z} − 1, computed once for both φ's
+        let p1 = if z < 1e-4 { 1.0 - z / 2.0 + z * z / 6.0 } else { -em1 / z };
+        let p2 = if z < 1e-3 { 0.5 - z / 6.0 + z * z / 24.0 } else { (z + em1) / (z * z) };
+        let v = v0 * (1.0 + em1) + f * dt * p1;
+        let x = x0 + v0 * dt * p1 + f * dt * dt * p2;
         return (x, v);
     }
     let x_eq = force / stiffness;

@@ -83,7 +83,8 @@ pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, sce
     next.angular_deflection = deflection;
 
     // Translation, in the mount's rail frame at mid-step.
-    let rails = rail_frame(state.orientation.slerp(q, 0.5), params.locks.horizon);
+    // Normalised lerp: per-step rotations are small, and it costs no trigonometry.
+    let rails = rail_frame(mid_orientation(state.orientation, q), params.locks.horizon);
     let force = drive.wrench.force;
     let v_rail = rails.transpose() * state.linear_velocity;
     let linear = classify(&params.linear, &params.locks.linear, v_rail, force);
@@ -197,7 +198,9 @@ fn rotate_free(state: &CameraState, params: &Params, inertia: DVec3, viscous: DV
             let g = solve_gimbals(params, &kind, inertia, viscous, torque, omega, state.angular_deflection, DVec3::ZERO, dt);
             // Dynamic axes turn in the free-body halves; static ones by their spring's exact motion.
             let static_turn = DVec3::select(glam::BVec3::from(dynamic), DVec3::ZERO, g.turn);
-            q = (q * rotation_vector(static_turn)).normalize();
+            if static_turn != DVec3::ZERO {
+                q = (q * rotation_vector(static_turn)).normalize();
+            }
             let mut omega = g.omega;
             free_rotation(&mut q, &mut omega, inertia, dynamic, dt / 2.0);
             (q, omega, g.deflection, g.mask)
@@ -286,10 +289,21 @@ fn free_rotation(q: &mut DQuat, omega: &mut DVec3, inertia: DVec3, dynamic: [boo
     if dynamic == [true; 3] {
         let mut l = inertia * *omega;
         for (i, tau) in [(0, h / 2.0), (1, h / 2.0), (2, h), (1, h / 2.0), (0, h / 2.0)] {
-            let angle = tau * l[i] / inertia[i];
-            let axis = DVec3::AXES[i];
-            *q *= DQuat::from_axis_angle(axis, angle);
-            l = DQuat::from_axis_angle(axis, -angle) * l;
+            // Rotation about principal axis i by 2·atan(τ L_i / 2 I_i) (the Cayley form of τ L_i / I_i):
+            // still the exact flow of a function of L_i alone, so the composition stays a Poisson map
+            // that keeps |L| and world L exactly, at no trigonometric cost.
+            let u = 0.5 * tau * l[i] / inertia[i];
+            let n2 = 1.0 + u * u;
+            let n = n2.sqrt().recip();
+            let mut r = [0.0; 3];
+            r[i] = n * u;
+            *q *= DQuat::from_xyzw(r[0], r[1], r[2], n);
+            let (c, s) = ((1.0 - u * u) / n2, 2.0 * u / n2);
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            // L in the body frame turns by the opposite angle.
+            let (lj, lk) = (l[j], l[k]);
+            l[j] = c * lj + s * lk;
+            l[k] = -s * lj + c * lk;
         }
         *q = q.normalize();
         *omega = l / inertia;
@@ -300,8 +314,16 @@ fn free_rotation(q: &mut DQuat, omega: &mut DVec3, inertia: DVec3, dynamic: [boo
                 turn[i] = 0.0;
             }
         }
-        *q = (*q * rotation_vector(turn)).normalize();
+        if turn != DVec3::ZERO {
+            *q = (*q * rotation_vector(turn)).normalize();
+        }
     }
+}
+
+/// The orientation half-way through a step.
+fn mid_orientation(a: DQuat, b: DQuat) -> DQuat {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    (a + b).normalize()
 }
 
 /// The mount's rail axes as columns (world directions of rail x, y, z).
