@@ -1,0 +1,395 @@
+//! A small `.glb` writer, used to make the embedded default scene and test files.
+
+use std::f32::consts::{PI, TAU};
+
+use glam::{Quat, Vec3};
+use serde_json::{Value, json};
+
+/// Vertex data of one shape.
+#[derive(Clone, Debug, Default)]
+pub struct Shape {
+    /// Positions, m.
+    pub positions: Vec<[f32; 3]>,
+    /// Unit normals.
+    pub normals: Vec<[f32; 3]>,
+    /// Texture coordinates.
+    pub uvs: Vec<[f32; 2]>,
+    /// Triangle indices (counter-clockwise seen from outside).
+    pub indices: Vec<u32>,
+}
+
+impl Shape {
+    fn quad(&mut self, corner: Vec3, u: Vec3, v: Vec3, uv_scale: [f32; 2]) {
+        let n = u.cross(v).normalize();
+        let base = self.positions.len() as u32;
+        for (du, dv) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            self.positions.push((corner + u * du + v * dv).to_array());
+            self.normals.push(n.to_array());
+            self.uvs.push([du * uv_scale[0], dv * uv_scale[1]]);
+        }
+        self.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+    }
+
+    /// An axis-aligned box centred on the origin.
+    #[must_use]
+    pub fn cuboid(size: Vec3) -> Self {
+        let h = size * 0.5;
+        let mut s = Self::default();
+        let (x, y, z) = (Vec3::X * size.x, Vec3::Y * size.y, Vec3::Z * size.z);
+        s.quad(Vec3::new(-h.x, -h.y, h.z), x, y, [1.0, 1.0]); // +z
+        s.quad(Vec3::new(h.x, -h.y, -h.z), -x, y, [1.0, 1.0]); // −z
+        s.quad(Vec3::new(h.x, -h.y, h.z), -z, y, [1.0, 1.0]); // +x
+        s.quad(Vec3::new(-h.x, -h.y, -h.z), z, y, [1.0, 1.0]); // −x
+        s.quad(Vec3::new(-h.x, h.y, h.z), x, -z, [1.0, 1.0]); // +y
+        s.quad(Vec3::new(-h.x, -h.y, -h.z), x, z, [1.0, 1.0]); // −y
+        s
+    }
+
+    /// A flat square on y = 0 facing up, `size` metres across, texture repeated `repeat` times.
+    #[must_use]
+    pub fn ground(size: f32, repeat: f32) -> Self {
+        let mut s = Self::default();
+        let h = size * 0.5;
+        s.quad(Vec3::new(-h, 0.0, h), Vec3::X * size, Vec3::NEG_Z * size, [repeat, repeat]);
+        s
+    }
+
+    /// A UV sphere.
+    #[must_use]
+    pub fn sphere(radius: f32, segments: u32, rings: u32) -> Self {
+        let mut s = Self::default();
+        for r in 0..=rings {
+            let phi = PI * r as f32 / rings as f32;
+            for k in 0..=segments {
+                let theta = TAU * k as f32 / segments as f32;
+                let n = Vec3::new(phi.sin() * theta.cos(), phi.cos(), -phi.sin() * theta.sin());
+                s.positions.push((n * radius).to_array());
+                s.normals.push(n.to_array());
+                s.uvs.push([k as f32 / segments as f32, r as f32 / rings as f32]);
+            }
+        }
+        let w = segments + 1;
+        for r in 0..rings {
+            for k in 0..segments {
+                let (a, b) = (r * w + k, (r + 1) * w + k);
+                s.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+            }
+        }
+        s
+    }
+
+    /// A vertical cylinder standing on y = 0.
+    #[must_use]
+    pub fn cylinder(radius: f32, height: f32, segments: u32) -> Self {
+        let mut s = Self::default();
+        for k in 0..=segments {
+            let theta = TAU * k as f32 / segments as f32;
+            let n = Vec3::new(theta.cos(), 0.0, -theta.sin());
+            for y in [0.0, height] {
+                s.positions.push((n * radius + Vec3::Y * y).to_array());
+                s.normals.push(n.to_array());
+                s.uvs.push([k as f32 / segments as f32, y / height]);
+            }
+        }
+        for k in 0..segments {
+            let a = 2 * k;
+            s.indices.extend([a, a + 2, a + 1, a + 1, a + 2, a + 3]);
+        }
+        // Top cap.
+        let centre = s.positions.len() as u32;
+        s.positions.push([0.0, height, 0.0]);
+        s.normals.push([0.0, 1.0, 0.0]);
+        s.uvs.push([0.5, 0.5]);
+        for k in 0..=segments {
+            let theta = TAU * k as f32 / segments as f32;
+            s.positions.push([radius * theta.cos(), height, -radius * theta.sin()]);
+            s.normals.push([0.0, 1.0, 0.0]);
+            s.uvs.push([0.5 + 0.5 * theta.cos(), 0.5 + 0.5 * theta.sin()]);
+        }
+        for k in 0..segments {
+            s.indices.extend([centre, centre + 1 + k, centre + 2 + k]);
+        }
+        s
+    }
+
+    /// A (p, q) torus knot tube: a detailed object to inspect close up.
+    #[must_use]
+    pub fn torus_knot(radius: f32, tube: f32, p: f32, q: f32, segments: u32, sides: u32) -> Self {
+        let curve = |t: f32| {
+            let r = radius * (2.0 + (q * t).cos()) / 3.0;
+            Vec3::new(r * (p * t).cos(), radius * (q * t).sin() / 3.0, r * (p * t).sin())
+        };
+        let mut s = Self::default();
+        for i in 0..=segments {
+            let t = TAU * i as f32 / segments as f32;
+            let c = curve(t);
+            let tangent = (curve(t + 1e-3) - curve(t - 1e-3)).normalize();
+            let normal = (curve(t + 1e-3) + curve(t - 1e-3) - 2.0 * c).normalize_or(Vec3::Y);
+            let binormal = tangent.cross(normal).normalize();
+            let normal = binormal.cross(tangent);
+            for j in 0..=sides {
+                let a = TAU * j as f32 / sides as f32;
+                let n = normal * a.cos() + binormal * a.sin();
+                s.positions.push((c + n * tube).to_array());
+                s.normals.push(n.to_array());
+                s.uvs.push([i as f32 / segments as f32 * 8.0, j as f32 / sides as f32]);
+            }
+        }
+        let w = sides + 1;
+        for i in 0..segments {
+            for j in 0..sides {
+                let (a, b) = (i * w + j, (i + 1) * w + j);
+                s.indices.extend([a, a + 1, b, a + 1, b + 1, b]);
+            }
+        }
+        s
+    }
+}
+
+/// A node's transform.
+#[derive(Clone, Copy, Debug)]
+pub struct Place {
+    /// Translation, m.
+    pub at: Vec3,
+    /// Rotation.
+    pub rotation: Quat,
+    /// Scale.
+    pub scale: Vec3,
+}
+
+impl Place {
+    /// Translation only.
+    #[must_use]
+    pub fn at(at: Vec3) -> Self {
+        Self { at, rotation: Quat::IDENTITY, scale: Vec3::ONE }
+    }
+
+    /// Translation and a rotation about +y (rad).
+    #[must_use]
+    pub fn at_yaw(at: Vec3, yaw: f32) -> Self {
+        Self { at, rotation: Quat::from_rotation_y(yaw), scale: Vec3::ONE }
+    }
+}
+
+/// Builds a `.glb`: meshes, materials (with optional PNG textures) and a node tree.
+#[derive(Debug, Default)]
+pub struct GlbBuilder {
+    bin: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+    meshes: Vec<Value>,
+    materials: Vec<Value>,
+    images: Vec<Value>,
+    nodes: Vec<Value>,
+}
+
+impl GlbBuilder {
+    /// An empty document.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        let mut v = json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
+        if let Some(t) = target {
+            v["target"] = json!(t);
+        }
+        self.bin.extend_from_slice(bytes);
+        self.views.push(v);
+        self.views.len() - 1
+    }
+
+    fn accessor_f32<const N: usize>(&mut self, data: &[[f32; N]], kind: &str, with_bounds: bool) -> usize {
+        let bytes: Vec<u8> = data.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        let view = self.view(&bytes, Some(34962));
+        let mut a = json!({ "bufferView": view, "componentType": 5126, "count": data.len(), "type": kind });
+        if with_bounds {
+            let mut min = [f32::INFINITY; N];
+            let mut max = [f32::NEG_INFINITY; N];
+            for v in data {
+                for k in 0..N {
+                    min[k] = min[k].min(v[k]);
+                    max[k] = max[k].max(v[k]);
+                }
+            }
+            a["min"] = json!(min.to_vec());
+            a["max"] = json!(max.to_vec());
+        }
+        self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+
+    /// Adds a material with a linear RGBA base colour and an optional PNG base-colour texture.
+    pub fn material(&mut self, name: &str, rgba: [f32; 4], texture_png: Option<&[u8]>) -> usize {
+        let mut pbr = json!({ "baseColorFactor": rgba, "metallicFactor": 0.0, "roughnessFactor": 0.8 });
+        if let Some(png) = texture_png {
+            let view = self.view(png, None);
+            self.images.push(json!({ "bufferView": view, "mimeType": "image/png" }));
+            pbr["baseColorTexture"] = json!({ "index": self.images.len() - 1 });
+        }
+        self.materials.push(json!({ "name": name, "pbrMetallicRoughness": pbr }));
+        self.materials.len() - 1
+    }
+
+    /// Adds a mesh of one shape with one material; returns the mesh index.
+    pub fn mesh(&mut self, name: &str, shape: &Shape, material: usize) -> usize {
+        let pos = self.accessor_f32(&shape.positions, "VEC3", true);
+        let nor = self.accessor_f32(&shape.normals, "VEC3", false);
+        let uv = self.accessor_f32(&shape.uvs, "VEC2", false);
+        let bytes: Vec<u8> = shape.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+        let view = self.view(&bytes, Some(34963));
+        self.accessors.push(json!({ "bufferView": view, "componentType": 5125, "count": shape.indices.len(), "type": "SCALAR" }));
+        let idx = self.accessors.len() - 1;
+        self.meshes.push(json!({ "name": name, "primitives": [{
+            "attributes": { "POSITION": pos, "NORMAL": nor, "TEXCOORD_0": uv }, "indices": idx, "material": material }] }));
+        self.meshes.len() - 1
+    }
+
+    /// Adds a node; returns its index. Children must already exist.
+    pub fn node(&mut self, name: &str, mesh: Option<usize>, place: Place, children: &[usize]) -> usize {
+        let r = place.rotation;
+        let mut n = json!({ "name": name, "translation": place.at.to_array(), "rotation": [r.x, r.y, r.z, r.w], "scale": place.scale.to_array() });
+        if let Some(m) = mesh {
+            n["mesh"] = json!(m);
+        }
+        if !children.is_empty() {
+            n["children"] = json!(children);
+        }
+        self.nodes.push(n);
+        self.nodes.len() - 1
+    }
+
+    /// The glTF JSON (without the binary chunk).
+    #[must_use]
+    pub fn json(&self, roots: &[usize]) -> Value {
+        let mut doc = json!({
+            "asset": { "version": "2.0", "generator": "physcam GlbBuilder" },
+            "scene": 0,
+            "scenes": [{ "nodes": roots }],
+            "nodes": self.nodes, "meshes": self.meshes, "materials": self.materials,
+            "accessors": self.accessors, "bufferViews": self.views,
+            "buffers": [{ "byteLength": self.bin.len() }],
+        });
+        if !self.images.is_empty() {
+            doc["images"] = json!(self.images);
+            doc["textures"] = json!((0..self.images.len()).map(|i| json!({ "source": i })).collect::<Vec<_>>());
+        }
+        doc
+    }
+
+    /// The binary chunk's bytes.
+    #[must_use]
+    pub fn bin(&self) -> &[u8] {
+        &self.bin
+    }
+
+    /// The finished `.glb` with `roots` as the scene's root nodes.
+    #[must_use]
+    pub fn finish(self, roots: &[usize]) -> Vec<u8> {
+        let mut json = self.json(roots).to_string().into_bytes();
+        while json.len() % 4 != 0 {
+            json.push(b' ');
+        }
+        let mut bin = self.bin;
+        while bin.len() % 4 != 0 {
+            bin.push(0);
+        }
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut out = Vec::with_capacity(total);
+        out.extend_from_slice(b"glTF");
+        out.extend_from_slice(&2u32.to_le_bytes());
+        out.extend_from_slice(&(total as u32).to_le_bytes());
+        out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"JSON");
+        out.extend_from_slice(&json);
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+        out
+    }
+}
+
+/// A PNG checkerboard, `cells × cells` squares of `cell` pixels, two sRGB colours.
+#[must_use]
+pub fn checker_png(cells: u32, cell: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
+    let size = cells * cell;
+    let img = image::RgbImage::from_fn(size, size, |x, y| image::Rgb(if (x / cell + y / cell) % 2 == 0 { a } else { b }));
+    let mut out = std::io::Cursor::new(Vec::new());
+    // Writing a PNG to memory cannot fail for a valid image; an empty result would only drop the texture.
+    let _ = img.write_to(&mut out, image::ImageFormat::Png);
+    out.into_inner()
+}
+
+/// The embedded default scene: a textured ground, an open-air gallery to walk through, a torus-knot
+/// sculpture on a plinth to inspect close up, a ring of columns, and towers far away. About 120 m
+/// across; the sculpture is at the origin.
+#[must_use]
+pub fn default_scene_glb() -> Vec<u8> {
+    let mut b = GlbBuilder::new();
+    let grass = checker_png(8, 8, [118, 140, 96], [104, 126, 84]);
+    let ground_m = b.material("ground", [1.0, 1.0, 1.0, 1.0], Some(&grass));
+    let stone = b.material("stone", [0.72, 0.70, 0.66, 1.0], None);
+    let wall = b.material("wall", [0.86, 0.82, 0.74, 1.0], None);
+    let bronze = b.material("bronze", [0.80, 0.48, 0.20, 1.0], None);
+    let tower_colors = [[0.30, 0.42, 0.62, 1.0], [0.62, 0.30, 0.28, 1.0], [0.35, 0.55, 0.38, 1.0], [0.55, 0.50, 0.30, 1.0]];
+    let tower_m: Vec<usize> = tower_colors.iter().enumerate().map(|(i, c)| b.material(&format!("tower {i}"), *c, None)).collect();
+    let marker = b.material("marker", [0.9, 0.9, 0.2, 1.0], None);
+
+    let mut roots = Vec::new();
+    let g = b.mesh("ground", &Shape::ground(120.0, 30.0), ground_m);
+    roots.push(b.node("ground", Some(g), Place::at(Vec3::ZERO), &[]));
+
+    // Sculpture on a plinth at the origin.
+    let plinth = b.mesh("plinth", &Shape::cuboid(Vec3::new(1.2, 1.0, 1.2)), stone);
+    let knot = b.mesh("sculpture", &Shape::torus_knot(0.5, 0.09, 2.0, 3.0, 256, 16), bronze);
+    let k = b.node("sculpture", Some(knot), Place::at(Vec3::new(0.0, 1.0, 0.0)), &[]);
+    roots.push(b.node("plinth", Some(plinth), Place::at(Vec3::new(0.0, 0.5, 0.0)), &[k]));
+
+    // Gallery: four walls around the plinth, each with a doorway, no roof.
+    let long = b.mesh("wall segment", &Shape::cuboid(Vec3::new(4.5, 4.0, 0.3)), wall);
+    let lintel = b.mesh("lintel", &Shape::cuboid(Vec3::new(3.0, 1.2, 0.3)), wall);
+    let mut gallery = Vec::new();
+    for side in 0..4 {
+        let yaw = side as f32 * PI / 2.0;
+        let rot = Quat::from_rotation_y(yaw);
+        for x in [-3.75f32, 3.75] {
+            let at = rot * Vec3::new(x, 2.0, 6.0);
+            gallery.push(b.node("wall", Some(long), Place::at_yaw(at, yaw), &[]));
+        }
+        gallery.push(b.node("lintel", Some(lintel), Place::at_yaw(rot * Vec3::new(0.0, 3.4, 6.0), yaw), &[]));
+    }
+    roots.push(b.node("gallery", None, Place::at(Vec3::ZERO), &gallery));
+
+    // Ring of columns.
+    let column = b.mesh("column", &Shape::cylinder(0.4, 6.0, 24), stone);
+    let cap = b.mesh("capital", &Shape::cuboid(Vec3::new(1.1, 0.3, 1.1)), stone);
+    let mut ring = Vec::new();
+    for i in 0..12 {
+        let a = TAU * i as f32 / 12.0;
+        let c = b.node("capital", Some(cap), Place::at(Vec3::new(0.0, 6.15, 0.0)), &[]);
+        ring.push(b.node("column", Some(column), Place::at(Vec3::new(20.0 * a.cos(), 0.0, 20.0 * a.sin())), &[c]));
+    }
+    roots.push(b.node("colonnade", None, Place::at(Vec3::ZERO), &ring));
+
+    // Markers: small spheres and boxes scattered at middle distance.
+    let ball = b.mesh("ball", &Shape::sphere(0.5, 24, 12), marker);
+    let crate_mesh = b.mesh("crate", &Shape::cuboid(Vec3::splat(1.0)), tower_m[3]);
+    for i in 0..10 {
+        let a = 1.3 + i as f32 * 0.61;
+        let r = 11.0 + (i % 3) as f32 * 3.0;
+        let (mesh, y) = if i % 2 == 0 { (ball, 0.5) } else { (crate_mesh, 0.5) };
+        roots.push(b.node("marker", Some(mesh), Place::at_yaw(Vec3::new(r * a.cos(), y, r * a.sin()), a), &[]));
+    }
+
+    // Towers far away, for a sense of depth and a target to fly to.
+    for (i, (dist, height)) in [(48.0f32, 24.0f32), (55.0, 36.0), (44.0, 18.0), (58.0, 30.0)].iter().enumerate() {
+        let a = PI / 4.0 + i as f32 * PI / 2.0;
+        let tower = b.mesh("tower", &Shape::cuboid(Vec3::new(5.0, *height, 5.0)), tower_m[i]);
+        roots.push(b.node("tower", Some(tower), Place::at(Vec3::new(dist * a.cos(), height / 2.0, dist * a.sin())), &[]));
+    }
+    b.finish(&roots)
+}

@@ -1,0 +1,167 @@
+//! # physcam-scene
+//!
+//! glTF 2.0 (`.glb`, and `.gltf` with embedded, data-URI or caller-supplied external buffers and
+//! images) flattened into owned CPU meshes in world space, with the scene's bounds and a distance
+//! query ([`Scene::distance`]) that drives the viscosity field (§4 of the paper).
+//!
+//! Loading never panics: a malformed or unsupported file is a [`SceneError`] naming what is wrong.
+
+mod builder;
+mod bvh;
+mod load;
+
+pub use builder::{GlbBuilder, Place, Shape, checker_png, default_scene_glb};
+pub use bvh::Bvh;
+pub use load::{external_uris, load, load_with};
+
+use glam::{DVec3, Vec3};
+use std::fmt;
+
+/// An axis-aligned box, metres, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Smallest corner.
+    pub min: Vec3,
+    /// Largest corner.
+    pub max: Vec3,
+}
+
+impl Default for Bounds {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl Bounds {
+    /// The empty box (min > max), which any point extends.
+    pub const EMPTY: Self = Self { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
+
+    /// Extends the box to hold `p`.
+    pub fn add(&mut self, p: Vec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    /// Whether nothing was added.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x
+    }
+
+    /// Centre point.
+    #[must_use]
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// Length of the diagonal, m (0 when empty).
+    #[must_use]
+    pub fn diagonal(&self) -> f32 {
+        if self.is_empty() { 0.0 } else { (self.max - self.min).length() }
+    }
+}
+
+/// A material: the base colour of glTF's metallic-roughness model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// Linear RGBA base colour factor.
+    pub base_color: [f32; 4],
+    /// Index into [`Scene::textures`] of the base colour texture.
+    pub base_color_texture: Option<usize>,
+    /// Material name from the file, if any.
+    pub name: Option<String>,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self { base_color: [0.8, 0.8, 0.8, 1.0], base_color_texture: None, name: None }
+    }
+}
+
+/// An RGBA8 image (sRGB), row-major from the top-left.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height × 4` bytes.
+    pub rgba: Vec<u8>,
+}
+
+/// One triangle list in world space with one material.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Mesh {
+    /// Vertex positions, m, world frame (node transforms applied).
+    pub positions: Vec<[f32; 3]>,
+    /// Unit vertex normals, world frame.
+    pub normals: Vec<[f32; 3]>,
+    /// Texture coordinates (zero when the file has none).
+    pub uvs: Vec<[f32; 2]>,
+    /// Triangle indices into the vertex arrays.
+    pub indices: Vec<u32>,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+}
+
+/// A loaded scene.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    /// Meshes in world space.
+    pub meshes: Vec<Mesh>,
+    /// Materials; index 0 always exists (the default material).
+    pub materials: Vec<Material>,
+    /// Decoded textures.
+    pub textures: Vec<Texture>,
+    /// Bounds of all vertices.
+    pub bounds: Bounds,
+    /// Triangles for distance queries.
+    pub bvh: Bvh,
+    /// Problems that did not stop the load (an image that failed to decode, a skipped primitive).
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.indices.len() / 3).sum()
+    }
+
+    /// Distance in metres from `point` to the nearest triangle (infinity for an empty scene).
+    #[must_use]
+    pub fn distance(&self, point: Vec3) -> f32 {
+        self.bvh.distance(point)
+    }
+
+    /// A viewpoint that sees the whole scene: position and the point to look at. From the front
+    /// (+z side), raised, at a distance that fits the bounding sphere in a `fov_y` (radians) view.
+    #[must_use]
+    pub fn overview(&self, fov_y: f32) -> (Vec3, Vec3) {
+        if self.bounds.is_empty() {
+            return (Vec3::new(0.0, 1.6, 5.0), Vec3::ZERO);
+        }
+        let c = self.bounds.center();
+        let r = (self.bounds.diagonal() * 0.5).max(1e-3);
+        let d = r / (fov_y * 0.5).sin().max(0.05);
+        (c + Vec3::new(0.0, 0.35, 1.0).normalize() * d, c)
+    }
+}
+
+impl physcam_dynamics::DistanceField for Scene {
+    fn distance(&self, point: DVec3) -> f64 {
+        f64::from(self.bvh.distance(point.as_vec3()))
+    }
+}
+
+/// Why a scene could not be loaded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SceneError(pub String);
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for SceneError {}

@@ -1,0 +1,259 @@
+//! glTF 2.0 → [`Scene`].
+
+use std::collections::HashMap;
+
+use base64::Engine as _;
+use glam::{Mat3, Mat4, Vec3};
+
+use crate::{Bounds, Bvh, Material, Mesh, Scene, SceneError, Texture};
+
+/// Most triangles a scene may have (a browser tab has limited memory).
+const MAX_TRIANGLES: usize = 20_000_000;
+
+fn fail(message: impl Into<String>) -> SceneError {
+    SceneError(message.into())
+}
+
+fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
+    let first = bytes.iter().copied().find(|b| !b.is_ascii_whitespace());
+    let is_glb = bytes.starts_with(b"glTF");
+    if !is_glb && first != Some(b'{') {
+        return Err(fail(if bytes.is_empty() {
+            "the file is empty".to_owned()
+        } else {
+            "not a glTF 2.0 file: expected a binary .glb (starting with `glTF`) or a .gltf JSON document".to_owned()
+        }));
+    }
+    if is_glb {
+        // gltf's GLB reader subtracts the header size from the declared length unchecked.
+        let declared = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+        match declared {
+            None => return Err(fail("malformed binary glTF (.glb): the 12-byte header is cut short")),
+            Some(n) if n < 12 + 8 => return Err(fail(format!("malformed binary glTF (.glb): declared length {n} is shorter than its headers"))),
+            Some(n) if n > bytes.len() => {
+                return Err(fail(format!("malformed binary glTF (.glb): declared length {n} but only {} bytes arrived (truncated?)", bytes.len())));
+            }
+            Some(_) => {}
+        }
+    }
+    gltf::Gltf::from_slice(bytes).map_err(|e| {
+        let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
+        fail(format!("malformed {kind}: {e}"))
+    })
+}
+
+/// The external (non-data) URIs of buffers and images a `.gltf` refers to, for the caller to fetch
+/// and pass to [`load_with`].
+///
+/// # Errors
+/// The bytes are not a glTF document.
+pub fn external_uris(bytes: &[u8]) -> Result<Vec<String>, SceneError> {
+    let gltf = parse(bytes)?;
+    let mut uris: Vec<String> = gltf
+        .document
+        .buffers()
+        .filter_map(|b| match b.source() {
+            gltf::buffer::Source::Uri(u) if !u.starts_with("data:") => Some(u.to_owned()),
+            _ => None,
+        })
+        .chain(gltf.document.images().filter_map(|i| match i.source() {
+            gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => Some(uri.to_owned()),
+            _ => None,
+        }))
+        .collect();
+    uris.dedup();
+    Ok(uris)
+}
+
+/// Loads a `.glb` or a self-contained `.gltf` (buffers and images embedded or as data URIs).
+///
+/// # Errors
+/// See [`load_with`].
+pub fn load(bytes: &[u8]) -> Result<Scene, SceneError> {
+    load_with(bytes, &HashMap::new())
+}
+
+fn data_uri(uri: &str) -> Result<Vec<u8>, SceneError> {
+    let (head, data) = uri.split_once(',').ok_or_else(|| fail("a data URI has no `,` before its data"))?;
+    if !head.ends_with(";base64") {
+        return Err(fail(format!("unsupported data URI `{}…`: only base64 data URIs are supported", &head[..head.len().min(40)])));
+    }
+    base64::engine::general_purpose::STANDARD.decode(data.trim()).map_err(|e| fail(format!("a base64 data URI does not decode: {e}")))
+}
+
+fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result<Vec<u8>, SceneError> {
+    if uri.starts_with("data:") {
+        return data_uri(uri);
+    }
+    external.get(uri).cloned().ok_or_else(|| {
+        fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched"))
+    })
+}
+
+/// Loads a glTF with external files supplied by the caller, keyed by the URI as written in the file.
+///
+/// # Errors
+/// Not a glTF file, malformed JSON or binary chunks, a missing or short buffer, an unsupported
+/// data URI, accessors out of range, or no triangles at all.
+pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Scene, SceneError> {
+    let gltf = parse(bytes)?;
+    let doc = &gltf.document;
+    let mut blob = gltf.blob.clone();
+    let mut buffers: Vec<Vec<u8>> = Vec::new();
+    for buffer in doc.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob.take().ok_or_else(|| fail("the .glb has no binary chunk but buffer 0 needs one"))?,
+            gltf::buffer::Source::Uri(uri) => resolve(uri, external, &format!("buffer {}", buffer.index()))?,
+        };
+        if data.len() < buffer.length() {
+            return Err(fail(format!("buffer {} holds {} bytes but the file says {}", buffer.index(), data.len(), buffer.length())));
+        }
+        buffers.push(data);
+    }
+    for view in doc.views() {
+        let end = view.offset().saturating_add(view.length());
+        if end > buffers.get(view.buffer().index()).map_or(0, Vec::len) {
+            return Err(fail(format!("buffer view {} reaches byte {end}, past the end of buffer {}", view.index(), view.buffer().index())));
+        }
+    }
+    let mut scene = Scene::default();
+    scene.textures = Vec::new();
+    let mut image_slot: HashMap<usize, usize> = HashMap::new();
+    for image in doc.images() {
+        let encoded = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let b = &buffers[view.buffer().index()];
+                Ok(b[view.offset()..view.offset() + view.length()].to_vec())
+            }
+            gltf::image::Source::Uri { uri, .. } => resolve(uri, external, &format!("image {}", image.index())),
+        };
+        match encoded.and_then(|bytes| image::load_from_memory(&bytes).map_err(|e| fail(e.to_string()))) {
+            Ok(img) => {
+                let rgba = img.to_rgba8();
+                image_slot.insert(image.index(), scene.textures.len());
+                scene.textures.push(Texture { width: rgba.width(), height: rgba.height(), rgba: rgba.into_raw() });
+            }
+            Err(e) => scene.warnings.push(format!("image {} skipped (drawn untextured): {e}", image.index())),
+        }
+    }
+    scene.materials.push(Material::default());
+    for m in doc.materials() {
+        let pbr = m.pbr_metallic_roughness();
+        let texture = pbr.base_color_texture().and_then(|t| image_slot.get(&t.texture().source().index()).copied());
+        scene.materials.push(Material { base_color: pbr.base_color_factor(), base_color_texture: texture, name: m.name().map(str::to_owned) });
+    }
+    let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+        Some(s) => s.nodes().collect(),
+        None => doc.nodes().collect(), // no scene: every node is a root, as viewers commonly do
+    };
+    let mut stack: Vec<(gltf::Node<'_>, Mat4, usize)> = roots.into_iter().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    let mut triangles = 0usize;
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > 256 {
+            return Err(fail("the node hierarchy is deeper than 256 levels (a cycle?)"));
+        }
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(mesh) = node.mesh() {
+            for primitive in mesh.primitives() {
+                if primitive.mode() != gltf::mesh::Mode::Triangles {
+                    scene.warnings.push(format!("mesh {} primitive {}: mode {:?} skipped (only triangles are drawn)", mesh.index(), primitive.index(), primitive.mode()));
+                    continue;
+                }
+                let m = read_primitive(&primitive, &buffers, world).map_err(|e| fail(format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())))?;
+                triangles += m.indices.len() / 3;
+                if triangles > MAX_TRIANGLES {
+                    return Err(fail(format!("the scene has more than {MAX_TRIANGLES} triangles")));
+                }
+                scene.meshes.push(Mesh { material: primitive.material().index().map_or(0, |i| i + 1), ..m });
+            }
+        }
+        stack.extend(node.children().map(|c| (c, world, depth + 1)));
+    }
+    if scene.meshes.iter().all(|m| m.indices.is_empty()) {
+        return Err(fail("the file has no triangle meshes to show"));
+    }
+    let mut bounds = Bounds::EMPTY;
+    let mut tris = Vec::with_capacity(triangles);
+    for m in &scene.meshes {
+        m.positions.iter().for_each(|p| bounds.add(Vec3::from(*p)));
+        for t in m.indices.chunks_exact(3) {
+            tris.push([0, 1, 2].map(|k| Vec3::from(m.positions[t[k] as usize])));
+        }
+    }
+    scene.bounds = bounds;
+    scene.bvh = Bvh::build(tris);
+    Ok(scene)
+}
+
+fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: Mat4) -> Result<Mesh, String> {
+    for (semantic, accessor) in primitive.attributes() {
+        check_accessor(&accessor, buffers).map_err(|e| format!("attribute {semantic:?}: {e}"))?;
+    }
+    if let Some(a) = primitive.indices() {
+        check_accessor(&a, buffers).map_err(|e| format!("indices: {e}"))?;
+    }
+    let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("has no POSITION attribute")?.collect();
+    let n = positions.len();
+    let indices: Vec<u32> = match reader.read_indices() {
+        Some(i) => i.into_u32().collect(),
+        None => (0..n as u32).collect(),
+    };
+    if let Some(bad) = indices.iter().find(|&&i| i as usize >= n) {
+        return Err(format!("index {bad} is out of range for {n} vertices"));
+    }
+    if indices.len() % 3 != 0 {
+        return Err(format!("{} indices is not a whole number of triangles", indices.len()));
+    }
+    let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
+    let world_positions: Vec<[f32; 3]> = positions.iter().map(|p| world.transform_point3(Vec3::from(*p)).to_array()).collect();
+    if world_positions.iter().any(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err("vertex positions are not finite".into());
+    }
+    let normals: Vec<[f32; 3]> = match reader.read_normals() {
+        Some(ns) if n > 0 => ns.map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero().to_array()).collect(),
+        _ => smooth_normals(&world_positions, &indices),
+    };
+    if normals.len() != n {
+        return Err(format!("{} normals for {n} positions", normals.len()));
+    }
+    let uvs: Vec<[f32; 2]> = match reader.read_tex_coords(0) {
+        Some(t) => t.into_f32().collect(),
+        None => vec![[0.0, 0.0]; n],
+    };
+    if uvs.len() != n {
+        return Err(format!("{} texture coordinates for {n} positions", uvs.len()));
+    }
+    // A mirroring transform flips the winding; keep triangles counter-clockwise from outside.
+    let mut indices = indices;
+    if world.determinant() < 0.0 {
+        indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    }
+    Ok(Mesh { positions: world_positions, normals, uvs, indices, material: 0 })
+}
+
+fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Result<(), String> {
+    let Some(view) = a.view() else { return Ok(()) }; // sparse-only accessors read as zeros
+    let elem = a.size();
+    let stride = view.stride().unwrap_or(elem);
+    let needed = if a.count() == 0 { 0 } else { a.offset() + stride * (a.count() - 1) + elem };
+    if needed > view.length() {
+        return Err(format!("accessor {} needs {needed} bytes but its buffer view has {}", a.index(), view.length()));
+    }
+    if buffers.get(view.buffer().index()).is_none() {
+        return Err(format!("accessor {} refers to a missing buffer", a.index()));
+    }
+    Ok(())
+}
+
+fn smooth_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {
+    let mut acc = vec![Vec3::ZERO; positions.len()];
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(positions[t[k] as usize]));
+        let n = (b - a).cross(c - a); // area-weighted
+        for k in t {
+            acc[*k as usize] += n;
+        }
+    }
+    acc.into_iter().map(|n| n.normalize_or(Vec3::Y).to_array()).collect()
+}

@@ -1,0 +1,161 @@
+//! glTF loading on good and bad files.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::collections::HashMap;
+
+use base64::Engine as _;
+use glam::Vec3;
+use physcam_scene::{GlbBuilder, Place, Shape, checker_png, default_scene_glb, external_uris, load, load_with};
+
+fn one_box(at: Vec3) -> (GlbBuilder, usize) {
+    let mut b = GlbBuilder::new();
+    let m = b.material("red", [1.0, 0.0, 0.0, 1.0], None);
+    let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
+    let n = b.node("box", Some(mesh), Place::at(at), &[]);
+    (b, n)
+}
+
+/// The same document as `.gltf` JSON with the buffer as a data URI (or an external name).
+fn as_gltf(b: &GlbBuilder, roots: &[usize], uri: Option<&str>) -> Vec<u8> {
+    let mut doc = b.json(roots);
+    let data = format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin()));
+    doc["buffers"][0]["uri"] = serde_json::json!(uri.map_or(data, str::to_owned));
+    doc.to_string().into_bytes()
+}
+
+#[test]
+fn the_committed_default_scene_is_current() {
+    let committed = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/assets/default.glb")).unwrap();
+    assert!(committed == default_scene_glb(), "regenerate: cargo run -p physcam-scene --example write_default_scene");
+}
+
+#[test]
+fn default_scene_loads_with_texture_and_sensible_bounds() {
+    let s = load(&default_scene_glb()).unwrap();
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    assert!(s.triangle_count() > 5_000, "{}", s.triangle_count());
+    assert_eq!(s.textures.len(), 1);
+    assert_eq!(s.textures[0].rgba.len(), 64 * 64 * 4);
+    assert!(s.materials.iter().any(|m| m.base_color_texture == Some(0)));
+    let d = s.bounds.diagonal();
+    assert!((100.0..250.0).contains(&d), "diagonal {d}");
+    // The sculpture sits on a plinth at the origin: close to it, far from the towers.
+    assert!(s.distance(Vec3::new(0.0, 1.0, 1.5)) < 1.5);
+    assert!(s.distance(Vec3::new(0.0, 50.0, 0.0)) > 10.0);
+}
+
+#[test]
+fn node_transforms_compose() {
+    let mut b = GlbBuilder::new();
+    let m = b.material("m", [1.0; 4], None);
+    let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
+    let child = b.node("child", Some(mesh), Place::at(Vec3::new(0.0, 0.0, 5.0)), &[]);
+    let parent = b.node("parent", None, Place::at_yaw(Vec3::new(10.0, 0.0, 0.0), std::f32::consts::FRAC_PI_2), &[child]);
+    let s = load(&b.finish(&[parent])).unwrap();
+    // Yawing +90° takes +z to +x: the child ends at x = 15.
+    let c = s.bounds.center();
+    assert!((c - Vec3::new(15.0, 0.0, 0.0)).length() < 1e-4, "{c}");
+    assert!(s.distance(Vec3::new(15.0, 0.0, 0.0)) > 0.0 && s.distance(Vec3::new(15.0, 0.0, 0.0)) < 0.51);
+}
+
+#[test]
+fn gltf_json_with_data_uri_loads() {
+    let (b, n) = one_box(Vec3::new(1.0, 2.0, 3.0));
+    let s = load(&as_gltf(&b, &[n], None)).unwrap();
+    assert_eq!(s.triangle_count(), 12);
+    assert_eq!(s.materials[s.meshes[0].material].base_color, [1.0, 0.0, 0.0, 1.0]);
+    assert!((s.bounds.center() - Vec3::new(1.0, 2.0, 3.0)).length() < 1e-5);
+}
+
+#[test]
+fn external_buffers_are_listed_and_supplied() {
+    let (b, n) = one_box(Vec3::ZERO);
+    let file = as_gltf(&b, &[n], Some("box.bin"));
+    assert_eq!(external_uris(&file).unwrap(), vec!["box.bin".to_owned()]);
+    let err = load(&file).unwrap_err().to_string();
+    assert!(err.contains("buffer 0 `box.bin` is an external file"), "{err}");
+    let mut files = HashMap::new();
+    files.insert("box.bin".to_owned(), b.bin().to_vec());
+    assert_eq!(load_with(&file, &files).unwrap().triangle_count(), 12);
+}
+
+#[test]
+fn textures_decode_and_bad_images_only_warn() {
+    let mut b = GlbBuilder::new();
+    let png = checker_png(2, 2, [255, 0, 0], [0, 0, 255]);
+    let m = b.material("checker", [1.0; 4], Some(&png));
+    let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
+    let n = b.node("n", Some(mesh), Place::at(Vec3::ZERO), &[]);
+    let s = load(&b.finish(&[n])).unwrap();
+    assert_eq!((s.textures[0].width, s.textures[0].height), (4, 4));
+    assert_eq!(&s.textures[0].rgba[..4], &[255, 0, 0, 255]);
+
+    let mut b = GlbBuilder::new();
+    let m = b.material("broken", [1.0; 4], Some(b"not a png"));
+    let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
+    let n = b.node("n", Some(mesh), Place::at(Vec3::ZERO), &[]);
+    let s = load(&b.finish(&[n])).unwrap();
+    assert!(s.textures.is_empty());
+    assert!(s.warnings[0].contains("image 0 skipped"), "{:?}", s.warnings);
+}
+
+fn error(bytes: &[u8]) -> String {
+    load(bytes).unwrap_err().to_string()
+}
+
+#[test]
+fn malformed_files_are_refused_with_a_reason() {
+    assert_eq!(error(b""), "the file is empty");
+    assert!(error(b"\x89PNG\r\n").starts_with("not a glTF 2.0 file"));
+    assert!(error(b"{\"asset\": ").starts_with("malformed glTF JSON"), "{}", error(b"{\"asset\": "));
+    assert!(error(br#"{"asset": {"version": "2.0"}}"#).contains("no triangle meshes"));
+    let (b, n) = one_box(Vec3::ZERO);
+    let glb = b.finish(&[n]);
+    // Truncated binary.
+    let e = error(&glb[..glb.len() / 2]);
+    assert!(e.starts_with("malformed binary glTF (.glb)"), "{e}");
+    // Corrupt the header's length field.
+    let mut bad = glb.clone();
+    bad[8..12].copy_from_slice(&1u32.to_le_bytes());
+    assert!(error(&bad).starts_with("malformed binary glTF"), "{}", error(&bad));
+
+    // An index out of range.
+    let (b, n) = one_box(Vec3::ZERO);
+    let mut doc = b.json(&[n]);
+    let mut bin = b.bin().to_vec();
+    let idx_view = doc["accessors"][3]["bufferView"].as_u64().unwrap() as usize;
+    let off = doc["bufferViews"][idx_view]["byteOffset"].as_u64().unwrap() as usize;
+    bin[off..off + 4].copy_from_slice(&999u32.to_le_bytes());
+    doc["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&bin)));
+    let e = error(doc.to_string().as_bytes());
+    assert!(e.contains("index 999 is out of range for 24 vertices"), "{e}");
+
+    // A buffer view past the end of its buffer.
+    let (b, n) = one_box(Vec3::ZERO);
+    let mut doc = b.json(&[n]);
+    doc["bufferViews"][0]["byteLength"] = serde_json::json!(1_000_000);
+    doc["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
+    let e = error(doc.to_string().as_bytes());
+    assert!(e.contains("past the end of buffer 0") || e.contains("malformed"), "{e}");
+
+    // A non-base64 data URI.
+    let (b, n) = one_box(Vec3::ZERO);
+    let mut doc = b.json(&[n]);
+    doc["buffers"][0]["uri"] = serde_json::json!("data:text/plain,hello");
+    assert!(error(doc.to_string().as_bytes()).contains("only base64 data URIs"));
+}
+
+#[test]
+fn random_bytes_never_panic() {
+    let glb = default_scene_glb();
+    let mut seed = 7u64;
+    for _ in 0..300 {
+        seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        let mut bytes = glb[..(seed as usize % 4096).min(glb.len())].to_vec();
+        let pos = (seed >> 20) as usize % bytes.len().max(1);
+        if let Some(b) = bytes.get_mut(pos) {
+            *b ^= (seed >> 40) as u8 | 1;
+        }
+        let _ = load(&bytes);
+    }
+}
