@@ -1,0 +1,69 @@
+//! A ring of recent samples for the panel's plots.
+
+use std::collections::VecDeque;
+
+/// One moment of the camera and its input.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Input force, N, body frame.
+    pub force: [f64; 3],
+    /// Input torque, N·m, body frame.
+    pub torque: [f64; 3],
+    /// Velocity in the body frame, rig m/s.
+    pub velocity: [f64; 3],
+    /// Angular velocity, body frame, rad/s.
+    pub angular_velocity: [f64; 3],
+    /// Static axes mask (bits 0–2 linear, 3–5 angular).
+    pub static_mask: u8,
+}
+
+/// The last `window_s` seconds of samples.
+#[derive(Clone, Debug)]
+pub struct History {
+    window_s: f64,
+    samples: VecDeque<Sample>,
+}
+
+impl History {
+    /// An empty history keeping `window_s` seconds.
+    #[must_use]
+    pub fn new(window_s: f64) -> Self {
+        Self { window_s, samples: VecDeque::new() }
+    }
+
+    /// Adds a sample; drops the ones older than the window; a time going backwards (a reset)
+    /// starts over.
+    pub fn push(&mut self, s: Sample) {
+        if self.samples.back().is_some_and(|last| s.t < last.t) {
+            self.samples.clear();
+        }
+        self.samples.push_back(s);
+        while self.samples.front().is_some_and(|f| f.t < s.t - self.window_s) {
+            self.samples.pop_front();
+        }
+    }
+
+    /// The samples, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = &Sample> {
+        self.samples.iter()
+    }
+
+    /// Number of samples held.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Whether empty.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Forgets everything.
+    pub fn clear(&mut self) {
+        self.samples.clear();
+    }
+}
