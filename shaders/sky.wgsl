@@ -1,0 +1,85 @@
+// Background: a sky gradient and an endless ground grid at the scene's floor, drawn as one
+// full-screen triangle. Grid fragments write their true depth so scene objects hide them.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    inv_view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    light: vec4<f32>,
+    field: vec4<f32>,
+    grid: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) ndc: vec2<f32>,
+};
+
+@vertex
+fn vs_main(@builtin(vertex_index) i: u32) -> VertexOut {
+    let x = f32((i << 1u) & 2u) * 2.0 - 1.0;
+    let y = f32(i & 2u) * 2.0 - 1.0;
+    var out: VertexOut;
+    out.clip = vec4<f32>(x, y, 1.0, 1.0);
+    out.ndc = vec2<f32>(x, y);
+    return out;
+}
+
+fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
+fn sky_color(dir: vec3<f32>) -> vec3<f32> {
+    let up = clamp(dir.y, -1.0, 1.0);
+    let horizon = vec3<f32>(0.74, 0.80, 0.86);
+    let zenith = vec3<f32>(0.28, 0.45, 0.72);
+    let below = vec3<f32>(0.42, 0.44, 0.44);
+    return select(mix(horizon, below, clamp(-up * 4.0, 0.0, 1.0)), mix(horizon, zenith, pow(max(up, 0.0), 0.6)), up >= 0.0);
+}
+
+fn grid_line(coord: vec2<f32>, spacing: f32) -> f32 {
+    let g = coord / spacing;
+    let w = fwidth(g);
+    let a = abs(fract(g - 0.5) - 0.5) / max(w, vec2<f32>(1e-6));
+    return 1.0 - min(min(a.x, a.y), 1.0);
+}
+
+struct FragOut {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_main(in: VertexOut) -> FragOut {
+    let far_h = globals.inv_view_proj * vec4<f32>(in.ndc, 1.0, 1.0);
+    let near_h = globals.inv_view_proj * vec4<f32>(in.ndc, 0.0, 1.0);
+    let far_p = far_h.xyz / far_h.w;
+    let near_p = near_h.xyz / near_h.w;
+    let dir = normalize(far_p - near_p);
+    var out: FragOut;
+    var color = sky_color(dir);
+    out.depth = 1.0;
+    let eye = globals.eye.xyz;
+    let h = globals.grid.x;
+    let t = (h - eye.y) / dir.y;
+    // Derivatives must be taken in uniform control flow: compute the grid for every fragment.
+    let hit = eye + dir * max(t, 0.0);
+    let spacing = globals.grid.y;
+    let lines = max(grid_line(hit.xz, spacing) * 0.5, grid_line(hit.xz, spacing * 10.0));
+    if (t > 0.0 && abs(dir.y) > 1e-5) {
+        let dist = length(hit - eye);
+        let ground = vec3<f32>(0.46, 0.49, 0.47);
+        let fade = exp(-dist / max(globals.grid.z, 1e-6));
+        var g = mix(ground, vec3<f32>(0.2, 0.22, 0.22), lines * fade);
+        g = mix(color, g, clamp(fade * 1.5, 0.0, 1.0));
+        color = g;
+        let clip = globals.view_proj * vec4<f32>(hit, 1.0);
+        out.depth = clamp(clip.z / clip.w, 0.0, 1.0);
+    }
+    out.color = vec4<f32>(select(color, encode_srgb(color), globals.eye.w > 0.5), 1.0);
+    return out;
+}
