@@ -1,1 +1,15 @@
-//! physcam viewer
+//! # physcam-viewer
+//!
+//! The web viewer: an eframe app that renders a glTF scene with wgpu (WebGPU, WebGL2 fallback),
+//! moves the camera with `physcam-dynamics` under the summed forces of keyboard, mouse, touch,
+//! gamepad and 3D mouse, and tunes every parameter live in an egui panel.
+//!
+//! The browser-free logic lives in `physcam-core`; [`web`] maps the page onto it.
+
+pub mod app;
+pub mod bridge;
+pub mod panel;
+pub mod platform;
+pub mod render;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

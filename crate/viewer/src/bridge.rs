@@ -1,0 +1,64 @@
+//! What the page (JavaScript API, WebHID shim, file pickers) hands to the app, and what the app
+//! publishes back. The app drains [`Bridge::commands`] at the start of each frame and refreshes
+//! [`Bridge::snapshot`] at the end.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::Arc;
+
+use physcam_dynamics::Params;
+use physcam_scene::Scene;
+
+/// A request from the page.
+#[allow(missing_docs)] // variant fields are named for what they hold
+pub enum Command {
+    /// Replace the parameter document (already validated).
+    SetParams(Box<Params>),
+    /// Show a parsed scene. `url` is where it came from, if a URL.
+    LoadScene { scene: Arc<Scene>, name: String, url: Option<String> },
+    /// A scene failed to load; show the message (the old scene stays).
+    SceneError(String),
+    /// Imported parameter JSON text from a file.
+    ImportParams(String),
+    /// A 3D mouse was opened.
+    HidConnected { id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32 },
+    /// An input report from a 3D mouse (data without the report id byte).
+    HidReport { id: u32, report_id: u8, data: Vec<u8>, time_s: f64 },
+    /// A 3D mouse went away.
+    HidDisconnected { id: u32 },
+    /// A WebHID message to show (an `open()` failure, no WebHID).
+    HidMessage(String),
+    /// Reset the camera to the scene's home pose.
+    ResetCamera,
+    /// Test hook: panic inside the app, to check the panic overlay.
+    Panic,
+}
+
+/// The app's state as the page reads it (JSON strings, ready for `JSON.parse`).
+#[derive(Clone, Debug, Default)]
+pub struct Snapshot {
+    /// `state()`.
+    pub state: String,
+    /// `params()`.
+    pub params: String,
+    /// `shareUrl()` fragment part (`p=…`).
+    pub fragment: String,
+    /// `stats()`.
+    pub stats: String,
+    /// The rendering backend once known: `webgpu` or `webgl2`.
+    pub backend: Option<String>,
+    /// Frames rendered.
+    pub frames: u64,
+}
+
+/// The shared mailbox.
+#[derive(Default)]
+pub struct Bridge {
+    /// Requests waiting for the next frame.
+    pub commands: Vec<Command>,
+    /// The latest published state.
+    pub snapshot: Snapshot,
+}
+
+/// A handle both sides hold.
+pub type BridgeHandle = Rc<RefCell<Bridge>>;

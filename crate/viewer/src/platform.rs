@@ -1,0 +1,77 @@
+//! Services the browser provides, behind a trait so the app's logic has no web-sys in it.
+
+use physcam_input::gamepad::PadReading;
+
+/// One gamepad seen by the Gamepad API.
+#[derive(Clone, Debug)]
+pub enum PadInput {
+    /// A pad with the standard mapping.
+    Standard(PadReading),
+    /// A 3D mouse that the browser exposes as a gamepad: six normalised axes (x y z rx ry rz,
+    /// device frame) and its buttons.
+    SpaceMouse {
+        /// The Gamepad API's id string.
+        name: String,
+        /// Axes, −1..=1.
+        axes: [f64; 6],
+        /// Button bitfield.
+        buttons: u32,
+    },
+}
+
+/// What the app asks of its host page.
+pub trait Platform {
+    /// `localStorage.getItem`.
+    fn storage_get(&self, key: &str) -> Option<String>;
+    /// `localStorage.setItem` (ignored when storage is unavailable).
+    fn storage_set(&self, key: &str, value: &str);
+    /// Replaces the URL fragment without adding history (`history.replaceState`).
+    fn set_fragment(&self, fragment: &str);
+    /// The page URL without its fragment.
+    fn page_url(&self) -> String;
+    /// Copies text to the clipboard.
+    fn copy_text(&self, text: &str);
+    /// Offers a text file for download.
+    fn download(&self, name: &str, text: &str);
+    /// Opens a file picker: `"scene"` (glTF) or `"params"` (JSON).
+    fn pick_file(&self, kind: &str);
+    /// Fetches and loads a scene from a URL (the result arrives as a bridge command).
+    fn load_scene_url(&self, url: &str);
+    /// Why WebHID cannot be used here, or `Ok` when it can.
+    fn hid_available(&self) -> Result<(), String>;
+    /// Asks the browser for a 3D mouse (must follow a user gesture).
+    fn hid_request(&self);
+    /// The connected gamepads.
+    fn gamepads(&self) -> Vec<PadInput>;
+    /// Whether the page is visible and focused.
+    fn page_active(&self) -> bool;
+}
+
+/// A host with none of these services (native builds, tests).
+#[derive(Debug, Default)]
+pub struct NoPlatform;
+
+impl Platform for NoPlatform {
+    fn storage_get(&self, _key: &str) -> Option<String> {
+        None
+    }
+    fn storage_set(&self, _key: &str, _value: &str) {}
+    fn set_fragment(&self, _fragment: &str) {}
+    fn page_url(&self) -> String {
+        "http://127.0.0.1:8080/".into()
+    }
+    fn copy_text(&self, _text: &str) {}
+    fn download(&self, _name: &str, _text: &str) {}
+    fn pick_file(&self, _kind: &str) {}
+    fn load_scene_url(&self, _url: &str) {}
+    fn hid_available(&self) -> Result<(), String> {
+        Err("WebHID is only available in the browser".into())
+    }
+    fn hid_request(&self) {}
+    fn gamepads(&self) -> Vec<PadInput> {
+        Vec::new()
+    }
+    fn page_active(&self) -> bool {
+        true
+    }
+}

@@ -1,0 +1,353 @@
+//! The 3D view, drawn inside egui's render pass through a paint callback (eframe's
+//! `custom3d_wgpu` pattern): a sky and ground grid, then the scene's meshes with depth testing.
+
+use bytemuck::{Pod, Zeroable};
+use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState, ScreenDescriptor};
+use glam::{Mat4, Vec3};
+use physcam_scene::Scene;
+use wgpu::util::DeviceExt as _;
+
+/// Depth buffer bits requested from eframe (Depth32Float).
+pub const DEPTH_BITS: u8 = 32;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Per-frame values shared by both shaders (layout matches `Globals` in `shaders/*.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Globals {
+    view_proj: [[f32; 4]; 4],
+    inv_view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    light: [f32; 4],
+    field: [f32; 4],
+    grid: [f32; 4],
+}
+
+/// What the view shows this frame.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    /// Camera position, world m.
+    pub eye: Vec3,
+    /// Camera orientation (body → world).
+    pub orientation: glam::Quat,
+    /// Vertical field of view, rad.
+    pub fov_y: f32,
+    /// Width / height.
+    pub aspect: f32,
+    /// Scene size, m (sets clip planes, fog and grid).
+    pub scene_size: f32,
+    /// Height of the ground grid, m.
+    pub floor: f32,
+    /// Viscosity field near and far distances in world m, and tint strength (0: off).
+    pub field: [f32; 3],
+}
+
+impl View {
+    fn globals(&self, srgb_target: bool) -> Globals {
+        let size = self.scene_size.max(1e-4);
+        let near = (size * 1e-4).max(1e-5);
+        let far = size * 50.0;
+        let proj = Mat4::perspective_rh(self.fov_y, self.aspect.max(1e-3), near, far);
+        let view = Mat4::from_rotation_translation(self.orientation, self.eye).inverse();
+        let vp = proj * view;
+        let spacing = 10f32.powf((size / 20.0).log10().round()); // 1 m grid at the reference size
+        Globals {
+            view_proj: vp.to_cols_array_2d(),
+            inv_view_proj: vp.inverse().to_cols_array_2d(),
+            eye: [self.eye.x, self.eye.y, self.eye.z, if srgb_target { 0.0 } else { 1.0 }],
+            light: [0.45, 0.8, 0.35, 0.35],
+            field: [self.field[0], self.field[1], self.field[2], size * 8.0],
+            grid: [self.floor, spacing, size * 6.0, 0.0],
+        }
+    }
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    material: wgpu::BindGroup,
+}
+
+/// GPU resources, kept in egui's callback resources.
+pub struct Gpu {
+    sky: wgpu::RenderPipeline,
+    mesh: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    globals_group: wgpu::BindGroup,
+    material_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    white: wgpu::TextureView,
+    meshes: Vec<GpuMesh>,
+    srgb_target: bool,
+}
+
+/// Creates the pipelines. Returns `None` when eframe has no wgpu render state.
+pub fn init(rs: &RenderState) -> Option<()> {
+    let device = &rs.device;
+    let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("globals"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+            count: None,
+        }],
+    });
+    let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("material"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 2,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    let globals = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("globals"),
+        size: std::mem::size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("globals"),
+        layout: &globals_layout,
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+    });
+    let target = rs.target_format;
+    let color = [Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+    let sky_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("sky.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/sky.wgsl").into()),
+    });
+    let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("scene.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/scene.wgsl").into()),
+    });
+    let sky_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("sky"),
+        bind_group_layouts: &[Some(&globals_layout)],
+        immediate_size: 0,
+    });
+    let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("mesh"),
+        bind_group_layouts: &[Some(&globals_layout), Some(&material_layout)],
+        immediate_size: 0,
+    });
+    let depth = |write: bool, compare| {
+        Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(compare),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        })
+    };
+    let sky = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("sky"),
+        layout: Some(&sky_layout),
+        vertex: wgpu::VertexState { module: &sky_module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+        fragment: Some(wgpu::FragmentState { module: &sky_module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &color }),
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: depth(true, wgpu::CompareFunction::Always),
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    });
+    let vertex_layout = wgpu::VertexBufferLayout {
+        array_stride: 32,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
+    };
+    let mesh = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("mesh"),
+        layout: Some(&mesh_layout),
+        vertex: wgpu::VertexState {
+            module: &scene_module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(vertex_layout)],
+        },
+        fragment: Some(wgpu::FragmentState { module: &scene_module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &color }),
+        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        depth_stencil: depth(true, wgpu::CompareFunction::Less),
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    });
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("base colour"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        address_mode_v: wgpu::AddressMode::Repeat,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
+        ..Default::default()
+    });
+    let white = texture(device, &rs.queue, 1, 1, &[255; 4]);
+    let gpu = Gpu {
+        sky,
+        mesh,
+        globals,
+        globals_group,
+        material_layout,
+        sampler,
+        white,
+        meshes: Vec::new(),
+        srgb_target: target.is_srgb(),
+    };
+    rs.renderer.write().callback_resources.insert(gpu);
+    Some(())
+}
+
+fn texture(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32, rgba: &[u8]) -> wgpu::TextureView {
+    let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+    let tex = device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("base colour"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        rgba,
+    );
+    tex.create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+/// Uploads a scene's meshes, replacing the previous scene. Textures larger than the device allows
+/// are drawn untextured (with a warning returned).
+pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
+    let device = &rs.device;
+    let mut warnings = Vec::new();
+    let max_side = device.limits().max_texture_dimension_2d;
+    let mut renderer = rs.renderer.write();
+    let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return vec!["renderer not initialised".into()] };
+    let textures: Vec<Option<wgpu::TextureView>> = scene
+        .textures
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            if t.width == 0 || t.height == 0 || t.width > max_side || t.height > max_side {
+                warnings.push(format!("texture {i} ({}×{}) exceeds this device's limit of {max_side}; drawn untextured", t.width, t.height));
+                None
+            } else {
+                Some(texture(device, &rs.queue, t.width, t.height, &t.rgba))
+            }
+        })
+        .collect();
+    let mut meshes = Vec::new();
+    for m in &scene.meshes {
+        if m.indices.is_empty() {
+            continue;
+        }
+        let mut verts: Vec<f32> = Vec::with_capacity(m.positions.len() * 8);
+        for i in 0..m.positions.len() {
+            verts.extend_from_slice(&m.positions[i]);
+            verts.extend_from_slice(&m.normals[i]);
+            verts.extend_from_slice(&m.uvs[i]);
+        }
+        let material = scene.materials.get(m.material).cloned().unwrap_or_default();
+        let tex = material.base_color_texture.and_then(|t| textures.get(t).cloned().flatten());
+        let uniform: [f32; 8] = {
+            let c = material.base_color;
+            [c[0], c[1], c[2], c[3], if tex.is_some() { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0]
+        };
+        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("material"),
+            contents: bytemuck::cast_slice(&uniform),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let view = tex.unwrap_or_else(|| gpu.white.clone());
+        let material = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("material"),
+            layout: &gpu.material_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: ubuf.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&gpu.sampler) },
+            ],
+        });
+        meshes.push(GpuMesh {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("vertices"),
+                contents: bytemuck::cast_slice(&verts),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("indices"),
+                contents: bytemuck::cast_slice(&m.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: m.indices.len() as u32,
+            material,
+        });
+    }
+    gpu.meshes = meshes;
+    warnings
+}
+
+/// The paint callback for one frame of the 3D view.
+pub struct ViewCallback {
+    /// What to show.
+    pub view: View,
+}
+
+impl CallbackTrait for ViewCallback {
+    fn prepare(
+        &self,
+        _device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        if let Some(gpu) = resources.get::<Gpu>() {
+            queue.write_buffer(&gpu.globals, 0, bytemuck::bytes_of(&self.view.globals(gpu.srgb_target)));
+        }
+        Vec::new()
+    }
+
+    fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &CallbackResources) {
+        let Some(gpu) = resources.get::<Gpu>() else { return };
+        pass.set_bind_group(0, &gpu.globals_group, &[]);
+        pass.set_pipeline(&gpu.sky);
+        pass.draw(0..3, 0..1);
+        pass.set_pipeline(&gpu.mesh);
+        for m in &gpu.meshes {
+            pass.set_bind_group(1, &m.material, &[]);
+            pass.set_vertex_buffer(0, m.vertices.slice(..));
+            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..m.index_count, 0, 0..1);
+        }
+    }
+}
+
+/// The egui shape that paints the view into `rect`.
+#[must_use]
+pub fn paint_callback(rect: egui::Rect, view: View) -> egui::Shape {
+    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, ViewCallback { view }))
+}

@@ -1,0 +1,226 @@
+// The page around the wasm viewer: loading and error overlays, window.physcam (the automation
+// API), file pickers and drag-and-drop, and the WebHID shim for 3D mice. Parsing and physics are
+// all in Rust; this file only moves bytes and events.
+import init, * as wasm from './pkg/physcam_viewer.js';
+
+const $ = (id) => document.getElementById(id);
+
+function showFatal(title, detail) {
+  $('loading').style.display = 'none';
+  $('fatal_title').textContent = title;
+  $('fatal_detail').textContent = detail || '';
+  $('fatal').style.display = 'block';
+  window.physcamFatal = { title, detail };
+}
+
+const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
+async function frames(n) { for (let i = 0; i < n; i++) await nextFrame(); }
+
+// ---- scenes -------------------------------------------------------------------------------
+async function loadScene(src, name) {
+  let bytes;
+  let url = null;
+  if (typeof src === 'string') {
+    url = new URL(src, location.href).href;
+    name = name || decodeURIComponent(url.split('/').pop() || url);
+    let response;
+    try {
+      response = await fetch(url);
+    } catch (e) {
+      const msg = `${name}: could not fetch ${url} (${e.message})`;
+      wasm.api_scene_error(msg);
+      throw new Error(msg);
+    }
+    if (!response.ok) {
+      const msg = `${name}: the server answered ${response.status} ${response.statusText} for ${url}`;
+      wasm.api_scene_error(msg);
+      throw new Error(msg);
+    }
+    bytes = new Uint8Array(await response.arrayBuffer());
+  } else if (src instanceof ArrayBuffer) {
+    bytes = new Uint8Array(src);
+  } else if (ArrayBuffer.isView(src)) {
+    bytes = new Uint8Array(src.buffer, src.byteOffset, src.byteLength);
+  } else {
+    throw new Error('loadScene takes a URL string or an ArrayBuffer');
+  }
+  name = name || 'scene';
+  const names = [];
+  const files = [];
+  let external = [];
+  try { external = wasm.api_external_uris(bytes); } catch (_) { /* the load below reports it */ }
+  if (external.length && url) {
+    for (const uri of external) {
+      try {
+        const r = await fetch(new URL(uri, url));
+        if (r.ok) { names.push(uri); files.push(new Uint8Array(await r.arrayBuffer())); }
+      } catch (_) { /* missing files are named by the loader */ }
+    }
+  }
+  const triangles = wasm.api_load_scene(bytes, name, url ?? undefined, names, files); // throws Error(message)
+  await frames(2);
+  return { triangles };
+}
+
+function pickFile(kind) {
+  const input = document.createElement('input');
+  input.type = 'file';
+  input.accept = kind === 'scene' ? '.glb,.gltf,model/gltf-binary,model/gltf+json' : '.json,application/json';
+  input.onchange = async () => {
+    const file = input.files && input.files[0];
+    if (!file) return;
+    await openFile(file, kind);
+  };
+  input.click();
+}
+
+async function openFile(file, kind) {
+  if (kind === 'params' || file.name.toLowerCase().endsWith('.json')) {
+    wasm.api_import_params(await file.text());
+  } else {
+    try { await loadScene(await file.arrayBuffer(), file.name); } catch (e) { console.warn(e.message); }
+  }
+}
+
+// Capture phase: handle drops before eframe's canvas handler sees them.
+window.addEventListener('dragover', (e) => { e.preventDefault(); }, { capture: true });
+window.addEventListener('drop', (e) => {
+  e.preventDefault();
+  e.stopPropagation();
+  const file = e.dataTransfer && e.dataTransfer.files && e.dataTransfer.files[0];
+  if (file) openFile(file, 'scene');
+}, { capture: true });
+
+function copyText(text) {
+  if (navigator.clipboard) navigator.clipboard.writeText(text).catch(() => {});
+}
+
+function download(name, text) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+}
+
+// ---- WebHID: 3D mice ----------------------------------------------------------------------
+const HID_FILTERS = [0x046d, 0x256f].map((vendorId) => ({ vendorId, usagePage: 0x01, usage: 0x08 }));
+const hidDevices = new Map(); // id -> HIDDevice
+let nextHidId = 1;
+
+function hidStatus() {
+  if (!('hid' in navigator)) return 'WebHID is not available in this browser: use a desktop Chrome, Edge or Opera. A 3D mouse that shows up as a gamepad still works.';
+  if (!window.isSecureContext) return 'WebHID needs a secure page (https or localhost).';
+  return 'ok';
+}
+
+// Field size and range of the axes, from the report descriptor when it says.
+function descriptorFormat(device) {
+  for (const c of device.collections || []) {
+    for (const report of c.inputReports || []) {
+      for (const item of report.items || []) {
+        if ((item.usages || []).some((u) => (u & 0xffff) >= 0x30 && (u & 0xffff) <= 0x35) && item.reportSize) {
+          return { bits: item.reportSize, max: Math.max(item.logicalMaximum || 0, -(item.logicalMinimum || 0)) };
+        }
+      }
+    }
+  }
+  return { bits: 0, max: 0 };
+}
+
+async function openDevice(device) {
+  for (const d of hidDevices.values()) if (d === device) return;
+  try {
+    if (!device.opened) await device.open();
+  } catch (e) {
+    wasm.hid_message(`Could not open ${device.productName || 'the 3D mouse'}: ${e.message}`);
+    return;
+  }
+  const id = nextHidId++;
+  hidDevices.set(id, device);
+  device.addEventListener('inputreport', (ev) => {
+    const d = ev.data;
+    wasm.hid_report(id, ev.reportId, new Uint8Array(d.buffer, d.byteOffset, d.byteLength), ev.timeStamp);
+  });
+  const f = descriptorFormat(device);
+  wasm.hid_connected(id, device.vendorId, device.productId, device.productName || '', f.bits, f.max);
+}
+
+async function hidRequest() {
+  if (hidStatus() !== 'ok') { wasm.hid_message(hidStatus()); return; }
+  try {
+    const devices = await navigator.hid.requestDevice({ filters: HID_FILTERS });
+    for (const d of devices) await openDevice(d);
+  } catch (e) {
+    wasm.hid_message(`Connecting the 3D mouse failed: ${e.message}`);
+  }
+}
+
+function hidSetup() {
+  if (hidStatus() !== 'ok') return;
+  navigator.hid.addEventListener('connect', (e) => openDevice(e.device));
+  navigator.hid.addEventListener('disconnect', (e) => {
+    for (const [id, d] of hidDevices) {
+      if (d === e.device) { hidDevices.delete(id); wasm.hid_disconnected(id); }
+    }
+  });
+  navigator.hid.getDevices().then((devices) => devices.forEach(openDevice)).catch(() => {});
+}
+
+window.physcamPage = { showFatal, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest, copyText, download };
+
+// ---- window.physcam -----------------------------------------------------------------------
+let resolveReady;
+let rejectReady;
+const ready = new Promise((res, rej) => { resolveReady = res; rejectReady = rej; });
+window.physcam = {
+  ready,
+  state: () => JSON.parse(wasm.api_state()),
+  params: () => JSON.parse(wasm.api_params()),
+  setParams: (doc) => { wasm.api_set_params(typeof doc === 'string' ? doc : JSON.stringify(doc)); },
+  loadScene,
+  shareUrl: () => `${location.origin}${location.pathname}${location.search}#${wasm.api_fragment()}`,
+  stats: () => JSON.parse(wasm.api_stats()),
+  resetCamera: () => wasm.api_reset_camera(),
+  __panicForTest: () => wasm.api_test_panic(),
+};
+
+async function main() {
+  const query = new URLSearchParams(location.search);
+  const forceWebgl2 = query.get('backend') === 'webgl2';
+  const hasWebgpu = !!navigator.gpu && !forceWebgl2;
+  const hasWebgl2 = !!document.createElement('canvas').getContext('webgl2');
+  if (!hasWebgpu && !hasWebgl2) {
+    showFatal('physcam needs WebGPU or WebGL2', 'This browser offers neither. Try a current Chrome, Edge, Firefox or Safari, and check that hardware acceleration is on.');
+    rejectReady(new Error('no WebGPU or WebGL2'));
+    return;
+  }
+  try {
+    await init({ module_or_path: new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url) });
+    hidSetup();
+    await wasm.start('physcam_canvas', forceWebgl2 || !navigator.gpu);
+  } catch (e) {
+    const msg = (e && e.message) || String(e);
+    if (!forceWebgl2 && hasWebgl2) {
+      // WebGPU present but unusable (no adapter): retry on WebGL2.
+      query.set('backend', 'webgl2');
+      location.replace(`${location.pathname}?${query}${location.hash}`);
+      return;
+    }
+    showFatal('physcam could not start its renderer', msg);
+    rejectReady(e);
+    return;
+  }
+  for (;;) {
+    await nextFrame();
+    if (window.physcamFatal) { rejectReady(new Error(window.physcamFatal.detail)); return; }
+    const backend = wasm.api_ready_backend();
+    if (backend) break;
+  }
+  $('loading').style.display = 'none';
+  resolveReady({ backend: wasm.api_ready_backend() });
+  const scene = query.get('scene');
+  if (scene) loadScene(scene).catch((e) => console.warn(e.message));
+}
+
+main();

@@ -1,0 +1,223 @@
+//! physcam's build tasks (as wgpu does with `cargo xtask`):
+//!
+//! - `cargo xtask serve [--port N]` — builds the release wasm, writes the static site to `dist/`, serves it
+//!   on http://127.0.0.1:8080/.
+//! - `cargo xtask dist` — the same without serving.
+//! - `cargo xtask test` — every test: native (`cargo test`), shader validation, and the browser tests in
+//!   headless Chromium for WebGPU and WebGL2 (installing Chromium and the npm packages when missing).
+//! - `cargo xtask measure` — wasm size, time to first frame and CPU time per frame, for both backends.
+
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+type Result<T = ()> = std::result::Result<T, String>;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default()
+}
+
+fn step(text: &str) {
+    println!("\x1b[1m[xtask]\x1b[0m {text}");
+}
+
+fn run(cmd: &mut Command) -> Result {
+    let shown = format!("{cmd:?}");
+    let status = cmd.status().map_err(|e| format!("could not run {shown}: {e}"))?;
+    if status.success() { Ok(()) } else { Err(format!("{shown} failed with {status}")) }
+}
+
+fn have(program: &str) -> bool {
+    Command::new("sh").arg("-c").arg(format!("command -v {program} >/dev/null 2>&1")).status().is_ok_and(|s| s.success())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let port = args.iter().position(|a| a == "--port").and_then(|i| args.get(i + 1)).and_then(|p| p.parse().ok()).unwrap_or(8080u16);
+    let result = match args.first().map(String::as_str) {
+        Some("dist") => dist().map(|_| ()),
+        Some("serve") => dist().and_then(|dir| serve(&dir, port)),
+        Some("test") => test(),
+        Some("measure") => measure(),
+        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure".into()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Builds the wasm in release, runs wasm-bindgen, writes `dist/`.
+fn dist() -> Result<PathBuf> {
+    let root = root();
+    step("checking the wasm32 target");
+    if have("rustup") {
+        run(Command::new("rustup").args(["target", "add", "wasm32-unknown-unknown"]))?;
+    }
+    step("building the viewer (release wasm; a clean build takes a few minutes)");
+    let t = Instant::now();
+    run(Command::new(env!("CARGO"))
+        .current_dir(&root)
+        .args(["build", "-p", "physcam-viewer", "--target", "wasm32-unknown-unknown", "--profile", "wasm-release"]))?;
+    step(&format!("wasm built in {:.0} s", t.elapsed().as_secs_f64()));
+    let wasm = root.join("target/wasm32-unknown-unknown/wasm-release/physcam_viewer.wasm");
+    let dist = root.join("dist");
+    let pkg = dist.join("pkg");
+    std::fs::create_dir_all(&pkg).map_err(|e| format!("cannot create {}: {e}", pkg.display()))?;
+    step("running wasm-bindgen");
+    let mut b = wasm_bindgen_cli_support::Bindgen::new();
+    b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(true).remove_producers_section(true).typescript(false);
+    b.generate(&pkg).map_err(|e| format!("wasm-bindgen: {e}"))?;
+    for (from, to) in [("index.html", "index.html"), ("web/physcam.js", "physcam.js")] {
+        std::fs::copy(root.join(from), dist.join(to)).map_err(|e| format!("copying {from}: {e}"))?;
+    }
+    let size = std::fs::metadata(pkg.join("physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
+    step(&format!("dist/ written: wasm {:.2} MB", size as f64 / 1e6));
+    Ok(dist)
+}
+
+fn content_type(path: &Path) -> &'static str {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("html") => "text/html; charset=utf-8",
+        Some("js" | "mjs") => "text/javascript; charset=utf-8",
+        Some("wasm") => "application/wasm",
+        Some("json") => "application/json",
+        Some("glb") => "model/gltf-binary",
+        Some("gltf") => "model/gltf+json",
+        Some("bin") => "application/octet-stream",
+        Some("png") => "image/png",
+        Some("css") => "text/css",
+        _ => "application/octet-stream",
+    }
+}
+
+/// Serves `roots` (URL prefix → folder) until the process ends.
+fn handle(mut stream: TcpStream, roots: &[(String, PathBuf)]) {
+    let mut reader = BufReader::new(match stream.try_clone() {
+        Ok(s) => s,
+        Err(_) => return,
+    });
+    let mut line = String::new();
+    if reader.read_line(&mut line).is_err() {
+        return;
+    }
+    let mut header = String::new();
+    while reader.read_line(&mut header).is_ok_and(|n| n > 2) {
+        header.clear();
+    }
+    let path = line.split_whitespace().nth(1).unwrap_or("/").split(['?', '#']).next().unwrap_or("/").to_owned();
+    let path = percent_decode(&path);
+    let found = roots.iter().find_map(|(prefix, dir)| {
+        let rest = path.strip_prefix(prefix.as_str())?;
+        let rest = if rest.is_empty() || rest.ends_with('/') { format!("{rest}index.html") } else { rest.to_owned() };
+        if rest.split('/').any(|p| p == "..") {
+            return None;
+        }
+        let file = dir.join(rest.trim_start_matches('/'));
+        std::fs::read(&file).ok().map(|bytes| (file, bytes))
+    });
+    let _ = match found {
+        Some((file, bytes)) => stream
+            .write_all(
+                format!(
+                    "HTTP/1.1 200 OK\r\nContent-Type: {}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n",
+                    content_type(&file),
+                    bytes.len()
+                )
+                .as_bytes(),
+            )
+            .and_then(|()| stream.write_all(&bytes)),
+        None => stream.write_all(b"HTTP/1.1 404 Not Found\r\nContent-Length: 9\r\nConnection: close\r\n\r\nnot found"),
+    };
+}
+
+fn percent_decode(s: &str) -> String {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%'
+            && let Some(v) = s.get(i + 1..i + 3).and_then(|h| u8::from_str_radix(h, 16).ok())
+        {
+            out.push(v);
+            i += 3;
+            continue;
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+fn start_server(roots: Vec<(String, PathBuf)>, port: u16) -> Result<u16> {
+    let listener = TcpListener::bind(("127.0.0.1", port)).map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
+    let port = listener.local_addr().map_err(|e| e.to_string())?.port();
+    std::thread::spawn(move || {
+        let roots = std::sync::Arc::new(roots);
+        for stream in listener.incoming().flatten() {
+            let roots = std::sync::Arc::clone(&roots);
+            std::thread::spawn(move || handle(stream, &roots));
+        }
+    });
+    Ok(port)
+}
+
+fn serve(dist: &Path, port: u16) -> Result {
+    let port = start_server(vec![("/".into(), dist.to_path_buf())], port)?;
+    step(&format!("serving dist/ at http://127.0.0.1:{port}/  (Ctrl+C to stop)"));
+    loop {
+        std::thread::park();
+    }
+}
+
+/// Installs what the browser tests need: Debian's Chromium and the npm test packages.
+fn browser_prerequisites() -> Result {
+    let root = root();
+    if !Path::new("/usr/bin/chromium").exists() {
+        step("installing Chromium (apt-get)");
+        run(Command::new("apt-get").arg("update"))?;
+        run(Command::new("apt-get").args(["install", "-y", "chromium", "chromium-driver"]))?;
+    }
+    if !root.join("web/node_modules/playwright-core").exists() {
+        step("installing the npm test packages (web/)");
+        run(Command::new("npm").current_dir(root.join("web")).args(["ci", "--no-audit", "--no-fund"]))?;
+    }
+    Ok(())
+}
+
+fn browser_tests(dist: &Path, script: &str, extra: &[&str]) -> Result {
+    let root = root();
+    let port = start_server(
+        vec![("/fixtures/".into(), root.join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())],
+        0,
+    )?;
+    let url = format!("http://127.0.0.1:{port}/");
+    step(&format!("browser tests against {url}"));
+    run(Command::new("node").current_dir(root.join("web")).args(extra).arg(script).env("PHYSCAM_URL", &url))
+}
+
+fn test() -> Result {
+    let root = root();
+    step("native tests (cargo test): dynamics, camsim, input, scene, core, shaders");
+    run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
+    let dist = dist()?;
+    browser_prerequisites()?;
+    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1"])
+}
+
+fn measure() -> Result {
+    let dist = dist()?;
+    browser_prerequisites()?;
+    let wasm = std::fs::read(dist.join("pkg/physcam_viewer_bg.wasm")).map_err(|e| e.to_string())?;
+    let gz = {
+        let out = Command::new("gzip").arg("-9c").arg(dist.join("pkg/physcam_viewer_bg.wasm")).output().map_err(|e| e.to_string())?;
+        out.stdout.len()
+    };
+    println!("wasm raw: {:.2} MB, gzip -9: {:.2} MB", wasm.len() as f64 / 1e6, gz as f64 / 1e6);
+    browser_tests(&dist, "tests/measure.mjs", &[])
+}
