@@ -181,6 +181,9 @@ window.physcam = {
   loadScene,
   shareUrl: () => `${location.origin}${location.pathname}${location.search}#${wasm.api_fragment()}`,
   stats: () => JSON.parse(wasm.api_stats()),
+  presets: () => JSON.parse(wasm.api_presets()),
+  messages: () => JSON.parse(wasm.api_messages()),
+  connect3dMouse: () => hidRequest(),
   resetCamera: () => wasm.api_reset_camera(),
   __panicForTest: () => wasm.api_test_panic(),
 };

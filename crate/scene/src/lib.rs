@@ -89,6 +89,39 @@ pub struct Texture {
     pub rgba: Vec<u8>,
 }
 
+impl Texture {
+    /// The full mipmap chain (this image, then halvings down to 1×1), 2×2 box-filtered, all levels
+    /// concatenated: the layout `wgpu`'s `create_texture_with_data` takes. Returns the level count.
+    #[must_use]
+    pub fn mip_chain(&self) -> (u32, Vec<u8>) {
+        let mut out = self.rgba.clone();
+        let (mut w, mut h) = (self.width as usize, self.height as usize);
+        let mut level = self.rgba.clone();
+        let mut levels = 1;
+        while w > 1 || h > 1 {
+            let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+            let mut next = vec![0u8; nw * nh * 4];
+            for y in 0..nh {
+                for x in 0..nw {
+                    for c in 0..4 {
+                        let mut sum = 0u32;
+                        for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                            let (sx, sy) = ((2 * x + dx).min(w - 1), (2 * y + dy).min(h - 1));
+                            sum += u32::from(level[(sy * w + sx) * 4 + c]);
+                        }
+                        next[(y * nw + x) * 4 + c] = ((sum + 2) / 4) as u8;
+                    }
+                }
+            }
+            out.extend_from_slice(&next);
+            level = next;
+            (w, h) = (nw, nh);
+            levels += 1;
+        }
+        (levels, out)
+    }
+}
+
 /// One triangle list in world space with one material.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Mesh {

@@ -89,6 +89,11 @@ fn textures_decode_and_bad_images_only_warn() {
     let s = load(&b.finish(&[n])).unwrap();
     assert_eq!((s.textures[0].width, s.textures[0].height), (4, 4));
     assert_eq!(&s.textures[0].rgba[..4], &[255, 0, 0, 255]);
+    // 4×4 → 2×2 → 1×1; the 1×1 level is the average of red and blue.
+    let (levels, chain) = s.textures[0].mip_chain();
+    assert_eq!(levels, 3);
+    assert_eq!(chain.len(), (16 + 4 + 1) * 4);
+    assert_eq!(&chain[chain.len() - 4..], &[128, 0, 128, 255]);
 
     let mut b = GlbBuilder::new();
     let m = b.material("broken", [1.0; 4], Some(b"not a png"));

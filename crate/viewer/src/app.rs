@@ -95,7 +95,8 @@ pub struct ViewerApp {
     pub(crate) field_weight: f64,
     pub(crate) backend: String,
     pub(crate) frame_ms: f64,
-    frame_ms_samples: Vec<f64>,
+    frame_ms_samples: std::collections::VecDeque<f64>,
+    message_log: Vec<(String, &'static str)>,
     last_time: Option<f64>,
     last_shared: Option<(Params, Gains, Option<String>)>,
     frames: u64,
@@ -156,7 +157,8 @@ impl ViewerApp {
             field_weight: 0.0,
             backend: "unknown".into(),
             frame_ms: 0.0,
-            frame_ms_samples: Vec::new(),
+            frame_ms_samples: std::collections::VecDeque::new(),
+            message_log: Vec::new(),
             last_time: None,
             last_shared: None,
             frames: 0,
@@ -218,6 +220,10 @@ impl ViewerApp {
         match level {
             Level::Error => log::warn!("{text}"),
             Level::Info => log::info!("{text}"),
+        }
+        self.message_log.push((text.clone(), if level == Level::Error { "error" } else { "info" }));
+        if self.message_log.len() > 50 {
+            self.message_log.remove(0);
         }
         self.messages.push(Message { text, level, at: self.last_time.unwrap_or(0.0) });
         if self.messages.len() > 6 {
@@ -473,28 +479,31 @@ impl ViewerApp {
             "backend": self.backend,
             "triangles": self.scene.as_ref().map_or(0, |s| s.triangle_count()),
             "frames": self.frames,
+            "frameSamples": self.frame_ms_samples.len(),
         });
         let mut b = self.bridge.borrow_mut();
         b.snapshot.state = state.to_string();
         b.snapshot.params = self.rig.params.to_value().to_string();
         b.snapshot.fragment = fragment;
         b.snapshot.stats = stats.to_string();
+        b.snapshot.messages =
+            serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect()).to_string();
         b.snapshot.frames = self.frames;
         if self.gpu_ready && self.frames >= 2 && self.scene.is_some() {
             b.snapshot.backend = Some(self.backend.clone());
         }
     }
 
-    fn frame_time(&mut self, started: Option<f64>, ctx: &egui::Context) {
-        let _ = ctx;
-        if let Some(t0) = started {
-            let ms = now_ms() - t0;
-            self.frame_ms_samples.push(ms);
-            if self.frame_ms_samples.len() >= 30 {
-                let mut v = std::mem::take(&mut self.frame_ms_samples);
-                v.sort_by(f64::total_cmp);
-                self.frame_ms = v[v.len() / 2];
-            }
+    /// Median CPU time of the last 300 frames' `ui` (input, physics, panel, publishing).
+    fn frame_time(&mut self, started: f64) {
+        self.frame_ms_samples.push_back(now_ms() - started);
+        if self.frame_ms_samples.len() > 300 {
+            self.frame_ms_samples.pop_front();
+        }
+        if self.frames % 10 == 0 {
+            let mut v: Vec<f64> = self.frame_ms_samples.iter().copied().collect();
+            v.sort_by(f64::total_cmp);
+            self.frame_ms = v.get(v.len() / 2).copied().unwrap_or(0.0);
         }
     }
 }
@@ -520,7 +529,7 @@ fn now_ms() -> f64 {
 
 impl eframe::App for ViewerApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        let started = Some(now_ms());
+        let started = now_ms();
         let ctx = ui.ctx().clone();
         if let Some(scene) = self.pending_scene.take() {
             self.show_scene(frame, scene);
@@ -585,7 +594,7 @@ impl eframe::App for ViewerApp {
             crate::panel::messages(self, ui, rect, time);
         });
         self.publish();
-        self.frame_time(started, &ctx);
+        self.frame_time(started);
         ctx.request_repaint();
     }
 }

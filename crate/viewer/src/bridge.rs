@@ -45,6 +45,8 @@ pub struct Snapshot {
     pub fragment: String,
     /// `stats()`.
     pub stats: String,
+    /// `messages()`: recent messages `[{text, level}]`, newest last.
+    pub messages: String,
     /// The rendering backend once known: `webgpu` or `webgl2`.
     pub backend: Option<String>,
     /// Frames rendered.

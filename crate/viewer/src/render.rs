@@ -202,7 +202,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
         mipmap_filter: wgpu::MipmapFilterMode::Linear,
         ..Default::default()
     });
-    let white = texture(device, &rs.queue, 1, 1, &[255; 4]);
+    let white = texture(device, &rs.queue, 1, 1, 1, &[255; 4]);
     let gpu = Gpu {
         sky,
         mesh,
@@ -218,14 +218,15 @@ pub fn init(rs: &RenderState) -> Option<()> {
     Some(())
 }
 
-fn texture(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32, rgba: &[u8]) -> wgpu::TextureView {
+/// A texture with `levels` mip levels whose data `rgba` holds all levels, largest first.
+fn texture(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32, levels: u32, rgba: &[u8]) -> wgpu::TextureView {
     let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
     let tex = device.create_texture_with_data(
         queue,
         &wgpu::TextureDescriptor {
             label: Some("base colour"),
             size,
-            mip_level_count: 1,
+            mip_level_count: levels,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: wgpu::TextureFormat::Rgba8UnormSrgb,
@@ -255,7 +256,8 @@ pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
                 warnings.push(format!("texture {i} ({}×{}) exceeds this device's limit of {max_side}; drawn untextured", t.width, t.height));
                 None
             } else {
-                Some(texture(device, &rs.queue, t.width, t.height, &t.rgba))
+                let (levels, chain) = t.mip_chain();
+                Some(texture(device, &rs.queue, t.width, t.height, levels, &chain))
             }
         })
         .collect();

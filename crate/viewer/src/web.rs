@@ -184,6 +184,24 @@ pub fn api_params() -> String {
     bridge().borrow().snapshot.params.clone()
 }
 
+/// `physcam.presets()`: every preset with its comment and document, as JSON.
+#[wasm_bindgen]
+#[must_use]
+pub fn api_presets() -> String {
+    let list: Vec<serde_json::Value> = physcam_dynamics::PRESETS
+        .iter()
+        .map(|p| serde_json::json!({ "name": p.name, "comment": p.comment, "params": (p.build)().to_value() }))
+        .collect();
+    serde_json::Value::Array(list).to_string()
+}
+
+/// `physcam.messages()`: the messages shown over the view recently, as JSON.
+#[wasm_bindgen]
+#[must_use]
+pub fn api_messages() -> String {
+    bridge().borrow().snapshot.messages.clone()
+}
+
 /// `physcam.stats()` as JSON.
 #[wasm_bindgen]
 #[must_use]

@@ -1,0 +1,146 @@
+// Shared helpers for the browser tests: launching Debian's Chromium for each backend, opening the
+// viewer, reading PNG screenshots, quaternion maths.
+import { chromium } from 'playwright-core';
+import { inflateSync } from 'node:zlib';
+import { mkdirSync, writeFileSync } from 'node:fs';
+
+export const BASE = process.env.PHYSCAM_URL || 'http://127.0.0.1:8080/';
+export const ARTIFACTS = new URL('../artifacts/', import.meta.url);
+
+const BASE_FLAGS = ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync'];
+// WebGPU that actually draws in headless Chromium needs SwiftShader for both ANGLE and Vulkan.
+const WEBGPU_FLAGS = ['--enable-unsafe-webgpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+  '--enable-features=Vulkan', '--use-vulkan=swiftshader'];
+
+export async function launch(backend) {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: backend === 'webgpu' ? [...BASE_FLAGS, ...WEBGPU_FLAGS] : BASE_FLAGS,
+  });
+}
+
+export function url(backend, { query = '', hash = '' } = {}) {
+  const q = new URLSearchParams(query);
+  if (backend === 'webgl2') q.set('backend', 'webgl2');
+  const qs = q.toString();
+  return `${BASE}${qs ? `?${qs}` : ''}${hash}`;
+}
+
+/** Opens the viewer in a fresh context (fresh localStorage) and waits for `physcam.ready`. */
+export async function open(browser, backend, { query, hash, init, context } = {}) {
+  const ctx = context || await browser.newContext({ viewport: { width: 1200, height: 760 } });
+  const page = await ctx.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  if (init) await page.addInitScript(init);
+  await page.goto(url(backend, { query, hash }));
+  const ready = await page.evaluate(() => Promise.race([
+    window.physcam.ready,
+    new Promise((_, reject) => setTimeout(() => reject(new Error('physcam.ready timed out')), 90000)),
+  ]));
+  page.errors = errors;
+  page.readyInfo = ready;
+  await page.click('#physcam_canvas', { position: { x: 760, y: 300 } }); // keyboard focus
+  return page;
+}
+
+export const state = (page) => page.evaluate(() => window.physcam.state());
+export const frames = (page, n = 2) => page.evaluate(async (n) => {
+  for (let i = 0; i < n; i++) await new Promise((r) => requestAnimationFrame(r));
+}, n);
+
+export async function preset(page, name, edit = (p) => p) {
+  await page.evaluate(({ name, edit }) => {
+    const p = window.physcam.presets().find((x) => x.name === name).params;
+    window.physcam.setParams(new Function('p', `return (${edit})(p)`)(p));
+  }, { name, edit: edit.toString() });
+  await frames(page, 3);
+  await page.evaluate(() => window.physcam.resetCamera());
+  await frames(page, 3);
+}
+
+export async function hold(page, key, ms) {
+  await page.keyboard.down(key);
+  await page.waitForTimeout(ms);
+  await page.keyboard.up(key);
+  await frames(page, 2);
+}
+
+export function rotate([w, x, y, z], v) {
+  // v' = q v q*
+  const [vx, vy, vz] = v;
+  const tx = 2 * (y * vz - z * vy);
+  const ty = 2 * (z * vx - x * vz);
+  const tz = 2 * (x * vy - y * vx);
+  return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx)];
+}
+export const forward = (s) => rotate(s.orientation, [0, 0, -1]);
+export const sub = (a, b) => a.map((v, i) => v - b[i]);
+export const dot = (a, b) => a.reduce((s, v, i) => s + v * b[i], 0);
+export const norm = (a) => Math.sqrt(dot(a, a));
+
+/** Decodes an 8-bit RGB or RGBA PNG (what Chromium writes) to {width, height, rgba}. */
+export function decodePng(buf) {
+  let pos = 8;
+  let width = 0; let height = 0; let colorType = 0;
+  const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos);
+    const type = buf.toString('ascii', pos + 4, pos + 8);
+    const data = buf.subarray(pos + 8, pos + 8 + len);
+    if (type === 'IHDR') { width = data.readUInt32BE(0); height = data.readUInt32BE(4); colorType = data[9]; }
+    if (type === 'IDAT') idat.push(data);
+    pos += 12 + len;
+  }
+  const channels = colorType === 6 ? 4 : 3;
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = width * channels;
+  const out = Buffer.alloc(width * height * 4);
+  const prev = Buffer.alloc(stride);
+  const cur = Buffer.alloc(stride);
+  for (let y = 0; y < height; y++) {
+    const f = raw[y * (stride + 1)];
+    raw.copy(cur, 0, y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let i = 0; i < stride; i++) {
+      const a = i >= channels ? cur[i - channels] : 0;
+      const b = prev[i];
+      const c = i >= channels ? prev[i - channels] : 0;
+      let v = cur[i];
+      if (f === 1) v += a;
+      else if (f === 2) v += b;
+      else if (f === 3) v += (a + b) >> 1;
+      else if (f === 4) { const p = a + b - c; const pa = Math.abs(p - a); const pb = Math.abs(p - b); const pc = Math.abs(p - c); v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c; }
+      cur[i] = v & 255;
+    }
+    for (let x = 0; x < width; x++) {
+      for (let k = 0; k < 3; k++) out[(y * width + x) * 4 + k] = cur[x * channels + k];
+      out[(y * width + x) * 4 + 3] = channels === 4 ? cur[x * channels + 3] : 255;
+    }
+    cur.copy(prev);
+  }
+  return { width, height, rgba: out };
+}
+
+/** Distinct colours and luminance spread in a rectangle of a decoded image. */
+export function regionStats(img, x0, y0, x1, y1) {
+  const colors = new Set();
+  let sum = 0; let sum2 = 0; let n = 0;
+  for (let y = y0; y < y1; y += 2) {
+    for (let x = x0; x < x1; x += 2) {
+      const i = (y * img.width + x) * 4;
+      const [r, g, b] = [img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]];
+      colors.add((r << 16) | (g << 8) | b);
+      const l = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+      sum += l; sum2 += l * l; n++;
+    }
+  }
+  const mean = sum / n;
+  return { colors: colors.size, mean, sd: Math.sqrt(Math.max(0, sum2 / n - mean * mean)) };
+}
+
+export function saveArtifact(name, buffer) {
+  mkdirSync(ARTIFACTS, { recursive: true });
+  writeFileSync(new URL(name, ARTIFACTS), buffer);
+}

@@ -1,0 +1,235 @@
+// The viewer in headless Chromium, on WebGPU and on WebGL2: drawing, flying with the keyboard,
+// metaphors (acceleration/velocity control, locks, brake), sharing, bad input, the panic overlay.
+import { describe, test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  launch, open, state, frames, preset, hold, forward, sub, dot, norm, decodePng, regionStats, saveArtifact, BASE,
+} from './helpers.mjs';
+
+for (const backend of ['webgl2', 'webgpu']) {
+  describe(`viewer on ${backend}`, () => {
+    let browser;
+    before(async () => { browser = await launch(backend); });
+    after(async () => { await browser?.close(); });
+
+    test('loads, reports its backend and draws the scene with the panel', async () => {
+      const page = await open(browser, backend);
+      assert.equal(page.readyInfo.backend, backend);
+      await frames(page, 10);
+      const png = await page.screenshot();
+      saveArtifact(`${backend}-default-scene.png`, png);
+      const img = decodePng(png);
+      const view = regionStats(img, 400, 100, 1180, 740);
+      assert.ok(view.colors > 40, `the view shows a scene, not a blank canvas (${view.colors} colours)`);
+      assert.ok(view.sd > 5, `the view has contrast (sd ${view.sd.toFixed(1)})`);
+      const panel = regionStats(img, 0, 0, 300, 600);
+      assert.ok(panel.mean > 150 && panel.colors > 5, `the panel is visible (mean ${panel.mean.toFixed(0)})`);
+      const stats = await page.evaluate(() => window.physcam.stats());
+      assert.equal(stats.backend, backend);
+      assert.ok(stats.triangles > 5000);
+      assert.deepEqual(page.errors, []);
+      assert.equal(await page.locator('#loading').isVisible(), false, 'the loading indicator is gone');
+      await page.context().close();
+    });
+
+    test('holding W moves forward along the view; acceleration control keeps drifting', async () => {
+      const page = await open(browser, backend);
+      await preset(page, 'acceleration-control');
+      const s0 = await state(page);
+      await hold(page, 'w', 1000);
+      const s1 = await state(page);
+      const moved = sub(s1.position, s0.position);
+      const f = forward(s0);
+      assert.ok(dot(moved, f) > 0, 'moved forward');
+      assert.ok(dot(moved, f) / norm(moved) > 0.999, `along the view direction (cos ${dot(moved, f) / norm(moved)})`);
+      const v1 = norm(s1.velocity);
+      await page.waitForTimeout(800);
+      const s2 = await state(page);
+      assert.ok(Math.abs(norm(s2.velocity) - v1) / v1 < 1e-6, `still drifting at the same speed: ${v1} then ${norm(s2.velocity)}`);
+      assert.ok(norm(sub(s2.position, s1.position)) > 0.5 * v1 * 0.8);
+      await page.context().close();
+    });
+
+    test('velocity control stops after release', async () => {
+      const page = await open(browser, backend);
+      await preset(page, 'velocity-control');
+      await hold(page, 'w', 700);
+      const peak = norm((await state(page)).velocity);
+      assert.ok(peak > 0);
+      await page.waitForTimeout(3000);
+      const later = norm((await state(page)).velocity);
+      assert.ok(later < peak * 1e-3, `stopped: ${peak} -> ${later}`);
+      await page.context().close();
+    });
+
+    test('a locked rail does not move', async () => {
+      const page = await open(browser, backend);
+      await preset(page, 'velocity-control', (p) => { p.locks.linear = [false, false, true]; return p; });
+      const s0 = await state(page);
+      await hold(page, 'w', 600);
+      const s1 = await state(page);
+      assert.deepEqual(s1.position, s0.position, 'forward (z) is locked');
+      await hold(page, 'd', 600);
+      const s2 = await state(page);
+      const moved = sub(s2.position, s1.position);
+      assert.ok(norm(moved) > 0, 'the x rail still moves');
+      assert.ok(Math.abs(dot(moved, forward(s1))) < 1e-9 * Math.max(1, norm(moved)), 'no motion along the locked axis');
+      await page.context().close();
+    });
+
+    test('the brake stops the camera faster', async () => {
+      const page = await open(browser, backend);
+      await preset(page, 'acceleration-control');
+      await hold(page, 'w', 500);
+      const v0 = norm((await state(page)).velocity);
+      await hold(page, ' ', 500);
+      const s = await state(page);
+      assert.ok(norm(s.velocity) < 0.05 * v0, `braked from ${v0} to ${norm(s.velocity)}`);
+      await page.context().close();
+    });
+
+    test('share URL and setParams round-trip; autosave restores', async () => {
+      const page = await open(browser, backend);
+      const doc = await page.evaluate(() => {
+        const p = window.physcam.presets().find((x) => x.name === 'hand-held').params;
+        p.mass = 2.5; p.linear.viscous = [1, 2, 3]; p.locks.horizon = true;
+        window.physcam.setParams(p);
+        return p;
+      });
+      assert.deepEqual(await page.evaluate(() => window.physcam.params()), doc);
+      await frames(page, 3);
+      const share = await page.evaluate(() => window.physcam.shareUrl());
+      assert.ok(share.includes('#p='), share);
+      assert.equal(await page.evaluate(() => location.hash), `#${share.split('#')[1]}`, 'the address bar is kept current');
+      const other = await open(browser, backend, { hash: `#${share.split('#')[1]}` });
+      assert.deepEqual(await other.evaluate(() => window.physcam.params()), doc);
+      await other.context().close();
+      // Reloading without a fragment restores the autosaved set.
+      await page.goto(BASE + (backend === 'webgl2' ? '?backend=webgl2' : ''));
+      await page.evaluate(() => window.physcam.ready);
+      await frames(page, 2);
+      assert.deepEqual(await page.evaluate(() => window.physcam.params()), doc);
+      await page.context().close();
+    });
+
+    test('a bad document throws and changes nothing', async () => {
+      const page = await open(browser, backend);
+      const before = await page.evaluate(() => window.physcam.params());
+      const message = await page.evaluate(() => {
+        try { window.physcam.setParams({ version: 1, linear: { viscous: [1, -2, 3] } }); return null; } catch (e) { return e instanceof Error ? e.message : String(e); }
+      });
+      assert.match(message, /linear\.viscous\[1\]: must be a number from 0 to 1000000 \(got -2\)/);
+      const truncated = await page.evaluate(() => { try { window.physcam.setParams('{"version": 1, "mass"'); return null; } catch (e) { return e.message; } });
+      assert.match(truncated, /not a valid JSON document/);
+      await frames(page, 2);
+      assert.deepEqual(await page.evaluate(() => window.physcam.params()), before);
+      await page.context().close();
+    });
+
+    test('a bad or newer fragment gives a message and the defaults', async () => {
+      const defaults = await (async () => {
+        const p = await open(browser, backend);
+        const d = await p.evaluate(() => window.physcam.presets().find((x) => x.name === 'velocity-control').params);
+        await p.context().close();
+        return d;
+      })();
+      for (const [hash, pattern] of [
+        ['#p=%%%not-base64', /damaged/],
+        [`#p=${Buffer.from('{"v":2,"params":{"version":2}}').toString('base64url')}`, /newer physcam/],
+        [`#p=${Buffer.from('{"v":1,"params":{"version":1,"mass":0}}').toString('base64url')}`, /mass: must be a number/],
+      ]) {
+        const page = await open(browser, backend, { hash });
+        await frames(page, 2);
+        const messages = await page.evaluate(() => window.physcam.messages());
+        assert.ok(messages.some((m) => m.level === 'error' && pattern.test(m.text)), JSON.stringify(messages));
+        assert.deepEqual(await page.evaluate(() => window.physcam.params()), defaults);
+        await page.context().close();
+      }
+    });
+
+    test('malformed glTF is refused, the old scene stays and flight goes on', async () => {
+      const page = await open(browser, backend);
+      const before = (await page.evaluate(() => window.physcam.stats())).triangles;
+      for (const [file, pattern] of [['malformed.glb', /malformed binary glTF/], ['truncated.glb', /truncated|malformed/], ['missing.glb', /404/]]) {
+        const error = await page.evaluate(async (f) => {
+          try { await window.physcam.loadScene(`/fixtures/${f}`); return null; } catch (e) { return e.message; }
+        }, file);
+        assert.match(error ?? 'resolved', pattern, file);
+      }
+      const garbage = await page.evaluate(async () => {
+        try { await window.physcam.loadScene(new Uint8Array([1, 2, 3]).buffer); return null; } catch (e) { return e.message; }
+      });
+      assert.match(garbage, /not a glTF 2.0 file/);
+      await frames(page, 3);
+      assert.equal((await page.evaluate(() => window.physcam.stats())).triangles, before);
+      const messages = await page.evaluate(() => window.physcam.messages());
+      assert.ok(messages.some((m) => /previous scene stays/.test(m.text)), JSON.stringify(messages));
+      const s0 = await state(page);
+      await hold(page, 'w', 300);
+      assert.ok(norm(sub((await state(page)).position, s0.position)) > 0, 'still flying');
+      await page.context().close();
+    });
+
+    test('scenes load from a URL (.gltf with an external buffer), ?scene= and drag-and-drop, scaled to size', async () => {
+      const page = await open(browser, backend);
+      const r = await page.evaluate(() => window.physcam.loadScene('/fixtures/part.gltf'));
+      assert.equal(r.triangles, 12);
+      const s = await state(page);
+      const diag = Math.hypot(0.02, 0.01, 0.03);
+      assert.ok(Math.abs(s.scale - diag / 20) < 1e-6, `scale ${s.scale}`);
+      assert.ok(norm(s.position) < 0.2, `camera placed near the 3 cm part: ${s.position}`);
+      // Flying the same time covers a distance proportional to the scene size.
+      await preset(page, 'velocity-control');
+      const a = await state(page);
+      await hold(page, 'w', 500);
+      const small = norm(sub((await state(page)).position, a.position));
+      assert.ok(small > 0 && small < 0.05, `a short flight across the part: ${small} m`);
+      // Drop a 1 km terrain on the page.
+      await page.evaluate(async () => {
+        const bytes = await (await fetch('/fixtures/terrain.glb')).arrayBuffer();
+        const dt = new DataTransfer();
+        dt.items.add(new File([bytes], 'terrain.glb'));
+        window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      });
+      await page.waitForFunction(() => window.physcam.stats().triangles === 12 && window.physcam.state().scale > 10);
+      const b = await state(page);
+      await hold(page, 'w', 500);
+      const big = norm(sub((await state(page)).position, b.position));
+      assert.ok(big / small > 1e4, `the terrain flight is ${big / small}× longer`);
+      await page.context().close();
+      const q = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb' });
+      await q.waitForFunction(() => window.physcam.stats().triangles === 12);
+      assert.ok((await state(q)).scale > 60);
+      const share = await q.evaluate(() => window.physcam.shareUrl());
+      const back = await open(browser, backend, { hash: `#${share.split('#')[1]}` });
+      await back.waitForFunction(() => window.physcam.stats().triangles === 12, null, { timeout: 30000 });
+      await q.context().close();
+      await back.context().close();
+    });
+
+    test('a Rust panic shows the error overlay', async () => {
+      const page = await open(browser, backend);
+      await page.evaluate(() => window.physcam.__panicForTest());
+      await page.locator('#fatal').waitFor({ state: 'visible', timeout: 10000 });
+      assert.match(await page.locator('#fatal_detail').textContent(), /test panic requested/);
+      saveArtifact(`${backend}-panic.png`, await page.screenshot());
+      await page.context().close();
+    });
+  });
+}
+
+describe('no WebGPU and no WebGL2', () => {
+  test('the page says so instead of a blank canvas', async () => {
+    const browser = await launch('webgl2');
+    const page = await browser.newPage();
+    await page.addInitScript(() => {
+      Object.defineProperty(Navigator.prototype, 'gpu', { get: () => undefined });
+      const original = HTMLCanvasElement.prototype.getContext;
+      HTMLCanvasElement.prototype.getContext = function (kind, ...rest) { return kind === 'webgl2' ? null : original.call(this, kind, ...rest); };
+    });
+    await page.goto(BASE);
+    await page.locator('#fatal').waitFor({ state: 'visible', timeout: 20000 });
+    assert.match(await page.locator('#fatal_title').textContent(), /needs WebGPU or WebGL2/);
+    await browser.close();
+  });
+});
