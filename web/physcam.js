@@ -200,8 +200,10 @@ async function main() {
   }
   try {
     await init({ module_or_path: new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url) });
+    window.physcamTimings = { wasmReady: performance.now() };
     hidSetup();
     await wasm.start('physcam_canvas', forceWebgl2 || !navigator.gpu);
+    window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);
     if (!forceWebgl2 && hasWebgl2) {
@@ -220,6 +222,7 @@ async function main() {
     const backend = wasm.api_ready_backend();
     if (backend) break;
   }
+  window.physcamTimings.firstFrame = performance.now();
   $('loading').style.display = 'none';
   resolveReady({ backend: wasm.api_ready_backend() });
   const scene = query.get('scene');

@@ -165,6 +165,7 @@ impl ViewerApp {
             gpu_ready: false,
             brake_from_device: false,
         };
+        install_fonts(&cc.egui_ctx);
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             app.gpu_ready = render::init(rs).is_some();
             app.backend = match rs.adapter.get_info().backend {
@@ -489,7 +490,7 @@ impl ViewerApp {
         b.snapshot.messages =
             serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect()).to_string();
         b.snapshot.frames = self.frames;
-        if self.gpu_ready && self.frames >= 2 && self.scene.is_some() {
+        if self.gpu_ready && self.scene.is_some() {
             b.snapshot.backend = Some(self.backend.clone());
         }
     }
@@ -506,6 +507,17 @@ impl ViewerApp {
             self.frame_ms = v.get(v.len() / 2).copied().unwrap_or(0.0);
         }
     }
+}
+
+/// Ubuntu Light for both proportional and monospace text, plus egui's small icon font.
+fn install_fonts(ctx: &egui::Context) {
+    let mut fonts = egui::FontDefinitions::empty();
+    fonts.font_data.insert("ubuntu".into(), Arc::new(egui::FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)));
+    fonts.font_data.insert("icons".into(), Arc::new(egui::FontData::from_static(epaint_default_fonts::EGUI_ICONS)));
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts.families.insert(family, vec!["ubuntu".into(), "icons".into()]);
+    }
+    ctx.set_fonts(fonts);
 }
 
 /// The embedded default scene's bytes.
