@@ -358,7 +358,11 @@ impl ViewerApp {
             ButtonAction::None => {}
             ButtonAction::Brake => self.brake_from_device = pressed,
             ButtonAction::NextPreset if pressed => {
-                let next = self.preset_name.and_then(|n| PRESETS.iter().position(|p| p.name == n)).map_or(0, |i| (i + 1) % PRESETS.len());
+                let current = match self.preset_name {
+                    Some(n) => PRESETS.iter().position(|p| p.name == n),
+                    None => PRESETS.iter().position(|p| (p.build)() == self.rig.params),
+                };
+                let next = current.map_or(0, |i| (i + 1) % PRESETS.len());
                 self.apply_preset(next);
                 self.post(Level::Info, format!("preset: {}", PRESETS[next].name));
             }

@@ -13,7 +13,6 @@ use crate::bridge::{Bridge, BridgeHandle, Command};
 use crate::platform::{PadInput, Platform};
 use physcam_dynamics::Params;
 use physcam_input::gamepad::PadReading;
-use physcam_input::spacemouse::is_known_vendor;
 
 thread_local! {
     static BRIDGE: BridgeHandle = Rc::new(RefCell::new(Bridge::default()));
@@ -90,19 +89,22 @@ impl Platform for Browser {
         let Some(pads) = web_sys::window().and_then(|w| w.navigator().get_gamepads().ok()) else { return Vec::new() };
         let mut out = Vec::new();
         for pad in pads.iter() {
-            let Ok(pad) = pad.dyn_into::<web_sys::Gamepad>() else { continue };
+            if pad.is_null() || pad.is_undefined() {
+                continue;
+            }
+            // Unchecked: page scripts (tests, polyfills) may supply plain objects with the same shape.
+            let pad = pad.unchecked_into::<web_sys::Gamepad>();
             if !pad.connected() {
                 continue;
             }
             let axes: Vec<f64> = pad.axes().iter().filter_map(|a| a.as_f64()).collect();
             let buttons: Vec<f64> =
-                pad.buttons().iter().filter_map(|b| b.dyn_into::<web_sys::GamepadButton>().ok()).map(|b| b.value()).collect();
+                pad.buttons().iter().map(|b| b.unchecked_into::<web_sys::GamepadButton>().value()).collect();
             let id = pad.id();
             let lower = id.to_lowercase();
-            let is_3d_mouse = lower.contains("3dconnexion")
-                || lower.contains("spacemouse")
-                || lower.contains("spacenavigator")
-                || ["046d", "256f"].iter().any(|v| lower.contains(v)) && is_known_vendor(0x256f);
+            // Chromium names pads "Name (Vendor: 256f Product: c635)"; Logitech's 046d also makes
+            // ordinary gamepads, so it counts only with a Space… product name.
+            let is_3d_mouse = lower.contains("3dconnexion") || lower.contains("256f") || (lower.contains("046d") && lower.contains("space"));
             if pad.mapping() != web_sys::GamepadMappingType::Standard && is_3d_mouse && axes.len() >= 6 {
                 let mut a = [0.0; 6];
                 a.copy_from_slice(&axes[..6]);

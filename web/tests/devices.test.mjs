@@ -1,0 +1,256 @@
+// Input devices in the browser: 3D mice through a mocked navigator.hid (a fake HIDDevice that
+// dispatches inputreport events), a mocked gamepad, and the mouse.
+import { describe, test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { launch, open, state, frames, preset, forward, sub, dot, norm } from './helpers.mjs';
+
+// Installed before the page's scripts run. `setup` names the devices already granted.
+function hidMock(setup) {
+  return `(() => {
+    class FakeHIDDevice extends EventTarget {
+      constructor(o) {
+        super();
+        Object.assign(this, { vendorId: 0x256f, productId: 0xc635, productName: 'SpaceMouse Compact', collections: [], opened: false, failOpen: false }, o);
+      }
+      async open() { if (this.failOpen) throw new DOMException('the device is busy', 'InvalidStateError'); this.opened = true; }
+      async close() { this.opened = false; }
+      report(id, bytes) {
+        const ev = new Event('inputreport');
+        Object.defineProperty(ev, 'reportId', { value: id });
+        Object.defineProperty(ev, 'data', { value: new DataView(new Uint8Array(bytes).buffer) });
+        Object.defineProperty(ev, 'device', { value: this });
+        this.dispatchEvent(ev);
+      }
+    }
+    const hid = new EventTarget();
+    const granted = [];
+    let offered = [];
+    hid.getDevices = async () => granted.slice();
+    hid.requestDevice = async (options) => { window.__hidRequested = options; const d = offered; offered = []; granted.push(...d); return d; };
+    Object.defineProperty(Navigator.prototype, 'hid', { get: () => hid, configurable: true });
+    const event = (type, device) => { const e = new Event(type); Object.defineProperty(e, 'device', { value: device }); return e; };
+    window.__hid = {
+      granted,
+      offer(o) { const d = new FakeHIDDevice(o); offered.push(d); return d; },
+      plug(o) { const d = new FakeHIDDevice(o); granted.push(d); hid.dispatchEvent(event('connect', d)); return d; },
+      unplug(i) { const d = granted.splice(i, 1)[0]; hid.dispatchEvent(event('disconnect', d)); },
+      send(i, id, bytes) { granted[i].report(id, bytes); },
+      le(values) { const b = new Uint8Array(values.length * 2); const v = new DataView(b.buffer); values.forEach((x, k) => v.setInt16(2 * k, x, true)); return Array.from(b); },
+    };
+    for (const o of ${JSON.stringify(setup)}) granted.push(new FakeHIDDevice(o));
+  })();`;
+}
+
+const COMPACT = { vendorId: 0x256f, productId: 0xc635, productName: 'SpaceMouse Compact' };
+const RECEIVER = { vendorId: 0x256f, productId: 0xc652, productName: 'Universal Receiver' };
+const send = (page, i, id, values) => page.evaluate(([i, id, v]) => window.__hid.send(i, id, window.__hid.le(v)), [i, id, values]);
+const sendBytes = (page, i, id, bytes) => page.evaluate(([i, id, b]) => window.__hid.send(i, id, b), [i, id, bytes]);
+const devices = async (page) => (await state(page)).devices;
+
+for (const backend of ['webgl2']) {
+  describe(`3D mouse over WebHID (mocked), ${backend}`, () => {
+    let browser;
+    before(async () => { browser = await launch(backend); });
+    after(async () => { await browser?.close(); });
+
+    test('a granted device reconnects on load; pushing the cap forward moves the camera forward', async () => {
+      const page = await open(browser, backend, { init: hidMock([COMPACT]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      assert.equal((await devices(page))[0].name, 'SpaceMouse Compact');
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await send(page, 0, 1, [0, -350, 0]); // push forward: −y
+      await page.waitForTimeout(800);
+      const s1 = await state(page);
+      const moved = sub(s1.position, s0.position);
+      assert.ok(dot(moved, forward(s0)) > 0.05, `moved forward ${dot(moved, forward(s0))}`);
+      assert.ok(dot(moved, forward(s0)) / norm(moved) > 0.999);
+      assert.equal((await devices(page))[0].layout, 'split (reports 1 + 2)');
+      await page.context().close();
+    });
+
+    test('twisting the cap clockwise yaws right; lifting moves up', async () => {
+      const page = await open(browser, backend, { init: hidMock([COMPACT]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await send(page, 0, 2, [0, 0, 350]); // +rz
+      await page.waitForTimeout(800);
+      await send(page, 0, 2, [0, 0, 0]);
+      const s1 = await state(page);
+      const [f0, f1] = [forward(s0), forward(s1)];
+      const turn = f0[2] * f1[0] - f0[0] * f1[2]; // (f0 × f1).y
+      assert.ok(turn < -0.01, `turned right (cross.y ${turn})`);
+      const s2 = await state(page);
+      await send(page, 0, 1, [0, 0, -350]); // lift: −z
+      await page.waitForTimeout(600);
+      const up = rotateUp(s2);
+      assert.ok(dot(sub((await state(page)).position, s2.position), up) > 0.02, 'moved up');
+      await page.context().close();
+    });
+
+    test('the combined layout (report 1 with six axes) works too', async () => {
+      const page = await open(browser, backend, { init: hidMock([RECEIVER]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await send(page, 0, 1, [0, -350, 0, 0, 0, 0]);
+      await page.waitForTimeout(700);
+      assert.ok(dot(sub((await state(page)).position, s0.position), forward(s0)) > 0.05);
+      assert.equal((await devices(page))[0].layout, 'combined (report 1)');
+      await page.context().close();
+    });
+
+    test('unplugging mid-push removes the force at once', async () => {
+      const page = await open(browser, backend, { init: hidMock([COMPACT]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'acceleration-control');
+      await send(page, 0, 1, [0, -350, 0]);
+      await page.waitForTimeout(500);
+      await page.evaluate(() => window.__hid.unplug(0));
+      await frames(page, 2);
+      const v1 = norm((await state(page)).velocity);
+      assert.ok(v1 > 0);
+      await page.waitForTimeout(600);
+      const s = await state(page);
+      assert.equal(s.devices.length, 0);
+      assert.ok(Math.abs(norm(s.velocity) - v1) <= 1e-9 * v1, `no more acceleration: ${v1} → ${norm(s.velocity)}`);
+      await page.context().close();
+    });
+
+    test('malformed reports do nothing and are counted', async () => {
+      const page = await open(browser, backend, { init: hidMock([COMPACT]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await sendBytes(page, 0, 1, [1, 2, 3, 4, 5]);
+      await sendBytes(page, 0, 7, [0, 0, 0, 0, 0, 0]);
+      await sendBytes(page, 0, 2, []);
+      await page.waitForTimeout(500);
+      const s1 = await state(page);
+      assert.deepEqual(s1.position, s0.position);
+      assert.equal(s1.devices[0].ignored, 3);
+      assert.deepEqual(page.errors, []);
+      await page.context().close();
+    });
+
+    test('the connect button asks for 3Dconnexion devices; several devices are summed', async () => {
+      const page = await open(browser, backend, { init: hidMock([COMPACT]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'velocity-control');
+      await page.evaluate(() => window.__hid.offer({ vendorId: 0x046d, productId: 0xc626, productName: '' }));
+      await page.evaluate(() => window.physcam.connect3dMouse());
+      await page.waitForFunction(() => window.physcam.state().devices.length === 2);
+      const request = await page.evaluate(() => window.__hidRequested);
+      assert.deepEqual(request.filters.map((f) => f.vendorId).sort(), [0x046d, 0x256f]);
+      assert.ok(request.filters.every((f) => f.usagePage === 1 && f.usage === 8));
+      assert.equal((await devices(page))[1].name, 'SpaceNavigator', 'named from the product table');
+      await send(page, 0, 1, [0, -350, 0]);
+      await page.waitForTimeout(1500);
+      const one = norm((await state(page)).velocity);
+      await send(page, 1, 1, [0, -350, 0]);
+      await page.waitForTimeout(1500);
+      const two = norm((await state(page)).velocity);
+      assert.ok(Math.abs(two / one - 2) < 0.05, `two devices push twice as hard: ${one} → ${two}`);
+      await page.context().close();
+    });
+
+    test('button 1 brakes while held, button 2 switches preset', async () => {
+      const page = await open(browser, backend, { init: hidMock([COMPACT]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'acceleration-control');
+      await sendBytes(page, 0, 3, [1]);
+      await frames(page, 3);
+      assert.equal((await state(page)).brake, true);
+      await sendBytes(page, 0, 3, [0]);
+      await frames(page, 3);
+      assert.equal((await state(page)).brake, false);
+      const before = await page.evaluate(() => window.physcam.params());
+      await sendBytes(page, 0, 3, [2]);
+      await frames(page, 3);
+      assert.notDeepEqual(await page.evaluate(() => window.physcam.params()), before);
+      await page.context().close();
+    });
+
+    test('a device that fails to open gives a message; a hot-plugged one works', async () => {
+      const page = await open(browser, backend, { init: hidMock([{ ...COMPACT, failOpen: true }]) });
+      await page.waitForFunction(() => window.physcam.messages().some((m) => /Could not open SpaceMouse Compact/.test(m.text)));
+      assert.equal((await devices(page)).length, 0);
+      await page.evaluate(() => window.__hid.plug({ vendorId: 0x256f, productId: 0xc62e, productName: 'SpaceMouse Wireless' }));
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await page.context().close();
+    });
+
+    test('without WebHID the page explains why', async () => {
+      const page = await open(browser, backend, { init: 'delete Navigator.prototype.hid;' });
+      const status = await page.evaluate(() => window.physcamPage.hidStatus());
+      assert.match(status, /WebHID is not available/);
+      await page.evaluate(() => window.physcam.connect3dMouse());
+      await page.waitForFunction(() => window.physcam.messages().some((m) => /WebHID is not available/.test(m.text)));
+      await page.context().close();
+    });
+  });
+
+  describe(`gamepad and mouse, ${backend}`, () => {
+    let browser;
+    before(async () => { browser = await launch(backend); });
+    after(async () => { await browser?.close(); });
+
+    test('a standard gamepad stick moves forward; unplugging it stops its force', async () => {
+      const init = `(() => {
+        window.__pads = [];
+        navigator.getGamepads = () => window.__pads;
+      })();`;
+      const page = await open(browser, backend, { init });
+      await preset(page, 'acceleration-control');
+      const s0 = await state(page);
+      await page.evaluate(() => {
+        const button = (v) => ({ value: v, pressed: v > 0.5, touched: v > 0 });
+        window.__pads = [{ id: 'Xbox pad', connected: true, mapping: 'standard', axes: [0, -1, 0, 0], buttons: Array.from({ length: 17 }, () => button(0)) }];
+      });
+      await page.waitForTimeout(500);
+      await page.evaluate(() => { window.__pads = []; });
+      await frames(page, 2);
+      const s1 = await state(page);
+      assert.ok(dot(sub(s1.position, s0.position), forward(s0)) > 0);
+      await page.waitForTimeout(400);
+      const s2 = await state(page);
+      assert.ok(Math.abs(norm(s2.velocity) - norm(s1.velocity)) <= 1e-9 * norm(s1.velocity), 'no force after unplugging');
+      await page.context().close();
+    });
+
+    test('a 3D mouse that shows up as a gamepad works through the gamepad source', async () => {
+      const page = await open(browser, backend, { init: '(() => { window.__pads = []; navigator.getGamepads = () => window.__pads; })();' });
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await page.evaluate(() => {
+        window.__pads = [{ id: '3Dconnexion SpaceMouse Compact (Vendor: 256f Product: c635)', connected: true, mapping: '', axes: [0, -1, 0, 0, 0, 0], buttons: [] }];
+      });
+      await page.waitForTimeout(700);
+      const moved = sub((await state(page)).position, s0.position);
+      assert.ok(dot(moved, forward(s0)) > 0.05 && dot(moved, forward(s0)) / norm(moved) > 0.999, 'pushed forward like the HID path');
+      await page.context().close();
+    });
+
+    test('left-drag looks around', async () => {
+      const page = await open(browser, backend);
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await page.mouse.move(700, 400);
+      await page.mouse.down();
+      for (let i = 1; i <= 20; i++) { await page.mouse.move(700 + i * 8, 400); await page.waitForTimeout(16); }
+      await page.mouse.up();
+      await page.waitForTimeout(600);
+      const s1 = await state(page);
+      const [f0, f1] = [forward(s0), forward(s1)];
+      assert.ok(f0[2] * f1[0] - f0[0] * f1[2] < -0.005, 'dragging right turned the view right');
+      await page.context().close();
+    });
+  });
+}
+
+function rotateUp(s) {
+  const [w, x, y, z] = s.orientation;
+  // q * (0, 1, 0)
+  return [2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)];
+}
