@@ -192,18 +192,17 @@ fn rotate_free(state: &CameraState, params: &Params, inertia: DVec3, viscous: DV
     let w = state.angular_velocity;
     match params.integrator {
         Integrator::Stable => {
+            // Strang split: mount half-step, free body over the whole step, mount half-step. The two
+            // exact mount halves compose to the exact mount step when the body does not turn.
+            let half = dt / 2.0;
             let mut q = state.orientation;
-            let mut omega = w;
-            free_rotation(&mut q, &mut omega, inertia, dynamic, dt / 2.0);
-            let g = solve_gimbals(params, &kind, inertia, viscous, torque, omega, state.angular_deflection, DVec3::ZERO, dt);
-            // Dynamic axes turn in the free-body halves; static ones by their spring's exact motion.
-            let static_turn = DVec3::select(glam::BVec3::from(dynamic), DVec3::ZERO, g.turn);
-            if static_turn != DVec3::ZERO {
-                q = (q * rotation_vector(static_turn)).normalize();
-            }
-            let mut omega = g.omega;
-            free_rotation(&mut q, &mut omega, inertia, dynamic, dt / 2.0);
-            (q, omega, g.deflection, g.mask)
+            let g1 = solve_gimbals(params, &kind, inertia, viscous, torque, w, state.angular_deflection, DVec3::ZERO, half);
+            turn_static(&mut q, g1.turn, dynamic);
+            let mut omega = g1.omega;
+            free_rotation(&mut q, &mut omega, inertia, dynamic, dt);
+            let g2 = solve_gimbals(params, &kind, inertia, viscous, torque, omega, g1.deflection, DVec3::ZERO, half);
+            turn_static(&mut q, g2.turn, dynamic);
+            (q, g2.omega, g2.deflection, g1.mask | g2.mask)
         }
         Integrator::Paper => {
             let gyro = DVec3::new(
@@ -287,26 +286,18 @@ fn rotation_vector(v: DVec3) -> DQuat {
 /// torque and the dynamic axes just turn at their rates.
 fn free_rotation(q: &mut DQuat, omega: &mut DVec3, inertia: DVec3, dynamic: [bool; 3], h: f64) {
     if dynamic == [true; 3] {
-        let mut l = inertia * *omega;
-        for (i, tau) in [(0, h / 2.0), (1, h / 2.0), (2, h), (1, h / 2.0), (0, h / 2.0)] {
-            // Rotation about principal axis i by 2·atan(τ L_i / 2 I_i) (the Cayley form of τ L_i / I_i):
-            // still the exact flow of a function of L_i alone, so the composition stays a Poisson map
-            // that keeps |L| and world L exactly, at no trigonometric cost.
-            let u = 0.5 * tau * l[i] / inertia[i];
-            let n2 = 1.0 + u * u;
-            let n = n2.sqrt().recip();
-            let mut r = [0.0; 3];
-            r[i] = n * u;
-            *q *= DQuat::from_xyzw(r[0], r[1], r[2], n);
-            let (c, s) = ((1.0 - u * u) / n2, 2.0 * u / n2);
-            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            // L in the body frame turns by the opposite angle.
-            let (lj, lk) = (l[j], l[k]);
-            l[j] = c * lj + s * lk;
-            l[k] = -s * lj + c * lk;
+        if *omega == DVec3::ZERO {
+            return;
         }
+        let mut l = (inertia * *omega).to_array();
+        let inv = inertia.recip().to_array();
+        dlm_substep::<0>(q, &mut l, &inv, h / 2.0);
+        dlm_substep::<1>(q, &mut l, &inv, h / 2.0);
+        dlm_substep::<2>(q, &mut l, &inv, h);
+        dlm_substep::<1>(q, &mut l, &inv, h / 2.0);
+        dlm_substep::<0>(q, &mut l, &inv, h / 2.0);
         *q = q.normalize();
-        *omega = l / inertia;
+        *omega = DVec3::from_array(l) * DVec3::from_array(inv);
     } else {
         let mut turn = *omega * h;
         for i in 0..3 {
@@ -324,6 +315,38 @@ fn free_rotation(q: &mut DQuat, omega: &mut DVec3, inertia: DVec3, dynamic: [boo
 fn mid_orientation(a: DQuat, b: DQuat) -> DQuat {
     let b = if a.dot(b) < 0.0 { -b } else { b };
     (a + b).normalize()
+}
+
+/// One DLM substep: the free flow of `L_I² / 2 I_I` over `tau`, a rotation about principal axis `I`.
+/// The angle is 2·atan(τ L_I / 2 I_I), the Cayley form of τ L_I / I_I: still the exact flow of a
+/// function of L_I alone, so the composition stays a Poisson map that keeps |L| and world L exactly,
+/// with no trigonometry. The quaternion product is written out for an axis-aligned factor.
+#[inline(always)]
+fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], inv_inertia: &[f64; 3], tau: f64) {
+    let u = 0.5 * tau * l[I] * inv_inertia[I];
+    let n2 = 1.0 + u * u;
+    let c = n2.sqrt().recip(); // cos and sin of the half angle
+    let s = c * u;
+    let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+    *q = match I {
+        0 => DQuat::from_xyzw(x * c + w * s, y * c + z * s, z * c - y * s, w * c - x * s),
+        1 => DQuat::from_xyzw(x * c - z * s, y * c + w * s, z * c + x * s, w * c - y * s),
+        _ => DQuat::from_xyzw(x * c + y * s, y * c - x * s, z * c + w * s, w * c - z * s),
+    };
+    // L in the body frame turns the opposite way by the full angle.
+    let (cr, sr) = ((1.0 - u * u) / n2, 2.0 * u / n2);
+    let (j, k) = ((I + 1) % 3, (I + 2) % 3);
+    let (lj, lk) = (l[j], l[k]);
+    l[j] = cr * lj + sr * lk;
+    l[k] = -sr * lj + cr * lk;
+}
+
+/// Turns the body by the static axes' exact spring motion (dynamic axes turn in the free body).
+fn turn_static(q: &mut DQuat, turn: DVec3, dynamic: [bool; 3]) {
+    let t = DVec3::select(glam::BVec3::from(dynamic), DVec3::ZERO, turn);
+    if t != DVec3::ZERO {
+        *q = (*q * rotation_vector(t)).normalize();
+    }
 }
 
 /// The mount's rail axes as columns (world directions of rail x, y, z).
