@@ -61,9 +61,15 @@ fn dist() -> Result<PathBuf> {
     }
     step("building the viewer (release wasm; a clean build takes a few minutes)");
     let t = Instant::now();
-    run(Command::new(env!("CARGO"))
-        .current_dir(&root)
-        .args(["build", "-p", "physcam-viewer", "--target", "wasm32-unknown-unknown", "--profile", "wasm-release"]))?;
+    run(Command::new(env!("CARGO")).current_dir(&root).args([
+        "build",
+        "-p",
+        "physcam-viewer",
+        "--target",
+        "wasm32-unknown-unknown",
+        "--profile",
+        "wasm-release",
+    ]))?;
     step(&format!("wasm built in {:.0} s", t.elapsed().as_secs_f64()));
     let wasm = root.join("target/wasm32-unknown-unknown/wasm-release/physcam_viewer.wasm");
     let dist = root.join("dist");
@@ -192,10 +198,7 @@ fn browser_prerequisites() -> Result {
 
 fn browser_tests(dist: &Path, script: &str, extra: &[&str]) -> Result {
     let root = root();
-    let port = start_server(
-        vec![("/fixtures/".into(), root.join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())],
-        0,
-    )?;
+    let port = start_server(vec![("/fixtures/".into(), root.join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())], 0)?;
     let url = format!("http://127.0.0.1:{port}/");
     step(&format!("browser tests against {url}"));
     run(Command::new("node").current_dir(root.join("web")).args(extra).arg(script).env("PHYSCAM_URL", &url))

@@ -41,9 +41,7 @@ fn seconds(flag: &str, value: Option<&String>) -> Result<f64, String> {
 fn run(args: &[String]) -> Result<(), String> {
     let mut out = io::BufWriter::new(io::stdout().lock());
     let written = match args.first().map(String::as_str) {
-        Some("presets") if args.len() == 1 => {
-            PRESETS.iter().try_for_each(|p| writeln!(out, "{:<22} {}", p.name, p.comment))
-        }
+        Some("presets") if args.len() == 1 => PRESETS.iter().try_for_each(|p| writeln!(out, "{:<22} {}", p.name, p.comment)),
         Some("preset") => {
             let name = args.get(1).ok_or("preset needs a NAME; `camsim presets` lists them")?;
             if args.len() > 2 {

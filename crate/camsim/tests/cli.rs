@@ -80,7 +80,17 @@ fn static_mask_reports_static_axes() {
 fn presets_are_listed_and_printed() {
     let out = camsim(&["presets"]);
     let text = String::from_utf8(out.stdout).unwrap();
-    for name in ["acceleration-control", "velocity-control", "position-control", "flying-vehicle", "walkthrough", "tripod", "dolly", "rail", "hand-held"] {
+    for name in [
+        "acceleration-control",
+        "velocity-control",
+        "position-control",
+        "flying-vehicle",
+        "walkthrough",
+        "tripod",
+        "dolly",
+        "rail",
+        "hand-held",
+    ] {
         assert!(text.contains(name), "{name}");
         let doc = camsim(&["preset", name]);
         assert!(doc.status.success());

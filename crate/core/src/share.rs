@@ -114,7 +114,9 @@ impl Shared {
         match obj.get("v").and_then(Value::as_u64) {
             Some(FRAGMENT_VERSION) => {}
             Some(n) if n > FRAGMENT_VERSION => {
-                return Err(ShareError(format!("this link is version {n}, made by a newer physcam; this one reads version {FRAGMENT_VERSION}")));
+                return Err(ShareError(format!(
+                    "this link is version {n}, made by a newer physcam; this one reads version {FRAGMENT_VERSION}"
+                )));
             }
             _ => return Err(ShareError(format!("the link has no valid version (`v`: {FRAGMENT_VERSION})"))),
         }

@@ -14,7 +14,11 @@ fn share_fragments_round_trip_and_stay_short() {
     assert!(f.len() < 60, "{f}");
     assert_eq!(Shared::from_fragment(&format!("#{f}")).unwrap().unwrap(), default);
     for p in physcam_dynamics::PRESETS {
-        let s = Shared { params: (p.build)(), gains: Gains { key_force: 7.5, ..Gains::default() }, scene: Some("https://example.org/a b.glb".into()) };
+        let s = Shared {
+            params: (p.build)(),
+            gains: Gains { key_force: 7.5, ..Gains::default() },
+            scene: Some("https://example.org/a b.glb".into()),
+        };
         let back = Shared::from_fragment(&s.to_fragment()).unwrap().unwrap();
         assert_eq!(back, s, "{}", p.name);
         assert!(s.to_fragment().len() < 900, "{}: {}", p.name, s.to_fragment().len());
@@ -63,7 +67,11 @@ fn the_rig_scales_to_the_scene() {
 fn a_recorded_stream_replays_to_the_same_path() {
     let mut rig = Rig::new(presets::hand_held());
     rig.start_recording();
-    let frames = [(Drive::new(DVec3::new(3.0, 0.0, -1.0), DVec3::new(0.0, 0.02, 0.0)), 40), (Drive::IDLE, 30), (Drive { brake: true, ..Drive::new(DVec3::X, DVec3::ZERO) }, 20)];
+    let frames = [
+        (Drive::new(DVec3::new(3.0, 0.0, -1.0), DVec3::new(0.0, 0.02, 0.0)), 40),
+        (Drive::IDLE, 30),
+        (Drive { brake: true, ..Drive::new(DVec3::X, DVec3::ZERO) }, 20),
+    ];
     for (drive, n) in frames {
         for _ in 0..n {
             rig.advance(&drive, 1.0 / 61.0, &EmptyScene);

@@ -189,7 +189,10 @@ impl Params {
             Some((path, v)) => match v.as_u64() {
                 Some(VERSION) => {}
                 Some(n) if n > VERSION => {
-                    return Err(err(&path, format!("this document is version {n}, from a newer physcam; this one reads version {VERSION}")));
+                    return Err(err(
+                        &path,
+                        format!("this document is version {n}, from a newer physcam; this one reads version {VERSION}"),
+                    ));
                 }
                 _ => return Err(err(&path, format!("must be {VERSION}, got {v}"))),
             },

@@ -59,13 +59,8 @@ pub struct AxisFriction {
 
 impl AxisFriction {
     /// No friction and no springs on any axis: pure acceleration control.
-    pub const FREE: Self = Self {
-        viscous: DVec3::ZERO,
-        static_threshold: DVec3::ZERO,
-        static_speed: DVec3::ZERO,
-        spring: DVec3::ZERO,
-        damping: DVec3::ZERO,
-    };
+    pub const FREE: Self =
+        Self { viscous: DVec3::ZERO, static_threshold: DVec3::ZERO, static_speed: DVec3::ZERO, spring: DVec3::ZERO, damping: DVec3::ZERO };
 
     /// Only viscous friction, the same on all three axes.
     #[must_use]

@@ -64,7 +64,8 @@ pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, sce
     }
     let weight = if params.field.enabled { params.field.weight(scene.distance(state.position)) } else { 0.0 };
     let inertia = params.principal_inertia();
-    let viscous_linear = effective_viscous(&params.linear, params.field.linear * weight, DVec3::splat(params.mass), drive.brake, params.brake);
+    let viscous_linear =
+        effective_viscous(&params.linear, params.field.linear * weight, DVec3::splat(params.mass), drive.brake, params.brake);
     let viscous_angular = effective_viscous(&params.angular, params.field.angular * weight, inertia, drive.brake, params.brake);
     let torque = drive.wrench.torque;
     let mut next = *state;
@@ -150,39 +151,40 @@ fn solve_gimbals(
     gyro: DVec3,
     dt: f64,
 ) -> Gimbals {
-    let mut out = Gimbals { omega, deflection, turn: DVec3::ZERO, mask: 0 };
+    // Plain arrays: glam's runtime indexing is a match per access, and this is the hot loop.
+    let (inertia, viscous, torque, gyro) = (inertia.to_array(), viscous.to_array(), torque.to_array(), gyro.to_array());
+    let (damping, spring) = (params.angular.damping.to_array(), params.angular.spring.to_array());
+    let (mut w, mut d, mut turn, mut mask) = (omega.to_array(), deflection.to_array(), [0.0; 3], 0u8);
+    let paper = params.integrator == Integrator::Paper;
     for i in 0..3 {
         let (b, c, x0) = match kind[i] {
             AxisKind::Locked => {
-                out.omega[i] = 0.0;
-                out.deflection[i] = 0.0;
-                out.mask |= angular_bit(i);
+                w[i] = 0.0;
+                d[i] = 0.0;
+                mask |= angular_bit(i);
                 continue;
             }
             AxisKind::Dynamic => (viscous[i], 0.0, 0.0),
-            AxisKind::Static => (params.angular.damping[i], params.angular.spring[i], deflection[i]),
+            AxisKind::Static => (damping[i], spring[i], d[i]),
         };
-        let x = match params.integrator {
-            Integrator::Stable => {
-                let (x, w) = axis::solve(inertia[i], b, c, torque[i], x0, omega[i], dt);
-                out.omega[i] = w;
-                x
-            }
-            Integrator::Paper => {
-                let x = paper_b3(inertia[i], b, c, gyro[i], torque[i], x0, omega[i], dt);
-                out.omega[i] = (x - x0) / dt;
-                x
-            }
-        };
-        out.turn[i] = x - x0;
-        if kind[i] == AxisKind::Static {
-            out.deflection[i] = x;
-            out.mask |= angular_bit(i);
+        let x = if paper {
+            let x = paper_b3(inertia[i], b, c, gyro[i], torque[i], x0, w[i], dt);
+            w[i] = (x - x0) / dt;
+            x
         } else {
-            out.deflection[i] = 0.0;
+            let (x, v) = axis::solve(inertia[i], b, c, torque[i], x0, w[i], dt);
+            w[i] = v;
+            x
+        };
+        turn[i] = x - x0;
+        if kind[i] == AxisKind::Static {
+            d[i] = x;
+            mask |= angular_bit(i);
+        } else {
+            d[i] = 0.0;
         }
     }
-    out
+    Gimbals { omega: DVec3::from_array(w), deflection: DVec3::from_array(d), turn: DVec3::from_array(turn), mask }
 }
 
 /// Rotation of the body on three body-fixed gimbals (see the module docs).
@@ -192,24 +194,20 @@ fn rotate_free(state: &CameraState, params: &Params, inertia: DVec3, viscous: DV
     let w = state.angular_velocity;
     match params.integrator {
         Integrator::Stable => {
-            // Strang split: mount half-step, free body over the whole step, mount half-step. The two
-            // exact mount halves compose to the exact mount step when the body does not turn.
-            let half = dt / 2.0;
+            // Strang split: free body for half a step, the mount's exact per-axis step, free body for
+            // the other half.
             let mut q = state.orientation;
-            let g1 = solve_gimbals(params, &kind, inertia, viscous, torque, w, state.angular_deflection, DVec3::ZERO, half);
-            turn_static(&mut q, g1.turn, dynamic);
-            let mut omega = g1.omega;
-            free_rotation(&mut q, &mut omega, inertia, dynamic, dt);
-            let g2 = solve_gimbals(params, &kind, inertia, viscous, torque, omega, g1.deflection, DVec3::ZERO, half);
-            turn_static(&mut q, g2.turn, dynamic);
-            (q, g2.omega, g2.deflection, g1.mask | g2.mask)
+            let mut omega = w;
+            free_rotation(&mut q, &mut omega, inertia, dynamic, dt / 2.0);
+            let g = solve_gimbals(params, &kind, inertia, viscous, torque, omega, state.angular_deflection, DVec3::ZERO, dt);
+            turn_static(&mut q, g.turn, dynamic);
+            let mut omega = g.omega;
+            free_rotation(&mut q, &mut omega, inertia, dynamic, dt / 2.0);
+            (q, omega, g.deflection, g.mask)
         }
         Integrator::Paper => {
-            let gyro = DVec3::new(
-                (inertia.z - inertia.y) * w.y * w.z,
-                (inertia.x - inertia.z) * w.x * w.z,
-                (inertia.y - inertia.x) * w.x * w.y,
-            );
+            let gyro =
+                DVec3::new((inertia.z - inertia.y) * w.y * w.z, (inertia.x - inertia.z) * w.x * w.z, (inertia.y - inertia.x) * w.x * w.y);
             let g = solve_gimbals(params, &kind, inertia, viscous, torque, w, state.angular_deflection, gyro, dt);
             ((state.orientation * rotation_vector(g.turn)).normalize(), g.omega, g.deflection, g.mask)
         }

@@ -1,6 +1,6 @@
 //! The parameter document: round trips, defaults, and every kind of bad input named precisely.
 #![cfg(feature = "serde")]
-#![allow(missing_docs, clippy::unwrap_used)]
+#![allow(missing_docs, clippy::unwrap_used, clippy::field_reassign_with_default)]
 
 use glam::DVec3;
 use physcam_dynamics::{Integrator, PRESETS, Params};

@@ -59,7 +59,7 @@ impl Pointer {
 
     /// The wrench for a frame of `dt` seconds, then clears the frame's drags.
     pub fn take_wrench(&mut self, gains: &Gains, dt: f64) -> Wrench {
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Wrench::ZERO;
         }
         let look = self.look / dt;

@@ -384,7 +384,18 @@ impl SpaceMouse {
     /// A device with all axes centred.
     #[must_use]
     pub fn new(vendor: u16, product: u16, format: AxisFormat) -> Self {
-        Self { vendor, product, format, raw: [0; 6], buttons: 0, layout: Layout::Unknown, reports: 0, ignored: 0, last_error: None, times: None }
+        Self {
+            vendor,
+            product,
+            format,
+            raw: [0; 6],
+            buttons: 0,
+            layout: Layout::Unknown,
+            reports: 0,
+            ignored: 0,
+            last_error: None,
+            times: None,
+        }
     }
 
     /// The settings key, `vvvv:pppp` in hex.

@@ -149,7 +149,10 @@ fn buttons_map_to_actions() {
     assert_eq!(ev, vec![ButtonEvent { action: ButtonAction::Brake, pressed: true }]);
     assert!(m.brake(&cal));
     let ev = m.on_report(3, &[0b10], 0.1, &cal);
-    assert_eq!(ev, vec![ButtonEvent { action: ButtonAction::Brake, pressed: false }, ButtonEvent { action: ButtonAction::NextPreset, pressed: true }]);
+    assert_eq!(
+        ev,
+        vec![ButtonEvent { action: ButtonAction::Brake, pressed: false }, ButtonEvent { action: ButtonAction::NextPreset, pressed: true }]
+    );
     assert!(!m.brake(&cal));
     m.release();
     assert_eq!(m.wrench(&cal), physcam_input::Wrench::ZERO);

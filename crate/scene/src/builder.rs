@@ -191,7 +191,7 @@ impl GlbBuilder {
     }
 
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
@@ -252,7 +252,8 @@ impl GlbBuilder {
     /// Adds a node; returns its index. Children must already exist.
     pub fn node(&mut self, name: &str, mesh: Option<usize>, place: Place, children: &[usize]) -> usize {
         let r = place.rotation;
-        let mut n = json!({ "name": name, "translation": place.at.to_array(), "rotation": [r.x, r.y, r.z, r.w], "scale": place.scale.to_array() });
+        let mut n =
+            json!({ "name": name, "translation": place.at.to_array(), "rotation": [r.x, r.y, r.z, r.w], "scale": place.scale.to_array() });
         if let Some(m) = mesh {
             n["mesh"] = json!(m);
         }
@@ -291,11 +292,11 @@ impl GlbBuilder {
     #[must_use]
     pub fn finish(self, roots: &[usize]) -> Vec<u8> {
         let mut json = self.json(roots).to_string().into_bytes();
-        while json.len() % 4 != 0 {
+        while !json.len().is_multiple_of(4) {
             json.push(b' ');
         }
         let mut bin = self.bin;
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         let total = 12 + 8 + json.len() + 8 + bin.len();
@@ -317,7 +318,7 @@ impl GlbBuilder {
 #[must_use]
 pub fn checker_png(cells: u32, cell: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
     let size = cells * cell;
-    let img = image::RgbImage::from_fn(size, size, |x, y| image::Rgb(if (x / cell + y / cell) % 2 == 0 { a } else { b }));
+    let img = image::RgbImage::from_fn(size, size, |x, y| image::Rgb(if (x / cell + y / cell).is_multiple_of(2) { a } else { b }));
     let mut out = std::io::Cursor::new(Vec::new());
     // Writing a PNG to memory cannot fail for a valid image; an empty result would only drop the texture.
     let _ = img.write_to(&mut out, image::ImageFormat::Png);

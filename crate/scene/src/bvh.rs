@@ -101,7 +101,13 @@ impl Bvh {
             return;
         }
         let extent = bounds.max - bounds.min;
-        let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
         let mid = start + count / 2;
         let centroid = |t: &[Vec3; 3]| (t[0][axis] + t[1][axis] + t[2][axis]) / 3.0;
         tris[start..end].select_nth_unstable_by(count / 2, |a, b| centroid(a).total_cmp(&centroid(b)));

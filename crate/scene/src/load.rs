@@ -29,9 +29,14 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
         let declared = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
         match declared {
             None => return Err(fail("malformed binary glTF (.glb): the 12-byte header is cut short")),
-            Some(n) if n < 12 + 8 => return Err(fail(format!("malformed binary glTF (.glb): declared length {n} is shorter than its headers"))),
+            Some(n) if n < 12 + 8 => {
+                return Err(fail(format!("malformed binary glTF (.glb): declared length {n} is shorter than its headers")));
+            }
             Some(n) if n > bytes.len() => {
-                return Err(fail(format!("malformed binary glTF (.glb): declared length {n} but only {} bytes arrived (truncated?)", bytes.len())));
+                return Err(fail(format!(
+                    "malformed binary glTF (.glb): declared length {n} but only {} bytes arrived (truncated?)",
+                    bytes.len()
+                )));
             }
             Some(_) => {}
         }
@@ -85,9 +90,10 @@ fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result
     if uri.starts_with("data:") {
         return data_uri(uri);
     }
-    external.get(uri).cloned().ok_or_else(|| {
-        fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched"))
-    })
+    external
+        .get(uri)
+        .cloned()
+        .ok_or_else(|| fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched")))
 }
 
 /// Loads a glTF with external files supplied by the caller, keyed by the URI as written in the file.
@@ -117,7 +123,6 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
         }
     }
     let mut scene = Scene::default();
-    scene.textures = Vec::new();
     let mut image_slot: HashMap<usize, usize> = HashMap::new();
     for image in doc.images() {
         let encoded = match image.source() {
@@ -140,7 +145,11 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
     for m in doc.materials() {
         let pbr = m.pbr_metallic_roughness();
         let texture = pbr.base_color_texture().and_then(|t| image_slot.get(&t.texture().source().index()).copied());
-        scene.materials.push(Material { base_color: pbr.base_color_factor(), base_color_texture: texture, name: m.name().map(str::to_owned) });
+        scene.materials.push(Material {
+            base_color: pbr.base_color_factor(),
+            base_color_texture: texture,
+            name: m.name().map(str::to_owned),
+        });
     }
     let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
         Some(s) => s.nodes().collect(),
@@ -156,10 +165,16 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
         if let Some(mesh) = node.mesh() {
             for primitive in mesh.primitives() {
                 if primitive.mode() != gltf::mesh::Mode::Triangles {
-                    scene.warnings.push(format!("mesh {} primitive {}: mode {:?} skipped (only triangles are drawn)", mesh.index(), primitive.index(), primitive.mode()));
+                    scene.warnings.push(format!(
+                        "mesh {} primitive {}: mode {:?} skipped (only triangles are drawn)",
+                        mesh.index(),
+                        primitive.index(),
+                        primitive.mode()
+                    ));
                     continue;
                 }
-                let m = read_primitive(&primitive, &buffers, world).map_err(|e| fail(format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())))?;
+                let m = read_primitive(&primitive, &buffers, world)
+                    .map_err(|e| fail(format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())))?;
                 triangles += m.indices.len() / 3;
                 if triangles > MAX_TRIANGLES {
                     return Err(fail(format!("the scene has more than {MAX_TRIANGLES} triangles")));
@@ -202,7 +217,7 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
     if let Some(bad) = indices.iter().find(|&&i| i as usize >= n) {
         return Err(format!("index {bad} is out of range for {n} vertices"));
     }
-    if indices.len() % 3 != 0 {
+    if !indices.len().is_multiple_of(3) {
         return Err(format!("{} indices is not a whole number of triangles", indices.len()));
     }
     let normal_matrix = Mat3::from_mat4(world).inverse().transpose();

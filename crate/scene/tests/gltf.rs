@@ -131,7 +131,8 @@ fn malformed_files_are_refused_with_a_reason() {
     let idx_view = doc["accessors"][3]["bufferView"].as_u64().unwrap() as usize;
     let off = doc["bufferViews"][idx_view]["byteOffset"].as_u64().unwrap() as usize;
     bin[off..off + 4].copy_from_slice(&999u32.to_le_bytes());
-    doc["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&bin)));
+    doc["buffers"][0]["uri"] =
+        serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&bin)));
     let e = error(doc.to_string().as_bytes());
     assert!(e.contains("index 999 is out of range for 24 vertices"), "{e}");
 
@@ -139,7 +140,8 @@ fn malformed_files_are_refused_with_a_reason() {
     let (b, n) = one_box(Vec3::ZERO);
     let mut doc = b.json(&[n]);
     doc["bufferViews"][0]["byteLength"] = serde_json::json!(1_000_000);
-    doc["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
+    doc["buffers"][0]["uri"] =
+        serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
     let e = error(doc.to_string().as_bytes());
     assert!(e.contains("past the end of buffer 0") || e.contains("malformed"), "{e}");
 

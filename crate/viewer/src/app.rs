@@ -322,7 +322,11 @@ impl ViewerApp {
                 Command::SceneError(e) => self.post(Level::Error, format!("scene not loaded: {e} (the previous scene stays)")),
                 Command::ImportParams(text) => self.import_params(&text),
                 Command::HidConnected { id, vendor, product, name, bits, full_scale } => {
-                    let format = if bits == 0 { AxisFormat::default() } else { AxisFormat::from_descriptor(u32::from(bits), -full_scale, full_scale) };
+                    let format = if bits == 0 {
+                        AxisFormat::default()
+                    } else {
+                        AxisFormat::from_descriptor(u32::from(bits), -full_scale, full_scale)
+                    };
                     let name = if name.is_empty() { product_name(vendor, product) } else { name };
                     self.devices.retain(|d| d.id != id);
                     let mouse = SpaceMouse::new(vendor, product, format);
@@ -492,7 +496,8 @@ impl ViewerApp {
         b.snapshot.fragment = fragment;
         b.snapshot.stats = stats.to_string();
         b.snapshot.messages =
-            serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect()).to_string();
+            serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect())
+                .to_string();
         b.snapshot.frames = self.frames;
         if self.gpu_ready && self.scene.is_some() {
             b.snapshot.backend = Some(self.backend.clone());
@@ -505,7 +510,7 @@ impl ViewerApp {
         if self.frame_ms_samples.len() > 300 {
             self.frame_ms_samples.pop_front();
         }
-        if self.frames % 10 == 0 {
+        if self.frames.is_multiple_of(10) {
             let mut v: Vec<f64> = self.frame_ms_samples.iter().copied().collect();
             v.sort_by(f64::total_cmp);
             self.frame_ms = v.get(v.len() / 2).copied().unwrap_or(0.0);
@@ -595,11 +600,7 @@ impl eframe::App for ViewerApp {
                 aspect: rect.width() / rect.height().max(1.0),
                 scene_size: size,
                 floor: floor - size * 1e-4,
-                field: [
-                    (field.near * scale) as f32,
-                    (field.far * scale) as f32,
-                    if field.enabled && self.field_tint { 1.0 } else { 0.0 },
-                ],
+                field: [(field.near * scale) as f32, (field.far * scale) as f32, if field.enabled && self.field_tint { 1.0 } else { 0.0 }],
             };
             if self.gpu_ready {
                 ui.painter().add(render::paint_callback(rect, view));

@@ -31,11 +31,8 @@ fn vec3_row(ui: &mut Ui, label: &str, v: &mut DVec3, max: f64, unit: &str, help:
 }
 
 fn friction(ui: &mut Ui, id: &str, f: &mut AxisFriction, rotational: bool) -> bool {
-    let (visc, thr, speed, spring, damping) = if rotational {
-        ("N·m·s/rad", "N·m", "rad/s", "N·m/rad", "N·m·s/rad")
-    } else {
-        ("N·s/m", "N", "m/s", "N/m", "N·s/m")
-    };
+    let (visc, thr, speed, spring, damping) =
+        if rotational { ("N·m·s/rad", "N·m", "rad/s", "N·m/rad", "N·m·s/rad") } else { ("N·s/m", "N", "m/s", "N/m", "N·s/m") };
     let mut changed = false;
     egui::Grid::new(id).num_columns(2).show(ui, |ui| {
         changed |= vec3_row(ui, "viscous friction k_vd", &mut f.viscous, MAX_COEFFICIENT, visc,
@@ -80,8 +77,8 @@ pub fn panel(app: &mut ViewerApp, ui: &mut Ui) {
                 .changed();
             ui.label("box size (eq. A3)");
             ui.horizontal(|ui| {
-                for i in 0..3 {
-                    changed |= ui.add(egui::DragValue::new(&mut p.size[i]).range(1e-3..=1e3).speed(0.01).suffix(" m").prefix(format!("{} ", AXES[i]))).changed();
+                for (i, axis) in AXES.iter().enumerate() {
+                    changed |= ui.add(egui::DragValue::new(&mut p.size[i]).range(1e-3..=1e3).speed(0.01).suffix(" m").prefix(format!("{axis} "))).changed();
                 }
             });
             let mut explicit = p.inertia.is_some();
@@ -169,7 +166,10 @@ fn presets(app: &mut ViewerApp, ui: &mut Ui) {
                 }
             });
         }
-        changed |= ui.add(egui::Slider::new(&mut app.blend.s, 0.0..=1.0).text("blend")).on_hover_text("§4: \"a continuously variable set of behaviors\": positive values blend geometrically.").changed();
+        changed |= ui
+            .add(egui::Slider::new(&mut app.blend.s, 0.0..=1.0).text("blend"))
+            .on_hover_text("§4: \"a continuously variable set of behaviors\": positive values blend geometrically.")
+            .changed();
         if changed {
             app.blend.active = true;
         }
@@ -267,7 +267,8 @@ fn calibration_ui(ui: &mut Ui, cal: &mut Calibration) {
         .on_hover_text("§6: force-calibrated devices make a parameter set feel the same on any hardware.");
     ui.add(egui::Slider::new(&mut cal.full_scale_torque, 1e-4..=10.0).logarithmic(true).text("full-scale torque").suffix(" N·m"));
     ui.add(egui::Slider::new(&mut cal.curve, 1.0..=3.0).text("response curve (1 linear … 3 cubic)"));
-    ui.checkbox(&mut cal.dominant, "dominant axis only").on_hover_text("Only the largest of the six axes passes: moving along one axis at a time (§3.3).");
+    ui.checkbox(&mut cal.dominant, "dominant axis only")
+        .on_hover_text("Only the largest of the six axes passes: moving along one axis at a time (§3.3).");
     ui.horizontal(|ui| {
         ui.checkbox(&mut cal.translation, "translation");
         ui.checkbox(&mut cal.rotation, "rotation");
@@ -365,7 +366,8 @@ fn sharing(app: &mut ViewerApp, ui: &mut Ui) {
 
 fn plots(app: &mut ViewerApp, ui: &mut Ui) {
     egui::CollapsingHeader::new("Plots (last 10 s)").default_open(false).show(ui, |ui| {
-        let series = |f: &dyn Fn(&physcam_core::Sample) -> f64| -> PlotPoints<'static> { app.history.iter().map(|s| [s.t, f(s)]).collect() };
+        let series =
+            |f: &dyn Fn(&physcam_core::Sample) -> f64| -> PlotPoints<'static> { app.history.iter().map(|s| [s.t, f(s)]).collect() };
         let colors = [Color32::from_rgb(230, 80, 80), Color32::from_rgb(80, 190, 80), Color32::from_rgb(80, 120, 240)];
         let plot = |ui: &mut Ui, id: &str, lines: Vec<(String, PlotPoints<'static>, Color32)>| {
             ui.label(id);
@@ -385,7 +387,11 @@ fn plots(app: &mut ViewerApp, ui: &mut Ui) {
         let mut state_lines = Vec::new();
         for bit in 0..6 {
             let name = if bit < 3 { format!("rail {}", AXES[bit]) } else { format!("gimbal {}", AXES[bit - 3]) };
-            let pts: PlotPoints<'static> = app.history.iter().map(|s| [s.t, f64::from(bit as u8) * 1.5 + if s.static_mask & (1 << bit) != 0 { 1.0 } else { 0.0 }]).collect();
+            let pts: PlotPoints<'static> = app
+                .history
+                .iter()
+                .map(|s| [s.t, f64::from(bit as u8) * 1.5 + if s.static_mask & (1 << bit) != 0 { 1.0 } else { 0.0 }])
+                .collect();
             state_lines.push((name, pts, colors[bit % 3]));
         }
         plot(ui, "static (high) / dynamic (low) per axis", state_lines);
@@ -409,10 +415,22 @@ pub fn hud(app: &ViewerApp, ui: &mut Ui, rect: egui::Rect) {
     ui.painter().text(pos, egui::Align2::RIGHT_TOP, text, egui::FontId::monospace(12.0), Color32::from_rgba_unmultiplied(20, 20, 20, 230));
     if app.field_weight > 0.0 {
         let pos = egui::pos2(rect.right() - 8.0, rect.top() + 80.0);
-        ui.painter().text(pos, egui::Align2::RIGHT_TOP, format!("field {:.0} %", app.field_weight * 100.0), egui::FontId::monospace(12.0), Color32::from_rgb(40, 90, 200));
+        ui.painter().text(
+            pos,
+            egui::Align2::RIGHT_TOP,
+            format!("field {:.0} %", app.field_weight * 100.0),
+            egui::FontId::monospace(12.0),
+            Color32::from_rgb(40, 90, 200),
+        );
     }
     if !app.panel_visible {
-        ui.painter().text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "Shift+Tab: panel", egui::FontId::proportional(12.0), Color32::from_gray(40));
+        ui.painter().text(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            "Shift+Tab: panel",
+            egui::FontId::proportional(12.0),
+            Color32::from_gray(40),
+        );
     }
 }
 

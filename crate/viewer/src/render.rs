@@ -164,8 +164,18 @@ pub fn init(rs: &RenderState) -> Option<()> {
     let sky = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("sky"),
         layout: Some(&sky_layout),
-        vertex: wgpu::VertexState { module: &sky_module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
-        fragment: Some(wgpu::FragmentState { module: &sky_module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &color }),
+        vertex: wgpu::VertexState {
+            module: &sky_module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &sky_module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &color,
+        }),
         primitive: wgpu::PrimitiveState::default(),
         depth_stencil: depth(true, wgpu::CompareFunction::Always),
         multisample: wgpu::MultisampleState::default(),
@@ -186,7 +196,12 @@ pub fn init(rs: &RenderState) -> Option<()> {
             compilation_options: Default::default(),
             buffers: &[Some(vertex_layout)],
         },
-        fragment: Some(wgpu::FragmentState { module: &scene_module, entry_point: Some("fs_main"), compilation_options: Default::default(), targets: &color }),
+        fragment: Some(wgpu::FragmentState {
+            module: &scene_module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &color,
+        }),
         primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
         depth_stencil: depth(true, wgpu::CompareFunction::Less),
         multisample: wgpu::MultisampleState::default(),
@@ -203,17 +218,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
         ..Default::default()
     });
     let white = texture(device, &rs.queue, 1, 1, 1, &[255; 4]);
-    let gpu = Gpu {
-        sky,
-        mesh,
-        globals,
-        globals_group,
-        material_layout,
-        sampler,
-        white,
-        meshes: Vec::new(),
-        srgb_target: target.is_srgb(),
-    };
+    let gpu = Gpu { sky, mesh, globals, globals_group, material_layout, sampler, white, meshes: Vec::new(), srgb_target: target.is_srgb() };
     rs.renderer.write().callback_resources.insert(gpu);
     Some(())
 }
@@ -253,7 +258,8 @@ pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
         .enumerate()
         .map(|(i, t)| {
             if t.width == 0 || t.height == 0 || t.width > max_side || t.height > max_side {
-                warnings.push(format!("texture {i} ({}×{}) exceeds this device's limit of {max_side}; drawn untextured", t.width, t.height));
+                warnings
+                    .push(format!("texture {i} ({}×{}) exceeds this device's limit of {max_side}; drawn untextured", t.width, t.height));
                 None
             } else {
                 let (levels, chain) = t.mip_chain();
@@ -349,7 +355,6 @@ impl CallbackTrait for ViewCallback {
 }
 
 /// The egui shape that paints the view into `rect`.
-#[must_use]
 pub fn paint_callback(rect: egui::Rect, view: View) -> egui::Shape {
     egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, ViewCallback { view }))
 }

@@ -98,13 +98,13 @@ impl Platform for Browser {
                 continue;
             }
             let axes: Vec<f64> = pad.axes().iter().filter_map(|a| a.as_f64()).collect();
-            let buttons: Vec<f64> =
-                pad.buttons().iter().map(|b| b.unchecked_into::<web_sys::GamepadButton>().value()).collect();
+            let buttons: Vec<f64> = pad.buttons().iter().map(|b| b.unchecked_into::<web_sys::GamepadButton>().value()).collect();
             let id = pad.id();
             let lower = id.to_lowercase();
             // Chromium names pads "Name (Vendor: 256f Product: c635)"; Logitech's 046d also makes
             // ordinary gamepads, so it counts only with a Space… product name.
-            let is_3d_mouse = lower.contains("3dconnexion") || lower.contains("256f") || (lower.contains("046d") && lower.contains("space"));
+            let is_3d_mouse =
+                lower.contains("3dconnexion") || lower.contains("256f") || (lower.contains("046d") && lower.contains("space"));
             if pad.mapping() != web_sys::GamepadMappingType::Standard && is_3d_mouse && axes.len() >= 6 {
                 let mut a = [0.0; 6];
                 a.copy_from_slice(&axes[..6]);
@@ -117,7 +117,9 @@ impl Platform for Browser {
         out
     }
     fn page_active(&self) -> bool {
-        web_sys::window().and_then(|w| w.document()).is_some_and(|d| d.visibility_state() == web_sys::VisibilityState::Visible && d.has_focus().unwrap_or(true))
+        web_sys::window()
+            .and_then(|w| w.document())
+            .is_some_and(|d| d.visibility_state() == web_sys::VisibilityState::Visible && d.has_focus().unwrap_or(true))
     }
 }
 
@@ -139,20 +141,12 @@ pub async fn start(canvas_id: String, force_webgl2: bool) -> Result<(), JsValue>
         .ok_or_else(|| format!("no element with id `{canvas_id}`"))?
         .dyn_into::<web_sys::HtmlCanvasElement>()?;
     let mut options = eframe::WebOptions { depth_buffer: crate::render::DEPTH_BITS, ..Default::default() };
-    if force_webgl2
-        && let eframe::egui_wgpu::WgpuSetup::CreateNew(ref mut create) = options.wgpu_options.wgpu_setup
-    {
+    if force_webgl2 && let eframe::egui_wgpu::WgpuSetup::CreateNew(ref mut create) = options.wgpu_options.wgpu_setup {
         create.instance_descriptor.backends = wgpu::Backends::GL;
     }
     let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
     let runner = eframe::WebRunner::new();
-    runner
-        .start(
-            canvas,
-            options,
-            Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, Box::new(Browser), bridge(), &fragment)))),
-        )
-        .await
+    runner.start(canvas, options, Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, Box::new(Browser), bridge(), &fragment))))).await
 }
 
 fn console_log() -> Result<(), log::SetLoggerError> {
@@ -254,7 +248,13 @@ pub fn api_external_uris(bytes: &[u8]) -> Result<Vec<String>, JsError> {
 /// # Errors
 /// A malformed or unsupported file.
 #[wasm_bindgen]
-pub fn api_load_scene(bytes: &[u8], name: String, url: Option<String>, names: Vec<String>, files: Vec<js_sys::Uint8Array>) -> Result<u32, JsError> {
+pub fn api_load_scene(
+    bytes: &[u8],
+    name: String,
+    url: Option<String>,
+    names: Vec<String>,
+    files: Vec<js_sys::Uint8Array>,
+) -> Result<u32, JsError> {
     let external: HashMap<String, Vec<u8>> = names.into_iter().zip(files.iter().map(js_sys::Uint8Array::to_vec)).collect();
     match physcam_scene::load_with(bytes, &external) {
         Ok(scene) => {
