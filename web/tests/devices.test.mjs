@@ -1,8 +1,8 @@
 // Input devices in the browser: 3D mice through a mocked navigator.hid (a fake HIDDevice that
 // dispatches inputreport events), a mocked gamepad, and the mouse.
-import { describe, test, before, after } from 'node:test';
+import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, state, frames, preset, forward, sub, dot, norm } from './helpers.mjs';
+import { launch, open, state, frames, preset, waitSim, forward, sub, dot, norm } from './helpers.mjs';
 
 // Installed before the page's scripts run. `setup` names the devices already granted.
 function hidMock(setup) {
@@ -52,6 +52,8 @@ for (const backend of ['webgl2']) {
     let browser;
     before(async () => { browser = await launch(backend); });
     after(async () => { await browser?.close(); });
+    // A failed test must not leave its page running (and competing for frames) into the next.
+    afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
     test('a granted device reconnects on load; pushing the cap forward moves the camera forward', async () => {
       const page = await open(browser, backend, { init: hidMock([COMPACT]) });
@@ -146,10 +148,10 @@ for (const backend of ['webgl2']) {
       assert.ok(request.filters.every((f) => f.usagePage === 1 && f.usage === 8));
       assert.equal((await devices(page))[1].name, 'SpaceNavigator', 'named from the product table');
       await send(page, 0, 1, [0, -350, 0]);
-      await page.waitForTimeout(1500);
+      await waitSim(page, 2.5); // terminal speed after 10 time constants
       const one = norm((await state(page)).velocity);
       await send(page, 1, 1, [0, -350, 0]);
-      await page.waitForTimeout(1500);
+      await waitSim(page, 2.5);
       const two = norm((await state(page)).velocity);
       assert.ok(Math.abs(two / one - 2) < 0.05, `two devices push twice as hard: ${one} → ${two}`);
       await page.context().close();
@@ -195,6 +197,8 @@ for (const backend of ['webgl2']) {
     let browser;
     before(async () => { browser = await launch(backend); });
     after(async () => { await browser?.close(); });
+    // A failed test must not leave its page running (and competing for frames) into the next.
+    afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
     test('a standard gamepad stick moves forward; unplugging it stops its force', async () => {
       const init = `(() => {

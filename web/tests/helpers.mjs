@@ -32,6 +32,8 @@ export function url(backend, { query = '', hash = '' } = {}) {
 export async function open(browser, backend, { query, hash, init, context } = {}) {
   const ctx = context || await browser.newContext({ viewport: { width: 1200, height: 760 } });
   const page = await ctx.newPage();
+  // Only the front page gets animation frames reliably in headless Chromium.
+  await page.bringToFront();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   if (init) await page.addInitScript(init);
@@ -59,6 +61,21 @@ export async function preset(page, name, edit = (p) => p) {
   await frames(page, 3);
   await page.evaluate(() => window.physcam.resetCamera());
   await frames(page, 3);
+}
+
+/** Waits until the simulation has advanced `seconds` (frames are clamped on a loaded machine, so
+ *  wall time can run ahead of simulated time). */
+export async function waitSim(page, seconds) {
+  const t0 = (await page.evaluate(() => window.physcam.state())).t;
+  await page.waitForFunction((t) => window.physcam.state().t >= t, t0 + seconds, { timeout: 60000 });
+}
+
+/** Holds `key` for `seconds` of simulated time. */
+export async function holdSim(page, key, seconds) {
+  await page.keyboard.down(key);
+  await waitSim(page, seconds);
+  await page.keyboard.up(key);
+  await frames(page, 2);
 }
 
 export async function hold(page, key, ms) {

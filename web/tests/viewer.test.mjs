@@ -1,9 +1,9 @@
 // The viewer in headless Chromium, on WebGPU and on WebGL2: drawing, flying with the keyboard,
 // metaphors (acceleration/velocity control, locks, brake), sharing, bad input, the panic overlay.
-import { describe, test, before, after } from 'node:test';
+import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  launch, open, state, frames, preset, hold, forward, sub, dot, norm, decodePng, regionStats, saveArtifact, BASE,
+  launch, open, state, frames, preset, hold, holdSim, waitSim, forward, sub, dot, norm, decodePng, regionStats, saveArtifact, BASE,
 } from './helpers.mjs';
 
 for (const backend of ['webgl2', 'webgpu']) {
@@ -11,6 +11,8 @@ for (const backend of ['webgl2', 'webgpu']) {
     let browser;
     before(async () => { browser = await launch(backend); });
     after(async () => { await browser?.close(); });
+    // A failed test must not leave its page running (and competing for frames) into the next.
+    afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
     test('loads, reports its backend and draws the scene with the panel', async () => {
       const page = await open(browser, backend);
@@ -56,7 +58,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await hold(page, 'w', 700);
       const peak = norm((await state(page)).velocity);
       assert.ok(peak > 0);
-      await page.waitForTimeout(3000);
+      await waitSim(page, 2.5); // time constant 0.25 s
       const later = norm((await state(page)).velocity);
       assert.ok(later < peak * 1e-3, `stopped: ${peak} -> ${later}`);
       await page.context().close();
@@ -82,7 +84,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await preset(page, 'acceleration-control');
       await hold(page, 'w', 500);
       const v0 = norm((await state(page)).velocity);
-      await hold(page, ' ', 500);
+      await holdSim(page, ' ', 0.5); // time constant 0.1 s: e^-5 left after 0.5 s
       const s = await state(page);
       assert.ok(norm(s.velocity) < 0.05 * v0, `braked from ${v0} to ${norm(s.velocity)}`);
       await page.context().close();
@@ -105,6 +107,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(await other.evaluate(() => window.physcam.params()), doc);
       await other.context().close();
       // Reloading without a fragment restores the autosaved set.
+      await page.bringToFront();
       await page.goto(BASE + (backend === 'webgl2' ? '?backend=webgl2' : ''));
       await page.evaluate(() => window.physcam.ready);
       await frames(page, 2);
