@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use physcam_dynamics::{CameraState, DEFAULT_STEP, EmptyScene, PRESETS, Params, preset, replay};
 
-const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS]
+const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start P,Q[,V,W]]
        camsim presets
        camsim preset NAME";
 
@@ -62,6 +62,7 @@ fn run(args: &[String]) -> Result<(), String> {
 
 fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
     let (mut params_path, mut input_path, mut dt, mut every) = (None, None, DEFAULT_STEP, None);
+    let mut start = CameraState::default();
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         match flag.as_str() {
@@ -69,6 +70,7 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
             "--input" => input_path = Some(it.next().ok_or("--input needs a file")?),
             "--dt" => dt = seconds("--dt", it.next())?,
             "--every" => every = Some(seconds("--every", it.next())?),
+            "--start" => start = start_state(it.next())?,
             other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
         }
     }
@@ -78,12 +80,36 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
     let params = Params::from_json(&read(params_path)?).map_err(|e| format!("{params_path}: {e}"))?;
     let rows = replay::parse_csv(&read(input_path)?).map_err(|e| format!("{input_path}: {e}"))?;
     let mut result = writeln!(out, "{OUTPUT_HEADER}");
-    replay::replay(&params, &rows, CameraState::default(), dt, every, &EmptyScene, |s| {
+    replay::replay(&params, &rows, start, dt, every, &EmptyScene, |s| {
         if result.is_ok() {
             result = write_row(out, s);
         }
     });
     result.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))
+}
+
+/// `--start px,py,pz,qw,qx,qy,qz[,vx,vy,vz,wx,wy,wz]`: where a recording began (the viewer's panel
+/// prints it). Position m, orientation w x y z (normalised), world velocity m/s, body rates rad/s.
+fn start_state(value: Option<&String>) -> Result<CameraState, String> {
+    let value = value.ok_or("--start needs px,py,pz,qw,qx,qy,qz (optionally ,vx,vy,vz,wx,wy,wz)")?;
+    let v: Vec<f64> = value
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("--start must be 7 or 13 finite numbers separated by commas, got `{value}`"))?;
+    if v.len() != 7 && v.len() != 13 {
+        return Err(format!("--start must be 7 or 13 numbers (position, orientation w x y z, then optionally velocity and body rates), got {}", v.len()));
+    }
+    let q = glam::DQuat::from_xyzw(v[4], v[5], v[6], v[3]);
+    if q.length() < 1e-9 {
+        return Err("--start: the orientation quaternion must not be zero".into());
+    }
+    let mut s = CameraState::at_rest(glam::DVec3::new(v[0], v[1], v[2]), q.normalize());
+    if v.len() == 13 {
+        s.linear_velocity = glam::DVec3::new(v[7], v[8], v[9]);
+        s.angular_velocity = glam::DVec3::new(v[10], v[11], v[12]);
+    }
+    Ok(s)
 }
 
 fn write_row(out: &mut impl Write, s: &CameraState) -> io::Result<()> {

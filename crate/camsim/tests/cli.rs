@@ -54,6 +54,21 @@ fn acceleration_control_trajectory_is_closed_form() {
 }
 
 #[test]
+fn start_sets_the_initial_pose_and_motion() {
+    let params = temp("accel2.json", r#"{"version": 1, "linear": {"viscous": [0, 0, 0]}, "angular": {"viscous": [0, 0, 0]}}"#);
+    let input = temp("idle.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,0,0,0,0,0\n2,0,0,0,0,0,0\n");
+    // Facing +x (yawed −90°), moving at 1 m/s along world x: after 2 s, 2 m further.
+    let q = [std::f64::consts::FRAC_1_SQRT_2, 0.0, -std::f64::consts::FRAC_1_SQRT_2, 0.0];
+    let start = format!("1,2,3,{},{},{},{},1,0,0,0,0,0", q[0], q[1], q[2], q[3]);
+    let out = camsim(&["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--every", "1", "--start", &start]);
+    let r = rows(&out);
+    assert_eq!(r[0][1..4], [1.0, 2.0, 3.0]);
+    let last = r.last().unwrap();
+    assert!((last[1] - 3.0).abs() < 1e-9 && (last[2] - 2.0).abs() < 1e-12, "{last:?}");
+    assert!((last[4] - q[0]).abs() < 1e-12 && (last[6] - q[2]).abs() < 1e-12);
+}
+
+#[test]
 fn default_every_prints_every_step_and_the_end() {
     let params = temp("default.json", r#"{"version": 1}"#);
     let input = temp("short.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0,0\n0.1,0,0,0,0,0,0\n");
@@ -135,4 +150,7 @@ fn bad_input_gives_one_clear_line() {
     fails_with(&["preset", "nope"], "no preset named `nope`");
     fails_with(&["frobnicate"], "unknown command `frobnicate`");
     fails_with(&[], "usage: camsim");
+    fails_with(&["run", "--params", good, "--input", input, "--start", "1,2,3"], "--start must be 7 or 13 numbers");
+    fails_with(&["run", "--params", good, "--input", input, "--start", "0,0,0,0,0,0,0"], "must not be zero");
+    fails_with(&["run", "--params", good, "--input", input, "--start", "a,b"], "--start must be 7 or 13 finite numbers");
 }

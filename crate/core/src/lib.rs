@@ -11,5 +11,5 @@ pub mod rig;
 pub mod share;
 
 pub use history::{History, Sample};
-pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
+pub use rig::{REFERENCE_SCENE_SIZE_M, Recording, Rig};
 pub use share::{ShareError, Shared};

@@ -24,6 +24,26 @@ impl DistanceField for Scaled<'_> {
     }
 }
 
+/// An input stream being recorded: where the camera was when it started, and the drives since, with
+/// times relative to the start (as `camsim run --start … --input …` reads them).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Recording {
+    /// The physics state (rig units) when recording began.
+    pub start: CameraState,
+    /// Each change of drive, time from the start (s).
+    pub rows: Vec<InputRow>,
+}
+
+impl Recording {
+    /// The `--start` argument for camsim: `px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz` (rig units).
+    #[must_use]
+    pub fn start_arg(&self) -> String {
+        let s = &self.start;
+        let (p, q, v, w) = (s.position, s.orientation, s.linear_velocity, s.angular_velocity);
+        [p.x, p.y, p.z, q.w, q.x, q.y, q.z, v.x, v.y, v.z, w.x, w.y, w.z].map(|x| format!("{x:?}")).join(",")
+    }
+}
+
 /// The camera, its parameters and where it starts.
 #[derive(Clone, Debug)]
 pub struct Rig {
@@ -32,7 +52,7 @@ pub struct Rig {
     stepper: FixedStepper,
     scale: f64,
     home: CameraState,
-    recording: Option<Vec<InputRow>>,
+    recording: Option<Recording>,
     last_drive: Option<Drive>,
 }
 
@@ -76,10 +96,10 @@ impl Rig {
         let recording = &mut self.recording;
         let last = &mut self.last_drive;
         self.stepper.advance(&self.params, drive, frame_dt, &scaled, |_, s| {
-            if let Some(rows) = recording.as_mut()
+            if let Some(r) = recording.as_mut()
                 && *last != Some(*drive)
             {
-                rows.push(InputRow { t: s.time, drive: *drive });
+                r.rows.push(InputRow { t: s.time - r.start.time, drive: *drive });
                 *last = Some(*drive);
             }
         })
@@ -112,7 +132,7 @@ impl Rig {
 
     /// Starts recording the input stream (time-stamped drives in rig units), from the next step.
     pub fn start_recording(&mut self) {
-        self.recording = Some(Vec::new());
+        self.recording = Some(Recording { start: *self.stepper.state(), rows: Vec::new() });
         self.last_drive = None;
     }
 
@@ -122,11 +142,11 @@ impl Rig {
         self.recording.is_some()
     }
 
-    /// Stops recording; returns the stream, closed by a row at the current time (the end).
-    pub fn stop_recording(&mut self) -> Option<Vec<InputRow>> {
-        let mut rows = self.recording.take()?;
-        rows.push(InputRow { t: self.stepper.state().time, drive: Drive::IDLE });
-        Some(rows)
+    /// Stops recording; returns it, the stream closed by a row at the current time (the end).
+    pub fn stop_recording(&mut self) -> Option<Recording> {
+        let mut r = self.recording.take()?;
+        r.rows.push(InputRow { t: self.stepper.state().time - r.start.time, drive: Drive::IDLE });
+        Some(r)
     }
 }
 

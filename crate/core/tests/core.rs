@@ -66,6 +66,9 @@ fn the_rig_scales_to_the_scene() {
 #[test]
 fn a_recorded_stream_replays_to_the_same_path() {
     let mut rig = Rig::new(presets::hand_held());
+    for _ in 0..17 {
+        rig.advance(&Drive::new(DVec3::X, DVec3::new(0.0, 0.01, 0.0)), 1.0 / 60.0, &EmptyScene); // not at rest when recording starts
+    }
     rig.start_recording();
     let frames = [
         (Drive::new(DVec3::new(3.0, 0.0, -1.0), DVec3::new(0.0, 0.02, 0.0)), 40),
@@ -77,14 +80,19 @@ fn a_recorded_stream_replays_to_the_same_path() {
             rig.advance(&drive, 1.0 / 61.0, &EmptyScene);
         }
     }
-    let rows = rig.stop_recording().unwrap();
+    let recording = rig.stop_recording().unwrap();
     let end = *rig.state();
-    let csv = replay::to_csv(&rows);
+    assert_eq!(recording.rows[0].t, 0.0);
+    let csv = replay::to_csv(&recording.rows);
     let parsed = replay::parse_csv(&csv).unwrap();
-    let start = physcam_dynamics::CameraState::at_rest(DVec3::new(0.0, 1.6, 8.0), glam::DQuat::IDENTITY);
-    let replayed = replay::replay(&rig.params, &parsed, start, physcam_dynamics::DEFAULT_STEP, None, &EmptyScene, |_| {});
+    // Moving when the recording started: the start carries the velocities too (camsim --start).
+    assert!(recording.start.speed() > 0.0);
+    let args: Vec<f64> = recording.start_arg().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(args.len(), 13);
+    let replayed = replay::replay(&rig.params, &parsed, recording.start, physcam_dynamics::DEFAULT_STEP, None, &EmptyScene, |_| {});
     assert!((replayed.position - end.position).length() < 1e-9, "{:?} vs {:?}", replayed.position, end.position);
-    assert!(replayed.orientation.angle_between(end.orientation) < 1e-9);
+    // Compare components: angle_between is acos-based and resolves only ~1e-8 near zero.
+    assert!((replayed.orientation - end.orientation).length() < 1e-12, "{:?} vs {:?}", replayed.orientation, end.orientation);
 }
 
 #[test]

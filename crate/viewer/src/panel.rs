@@ -353,6 +353,32 @@ fn sharing(app: &mut ViewerApp, ui: &mut Ui) {
             app.saved_sets.remove(&name);
             app.save_sets();
         }
+        ui.separator();
+        if app.rig.is_recording() {
+            if ui.button("■ stop recording and save the input CSV").clicked()
+                && let Some(rec) = app.rig.stop_recording()
+            {
+                app.platform.download("physcam-input.csv", &physcam_dynamics::replay::to_csv(&rec.rows));
+                app.replay_command = format!(
+                    "camsim run --params physcam-params.json --input physcam-input.csv --start {}",
+                    rec.start_arg()
+                );
+                if app.rig.params.field.enabled {
+                    app.post(Level::Error, "camsim has no scene: the viscosity field is not replayed");
+                }
+            }
+        } else if ui
+            .button("● record input")
+            .on_hover_text("Records the summed force and torque at each physics step, for camsim to replay the same path (in rig units).")
+            .clicked()
+        {
+            app.rig.start_recording();
+            app.replay_command.clear();
+        }
+        if !app.replay_command.is_empty() {
+            ui.label("replay it headless (export the parameters as physcam-params.json too):");
+            ui.add(egui::TextEdit::multiline(&mut app.replay_command.as_str()).desired_rows(2).desired_width(f32::INFINITY));
+        }
         ui.horizontal(|ui| {
             if ui.button("export JSON").clicked() {
                 app.platform.download("physcam-params.json", &app.rig.params.to_json());
