@@ -236,6 +236,30 @@ for (const backend of ['webgl2']) {
       await page.context().close();
     });
 
+    test('touch: one finger looks, two fingers spreading go forward', async () => {
+      const context = await browser.newContext({ viewport: { width: 1200, height: 760 }, hasTouch: true });
+      const page = await open(browser, backend, { context });
+      await preset(page, 'velocity-control');
+      const cdp = await context.newCDPSession(page);
+      const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+      const s0 = await state(page);
+      await touch('touchStart', [[700, 400]]);
+      for (let i = 1; i <= 20; i++) { await touch('touchMove', [[700 + i * 8, 400]]); await page.waitForTimeout(16); }
+      await touch('touchEnd', []);
+      await page.waitForTimeout(600);
+      const s1 = await state(page);
+      const [f0, f1] = [forward(s0), forward(s1)];
+      assert.ok(f0[2] * f1[0] - f0[0] * f1[2] < -0.005, 'a one-finger drag to the right turned the view right');
+      const p0 = (await state(page)).position;
+      await touch('touchStart', [[650, 400], [750, 400]]);
+      for (let i = 1; i <= 20; i++) { await touch('touchMove', [[650 - i * 6, 400], [750 + i * 6, 400]]); await page.waitForTimeout(16); }
+      await touch('touchEnd', []);
+      await page.waitForTimeout(300);
+      const s2 = await state(page);
+      assert.ok(dot(sub(s2.position, p0), forward(s1)) > 0, 'spreading two fingers moved forward');
+      await context.close();
+    });
+
     test('left-drag looks around', async () => {
       const page = await open(browser, backend);
       await preset(page, 'velocity-control');
