@@ -216,8 +216,10 @@ async function main() {
     rejectReady(e);
     return;
   }
+  // Poll between tasks, not per animation frame: the first frame is painted at the end of the rAF
+  // task that publishes it, so a short timeout sees it without waiting for the next frame.
   for (;;) {
-    await nextFrame();
+    await new Promise((r) => setTimeout(r, 4));
     if (window.physcamFatal) { rejectReady(new Error(window.physcamFatal.detail)); return; }
     const backend = wasm.api_ready_backend();
     if (backend) break;

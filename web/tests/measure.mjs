@@ -7,13 +7,14 @@ for (const backend of ['webgl2', 'webgpu']) {
   const browser = await launch(backend);
   const firsts = [];
   let frame = null;
-  for (let run = 0; run < 3; run++) {
+  const RUNS = 5;
+  for (let run = 0; run < RUNS; run++) {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const t0 = Date.now();
     await page.goto(url(backend));
     const ready = await page.evaluate(() => window.physcam.ready.then(() => performance.now()));
     firsts.push({ wall: Date.now() - t0, nav: ready });
-    if (run === 2) {
+    if (run === RUNS - 1) {
       await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
       frame = await page.evaluate(() => window.physcam.stats());
       // Frame intervals seen by the page over 300 frames (display pacing, for context).
@@ -27,7 +28,7 @@ for (const backend of ['webgl2', 'webgpu']) {
     await page.close();
   }
   const nav = firsts.map((f) => f.nav).sort((a, b) => a - b);
-  console.log(`${backend}: navigation → first frame ${nav.map((v) => v.toFixed(0)).join(', ')} ms (median ${nav[1].toFixed(0)} ms); `
+  console.log(`${backend}: navigation → first frame ${nav.map((v) => v.toFixed(0)).join(', ')} ms (median ${nav[nav.length >> 1].toFixed(0)} ms); `
     + `median CPU per frame ${frame.frameMs.toFixed(3)} ms over ${frame.frameSamples} frames; frame interval ${frame.intervalMs.toFixed(1)} ms; ${frame.triangles} triangles`);
   await browser.close();
 }
