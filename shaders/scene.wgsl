@@ -1,18 +1,5 @@
-// Scene meshes: base colour (factor × texture), ambient + one directional light, distance fog,
+// Scene meshes (after common.wgsl): base colour (factor × texture), ambient + one directional light, distance fog,
 // and a tint where the viscosity field acts (surfaces within the field's reach of the camera).
-
-struct Globals {
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    // xyz: camera position (world, m); w: 1 when the target needs manual sRGB encoding.
-    eye: vec4<f32>,
-    // xyz: direction towards the light (world); w: ambient level.
-    light: vec4<f32>,
-    // x: field near (m), y: field far (m), z: tint strength 0..1 (0 = off), w: fog distance (m).
-    field: vec4<f32>,
-    // x: grid height (m), y: grid spacing (m), z: grid extent (m), w: unused.
-    grid: vec4<f32>,
-};
 
 struct Material {
     base_color: vec4<f32>,
@@ -20,7 +7,6 @@ struct Material {
     flags: vec4<f32>,
 };
 
-@group(0) @binding(0) var<uniform> globals: Globals;
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var base_texture: texture_2d<f32>;
 @group(1) @binding(2) var base_sampler: sampler;
@@ -48,22 +34,8 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
-fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
-    let lo = c * 12.92;
-    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(hi, lo, c <= vec3<f32>(0.0031308));
-}
-
-fn sky_color(dir: vec3<f32>) -> vec3<f32> {
-    let up = clamp(dir.y, -1.0, 1.0);
-    let horizon = vec3<f32>(0.74, 0.80, 0.86);
-    let zenith = vec3<f32>(0.28, 0.45, 0.72);
-    let below = vec3<f32>(0.42, 0.44, 0.44);
-    return select(mix(horizon, below, clamp(-up * 4.0, 0.0, 1.0)), mix(horizon, zenith, pow(max(up, 0.0), 0.6)), up >= 0.0);
-}
-
 fn finish(color: vec3<f32>) -> vec4<f32> {
-    return vec4<f32>(select(color, encode_srgb(color), globals.eye.w > 0.5), 1.0);
+    return vec4<f32>(to_target(color), 1.0);
 }
 
 fn shade(world: vec3<f32>, albedo: vec3<f32>, normal_in: vec3<f32>) -> vec3<f32> {

@@ -1,16 +1,6 @@
-// Background: a sky gradient and an endless ground grid at the scene's floor, drawn as one
+// Background (after common.wgsl): a sky gradient and an endless ground grid at the scene's floor, drawn as one
 // full-screen triangle. Grid fragments write their true depth so scene objects hide them.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    inv_view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    light: vec4<f32>,
-    field: vec4<f32>,
-    grid: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -25,20 +15,6 @@ fn vs_main(@builtin(vertex_index) i: u32) -> VertexOut {
     out.clip = vec4<f32>(x, y, 1.0, 1.0);
     out.ndc = vec2<f32>(x, y);
     return out;
-}
-
-fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
-    let lo = c * 12.92;
-    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(hi, lo, c <= vec3<f32>(0.0031308));
-}
-
-fn sky_color(dir: vec3<f32>) -> vec3<f32> {
-    let up = clamp(dir.y, -1.0, 1.0);
-    let horizon = vec3<f32>(0.74, 0.80, 0.86);
-    let zenith = vec3<f32>(0.28, 0.45, 0.72);
-    let below = vec3<f32>(0.42, 0.44, 0.44);
-    return select(mix(horizon, below, clamp(-up * 4.0, 0.0, 1.0)), mix(horizon, zenith, pow(max(up, 0.0), 0.6)), up >= 0.0);
 }
 
 fn grid_line(coord: vec2<f32>, spacing: f32) -> f32 {
@@ -80,6 +56,6 @@ fn fs_main(in: VertexOut) -> FragOut {
         let clip = globals.view_proj * vec4<f32>(hit, 1.0);
         out.depth = clamp(clip.z / clip.w, 0.0, 1.0);
     }
-    out.color = vec4<f32>(select(color, encode_srgb(color), globals.eye.w > 0.5), 1.0);
+    out.color = vec4<f32>(to_target(color), 1.0);
     return out;
 }

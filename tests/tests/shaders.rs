@@ -1,4 +1,5 @@
-//! Every shader in `shaders/` parses and validates with naga, so CI needs no GPU.
+//! Every shader in `shaders/` parses and validates with naga, so CI needs no GPU. `common.wgsl` is
+//! prepended to each, as the renderer does.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
@@ -6,13 +7,14 @@ use naga::valid::{Capabilities, ValidationFlags, Validator};
 #[test]
 fn every_shader_validates() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shaders");
+    let common = std::fs::read_to_string(format!("{dir}/common.wgsl")).unwrap();
     let mut count = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "wgsl") {
+        if path.extension().is_none_or(|e| e != "wgsl") || path.ends_with("common.wgsl") {
             continue;
         }
-        let source = std::fs::read_to_string(&path).unwrap();
+        let source = common.clone() + &std::fs::read_to_string(&path).unwrap();
         let module = naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
         // WebGL2 is the weakest target: validate without extra capabilities.
         Validator::new(ValidationFlags::all(), Capabilities::empty())

@@ -98,7 +98,10 @@ fn start_state(value: Option<&String>) -> Result<CameraState, String> {
         .collect::<Option<_>>()
         .ok_or_else(|| format!("--start must be 7 or 13 finite numbers separated by commas, got `{value}`"))?;
     if v.len() != 7 && v.len() != 13 {
-        return Err(format!("--start must be 7 or 13 numbers (position, orientation w x y z, then optionally velocity and body rates), got {}", v.len()));
+        return Err(format!(
+            "--start must be 7 or 13 numbers (position, orientation w x y z, then optionally velocity and body rates), got {}",
+            v.len()
+        ));
     }
     let q = glam::DQuat::from_xyzw(v[4], v[5], v[6], v[3]);
     if q.length() < 1e-9 {

@@ -601,7 +601,7 @@ impl eframe::App for ViewerApp {
                 fov_y: FOV_Y,
                 aspect: rect.width() / rect.height().max(1.0),
                 scene_size: size,
-                floor: floor - size * 1e-4,
+                floor: floor - size * 2e-3, // below the scene: the ground mesh must win the depth test
                 field: [(field.near * scale) as f32, (field.far * scale) as f32, if field.enabled && self.field_tint { 1.0 } else { 0.0 }],
             };
             if self.gpu_ready {

@@ -359,10 +359,8 @@ fn sharing(app: &mut ViewerApp, ui: &mut Ui) {
                 && let Some(rec) = app.rig.stop_recording()
             {
                 app.platform.download("physcam-input.csv", &physcam_dynamics::replay::to_csv(&rec.rows));
-                app.replay_command = format!(
-                    "camsim run --params physcam-params.json --input physcam-input.csv --start {}",
-                    rec.start_arg()
-                );
+                app.replay_command =
+                    format!("camsim run --params physcam-params.json --input physcam-input.csv --start {}", rec.start_arg());
                 if app.rig.params.field.enabled {
                     app.post(Level::Error, "camsim has no scene: the viscosity field is not replayed");
                 }

@@ -11,7 +11,7 @@ use wgpu::util::DeviceExt as _;
 pub const DEPTH_BITS: u8 = 32;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// Per-frame values shared by both shaders (layout matches `Globals` in `shaders/*.wgsl`).
+/// Per-frame values shared by both shaders (layout matches `Globals` in `shaders/common.wgsl`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct Globals {
@@ -45,7 +45,7 @@ pub struct View {
 impl View {
     fn globals(&self, srgb_target: bool) -> Globals {
         let size = self.scene_size.max(1e-4);
-        let near = (size * 1e-4).max(1e-5);
+        let near = (size * 2e-4).max(1e-5);
         let far = size * 50.0;
         let proj = Mat4::perspective_rh(self.fov_y, self.aspect.max(1e-3), near, far);
         let view = Mat4::from_rotation_translation(self.orientation, self.eye).inverse();
@@ -136,11 +136,15 @@ pub fn init(rs: &RenderState) -> Option<()> {
     let color = [Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })];
     let sky_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("sky.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/sky.wgsl").into()),
+        source: wgpu::ShaderSource::Wgsl(
+            concat!(include_str!("../../../shaders/common.wgsl"), include_str!("../../../shaders/sky.wgsl")).into(),
+        ),
     });
     let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("scene.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/scene.wgsl").into()),
+        source: wgpu::ShaderSource::Wgsl(
+            concat!(include_str!("../../../shaders/common.wgsl"), include_str!("../../../shaders/scene.wgsl")).into(),
+        ),
     });
     let sky_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("sky"),
