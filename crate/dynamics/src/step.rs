@@ -86,12 +86,15 @@ pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, sce
     // Translation, in the mount's rail frame at mid-step.
     // Normalised lerp: per-step rotations are small, and it costs no trigonometry.
     let rails = rail_frame(mid_orientation(state.orientation, q), params.locks.horizon);
-    let force = drive.wrench.force;
+    let force = drive.wrench.force.to_array();
     let v_rail = rails.transpose() * state.linear_velocity;
-    let linear = classify(&params.linear, &params.locks.linear, v_rail, force);
-    let mut v = v_rail;
-    let mut moved = DVec3::ZERO;
-    let mut deflection = state.linear_deflection;
+    let linear = classify(&params.linear, &params.locks.linear, v_rail, drive.wrench.force);
+    // Plain arrays in the per-axis loop (glam's runtime indexing is a match per access).
+    let (viscous, damping, spring) = (viscous_linear.to_array(), params.linear.damping.to_array(), params.linear.spring.to_array());
+    let mut v = v_rail.to_array();
+    let mut moved = [0.0; 3];
+    let mut deflection = state.linear_deflection.to_array();
+    let paper = params.integrator == Integrator::Paper;
     for i in 0..3 {
         let (b, c) = match linear[i] {
             AxisKind::Locked => {
@@ -100,21 +103,18 @@ pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, sce
                 next.static_mask |= linear_bit(i);
                 continue;
             }
-            AxisKind::Dynamic => (viscous_linear[i], 0.0),
-            AxisKind::Static => (params.linear.damping[i], params.linear.spring[i]),
+            AxisKind::Dynamic => (viscous[i], 0.0),
+            AxisKind::Static => (damping[i], spring[i]),
         };
         let x0 = deflection[i];
-        let x = match params.integrator {
-            Integrator::Stable => {
-                let (x, vel) = axis::solve(params.mass, b, c, force[i], x0, v[i], dt);
-                v[i] = vel;
-                x
-            }
-            Integrator::Paper => {
-                let x = paper_b3(params.mass, b, c, 0.0, force[i], x0, v[i], dt);
-                v[i] = (x - x0) / dt;
-                x
-            }
+        let x = if paper {
+            let x = paper_b3(params.mass, b, c, 0.0, force[i], x0, v[i], dt);
+            v[i] = (x - x0) / dt;
+            x
+        } else {
+            let (x, vel) = axis::solve(params.mass, b, c, force[i], x0, v[i], dt);
+            v[i] = vel;
+            x
         };
         moved[i] = x - x0;
         if linear[i] == AxisKind::Static {
@@ -124,6 +124,7 @@ pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, sce
             deflection[i] = 0.0;
         }
     }
+    let (moved, v, deflection) = (DVec3::from_array(moved), DVec3::from_array(v), DVec3::from_array(deflection));
     next.position = state.position + rails * moved;
     next.linear_velocity = rails * v;
     next.linear_deflection = deflection;
@@ -245,11 +246,13 @@ enum AxisKind {
 /// §2.2: an axis is static while its speed is below the threshold speed and the driving force is
 /// below the threshold force. A zero threshold means never static.
 fn classify(friction: &AxisFriction, locks: &[bool; 3], speed: DVec3, drive: DVec3) -> [AxisKind; 3] {
+    let (speed, drive) = (speed.to_array(), drive.to_array());
+    let (threshold_speed, threshold_drive) = (friction.static_speed.to_array(), friction.static_threshold.to_array());
     let mut kind = [AxisKind::Dynamic; 3];
     for i in 0..3 {
         kind[i] = if locks[i] {
             AxisKind::Locked
-        } else if speed[i].abs() < friction.static_speed[i] && drive[i].abs() < friction.static_threshold[i] {
+        } else if speed[i].abs() < threshold_speed[i] && drive[i].abs() < threshold_drive[i] {
             AxisKind::Static
         } else {
             AxisKind::Dynamic
@@ -322,8 +325,8 @@ fn mid_orientation(a: DQuat, b: DQuat) -> DQuat {
 #[inline(always)]
 fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], inv_inertia: &[f64; 3], tau: f64) {
     let u = 0.5 * tau * l[I] * inv_inertia[I];
-    let n2 = 1.0 + u * u;
-    let c = n2.sqrt().recip(); // cos and sin of the half angle
+    let inv_n2 = 1.0 / (1.0 + u * u);
+    let c = inv_n2.sqrt(); // cos and sin of the half angle
     let s = c * u;
     let (w, x, y, z) = (q.w, q.x, q.y, q.z);
     *q = match I {
@@ -332,7 +335,7 @@ fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], inv_inertia: &[f
         _ => DQuat::from_xyzw(x * c + y * s, y * c - x * s, z * c + w * s, w * c - z * s),
     };
     // L in the body frame turns the opposite way by the full angle.
-    let (cr, sr) = ((1.0 - u * u) / n2, 2.0 * u / n2);
+    let (cr, sr) = ((1.0 - u * u) * inv_n2, 2.0 * u * inv_n2);
     let (j, k) = ((I + 1) % 3, (I + 2) % 3);
     let (lj, lk) = (l[j], l[k]);
     l[j] = cr * lj + sr * lk;
