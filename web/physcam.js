@@ -7,6 +7,7 @@ const $ = (id) => document.getElementById(id);
 
 function showFatal(title, detail) {
   $('loading').style.display = 'none';
+  if (rejectReady) rejectReady(new Error(`${title}: ${detail || ''}`));
   $('fatal_title').textContent = title;
   $('fatal_detail').textContent = detail || '';
   $('fatal').style.display = 'block';
@@ -167,7 +168,12 @@ function hidSetup() {
   navigator.hid.getDevices().then((devices) => devices.forEach(openDevice)).catch(() => {});
 }
 
-window.physcamPage = { showFatal, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest, copyText, download };
+// Called by the app while it builds its first frame with the scene; a microtask runs once the
+// frame (built and painted in the same animation-frame callback) is done.
+let onFirstFrame = () => {};
+function firstFrame(backend) { queueMicrotask(() => onFirstFrame(backend)); }
+
+window.physcamPage = { showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest, copyText, download };
 
 // ---- window.physcam -----------------------------------------------------------------------
 let resolveReady;
@@ -191,6 +197,7 @@ window.physcam = {
 async function main() {
   const query = new URLSearchParams(location.search);
   const forceWebgl2 = query.get('backend') === 'webgl2';
+  window.physcamTimings = {};
   const hasWebgpu = !!navigator.gpu && !forceWebgl2;
   const hasWebgl2 = !!document.createElement('canvas').getContext('webgl2');
   if (!hasWebgpu && !hasWebgl2) {
@@ -198,9 +205,16 @@ async function main() {
     rejectReady(new Error('no WebGPU or WebGL2'));
     return;
   }
+  onFirstFrame = (backend) => {
+    window.physcamTimings.firstFrame = performance.now();
+    $('loading').style.display = 'none';
+    resolveReady({ backend });
+    const scene = query.get('scene');
+    if (scene) loadScene(scene).catch((e) => console.warn(e.message));
+  };
   try {
     await init({ module_or_path: new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url) });
-    window.physcamTimings = { wasmReady: performance.now() };
+    window.physcamTimings.wasmReady = performance.now();
     hidSetup();
     await wasm.start('physcam_canvas', forceWebgl2 || !navigator.gpu);
     window.physcamTimings.started = performance.now();
@@ -216,19 +230,6 @@ async function main() {
     rejectReady(e);
     return;
   }
-  // Poll between tasks, not per animation frame: the first frame is painted at the end of the rAF
-  // task that publishes it, so a short timeout sees it without waiting for the next frame.
-  for (;;) {
-    await new Promise((r) => setTimeout(r, 4));
-    if (window.physcamFatal) { rejectReady(new Error(window.physcamFatal.detail)); return; }
-    const backend = wasm.api_ready_backend();
-    if (backend) break;
-  }
-  window.physcamTimings.firstFrame = performance.now();
-  $('loading').style.display = 'none';
-  resolveReady({ backend: wasm.api_ready_backend() });
-  const scene = query.get('scene');
-  if (scene) loadScene(scene).catch((e) => console.warn(e.message));
 }
 
 main();

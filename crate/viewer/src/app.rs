@@ -501,8 +501,10 @@ impl ViewerApp {
             serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect())
                 .to_string();
         b.snapshot.frames = self.frames;
-        if self.gpu_ready && self.scene.is_some() {
+        if self.gpu_ready && self.scene.is_some() && b.snapshot.backend.is_none() {
             b.snapshot.backend = Some(self.backend.clone());
+            drop(b);
+            self.platform.first_frame(&self.backend);
         }
     }
 
@@ -565,7 +567,9 @@ impl eframe::App for ViewerApp {
         if ctx.input(|i| i.key_pressed(egui::Key::Tab) && i.modifiers.shift) {
             self.panel_visible = !self.panel_visible;
         }
-        if self.panel_visible {
+        // The first frame shows the scene alone: laying out the panel's text the first time takes a
+        // few hundred milliseconds in wasm, and the scene should not wait for it.
+        if self.panel_visible && self.frames > 0 {
             egui::Panel::left("panel").resizable(true).default_size(330.0).show(ui, |ui| crate::panel::panel(self, ui));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| {

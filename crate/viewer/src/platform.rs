@@ -45,6 +45,9 @@ pub trait Platform {
     fn gamepads(&self) -> Vec<PadInput>;
     /// Whether the page is visible and focused.
     fn page_active(&self) -> bool;
+    /// The first frame with the scene is being drawn on `backend`; the page may announce readiness
+    /// once the current frame has been painted.
+    fn first_frame(&self, backend: &str);
 }
 
 /// A host with none of these services (native builds, tests).
@@ -74,4 +77,5 @@ impl Platform for NoPlatform {
     fn page_active(&self) -> bool {
         true
     }
+    fn first_frame(&self, _backend: &str) {}
 }

@@ -43,6 +43,8 @@ extern "C" {
     fn js_copy_text(text: &str);
     #[wasm_bindgen(js_namespace = physcamPage, js_name = download)]
     fn js_download(name: &str, text: &str);
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = firstFrame)]
+    fn js_first_frame(backend: &str);
 }
 
 /// The browser as the app's [`Platform`].
@@ -115,6 +117,9 @@ impl Platform for Browser {
             }
         }
         out
+    }
+    fn first_frame(&self, backend: &str) {
+        js_first_frame(backend);
     }
     fn page_active(&self) -> bool {
         web_sys::window()
