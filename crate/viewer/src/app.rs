@@ -98,6 +98,8 @@ pub struct ViewerApp {
     pub(crate) frame_ms: f64,
     frame_ms_samples: std::collections::VecDeque<f64>,
     message_log: Vec<(String, &'static str)>,
+    message_count: u64,
+    message_log_published: u64,
     last_time: Option<f64>,
     last_shared: Option<(Params, Gains, Option<String>)>,
     frames: u64,
@@ -161,6 +163,8 @@ impl ViewerApp {
             frame_ms: 0.0,
             frame_ms_samples: std::collections::VecDeque::new(),
             message_log: Vec::new(),
+            message_count: 0,
+            message_log_published: u64::MAX,
             last_time: None,
             last_shared: None,
             frames: 0,
@@ -225,6 +229,7 @@ impl ViewerApp {
             Level::Info => log::info!("{text}"),
         }
         self.message_log.push((text.clone(), if level == Level::Error { "error" } else { "info" }));
+        self.message_count += 1;
         if self.message_log.len() > 50 {
             self.message_log.remove(0);
         }
@@ -463,13 +468,18 @@ impl ViewerApp {
     fn publish(&mut self) {
         self.frames += 1;
         let s = self.rig.state_world();
-        let shared = self.shared();
-        let fragment = shared.to_fragment();
-        let key = (shared.params.clone(), shared.gains, shared.scene.clone());
-        if self.last_shared.as_ref() != Some(&key) {
+        // The document, the link and the autosave only change when the parameters, gains or scene do.
+        let changed = self.last_shared.as_ref().is_none_or(|(p, g, u)| *p != self.rig.params || *g != self.gains || *u != self.scene_url);
+        if changed {
+            let shared = self.shared();
+            let fragment = shared.to_fragment();
             self.platform.set_fragment(&fragment);
             self.platform.storage_set(STORAGE_LAST, &fragment);
-            self.last_shared = Some(key);
+            let mut b = self.bridge.borrow_mut();
+            b.snapshot.params = shared.params.to_value().to_string();
+            b.snapshot.fragment = fragment;
+            drop(b);
+            self.last_shared = Some((shared.params, shared.gains, shared.scene));
         }
         let q = s.orientation;
         let state = serde_json::json!({
@@ -494,12 +504,13 @@ impl ViewerApp {
         });
         let mut b = self.bridge.borrow_mut();
         b.snapshot.state = state.to_string();
-        b.snapshot.params = self.rig.params.to_value().to_string();
-        b.snapshot.fragment = fragment;
         b.snapshot.stats = stats.to_string();
-        b.snapshot.messages =
-            serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect())
-                .to_string();
+        if self.message_log_published != self.message_count {
+            b.snapshot.messages =
+                serde_json::Value::Array(self.message_log.iter().map(|(t, l)| serde_json::json!({ "text": t, "level": l })).collect())
+                    .to_string();
+            self.message_log_published = self.message_count;
+        }
         b.snapshot.frames = self.frames;
         if self.gpu_ready && self.scene.is_some() && b.snapshot.backend.is_none() {
             b.snapshot.backend = Some(self.backend.clone());
