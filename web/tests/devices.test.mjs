@@ -103,6 +103,23 @@ for (const backend of ['webgl2']) {
       await page.context().close();
     });
 
+    test('field sizes and ranges come from the report descriptor', async () => {
+      // An 8-bit device with a ±127 logical range: full deflection is 127, not 350.
+      const collections = [{ usagePage: 1, usage: 8, inputReports: [{ reportId: 1, items: [
+        { usages: [0x10030, 0x10031, 0x10032], reportSize: 8, reportCount: 3, logicalMinimum: -127, logicalMaximum: 127 }] }] }];
+      const page = await open(browser, backend, { init: hidMock([{ ...COMPACT, productId: 0x1234, productName: 'Eight-bit puck', collections }]) });
+      await page.waitForFunction(() => window.physcam.state().devices.length === 1);
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      await sendBytes(page, 0, 1, [0, 0x81, 0]); // y = −127: full push forward
+      await page.waitForTimeout(700);
+      const d = (await devices(page))[0];
+      assert.deepEqual(d.raw.slice(0, 3), [0, -127, 0]);
+      assert.equal(d.ignored, 0, 'a 3-byte report fits the 8-bit layout');
+      assert.ok(dot(sub((await state(page)).position, s0.position), forward(s0)) > 0.05);
+      await page.context().close();
+    });
+
     test('unplugging mid-push removes the force at once', async () => {
       const page = await open(browser, backend, { init: hidMock([COMPACT]) });
       await page.waitForFunction(() => window.physcam.state().devices.length === 1);
