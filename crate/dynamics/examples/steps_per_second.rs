@@ -1,25 +1,41 @@
-//! Prints ns per step for each preset and integrator (a quick figure; the criterion bench is the
-//! careful one): `cargo run --release -p physcam-dynamics --example steps_per_second`.
+//! Prints ns per step for each preset and integrator, prepared (as the viewer and camsim step) and
+//! one-shot ([`physcam_dynamics::step`]); a quick figure, the criterion bench is the careful one:
+//! `cargo run --release -p physcam-dynamics --example steps_per_second`.
 #![allow(missing_docs)]
 
 use glam::DVec3;
-use physcam_dynamics::{CameraState, Drive, Integrator, PRESETS, step};
+use physcam_dynamics::{CameraState, Drive, EmptyScene, Integrator, PRESETS, PreparedStep, step};
 use std::hint::black_box;
+use std::time::Instant;
 
 fn main() {
     let drive = Drive::new(DVec3::new(0.3, 0.1, -1.0), DVec3::new(0.02, 0.05, -0.01));
     let n: u32 = std::env::var("STEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(1_000_000);
+    let dt = 1.0 / 120.0;
+    println!("{:<22} {:<6} {:>9} {:>9}  (ns/step, best of 3)", "preset", "", "prepared", "one-shot");
     for preset in PRESETS {
         for integrator in [Integrator::Stable, Integrator::Paper] {
             let mut params = (preset.build)();
             params.integrator = integrator;
-            let mut s = CameraState::default();
-            let t = std::time::Instant::now();
-            for _ in 0..n {
-                s = step(black_box(&s), &params, &drive, 1.0 / 120.0);
-            }
-            let ns = t.elapsed().as_nanos() as f64 / f64::from(n);
-            println!("{:<22} {:<6} {ns:7.1} ns/step  (finite: {})", preset.name, integrator.name(), s.is_finite());
+            let prepared = PreparedStep::new(&params, dt);
+            let time = |one_shot: bool| {
+                (0..3)
+                    .map(|_| {
+                        let mut s = CameraState::default();
+                        let t = Instant::now();
+                        for _ in 0..n {
+                            s = if one_shot {
+                                step(black_box(&s), &params, &drive, dt)
+                            } else {
+                                black_box(&prepared).step(black_box(&s), &drive, &EmptyScene)
+                            };
+                        }
+                        black_box(s);
+                        t.elapsed().as_nanos() as f64 / f64::from(n)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            };
+            println!("{:<22} {:<6} {:9.1} {:9.1}", preset.name, integrator.name(), time(false), time(true));
         }
     }
 }

@@ -6,59 +6,106 @@
 //! The formulas are arranged so that no term overflows or cancels catastrophically: the
 //! over-damped case uses both roots in their stable forms and the near-critical case a series.
 
-/// Position and velocity of one axis after `dt` seconds.
-///
-/// `mass` (kg or kg·m², > 0), `damping` (N·s/m or N·m·s/rad, >= 0), `stiffness` (N/m or
-/// N·m/rad, >= 0), `force` (N or N·m) held constant over the step, from `(x0, v0)`.
-#[must_use]
-pub(crate) fn solve(mass: f64, damping: f64, stiffness: f64, force: f64, x0: f64, v0: f64, dt: f64) -> (f64, f64) {
-    let a = damping / mass;
-    let w2 = stiffness / mass;
-    if stiffness == 0.0 && damping == 0.0 {
-        // Free axis (acceleration control): Newton's second law, no transcendental functions.
-        let acc = force / mass;
-        return (x0 + v0 * dt + 0.5 * acc * dt * dt, v0 + acc * dt);
+use crate::params::Integrator;
+
+/// One axis' motion over one step as a linear map: `x' = xx·x + xv·v + xf·f`,
+/// `v' = vx·x + vv·v + vf·f`. It depends only on the axis' coefficients and the step, so it can be
+/// prepared once per parameter change and applied with six multiply-adds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct AxisStep {
+    xx: f64,
+    xv: f64,
+    xf: f64,
+    vx: f64,
+    vv: f64,
+    vf: f64,
+}
+
+impl AxisStep {
+    /// A locked axis: it keeps its place (so it moves by nothing) and has no speed.
+    pub const LOCKED: Self = Self { xx: 1.0, xv: 0.0, xf: 0.0, vx: 0.0, vv: 0.0, vf: 0.0 };
+
+    /// The step of `integrator` for an axis of `mass`, `damping` and `stiffness` over `dt`.
+    #[must_use]
+    pub fn new(integrator: Integrator, mass: f64, damping: f64, stiffness: f64, dt: f64) -> Self {
+        match integrator {
+            Integrator::Stable => Self::exact(mass, damping, stiffness, dt),
+            Integrator::Paper => Self::paper(mass, damping, stiffness, dt),
+        }
     }
-    if w2 * dt * dt < 1e-12 {
-        // The spring changes by a negligible fraction over the step: treat its force as constant.
-        let f = (force - stiffness * x0) / mass;
-        let z = a * dt;
-        let em1 = (-z).exp_m1(); // e^{-z} − 1, computed once for both φ's
-        let p1 = if z < 1e-4 { 1.0 - z / 2.0 + z * z / 6.0 } else { -em1 / z };
-        let p2 = if z < 1e-3 { 0.5 - z / 6.0 + z * z / 24.0 } else { (z + em1) / (z * z) };
-        let v = v0 * (1.0 + em1) + f * dt * p1;
-        let x = x0 + v0 * dt * p1 + f * dt * dt * p2;
-        return (x, v);
+
+    /// The paper's eq. B3, `a x'' + b x' + c x = f` by central differences over `dt`, with
+    /// `x_{t−Δt} = x − v Δt` and the new velocity the backward difference `(x_{t+Δt} − x)/Δt`:
+    /// `x_{t+Δt} = (Δt² f − x (c Δt² − 2a) − x_{t−Δt} (a − b Δt/2)) / (a + b Δt/2)`, collected
+    /// by `x`, `v` and `f`.
+    #[must_use]
+    pub fn paper(a: f64, b: f64, c: f64, dt: f64) -> Self {
+        let d = a + dt / 2.0 * b;
+        let lag = a - dt / 2.0 * b;
+        Self { xx: 1.0 - c * dt * dt / d, xv: dt * lag / d, xf: dt * dt / d, vx: -c * dt / d, vv: lag / d, vf: dt / d }
     }
-    let x_eq = force / stiffness;
-    let u0 = x0 - x_eq;
-    let beta = a / 2.0;
-    let gamma2 = beta * beta - w2;
-    let t = dt;
-    // Transition matrix [[m11, m12], [m21, m22]] of (u, v).
-    let (m11, m12, m22) = if gamma2.abs() * t * t < 1e-6 {
-        let g = gamma2 * t * t;
-        let eb = (-beta * t).exp();
-        let cc = eb * (1.0 + g / 2.0 + g * g / 24.0);
-        let ss = eb * t * (1.0 + g / 6.0 + g * g / 120.0);
-        (cc + beta * ss, ss, cc - beta * ss)
-    } else if gamma2 < 0.0 {
-        let omega = (-gamma2).sqrt();
-        let eb = (-beta * t).exp();
-        let cc = eb * (omega * t).cos();
-        let ss = eb * (omega * t).sin() / omega;
-        (cc + beta * ss, ss, cc - beta * ss)
-    } else {
-        let gamma = gamma2.sqrt();
-        let r1 = -w2 / (beta + gamma); // slow root, in the form that does not cancel
-        let r2 = -(beta + gamma);
-        let e1 = (r1 * t).exp();
-        let e2 = (r2 * t).exp();
-        let inv = 1.0 / (2.0 * gamma);
-        ((-r2 * e1 + r1 * e2) * inv, (e1 - e2) * inv, (r1 * e1 - r2 * e2) * inv)
-    };
-    let m21 = -w2 * m12;
-    (x_eq + m11 * u0 + m12 * v0, m21 * u0 + m22 * v0)
+
+    /// The exact step of `mass` (kg or kg·m², > 0), `damping` (N·s/m or N·m·s/rad, >= 0) and
+    /// `stiffness` (N/m or N·m/rad, >= 0) over `dt` seconds, with the force held constant.
+    #[must_use]
+    pub fn exact(mass: f64, damping: f64, stiffness: f64, dt: f64) -> Self {
+        let a = damping / mass;
+        let w2 = stiffness / mass;
+        let inv_m = 1.0 / mass;
+        if stiffness == 0.0 && damping == 0.0 {
+            // Free axis (acceleration control): Newton's second law.
+            return Self { xx: 1.0, xv: dt, xf: 0.5 * dt * dt * inv_m, vx: 0.0, vv: 1.0, vf: dt * inv_m };
+        }
+        if w2 * dt * dt < 1e-12 {
+            // The spring changes by a negligible fraction over the step: treat its force as constant.
+            let z = a * dt;
+            let em1 = (-z).exp_m1(); // e^{-z} − 1
+            let p1 = if z < 1e-4 { 1.0 - z / 2.0 + z * z / 6.0 } else { -em1 / z };
+            let p2 = if z < 1e-3 { 0.5 - z / 6.0 + z * z / 24.0 } else { (z + em1) / (z * z) };
+            let (xf, vf) = (dt * dt * p2 * inv_m, dt * p1 * inv_m);
+            return Self { xx: 1.0 - stiffness * xf, xv: dt * p1, xf, vx: -stiffness * vf, vv: 1.0 + em1, vf };
+        }
+        let beta = a / 2.0;
+        let gamma2 = beta * beta - w2;
+        let t = dt;
+        // Transition matrix [[m11, m12], [m21, m22]] of (x − x_eq, v), x_eq = f / k.
+        let (m11, m12, m22) = if gamma2.abs() * t * t < 1e-6 {
+            let g = gamma2 * t * t;
+            let eb = (-beta * t).exp();
+            let cc = eb * (1.0 + g / 2.0 + g * g / 24.0);
+            let ss = eb * t * (1.0 + g / 6.0 + g * g / 120.0);
+            (cc + beta * ss, ss, cc - beta * ss)
+        } else if gamma2 < 0.0 {
+            let omega = (-gamma2).sqrt();
+            let eb = (-beta * t).exp();
+            let (sin, cos) = (omega * t).sin_cos();
+            let (cc, ss) = (eb * cos, eb * sin / omega);
+            (cc + beta * ss, ss, cc - beta * ss)
+        } else {
+            let gamma = gamma2.sqrt();
+            let r1 = -w2 / (beta + gamma); // slow root, in the form that does not cancel
+            let r2 = -(beta + gamma);
+            let e1 = (r1 * t).exp();
+            let e2 = (r2 * t).exp();
+            let inv = 1.0 / (2.0 * gamma);
+            ((-r2 * e1 + r1 * e2) * inv, (e1 - e2) * inv, (r1 * e1 - r2 * e2) * inv)
+        };
+        let m21 = -w2 * m12;
+        Self { xx: m11, xv: m12, xf: (1.0 - m11) / stiffness, vx: m21, vv: m22, vf: m12 * inv_m }
+    }
+
+    /// Position and velocity after the step from `(x0, v0)` under `force`.
+    #[inline]
+    #[must_use]
+    pub fn apply(&self, force: f64, x0: f64, v0: f64) -> (f64, f64) {
+        (self.xx * x0 + self.xv * v0 + self.xf * force, self.vx * x0 + self.vv * v0 + self.vf * force)
+    }
+}
+
+/// Position and velocity of one axis after `dt` seconds: [`AxisStep::exact`] applied once.
+#[cfg(test)]
+fn solve(mass: f64, damping: f64, stiffness: f64, force: f64, x0: f64, v0: f64, dt: f64) -> (f64, f64) {
+    AxisStep::exact(mass, damping, stiffness, dt).apply(force, x0, v0)
 }
 
 #[cfg(test)]

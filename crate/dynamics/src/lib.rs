@@ -26,6 +26,7 @@
 //! steps with interpolation, so the trajectory does not depend on the frame rate.
 
 mod axis;
+mod rotation;
 #[cfg(feature = "serde")]
 pub mod document;
 mod params;
@@ -40,7 +41,7 @@ pub use params::{
 };
 pub use presets::{PRESETS, Preset, blend, preset};
 pub use state::{CameraState, Drive, Wrench, angular_bit, linear_bit};
-pub use step::{DistanceField, EmptyScene, step, step_in};
+pub use step::{DistanceField, EmptyScene, PreparedStep, step, step_in};
 pub use stepper::{DEFAULT_STEP, FixedStepper, MAX_FRAME};
 
 /// Kinetic energy of the camera, J: `½ m v² + ½ ωᵀ I ω`.

@@ -13,7 +13,7 @@ use glam::DVec3;
 
 use crate::params::Params;
 use crate::state::{CameraState, Drive};
-use crate::step::{DistanceField, step_in};
+use crate::step::{DistanceField, PreparedStep};
 
 /// One row of an input stream: the drive that holds from `t` on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -146,6 +146,7 @@ pub fn replay(
     state.time = 0.0;
     output(&state);
     let mut t = 0.0;
+    let mut prepared = PreparedStep::new(params, dt);
     for &event in &events {
         let span = event - t;
         if span <= 0.0 {
@@ -153,9 +154,12 @@ pub fn replay(
         }
         let n = (span / dt - 1e-9).ceil().max(1.0);
         let h = span / n;
+        if prepared.dt() != h {
+            prepared = PreparedStep::new(params, h);
+        }
         for k in 0..n as u64 {
             let t0 = t + k as f64 * h;
-            state = step_in(&state, params, &drive_at(rows, t0 + 1e-12 * h), h, scene);
+            state = prepared.step(&state, &drive_at(rows, t0 + 1e-12 * h), scene);
             if every.is_none() && (k + 1) < n as u64 {
                 output(&state);
             }

@@ -2,7 +2,7 @@
 
 use crate::params::{Integrator, Params};
 use crate::state::{CameraState, Drive};
-use crate::step::{DistanceField, step_in};
+use crate::step::{DistanceField, PreparedStep, step_in};
 
 /// The viewer's physics step, s (120 Hz).
 pub const DEFAULT_STEP: f64 = 1.0 / 120.0;
@@ -20,6 +20,8 @@ pub struct FixedStepper {
     accumulator: f64,
     previous: CameraState,
     current: CameraState,
+    /// The mount's coefficients for the last parameters seen, rebuilt when they change.
+    prepared: Option<PreparedStep>,
 }
 
 impl FixedStepper {
@@ -28,7 +30,7 @@ impl FixedStepper {
     #[must_use]
     pub fn new(state: CameraState, step: f64) -> Self {
         let step = if step.is_finite() { step.clamp(1e-4, 0.1) } else { DEFAULT_STEP };
-        Self { step, accumulator: 0.0, previous: state, current: state }
+        Self { step, accumulator: 0.0, previous: state, current: state, prepared: None }
     }
 
     /// The physics step, s.
@@ -73,11 +75,19 @@ impl FixedStepper {
             return 1;
         }
         self.accumulator += frame_dt;
+        if self.accumulator < self.step {
+            return 0;
+        }
+        // Comparing the parameters costs far less than one step's exponentials.
+        let prepared = match &mut self.prepared {
+            Some(p) if p.params() == params => p,
+            slot => slot.insert(PreparedStep::new(params, self.step)),
+        };
         let mut steps = 0;
         while self.accumulator >= self.step {
             on_step(self.step, &self.current);
             self.previous = self.current;
-            self.current = step_in(&self.current, params, drive, self.step, scene);
+            self.current = prepared.step(&self.current, drive, scene);
             self.accumulator -= self.step;
             steps += 1;
         }

@@ -1,0 +1,221 @@
+//! Small rotations without trigonometry or square roots on the hot path.
+//!
+//! One physics step turns the camera by a few milliradians, so the half-angle sine and cosine are
+//! evaluated by their Taylor series (exact to rounding below a quarter radian) instead of libm's
+//! `sin_cos`, and unit quaternions are renormalised by one Newton step instead of a division by a
+//! square root. The level (horizon-locked) head is kept as two half-angle pairs, yaw about world up
+//! and pitch about body x, so it stays level by construction.
+
+use glam::{DMat3, DQuat, DVec3};
+
+/// Largest squared half angle (rad²) for which the series below are exact to rounding: at a
+/// quarter radian the first omitted terms are below 1e-17 relative.
+const SERIES_LIMIT: f64 = 0.0625;
+
+/// `(cos x, sin x / x)` for `x² = x2`: series below [`SERIES_LIMIT`], libm above.
+#[inline]
+fn cos_sinc(x2: f64) -> (f64, f64) {
+    if x2 < SERIES_LIMIT {
+        // Horner in x²; coefficients 1/(2n)! and 1/(2n+1)!.
+        let c = 1.0
+            + x2 * (-1.0 / 2.0
+                + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0 + x2 * (1.0 / 479_001_600.0))))));
+        let s = 1.0
+            + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5_040.0 + x2 * (1.0 / 362_880.0 + x2 * (-1.0 / 39_916_800.0)))));
+        (c, s)
+    } else {
+        let x = x2.sqrt();
+        let (s, c) = x.sin_cos();
+        (c, s / x)
+    }
+}
+
+/// `(cos(a/2), sin(a/2))` for a turn of `a` radians about one axis.
+#[inline]
+pub(crate) fn half_angle(a: f64) -> [f64; 2] {
+    let h = 0.5 * a;
+    let (c, sinc) = cos_sinc(h * h);
+    [c, h * sinc]
+}
+
+/// The rotation by a body-frame rotation vector (axis × angle, rad).
+#[inline]
+pub(crate) fn from_rotation_vector(v: DVec3) -> DQuat {
+    let h = 0.5 * v;
+    let (c, sinc) = cos_sinc(h.length_squared());
+    let s = h * sinc;
+    DQuat::from_xyzw(s.x, s.y, s.z, c)
+}
+
+/// `q` scaled back to unit length by one Newton step of `1/√n` about 1: exact to rounding for the
+/// ~1e-15 drift a step leaves, with no square root or division.
+#[inline]
+pub(crate) fn renormalize(q: DQuat) -> DQuat {
+    q * (1.5 - 0.5 * q.length_squared())
+}
+
+/// The rotation matrix of the unit quaternion along `q`, which need not be unit (one division).
+#[inline]
+pub(crate) fn matrix_of_direction(q: DQuat) -> DMat3 {
+    let s = 2.0 / q.length_squared();
+    let (x, y, z, w) = (q.x, q.y, q.z, q.w);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (wx, wy, wz) = (w * xs, w * ys, w * zs);
+    let (xx, xy, xz) = (x * xs, x * ys, x * zs);
+    let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    DMat3::from_cols(
+        DVec3::new(1.0 - (yy + zz), xy + wz, xz - wy),
+        DVec3::new(xy - wz, 1.0 - (xx + zz), yz + wx),
+        DVec3::new(xz + wy, yz - wx, 1.0 - (xx + yy)),
+    )
+}
+
+/// One free-body substep: the flow of `c L_I² / 2` over `τ`, a rotation about principal axis `I`
+/// by `2·atan(u)` with `u = τ c L_I / 2` (`half_rate = τ c / 2`). This Cayley angle is still the
+/// exact flow of a function of L_I alone, so a composition of such flows keeps |L| and world L
+/// exactly, with no trigonometry. The quaternion product is written out for an axis-aligned factor.
+#[inline(always)]
+pub(crate) fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], half_rate: f64) {
+    let u = half_rate * l[I];
+    let inv_n2 = 1.0 / (1.0 + u * u);
+    let c = inv_n2.sqrt(); // cos and sin of the half angle
+    let s = c * u;
+    let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+    *q = match I {
+        0 => DQuat::from_xyzw(x * c + w * s, y * c + z * s, z * c - y * s, w * c - x * s),
+        1 => DQuat::from_xyzw(x * c - z * s, y * c + w * s, z * c + x * s, w * c - y * s),
+        _ => DQuat::from_xyzw(x * c + y * s, y * c - x * s, z * c + w * s, w * c - z * s),
+    };
+    // L in the body frame turns the opposite way by the full angle. Written as one division of
+    // each numerator so the next substep's u waits on a single divide.
+    let (j, k) = ((I + 1) % 3, (I + 2) % 3);
+    let (lj, lk) = (l[j], l[k]);
+    l[j] = (lj - u * (u * lj - 2.0 * lk)) * inv_n2;
+    l[k] = (lk - u * (u * lk + 2.0 * lj)) * inv_n2;
+}
+
+/// A level orientation: yaw `ψ` about world up, then pitch `θ` about body x, each held as the unit
+/// pair `(cos, sin)` of its half angle. `q = yaw · pitch` has no roll relative to world up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Head {
+    /// `(cos ψ/2, sin ψ/2)`.
+    pub yaw: [f64; 2],
+    /// `(cos θ/2, sin θ/2)`.
+    pub pitch: [f64; 2],
+}
+
+/// Largest `|w z + x y|` (twice the sine of the roll residue, roughly) still taken as level.
+const LEVEL_TOLERANCE: f64 = 1e-12;
+
+impl Head {
+    /// The head holding `q`, or `None` when `q` has roll (is not of the form yaw · pitch).
+    pub fn of(q: DQuat) -> Option<Self> {
+        let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+        if (w * z + x * y).abs() > LEVEL_TOLERANCE {
+            return None;
+        }
+        // (w, y) = cos(θ/2)·yaw and (x, −z) = sin(θ/2)·yaw: take the yaw from the longer one.
+        let (n1, n2) = (w * w + y * y, x * x + z * z);
+        let head = if n1 >= n2 {
+            let r = 1.0 / n1.sqrt();
+            let (cy, sy) = (w * r, y * r);
+            Self { yaw: [cy, sy], pitch: [n1 * r, x * cy - z * sy] }
+        } else {
+            let r = 1.0 / n2.sqrt();
+            let (cy, sy) = (x * r, -z * r);
+            Self { yaw: [cy, sy], pitch: [w * cy + y * sy, n2 * r] }
+        };
+        Some(head.renormalized())
+    }
+
+    /// Both pairs scaled back to unit length (one Newton step each).
+    fn renormalized(self) -> Self {
+        let fix = |p: [f64; 2]| {
+            let k = 1.5 - 0.5 * (p[0] * p[0] + p[1] * p[1]);
+            [p[0] * k, p[1] * k]
+        };
+        Self { yaw: fix(self.yaw), pitch: fix(self.pitch) }
+    }
+
+    /// The quaternion `yaw · pitch`.
+    pub fn quat(self) -> DQuat {
+        let ([cy, sy], [cx, sx]) = (self.yaw, self.pitch);
+        DQuat::from_xyzw(cy * sx, sy * cx, -sy * sx, cy * cx)
+    }
+
+    /// World up in the body frame: `(0, cos θ, −sin θ)`.
+    pub fn up_in_body(self) -> DVec3 {
+        let [cx, sx] = self.pitch;
+        DVec3::new(0.0, cx * cx - sx * sx, -2.0 * cx * sx)
+    }
+
+    /// The head after turning `yaw` radians about world up and `pitch` radians about body x.
+    pub fn turned(self, yaw: f64, pitch: f64) -> Self {
+        let rot = |p: [f64; 2], a: f64| {
+            let [c, s] = half_angle(a);
+            [p[0] * c - p[1] * s, p[1] * c + p[0] * s]
+        };
+        Self { yaw: rot(self.yaw, yaw), pitch: rot(self.pitch, pitch) }.renormalized()
+    }
+
+    /// The level rails half-way between `self` and `next`, as columns: x horizontal right, world
+    /// up, z horizontal backwards (one division).
+    pub fn rails_between(self, next: Self) -> DMat3 {
+        let ([a0, a1], [b0, b1]) = (self.yaw, next.yaw);
+        let sign = if a0 * b0 + a1 * b1 < 0.0 { -1.0 } else { 1.0 };
+        let (c, s) = (a0 + sign * b0, a1 + sign * b1);
+        let inv = 1.0 / (c * c + s * s);
+        let (cos, sin) = ((c * c - s * s) * inv, 2.0 * c * s * inv);
+        DMat3::from_cols(DVec3::new(cos, 0.0, -sin), DVec3::Y, DVec3::new(sin, 0.0, cos))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_rotations_match_glam() {
+        for v in [DVec3::new(1e-3, -2e-3, 5e-4), DVec3::new(0.3, 0.1, -0.2), DVec3::new(0.0, 0.49, 0.0), DVec3::new(2.0, -1.0, 0.5)] {
+            let ours = from_rotation_vector(v);
+            let theirs = DQuat::from_scaled_axis(v);
+            assert!((ours - theirs).length() < 2e-16, "{v}: {ours} vs {theirs}");
+            let [c, s] = half_angle(v.x);
+            assert!((c - (v.x / 2.0).cos()).abs() < 2e-16 && (s - (v.x / 2.0).sin()).abs() < 2e-16);
+        }
+        assert_eq!(from_rotation_vector(DVec3::ZERO), DQuat::IDENTITY);
+    }
+
+    #[test]
+    fn matrix_of_an_unnormalised_quaternion() {
+        let q = DQuat::from_euler(glam::EulerRot::YXZ, 0.7, -0.3, 0.2);
+        let m = matrix_of_direction(q * 3.7);
+        assert!(m.abs_diff_eq(DMat3::from_quat(q), 1e-15));
+        assert!((renormalize(q * (1.0 + 1e-9)).length() - 1.0).abs() < 1e-16);
+    }
+
+    #[test]
+    fn head_round_trips_and_finds_up() {
+        for (yaw, pitch) in [(0.0, 0.0), (0.7, -0.4), (-2.9, 1.2), (3.1, -1.5), (1.0, 2.5), (-0.3, -3.0)] {
+            let q = DQuat::from_rotation_y(yaw) * DQuat::from_rotation_x(pitch);
+            for q in [q, -q] {
+                let head = Head::of(q).expect("level");
+                assert!(head.quat().dot(q).abs() > 1.0 - 1e-15, "yaw {yaw} pitch {pitch}");
+                assert!(head.up_in_body().abs_diff_eq(q.inverse() * DVec3::Y, 1e-15));
+                let turned = head.turned(0.01, -0.02).quat();
+                let expect = DQuat::from_rotation_y(0.01) * q * DQuat::from_rotation_x(-0.02);
+                assert!(turned.dot(expect).abs() > 1.0 - 1e-15);
+            }
+        }
+        assert_eq!(Head::of(DQuat::from_rotation_z(0.1)), None, "roll is not level");
+    }
+
+    #[test]
+    fn level_rails_follow_the_heading() {
+        let a = Head::of(DQuat::from_rotation_y(0.4) * DQuat::from_rotation_x(0.3)).expect("level");
+        let b = Head::of(DQuat::from_rotation_y(0.6) * DQuat::from_rotation_x(-0.2)).expect("level");
+        let rails = a.rails_between(b);
+        let expect = DMat3::from_quat(DQuat::from_rotation_y(0.5));
+        assert!(rails.abs_diff_eq(expect, 1e-15), "{rails} vs {expect}");
+    }
+}
