@@ -94,6 +94,25 @@ pub(crate) fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], half_
     l[k] = (lk - u * (u * lk + 2.0 * lj)) * inv_n2;
 }
 
+/// The spin `S` of the free body over `τ`: the flow of `|L|² / 2I` (`rate = τ / I`), a rotation about
+/// body L itself that leaves body L unchanged. Turned by the Cayley angle `2·atan(τ|L|/2I)` (the exact
+/// flow of another function of |L|, so it still commutes with the per-axis flows), which needs no
+/// trigonometry; the quaternion product is written out.
+#[inline(always)]
+pub(crate) fn spin(q: &mut DQuat, l: &[f64; 3], rate: f64) {
+    let h = 0.5 * rate;
+    let (vx, vy, vz) = (h * l[0], h * l[1], h * l[2]);
+    let k = 1.0 / (1.0 + (vx * vx + vy * vy + vz * vz)).sqrt();
+    let (bx, by, bz) = (vx * k, vy * k, vz * k);
+    let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+    *q = DQuat::from_xyzw(
+        w * bx + x * k + y * bz - z * by,
+        w * by - x * bz + y * k + z * bx,
+        w * bz + x * by - y * bx + z * k,
+        w * k - x * bx - y * by - z * bz,
+    );
+}
+
 /// A level orientation: yaw `ψ` about world up, then pitch `θ` about body x, each held as the unit
 /// pair `(cos, sin)` of its half angle. `q = yaw · pitch` has no roll relative to world up.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -184,6 +203,19 @@ mod tests {
             assert!((c - (v.x / 2.0).cos()).abs() < 2e-16 && (s - (v.x / 2.0).sin()).abs() < 2e-16);
         }
         assert_eq!(from_rotation_vector(DVec3::ZERO), DQuat::IDENTITY);
+    }
+
+    #[test]
+    fn spin_turns_about_l_by_the_cayley_angle() {
+        let q0 = DQuat::from_euler(glam::EulerRot::YXZ, 0.3, 0.2, -0.1);
+        let l = [0.3, -0.5, 0.9];
+        let mut q = q0;
+        spin(&mut q, &l, 0.01);
+        let lv = DVec3::from_array(l);
+        let angle = 2.0 * (0.01 * lv.length() / 2.0).atan();
+        let expect = q0 * DQuat::from_axis_angle(lv.normalize(), angle);
+        assert!((q - expect).length() < 1e-15, "{q} vs {expect}");
+        assert!((q.length() - 1.0).abs() < 1e-15);
     }
 
     #[test]

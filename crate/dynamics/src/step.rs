@@ -13,7 +13,7 @@
 //! body's kinetic energy is split, after Dullweber, Leimkuhler and McLachlan, into flows that each
 //! depend on body L alone, `T = |L|²/2I_y + (1/I_x − 1/I_y) L_x²/2 + (1/I_z − 1/I_y) L_z²/2`:
 //! `S`, a spin about L itself that leaves body L unchanged, and `X`, `Z`, rotations about one
-//! principal axis (by the Cayley angle, so no trigonometry). A step is
+//! principal axis (all by Cayley angles, so no trigonometry). A step is
 //! `X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2)`: symmetric, so second order; world angular
 //! momentum is kept exactly and energy within a bounded oscillation; and since `S` commutes with
 //! `X` and `Z`, a torque-free step is `S(h) X(h/2) Z(h) X(h/2)`, one non-commuting pair. Only four
@@ -329,10 +329,10 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         let mut l = (inertia * w).to_array();
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
-        q *= rotation::from_rotation_vector(DVec3::from_array(l) * (0.5 * mount.dt * spin));
+        rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
         let g = solve_gimbals(mount, &kind, inertia, torque, DVec3::from_array(l) * inv, DVec3::ZERO, DVec3::ZERO, false);
         let mut l = (inertia * g.omega).to_array();
-        q *= rotation::from_rotation_vector(DVec3::from_array(l) * (0.5 * mount.dt * spin));
+        rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
         (rotation::renormalize(q), DVec3::from_array(l) * inv, g)
