@@ -193,12 +193,6 @@ impl Mount<'_> {
     }
 }
 
-/// A value from the prepared step if there is one, else computed.
-#[inline]
-fn prepared_or<T>(mount: &Mount<'_>, prepared: impl FnOnce(&PreparedStep) -> T, compute: impl FnOnce() -> T) -> T {
-    mount.prepared.map_or_else(compute, prepared)
-}
-
 /// Moves three axes one step with `move_axis(i, drive, x0, v0)`: each from its deflection `x0`
 /// (the spring's stretch while static) and speed `v`. Returns how far each moved, the new speeds
 /// and deflections (zero unless static), and the static mask bits (`bit(i)` for static and
@@ -235,14 +229,12 @@ fn advance(
     scene: &dyn DistanceField,
     prepared: Option<&PreparedStep>,
 ) -> CameraState {
-    // One sum catches a NaN or infinity in any component.
-    let wrench_sum = drive.wrench.force.element_sum() + drive.wrench.torque.element_sum();
-    if !(dt > 0.0 && dt.is_finite() && wrench_sum.is_finite()) {
+    if !(dt > 0.0 && dt.is_finite() && drive.wrench.is_finite()) {
         return *state;
     }
     let weight = if params.field.enabled { params.field.weight(scene.distance(state.position)) } else { 0.0 };
     let mount = Mount { params, prepared, dt, brake: drive.brake, field: [params.field.linear * weight, params.field.angular * weight] };
-    let inertia = prepared_or(&mount, |p| p.inertia, || params.principal_inertia());
+    let inertia = prepared.map_or_else(|| params.principal_inertia(), |p| p.inertia);
     let torque = drive.wrench.torque;
 
     // Rotation; it also gives the mount's rail frame at mid-step.
@@ -322,7 +314,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
     let (q, omega, g) = if params.integrator == Integrator::Stable && kind.iter().all(|m| matches!(m, Motion::Free | Motion::Braked)) {
         // A free body on a frictional mount (see the module docs):
         // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2).
-        let inv = prepared_or(mount, |p| p.inv_inertia, || inertia.recip());
+        let inv = mount.prepared.map_or_else(|| inertia.recip(), |p| p.inv_inertia);
         let spin = inv.y;
         let (ux, uz) = (0.25 * mount.dt * (inv.x - spin), 0.25 * mount.dt * (inv.z - spin)); // u = τ c L / 2, τ = h/2
         let mut q = q0;
