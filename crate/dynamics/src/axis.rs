@@ -100,6 +100,13 @@ impl AxisStep {
     pub fn apply(&self, force: f64, x0: f64, v0: f64) -> (f64, f64) {
         (self.xx * x0 + self.xv * v0 + self.xf * force, self.vx * x0 + self.vv * v0 + self.vf * force)
     }
+
+    /// The velocity after the step from an undeflected axis (`x0 = 0`) at `v0` under `force`.
+    #[inline]
+    #[must_use]
+    pub fn velocity(&self, force: f64, v0: f64) -> f64 {
+        self.vv * v0 + self.vf * force
+    }
 }
 
 /// Position and velocity of one axis after `dt` seconds: [`AxisStep::exact`] applied once.

@@ -26,12 +26,12 @@
 //! steps with interpolation, so the trajectory does not depend on the frame rate.
 
 mod axis;
-mod rotation;
 #[cfg(feature = "serde")]
 pub mod document;
 mod params;
 pub mod presets;
 pub mod replay;
+mod rotation;
 mod state;
 mod step;
 mod stepper;

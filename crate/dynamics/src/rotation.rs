@@ -20,8 +20,7 @@ fn cos_sinc(x2: f64) -> (f64, f64) {
         let c = 1.0
             + x2 * (-1.0 / 2.0
                 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0 + x2 * (1.0 / 479_001_600.0))))));
-        let s = 1.0
-            + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5_040.0 + x2 * (1.0 / 362_880.0 + x2 * (-1.0 / 39_916_800.0)))));
+        let s = 1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5_040.0 + x2 * (1.0 / 362_880.0 + x2 * (-1.0 / 39_916_800.0)))));
         (c, s)
     } else {
         let x = x2.sqrt();
@@ -70,21 +69,28 @@ pub(crate) fn matrix_of_direction(q: DQuat) -> DMat3 {
     )
 }
 
+/// `q` scaled to unit length (one square root and one division: for quaternions left scaled by
+/// the Cayley factors of [`dlm_substep`] and [`spin`]).
+#[inline]
+pub(crate) fn normalize(q: DQuat) -> DQuat {
+    q * (1.0 / q.length_squared().sqrt())
+}
+
 /// One free-body substep: the flow of `c L_I² / 2` over `τ`, a rotation about principal axis `I`
 /// by `2·atan(u)` with `u = τ c L_I / 2` (`half_rate = τ c / 2`). This Cayley angle is still the
 /// exact flow of a function of L_I alone, so a composition of such flows keeps |L| and world L
-/// exactly, with no trigonometry. The quaternion product is written out for an axis-aligned factor.
+/// exactly, with no trigonometry. `q` is multiplied by the unnormalised factor `1 + u e_I`, which
+/// scales it by `√(1 + u²)`; [`normalize`] removes the scale once per step. The quaternion product
+/// is written out for an axis-aligned factor.
 #[inline(always)]
 pub(crate) fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], half_rate: f64) {
     let u = half_rate * l[I];
     let inv_n2 = 1.0 / (1.0 + u * u);
-    let c = inv_n2.sqrt(); // cos and sin of the half angle
-    let s = c * u;
     let (w, x, y, z) = (q.w, q.x, q.y, q.z);
     *q = match I {
-        0 => DQuat::from_xyzw(x * c + w * s, y * c + z * s, z * c - y * s, w * c - x * s),
-        1 => DQuat::from_xyzw(x * c - z * s, y * c + w * s, z * c + x * s, w * c - y * s),
-        _ => DQuat::from_xyzw(x * c + y * s, y * c - x * s, z * c + w * s, w * c - z * s),
+        0 => DQuat::from_xyzw(x + w * u, y + z * u, z - y * u, w - x * u),
+        1 => DQuat::from_xyzw(x - z * u, y + w * u, z + x * u, w - y * u),
+        _ => DQuat::from_xyzw(x + y * u, y - x * u, z + w * u, w - z * u),
     };
     // L in the body frame turns the opposite way by the full angle. Written as one division of
     // each numerator so the next substep's u waits on a single divide.
@@ -97,19 +103,18 @@ pub(crate) fn dlm_substep<const I: usize>(q: &mut DQuat, l: &mut [f64; 3], half_
 /// The spin `S` of the free body over `τ`: the flow of `|L|² / 2I` (`rate = τ / I`), a rotation about
 /// body L itself that leaves body L unchanged. Turned by the Cayley angle `2·atan(τ|L|/2I)` (the exact
 /// flow of another function of |L|, so it still commutes with the per-axis flows), which needs no
-/// trigonometry; the quaternion product is written out.
+/// trigonometry. As in [`dlm_substep`], `q` is multiplied by the unnormalised factor `1 + v`
+/// (`v = τ L / 2I`); the quaternion product is written out.
 #[inline(always)]
 pub(crate) fn spin(q: &mut DQuat, l: &[f64; 3], rate: f64) {
     let h = 0.5 * rate;
     let (vx, vy, vz) = (h * l[0], h * l[1], h * l[2]);
-    let k = 1.0 / (1.0 + (vx * vx + vy * vy + vz * vz)).sqrt();
-    let (bx, by, bz) = (vx * k, vy * k, vz * k);
     let (w, x, y, z) = (q.w, q.x, q.y, q.z);
     *q = DQuat::from_xyzw(
-        w * bx + x * k + y * bz - z * by,
-        w * by - x * bz + y * k + z * bx,
-        w * bz + x * by - y * bx + z * k,
-        w * k - x * bx - y * by - z * bz,
+        x + w * vx + y * vz - z * vy,
+        y + w * vy - x * vz + z * vx,
+        z + w * vz + x * vy - y * vx,
+        w - x * vx - y * vy - z * vz,
     );
 }
 
@@ -212,8 +217,11 @@ mod tests {
         let mut q = q0;
         spin(&mut q, &l, 0.01);
         let lv = DVec3::from_array(l);
-        let angle = 2.0 * (0.01 * lv.length() / 2.0).atan();
-        let expect = q0 * DQuat::from_axis_angle(lv.normalize(), angle);
+        let v = 0.01 * lv.length() / 2.0;
+        // Scaled by the Cayley factor's length until normalised.
+        assert!((q.length() - (1.0 + v * v).sqrt()).abs() < 1e-15);
+        let q = normalize(q);
+        let expect = q0 * DQuat::from_axis_angle(lv.normalize(), 2.0 * v.atan());
         assert!((q - expect).length() < 1e-15, "{q} vs {expect}");
         assert!((q.length() - 1.0).abs() < 1e-15);
     }
@@ -224,6 +232,7 @@ mod tests {
         let m = matrix_of_direction(q * 3.7);
         assert!(m.abs_diff_eq(DMat3::from_quat(q), 1e-15));
         assert!((renormalize(q * (1.0 + 1e-9)).length() - 1.0).abs() < 1e-16);
+        assert!((normalize(q * 3.7).length() - 1.0).abs() < 1e-15);
     }
 
     #[test]

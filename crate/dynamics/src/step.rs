@@ -35,7 +35,7 @@ use glam::{DMat3, DQuat, DVec3};
 use crate::axis::AxisStep;
 use crate::params::{AxisFriction, Integrator, Params};
 use crate::rotation::{self, Head};
-use crate::state::{CameraState, Drive, angular_bit, linear_bit};
+use crate::state::{CameraState, Drive};
 
 /// The distance from a point to the scene's geometry, for parameter fields (§4).
 pub trait DistanceField {
@@ -84,6 +84,7 @@ pub struct PreparedStep {
     dt: f64,
     inertia: DVec3,
     inv_inertia: DVec3,
+    holds: Holds,
     /// Per rail, then per gimbal: the step in each [`Motion`].
     rails: [[AxisStep; MOTIONS]; 3],
     gimbals: [[AxisStep; MOTIONS]; 3],
@@ -104,6 +105,75 @@ enum Motion {
 
 const MOTIONS: usize = 4;
 
+/// For rails, gimbals and the level head's axes: which the parameters lock, and which can be
+/// static at all (both thresholds above zero), as bit masks (bit `i` for axis `i`). They depend on
+/// the parameters alone, so a step that cannot hold any axis skips the comparisons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Holds {
+    rails: AxisHolds,
+    gimbals: AxisHolds,
+    /// The level head: the gimbals with roll locked.
+    head: AxisHolds,
+}
+
+/// One side's locked and holdable axes, bit `i` for axis `i`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct AxisHolds {
+    locked: u8,
+    can_hold: u8,
+}
+
+impl AxisHolds {
+    fn of(friction: &AxisFriction, locks: &[bool; 3]) -> Self {
+        let (mut locked, mut can_hold) = (0, 0);
+        for (i, &lock) in locks.iter().enumerate() {
+            if lock {
+                locked |= 1 << i;
+            } else if friction.static_speed[i] > 0.0 && friction.static_threshold[i] > 0.0 {
+                can_hold |= 1 << i;
+            }
+        }
+        Self { locked, can_hold }
+    }
+}
+
+impl Holds {
+    fn of(params: &Params) -> Self {
+        let gimbals = AxisHolds::of(&params.angular, &params.locks.angular);
+        let roll = 1 << 2;
+        Self {
+            rails: AxisHolds::of(&params.linear, &params.locks.linear),
+            gimbals,
+            head: AxisHolds { locked: gimbals.locked | roll, can_hold: gimbals.can_hold & !roll },
+        }
+    }
+}
+
+/// How each axis of one side moves this step (§2.2), as masks.
+#[derive(Clone, Copy, Debug)]
+struct Kinds {
+    held: u8,
+    locked: u8,
+    /// The motion of the dynamic axes: braked or not.
+    dynamic: Motion,
+}
+
+impl Kinds {
+    fn motion(self, i: usize) -> Motion {
+        if self.locked >> i & 1 != 0 {
+            Motion::Locked
+        } else if self.held >> i & 1 != 0 {
+            Motion::Held
+        } else {
+            self.dynamic
+        }
+    }
+
+    /// The static and locked axes, bit `i` for axis `i`.
+    fn fixed(self) -> u8 {
+        self.held | self.locked
+    }
+}
 
 impl PreparedStep {
     /// Prepares steps of `dt` seconds (> 0, finite; anything else makes [`Self::step`] return the
@@ -111,8 +181,9 @@ impl PreparedStep {
     #[must_use]
     pub fn new(params: &Params, dt: f64) -> Self {
         let inertia = params.principal_inertia();
-        let h = if dt > 0.0 && dt.is_finite() { dt } else { 1.0 };
-        let mount = Mount { params, dt: h, brake: false, field: [0.0; 2], prepared: None };
+        let h = if valid_step(dt) { dt } else { 1.0 };
+        let holds = Holds::of(params);
+        let mount = Mount { params, dt: h, brake: false, field: [0.0; 2], prepared: None, holds };
         let table = |rail: bool, i: usize, moment: f64| {
             [Motion::Free, Motion::Braked, Motion::Held, Motion::Locked].map(|m| mount.compute(rail, i, m, moment))
         };
@@ -121,6 +192,7 @@ impl PreparedStep {
             dt,
             inertia,
             inv_inertia: inertia.recip(),
+            holds,
             rails: std::array::from_fn(|i| table(true, i, params.mass)),
             gimbals: std::array::from_fn(|i| table(false, i, inertia[i])),
         }
@@ -146,11 +218,17 @@ impl PreparedStep {
     }
 }
 
+/// Whether `dt` is a usable step: > 0 and finite.
+fn valid_step(dt: f64) -> bool {
+    dt > 0.0 && dt.is_finite()
+}
+
 /// Where one step's per-axis coefficients come from: the prepared ones where they apply, else
 /// computed on the spot (the same function of the same numbers, so the same bits).
 struct Mount<'a> {
     params: &'a Params,
     prepared: Option<&'a PreparedStep>,
+    holds: Holds,
     dt: f64,
     brake: bool,
     /// Extra viscous friction from the field this step (rails, gimbals); prepared coefficients
@@ -159,24 +237,23 @@ struct Mount<'a> {
 }
 
 impl Mount<'_> {
-    /// Moves rail or gimbal `i` (`rail` picks which) of mass or moment `moment` one step in
-    /// `motion` from `(x0, v0)` under `drive`. `fixed_moment` is false for the level head's yaw,
-    /// whose moment about world up changes with pitch.
-    #[inline]
-    #[allow(clippy::too_many_arguments)] // one axis' inputs
-    fn move_axis(&self, rail: bool, i: usize, motion: Motion, moment: f64, fixed_moment: bool, drive: f64, x0: f64, v0: f64) -> (f64, f64) {
+    /// The step of rail or gimbal `i` (`rail` picks which) of mass or moment `moment` in `motion`,
+    /// handed to `with` in place (copying a prepared entry out costs store-forwarding stalls).
+    /// `fixed_moment` is false for the level head's yaw, whose moment about world up changes with
+    /// pitch.
+    #[inline(always)]
+    fn with_axis<R>(&self, rail: bool, i: usize, motion: Motion, moment: f64, fixed_moment: bool, with: impl FnOnce(&AxisStep) -> R) -> R {
         if let Some(p) = self.prepared {
             let dynamic = matches!(motion, Motion::Free | Motion::Braked);
             if fixed_moment && !(dynamic && self.field[usize::from(!rail)] != 0.0) {
-                // Applied in place: copying the entry out costs store-forwarding stalls.
                 let table = if rail { &p.rails } else { &p.gimbals };
-                return table[i][motion as usize].apply(drive, x0, v0);
+                return with(&table[i][motion as usize]);
             }
         }
-        self.compute(rail, i, motion, moment).apply(drive, x0, v0)
+        with(&self.compute(rail, i, motion, moment))
     }
 
-    /// The step [`Self::move_axis`] applies, computed from the parameters.
+    /// The step [`Self::with_axis`] applies, computed from the parameters.
     fn compute(&self, rail: bool, i: usize, motion: Motion, moment: f64) -> AxisStep {
         let p = self.params;
         let friction = if rail { &p.linear } else { &p.angular };
@@ -193,30 +270,33 @@ impl Mount<'_> {
     }
 }
 
-/// Moves three axes one step with `move_axis(i, drive, x0, v0)`: each from its deflection `x0`
-/// (the spring's stretch while static) and speed `v`. Returns how far each moved, the new speeds
-/// and deflections (zero unless static), and the static mask bits (`bit(i)` for static and
-/// locked axes).
-#[inline]
+/// Three axes after one step: how far each moved, the new speeds, and the new deflections (the
+/// spring's stretch; zero unless static).
+struct Moved {
+    moved: [f64; 3],
+    speed: [f64; 3],
+    deflection: [f64; 3],
+}
+
+/// Moves three axes one step, each from its deflection `x0` and speed `v` under `drive`, with
+/// `axis(i, motion, with)` handing axis `i`'s step to `with`.
+#[inline(always)]
 fn move_axes(
-    kind: &[Motion; 3],
+    kinds: Kinds,
     drive: [f64; 3],
     x0: [f64; 3],
     v: [f64; 3],
-    bit: fn(usize) -> u8,
-    move_axis: impl Fn(usize, f64, f64, f64) -> (f64, f64),
-) -> ([f64; 3], [f64; 3], [f64; 3], u8) {
-    let (mut moved, mut speed, mut deflection, mut mask) = ([0.0; 3], [0.0; 3], [0.0; 3], 0);
+    axis: impl Fn(usize, Motion, &dyn Fn(&AxisStep) -> (f64, f64)) -> (f64, f64),
+) -> Moved {
+    let mut out = Moved { moved: [0.0; 3], speed: [0.0; 3], deflection: [0.0; 3] };
     for i in 0..3 {
-        let (x, vel) = move_axis(i, drive[i], x0[i], v[i]);
-        moved[i] = x - x0[i];
-        speed[i] = vel;
-        deflection[i] = if kind[i] == Motion::Held { x } else { 0.0 };
-        if matches!(kind[i], Motion::Held | Motion::Locked) {
-            mask |= bit(i);
-        }
+        let (x, vel) = axis(i, kinds.motion(i), &|a| a.apply(drive[i], x0[i], v[i]));
+        out.moved[i] = x - x0[i];
+        out.speed[i] = vel;
+        // Held axes are never locked (`AxisHolds`), so this keeps the stretch of static ones only.
+        out.deflection[i] = if kinds.held >> i & 1 != 0 { x } else { 0.0 };
     }
-    (moved, speed, deflection, mask)
+    out
 }
 
 /// One step, with coefficients from `prepared` where they apply.
@@ -229,38 +309,36 @@ fn advance(
     scene: &dyn DistanceField,
     prepared: Option<&PreparedStep>,
 ) -> CameraState {
-    if !(dt > 0.0 && dt.is_finite() && drive.wrench.is_finite()) {
+    if !(valid_step(dt) && drive.wrench.is_finite()) {
         return *state;
     }
     let weight = if params.field.enabled { params.field.weight(scene.distance(state.position)) } else { 0.0 };
-    let mount = Mount { params, prepared, dt, brake: drive.brake, field: [params.field.linear * weight, params.field.angular * weight] };
+    let holds = prepared.map_or_else(|| Holds::of(params), |p| p.holds);
+    let mount =
+        Mount { params, prepared, holds, dt, brake: drive.brake, field: [params.field.linear * weight, params.field.angular * weight] };
     let inertia = prepared.map_or_else(|| params.principal_inertia(), |p| p.inertia);
     let torque = drive.wrench.torque;
 
     // Rotation; it also gives the mount's rail frame at mid-step.
-    let turned = if params.locks.horizon {
-        rotate_level(state, &mount, inertia, torque)
-    } else {
-        rotate_free(state, &mount, inertia, torque)
-    };
+    let turned =
+        if params.locks.horizon { rotate_level(state, &mount, inertia, torque) } else { rotate_free(state, &mount, inertia, torque) };
 
     // Translation along the rails.
     let rails = turned.rails;
     let v_rail = rails.transpose() * state.linear_velocity;
-    let kind = classify(&params.linear, &params.locks.linear, v_rail, drive.wrench.force, drive.brake);
-    let (moved, v, deflection, mask) =
-        move_axes(&kind, drive.wrench.force.to_array(), state.linear_deflection.to_array(), v_rail.to_array(), linear_bit, |i, f, x, v| {
-            mount.move_axis(true, i, kind[i], params.mass, true, f, x, v)
-        });
+    let kinds = classify(holds.rails, &params.linear, v_rail, drive.wrench.force, drive.brake);
+    let m = move_axes(kinds, drive.wrench.force.to_array(), state.linear_deflection.to_array(), v_rail.to_array(), |i, motion, with| {
+        mount.with_axis(true, i, motion, params.mass, true, with)
+    });
     CameraState {
         time: state.time + dt,
-        position: state.position + rails * DVec3::from_array(moved),
+        position: state.position + rails * DVec3::from_array(m.moved),
         orientation: turned.orientation,
-        linear_velocity: rails * DVec3::from_array(v),
+        linear_velocity: rails * DVec3::from_array(m.speed),
         angular_velocity: turned.angular_velocity,
-        linear_deflection: DVec3::from_array(deflection),
+        linear_deflection: DVec3::from_array(m.deflection),
         angular_deflection: turned.deflection,
-        static_mask: mask | turned.mask,
+        static_mask: kinds.fixed() | turned.fixed << 3,
     }
 }
 
@@ -269,51 +347,23 @@ struct Turned {
     orientation: DQuat,
     angular_velocity: DVec3,
     deflection: DVec3,
-    mask: u8,
+    /// The static and locked gimbals, bit `i` for axis `i`.
+    fixed: u8,
     /// The mount's rails (columns: world directions of rail x, y, z) at mid-step orientation.
     rails: DMat3,
-}
-
-/// The gimbals' per-axis solution over one step: new rates, new deflections, and the angle each
-/// axis turned through (the exact integral of its rate, or eq. B3's difference).
-struct Gimbals {
-    omega: DVec3,
-    deflection: DVec3,
-    turn: DVec3,
-    mask: u8,
-}
-
-/// Solves the three gimbals (or the level head's pitch and yaw, `level`) for one step; `gyro` is
-/// the gyroscopic torque the paper's scheme holds constant over the step (zero otherwise).
-#[inline]
-#[allow(clippy::too_many_arguments)] // the mount's per-axis inputs, all needed
-fn solve_gimbals(
-    mount: &Mount<'_>,
-    kind: &[Motion; 3],
-    moment: DVec3,
-    torque: DVec3,
-    omega: DVec3,
-    deflection: DVec3,
-    gyro: DVec3,
-    level: bool,
-) -> Gimbals {
-    let moment = moment.to_array();
-    let (turn, w, d, mask) = move_axes(kind, (torque - gyro).to_array(), deflection.to_array(), omega.to_array(), angular_bit, |i, t, x, v| {
-        mount.move_axis(false, i, kind[i], moment[i], !(level && i == 1), t, x, v)
-    });
-    Gimbals { omega: DVec3::from_array(w), deflection: DVec3::from_array(d), turn: DVec3::from_array(turn), mask }
 }
 
 /// Rotation of the body on three body-fixed gimbals (see the module docs).
 #[inline(always)]
 fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: DVec3) -> Turned {
     let params = mount.params;
-    let kind = classify(&params.angular, &params.locks.angular, state.angular_velocity, torque, mount.brake);
+    let kinds = classify(mount.holds.gimbals, &params.angular, state.angular_velocity, torque, mount.brake);
     let q0 = state.orientation;
     let w = state.angular_velocity;
-    let (q, omega, g) = if params.integrator == Integrator::Stable && kind.iter().all(|m| matches!(m, Motion::Free | Motion::Braked)) {
+    let (q, omega, deflection) = if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
         // A free body on a frictional mount (see the module docs):
-        // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2).
+        // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2). The substeps leave q scaled by their
+        // Cayley factors' lengths; it is normalised once at the end.
         let inv = mount.prepared.map_or_else(|| inertia.recip(), |p| p.inv_inertia);
         let spin = inv.y;
         let (ux, uz) = (0.25 * mount.dt * (inv.x - spin), 0.25 * mount.dt * (inv.z - spin)); // u = τ c L / 2, τ = h/2
@@ -322,12 +372,15 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
-        let g = solve_gimbals(mount, &kind, inertia, torque, DVec3::from_array(l) * inv, DVec3::ZERO, DVec3::ZERO, false);
-        let mut l = (inertia * g.omega).to_array();
+        let (t, moment, inv) = (torque.to_array(), inertia.to_array(), inv.to_array());
+        let mut l: [f64; 3] = std::array::from_fn(|i| {
+            let w = mount.with_axis(false, i, kinds.dynamic, moment[i], true, |a| a.velocity(t[i], l[i] * inv[i]));
+            moment[i] * w
+        });
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
-        (rotation::renormalize(q), DVec3::from_array(l) * inv, g)
+        (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO)
     } else {
         // Some axis held (static or locked), or the paper's scheme: the mount takes the gyroscopic
         // coupling (the paper holds it constant over the step), and each gimbal turns by its own
@@ -337,11 +390,15 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         } else {
             DVec3::ZERO
         };
-        let g = solve_gimbals(mount, &kind, inertia, torque, w, state.angular_deflection, gyro, false);
-        (rotation::renormalize(q0 * rotation::from_rotation_vector(g.turn)), g.omega, g)
+        let moment = inertia.to_array();
+        let m = move_axes(kinds, (torque - gyro).to_array(), state.angular_deflection.to_array(), w.to_array(), |i, motion, with| {
+            mount.with_axis(false, i, motion, moment[i], true, with)
+        });
+        let turn = DVec3::from_array(m.moved);
+        (rotation::renormalize(q0 * rotation::from_rotation_vector(turn)), DVec3::from_array(m.speed), DVec3::from_array(m.deflection))
     };
     let q_end = if q0.dot(q) < 0.0 { -q } else { q };
-    Turned { orientation: q, angular_velocity: omega, deflection: g.deflection, mask: g.mask, rails: rotation::matrix_of_direction(q0 + q_end) }
+    Turned { orientation: q, angular_velocity: omega, deflection, fixed: kinds.fixed(), rails: rotation::matrix_of_direction(q0 + q_end) }
 }
 
 /// Rotation on a level two-axis head (horizon locked): pitch about body x, yaw about world up, no
@@ -357,43 +414,39 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
     });
     let w = state.angular_velocity;
     let up = head.up_in_body(); // world up in the body frame; in the body y–z plane
-    let head_inertia = DVec3::new(inertia.x, (inertia * up * up).element_sum().max(f64::MIN_POSITIVE), inertia.z);
+    let moment = [inertia.x, (inertia * up * up).element_sum().max(f64::MIN_POSITIVE), inertia.z];
     let head_rate = DVec3::new(w.x, w.dot(up), 0.0);
     let head_torque = DVec3::new(torque.x, torque.dot(up), 0.0);
-    let mut locks = mount.params.locks.angular;
-    locks[2] = true;
-    let kind = classify(&mount.params.angular, &locks, head_rate, head_torque, mount.brake);
-    let g = solve_gimbals(mount, &kind, head_inertia, head_torque, head_rate, state.angular_deflection, DVec3::ZERO, true);
-    let next = head.turned(g.turn.y, g.turn.x);
+    let kinds = classify(mount.holds.head, &mount.params.angular, head_rate, head_torque, mount.brake);
+    let m = move_axes(kinds, head_torque.to_array(), state.angular_deflection.to_array(), head_rate.to_array(), |i, motion, with| {
+        mount.with_axis(false, i, motion, moment[i], i != 1, with)
+    });
+    let next = head.turned(m.moved[1], m.moved[0]);
     Turned {
         orientation: next.quat(),
-        angular_velocity: DVec3::X * g.omega.x + next.up_in_body() * g.omega.y,
-        deflection: g.deflection,
-        mask: g.mask,
+        angular_velocity: DVec3::X * m.speed[0] + next.up_in_body() * m.speed[1],
+        deflection: DVec3::from_array(m.deflection),
+        fixed: kinds.fixed(),
         rails: head.rails_between(next),
     }
 }
 
-
 /// §2.2: an axis is static while its speed is below the threshold speed and the driving force is
 /// below the threshold force. A zero threshold means never static. Dynamic axes are braked while
 /// `brake` is held.
-#[inline]
-fn classify(friction: &AxisFriction, locks: &[bool; 3], speed: DVec3, drive: DVec3, brake: bool) -> [Motion; 3] {
-    let (speed, drive) = (speed.to_array(), drive.to_array());
-    let (threshold_speed, threshold_drive) = (friction.static_speed.to_array(), friction.static_threshold.to_array());
-    let dynamic = if brake { Motion::Braked } else { Motion::Free };
-    std::array::from_fn(|i| {
-        if locks[i] {
-            Motion::Locked
-        } else if speed[i].abs() < threshold_speed[i] && drive[i].abs() < threshold_drive[i] {
-            Motion::Held
-        } else {
-            dynamic
+#[inline(always)]
+fn classify(holds: AxisHolds, friction: &AxisFriction, speed: DVec3, drive: DVec3, brake: bool) -> Kinds {
+    let mut held = 0;
+    if holds.can_hold != 0 {
+        let (speed, drive) = (speed.to_array(), drive.to_array());
+        let (threshold_speed, threshold_drive) = (friction.static_speed.to_array(), friction.static_threshold.to_array());
+        for i in 0..3 {
+            held |= u8::from((speed[i].abs() < threshold_speed[i]) & (drive[i].abs() < threshold_drive[i])) << i;
         }
-    })
+        held &= holds.can_hold;
+    }
+    Kinds { held, locked: holds.locked, dynamic: if brake { Motion::Braked } else { Motion::Free } }
 }
-
 
 /// Removes roll relative to world up: body x made horizontal, and the angular velocity restricted
 /// to pitch (body x) and yaw about world up.
