@@ -26,7 +26,7 @@ fn bench(c: &mut Criterion) {
             let mut s = CameraState::default();
             c.bench_function(&format!("step/{}/{}/prepared", preset.name, integrator.name()), |b| {
                 b.iter(|| {
-                    s = black_box(&prepared).step(black_box(&s), black_box(&drive), &EmptyScene);
+                    black_box(&prepared).step_in_place(black_box(&mut s), black_box(&drive), &EmptyScene);
                     keep_bounded(&mut s);
                 })
             });

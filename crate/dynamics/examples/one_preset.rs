@@ -21,7 +21,11 @@ fn main() {
     let drive = Drive::new(DVec3::new(0.3, 0.1, -1.0), DVec3::new(0.02, 0.05, -0.01));
     let mut s = CameraState::default();
     for _ in 0..n {
-        s = if one_shot { step(black_box(&s), &params, &drive, dt) } else { prepared.step(black_box(&s), &drive, &EmptyScene) };
+        if one_shot {
+            s = step(black_box(&s), &params, &drive, dt);
+        } else {
+            prepared.step_in_place(black_box(&mut s), &drive, &EmptyScene);
+        }
     }
     println!("{:?}", s.position);
 }

@@ -24,11 +24,11 @@ fn main() {
                         let mut s = CameraState::default();
                         let t = Instant::now();
                         for _ in 0..n {
-                            s = if one_shot {
-                                step(black_box(&s), &params, &drive, dt)
+                            if one_shot {
+                                s = step(black_box(&s), &params, &drive, dt);
                             } else {
-                                black_box(&prepared).step(black_box(&s), &drive, &EmptyScene)
-                            };
+                                black_box(&prepared).step_in_place(black_box(&mut s), &drive, &EmptyScene);
+                            }
                         }
                         black_box(s);
                         t.elapsed().as_nanos() as f64 / f64::from(n)

@@ -8,6 +8,10 @@
 
 use crate::params::Integrator;
 
+/// Largest `z = c Δt / m` for which [`AxisStep::exact`] sums the viscous step's series: below 1/8
+/// the first omitted term is under 2e-18 relative.
+const SERIES_LIMIT: f64 = 0.125;
+
 /// One axis' motion over one step as a linear map: `x' = xx·x + xv·v + xf·f`,
 /// `v' = vx·x + vv·v + vf·f`. It depends only on the axis' coefficients and the step, so it can be
 /// prepared once per parameter change and applied with six multiply-adds.
@@ -49,19 +53,32 @@ impl AxisStep {
     /// `stiffness` (N/m or N·m/rad, >= 0) over `dt` seconds, with the force held constant.
     #[must_use]
     pub fn exact(mass: f64, damping: f64, stiffness: f64, dt: f64) -> Self {
-        let a = damping / mass;
-        let w2 = stiffness / mass;
         let inv_m = 1.0 / mass;
-        if stiffness == 0.0 && damping == 0.0 {
-            // Free axis (acceleration control): Newton's second law.
-            return Self { xx: 1.0, xv: dt, xf: 0.5 * dt * dt * inv_m, vx: 0.0, vv: 1.0, vf: dt * inv_m };
-        }
+        let (a, w2) = (damping * inv_m, stiffness * inv_m);
         if w2 * dt * dt < 1e-12 {
-            // The spring changes by a negligible fraction over the step: treat its force as constant.
+            // No spring (the dynamic state), or one that changes by a negligible fraction over the
+            // step: its force is taken as constant.
             let z = a * dt;
-            let em1 = (-z).exp_m1(); // e^{-z} − 1
-            let p1 = if z < 1e-4 { 1.0 - z / 2.0 + z * z / 6.0 } else { -em1 / z };
-            let p2 = if z < 1e-3 { 0.5 - z / 6.0 + z * z / 24.0 } else { (z + em1) / (z * z) };
+            // p1 = (1 − e^{−z})/z, p2 = (z − 1 + e^{−z})/z², em1 = e^{−z} − 1.
+            let (p1, p2, em1) = if z < SERIES_LIMIT {
+                // p2 = Σ (−z)ⁿ/(n+2)!; p1 = 1 − z·p2 and em1 = −z·p1 follow from it exactly (at
+                // z = 0, Newton's second law). Cheaper than `exp_m1` and two divisions, which
+                // matters for the level head's yaw, whose moment changes every step.
+                let y = -z;
+                let p2 = 1.0 / 2.0
+                    + y * (1.0 / 6.0
+                        + y * (1.0 / 24.0
+                            + y * (1.0 / 120.0
+                                + y * (1.0 / 720.0
+                                    + y * (1.0 / 5_040.0
+                                        + y * (1.0 / 40_320.0
+                                            + y * (1.0 / 362_880.0 + y * (1.0 / 3_628_800.0 + y * (1.0 / 39_916_800.0)))))))));
+                let p1 = 1.0 - z * p2;
+                (p1, p2, -z * p1)
+            } else {
+                let em1 = (-z).exp_m1();
+                (-em1 / z, (z + em1) / (z * z), em1)
+            };
             let (xf, vf) = (dt * dt * p2 * inv_m, dt * p1 * inv_m);
             return Self { xx: 1.0 - stiffness * xf, xv: dt * p1, xf, vx: -stiffness * vf, vv: 1.0 + em1, vf };
         }
@@ -142,6 +159,7 @@ mod tests {
         let cases = [
             (1.0, 0.0, 0.0),
             (1.0, 3.0, 0.0),
+            (1.0, 2.0, 0.0),
             (1.0, 0.5, 40.0),
             (2.0, 2.0 * (2.0f64 * 8.0).sqrt(), 8.0),
             (1.0, 2.0 * 10f64.sqrt() * (1.0 + 1e-5), 10.0),
@@ -158,6 +176,26 @@ mod tests {
                 assert!((v - vr).abs() < 1e-8, "v {v} vs {vr} for m={m} c={c} k={k}");
             }
         }
+    }
+
+    #[test]
+    fn viscous_series_agrees_with_exp_m1_across_its_limit() {
+        // The viscous step sums a series below z = c Δt / m = 1/8 and uses exp_m1 above.
+        let closed = |z: f64| {
+            let em1 = (-z).exp_m1();
+            (-em1 / z, (z + em1) / (z * z), 1.0 + em1)
+        };
+        for z in [0.01, 0.05, 0.1, 0.124_999, 0.125, 0.125_001] {
+            let a = super::AxisStep::exact(1.0, z, 0.0, 1.0); // m = 1, Δt = 1: z = c
+            let (p1, p2, vv) = closed(z);
+            // The closed form's p2 cancels to about 2/z ulps; the series is exact to rounding.
+            let tol = 4e-16 / z;
+            assert!((a.xv - p1).abs() < tol && (a.vf - p1).abs() < tol, "z={z}: p1 {} vs {p1}", a.xv);
+            assert!((a.xf - p2).abs() < tol, "z={z}: p2 {} vs {p2}", a.xf);
+            assert!((a.vv - vv).abs() < 2e-16, "z={z}: e^-z {} vs {vv}", a.vv);
+        }
+        let tiny = super::AxisStep::exact(1.0, 1e-9, 0.0, 1.0);
+        assert!((tiny.xf - (0.5 - 1e-9 / 6.0)).abs() < 1e-17 && (tiny.vv - (1.0 - 1e-9 + 5e-19)).abs() < 2e-16);
     }
 
     #[test]

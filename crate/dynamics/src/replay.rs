@@ -159,7 +159,7 @@ pub fn replay(
         }
         for k in 0..n as u64 {
             let t0 = t + k as f64 * h;
-            state = prepared.step(&state, &drive_at(rows, t0 + 1e-12 * h), scene);
+            prepared.step_in_place(&mut state, &drive_at(rows, t0 + 1e-12 * h), scene);
             if every.is_none() && (k + 1) < n as u64 {
                 output(&state);
             }

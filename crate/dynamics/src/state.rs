@@ -117,7 +117,10 @@ impl Wrench {
     /// Whether both vectors are finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.force.is_finite() && self.torque.is_finite()
+        // x − x is 0 for finite x and NaN otherwise, so the sum is 0 exactly when all six are
+        // finite (and it cannot overflow). One comparison instead of six, on every physics step.
+        let (f, t) = (self.force, self.torque);
+        ((f - f) + (t - t)).element_sum() == 0.0
     }
 }
 
@@ -139,5 +142,25 @@ impl Drive {
     #[must_use]
     pub fn new(force: DVec3, torque: DVec3) -> Self {
         Self { wrench: Wrench { force, torque }, brake: false }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_wrench_is_finite_unless_some_component_is_not() {
+        assert!(Wrench::ZERO.is_finite());
+        // Huge but finite values whose sum would overflow are still finite.
+        assert!(Wrench { force: DVec3::splat(f64::MAX), torque: DVec3::splat(-f64::MAX) }.is_finite());
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            for i in 0..6 {
+                let mut v = [1.0; 6];
+                v[i] = bad;
+                let w = Wrench { force: DVec3::new(v[0], v[1], v[2]), torque: DVec3::new(v[3], v[4], v[5]) };
+                assert!(!w.is_finite(), "{bad} at {i}");
+            }
+        }
     }
 }

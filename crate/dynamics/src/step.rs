@@ -82,6 +82,8 @@ pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, sce
 pub struct PreparedStep {
     params: Params,
     dt: f64,
+    /// Whether `dt` is > 0 and finite.
+    dt_ok: bool,
     inertia: DVec3,
     inv_inertia: DVec3,
     holds: Holds,
@@ -190,6 +192,7 @@ impl PreparedStep {
         Self {
             params: params.clone(),
             dt,
+            dt_ok: valid_step(dt),
             inertia,
             inv_inertia: inertia.recip(),
             holds,
@@ -215,6 +218,13 @@ impl PreparedStep {
     #[must_use]
     pub fn step(&self, state: &CameraState, drive: &Drive, scene: &dyn DistanceField) -> CameraState {
         advance(state, &self.params, drive, self.dt, scene, Some(self))
+    }
+
+    /// [`Self::step`] with the new state written over `state`, as the viewer's stepper and replay
+    /// take it (it saves copying the returned state).
+    #[inline]
+    pub fn step_in_place(&self, state: &mut CameraState, drive: &Drive, scene: &dyn DistanceField) {
+        *state = advance(state, &self.params, drive, self.dt, scene, Some(self));
     }
 }
 
@@ -309,7 +319,8 @@ fn advance(
     scene: &dyn DistanceField,
     prepared: Option<&PreparedStep>,
 ) -> CameraState {
-    if !(valid_step(dt) && drive.wrench.is_finite()) {
+    let dt_ok = prepared.map_or_else(|| valid_step(dt), |p| p.dt_ok);
+    if !(dt_ok && drive.wrench.is_finite()) {
         return *state;
     }
     let weight = if params.field.enabled { params.field.weight(scene.distance(state.position)) } else { 0.0 };

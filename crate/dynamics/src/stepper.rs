@@ -87,7 +87,7 @@ impl FixedStepper {
         while self.accumulator >= self.step {
             on_step(self.step, &self.current);
             self.previous = self.current;
-            self.current = prepared.step(&self.current, drive, scene);
+            prepared.step_in_place(&mut self.current, drive, scene);
             self.accumulator -= self.step;
             steps += 1;
         }

@@ -46,12 +46,14 @@ fn prepared_and_one_shot_steps_agree_to_the_bit() {
         let dt = 1.0 / 120.0;
         let prepared = PreparedStep::new(&params, dt);
         let start = CameraState::at_rest(DVec3::ZERO, DQuat::from_rotation_z(0.2) * DQuat::from_rotation_x(-0.3));
-        let (mut a, mut b) = (start, start);
+        let (mut a, mut b, mut c) = (start, start, start);
         for k in 0..600 {
             let d = drive_at(k);
             a = prepared.step(&a, &d, &floor);
             b = step_in(&b, &params, &d, dt, &floor);
+            prepared.step_in_place(&mut c, &d, &floor);
             assert!(a == b, "{name}: differ at step {k}:\n{a:?}\n{b:?}");
+            assert!(a == c, "{name}: in place differs at step {k}");
         }
         assert!(a.is_finite(), "{name}");
         assert!(a != start, "{name}: the drive moved the camera");
