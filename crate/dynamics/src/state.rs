@@ -116,6 +116,7 @@ impl Wrench {
 
     /// Whether both vectors are finite.
     #[must_use]
+    #[allow(clippy::eq_op)] // x − x on purpose, see below
     pub fn is_finite(&self) -> bool {
         // x − x is 0 for finite x and NaN otherwise, so the sum is 0 exactly when all six are
         // finite (and it cannot overflow). One comparison instead of six, on every physics step.
