@@ -49,6 +49,44 @@ impl AxisStep {
         Self { xx: 1.0 - c * dt * dt / d, xv: dt * lag / d, xf: dt * dt / d, vx: -c * dt / d, vv: lag / d, vf: dt / d }
     }
 
+    /// The exact step of `mass` (kg or kg·m², > 0) and `damping` (N·s/m or N·m·s/rad, >= 0) over
+    /// `dt` seconds with no spring (a dynamic axis), with the force held constant.
+    #[must_use]
+    pub fn viscous(mass: f64, damping: f64, dt: f64) -> Self {
+        let inv_m = 1.0 / mass;
+        let z = damping * inv_m * dt;
+        // p1 = (1 − e^{−z})/z, p2 = (z − 1 + e^{−z})/z², em1 = e^{−z} − 1.
+        let (p1, p2, em1) = if z < SERIES_LIMIT {
+            // p2 = Σ (−z)ⁿ/(n+2)!; p1 = 1 − z·p2 and em1 = −z·p1 follow from it exactly (at z = 0,
+            // Newton's second law). Cheaper than `exp_m1` and two divisions, which matters for the
+            // level head's yaw, whose moment changes every step.
+            let y = -z;
+            let p2 = 1.0 / 2.0
+                + y * (1.0 / 6.0
+                    + y * (1.0 / 24.0
+                        + y * (1.0 / 120.0
+                            + y * (1.0 / 720.0
+                                + y * (1.0 / 5_040.0
+                                    + y * (1.0 / 40_320.0
+                                        + y * (1.0 / 362_880.0 + y * (1.0 / 3_628_800.0 + y * (1.0 / 39_916_800.0)))))))));
+            let p1 = 1.0 - z * p2;
+            (p1, p2, -z * p1)
+        } else {
+            let em1 = (-z).exp_m1();
+            (-em1 / z, (z + em1) / (z * z), em1)
+        };
+        Self { xx: 1.0, xv: dt * p1, xf: dt * dt * p2 * inv_m, vx: 0.0, vv: 1.0 + em1, vf: dt * p1 * inv_m }
+    }
+
+    /// A dynamic axis' step (no spring) with `integrator`: [`Self::viscous`] or eq. B3.
+    #[must_use]
+    pub fn dynamic(integrator: Integrator, mass: f64, damping: f64, dt: f64) -> Self {
+        match integrator {
+            Integrator::Stable => Self::viscous(mass, damping, dt),
+            Integrator::Paper => Self::paper(mass, damping, 0.0, dt),
+        }
+    }
+
     /// The exact step of `mass` (kg or kg·m², > 0), `damping` (N·s/m or N·m·s/rad, >= 0) and
     /// `stiffness` (N/m or N·m/rad, >= 0) over `dt` seconds, with the force held constant.
     #[must_use]
@@ -56,31 +94,10 @@ impl AxisStep {
         let inv_m = 1.0 / mass;
         let (a, w2) = (damping * inv_m, stiffness * inv_m);
         if w2 * dt * dt < 1e-12 {
-            // No spring (the dynamic state), or one that changes by a negligible fraction over the
-            // step: its force is taken as constant.
-            let z = a * dt;
-            // p1 = (1 − e^{−z})/z, p2 = (z − 1 + e^{−z})/z², em1 = e^{−z} − 1.
-            let (p1, p2, em1) = if z < SERIES_LIMIT {
-                // p2 = Σ (−z)ⁿ/(n+2)!; p1 = 1 − z·p2 and em1 = −z·p1 follow from it exactly (at
-                // z = 0, Newton's second law). Cheaper than `exp_m1` and two divisions, which
-                // matters for the level head's yaw, whose moment changes every step.
-                let y = -z;
-                let p2 = 1.0 / 2.0
-                    + y * (1.0 / 6.0
-                        + y * (1.0 / 24.0
-                            + y * (1.0 / 120.0
-                                + y * (1.0 / 720.0
-                                    + y * (1.0 / 5_040.0
-                                        + y * (1.0 / 40_320.0
-                                            + y * (1.0 / 362_880.0 + y * (1.0 / 3_628_800.0 + y * (1.0 / 39_916_800.0)))))))));
-                let p1 = 1.0 - z * p2;
-                (p1, p2, -z * p1)
-            } else {
-                let em1 = (-z).exp_m1();
-                (-em1 / z, (z + em1) / (z * z), em1)
-            };
-            let (xf, vf) = (dt * dt * p2 * inv_m, dt * p1 * inv_m);
-            return Self { xx: 1.0 - stiffness * xf, xv: dt * p1, xf, vx: -stiffness * vf, vv: 1.0 + em1, vf };
+            // A spring that changes by a negligible fraction over the step: its force is taken as
+            // constant, added to the viscous step.
+            let v = Self::viscous(mass, damping, dt);
+            return Self { xx: 1.0 - stiffness * v.xf, vx: -stiffness * v.vf, ..v };
         }
         let beta = a / 2.0;
         let gamma2 = beta * beta - w2;

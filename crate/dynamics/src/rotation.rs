@@ -12,10 +12,19 @@ use glam::{DMat3, DQuat, DVec3};
 /// quarter radian the first omitted terms are below 1e-17 relative.
 const SERIES_LIMIT: f64 = 0.0625;
 
+/// Largest squared half angle (rad²) for the shorter series: a half angle of 1/32 rad.
+const SHORT_SERIES_LIMIT: f64 = 1.0 / 1024.0;
+
 /// `(cos x, sin x / x)` for `x² = x2`: series below [`SERIES_LIMIT`], libm above.
 #[inline]
 fn cos_sinc(x2: f64) -> (f64, f64) {
-    if x2 < SERIES_LIMIT {
+    if x2 < SHORT_SERIES_LIMIT {
+        // The usual case (a step's half angle below 1/32 rad): the first omitted terms are below
+        // 2.3e-17 and 2.5e-18.
+        let c = 1.0 + x2 * (-1.0 / 2.0 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0)));
+        let s = 1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5_040.0)));
+        (c, s)
+    } else if x2 < SERIES_LIMIT {
         // Horner in x²; coefficients 1/(2n)! and 1/(2n+1)!.
         let c = 1.0
             + x2 * (-1.0 / 2.0
@@ -208,6 +217,12 @@ mod tests {
             assert!((c - (v.x / 2.0).cos()).abs() < 2e-16 && (s - (v.x / 2.0).sin()).abs() < 2e-16);
         }
         assert_eq!(from_rotation_vector(DVec3::ZERO), DQuat::IDENTITY);
+        // Every tier of the series and both sides of each limit (half angles 1/32 and 1/4).
+        for k in 0..=1200 {
+            let a = f64::from(k) * 1e-3 - 0.6;
+            let [c, s] = half_angle(a);
+            assert!((c - (a / 2.0).cos()).abs() < 2.3e-16 && (s - (a / 2.0).sin()).abs() < 2e-16, "{a}");
+        }
     }
 
     #[test]

@@ -87,22 +87,30 @@ pub struct PreparedStep {
     inertia: DVec3,
     inv_inertia: DVec3,
     holds: Holds,
-    /// Per rail, then per gimbal: the step in each [`Motion`].
+    /// Per rail, then per gimbal: the step in each [`Motion`] (all [`AxisStep::LOCKED`] for a
+    /// locked axis).
     rails: [[AxisStep; MOTIONS]; 3],
     gimbals: [[AxisStep; MOTIONS]; 3],
 }
 
-/// How one axis moves during a step; indexes the prepared tables.
+/// How one unlocked axis moves during a step, and its index in the prepared tables: bit 1 is set
+/// while it is static (§2.2: the damped spring pulls it back towards where it entered the static
+/// state), bit 0 while the brake is held; a dynamic axis has viscous friction only, and a static
+/// one ignores the brake. Built without branches, as `held << 1 | brake`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Motion {
-    /// Dynamic: viscous friction only (§2.2).
-    Free = 0,
-    /// Dynamic with the brake held.
-    Braked = 1,
-    /// Static: the damped spring pulls it back towards where it entered the static state.
-    Held = 2,
-    /// Locked: it does not move.
-    Locked = 3,
+struct Motion(u8);
+
+impl Motion {
+    /// Every motion, in table order.
+    const ALL: [Self; MOTIONS] = [Self(0), Self(1), Self(2), Self(3)];
+
+    fn held(self) -> bool {
+        self.0 & 2 != 0
+    }
+
+    fn braked(self) -> bool {
+        self.0 == 1
+    }
 }
 
 const MOTIONS: usize = 4;
@@ -156,19 +164,18 @@ impl Holds {
 struct Kinds {
     held: u8,
     locked: u8,
-    /// The motion of the dynamic axes: braked or not.
-    dynamic: Motion,
+    brake: bool,
 }
 
 impl Kinds {
+    /// Axis `i`'s motion (locked axes are handled by their steps, not here).
     fn motion(self, i: usize) -> Motion {
-        if self.locked >> i & 1 != 0 {
-            Motion::Locked
-        } else if self.held >> i & 1 != 0 {
-            Motion::Held
-        } else {
-            self.dynamic
-        }
+        Motion((self.held >> i & 1) << 1 | u8::from(self.brake))
+    }
+
+    /// The motion of the dynamic axes.
+    fn dynamic(self) -> Motion {
+        Motion(u8::from(self.brake))
     }
 
     /// The static and locked axes, bit `i` for axis `i`.
@@ -186,9 +193,7 @@ impl PreparedStep {
         let h = if valid_step(dt) { dt } else { 1.0 };
         let holds = Holds::of(params);
         let mount = Mount { params, dt: h, brake: false, field: [0.0; 2], prepared: None, holds };
-        let table = |rail: bool, i: usize, moment: f64| {
-            [Motion::Free, Motion::Braked, Motion::Held, Motion::Locked].map(|m| mount.compute(rail, i, m, moment))
-        };
+        let table = |rail: bool, i: usize, moment: f64| Motion::ALL.map(|m| mount.compute(rail, i, m, moment));
         Self {
             params: params.clone(),
             dt,
@@ -253,12 +258,12 @@ impl Mount<'_> {
     /// pitch.
     #[inline(always)]
     fn with_axis<R>(&self, rail: bool, i: usize, motion: Motion, moment: f64, fixed_moment: bool, with: impl FnOnce(&AxisStep) -> R) -> R {
-        if let Some(p) = self.prepared {
-            let dynamic = matches!(motion, Motion::Free | Motion::Braked);
-            if fixed_moment && !(dynamic && self.field[usize::from(!rail)] != 0.0) {
-                let table = if rail { &p.rails } else { &p.gimbals };
-                return with(&table[i][motion as usize]);
-            }
+        if let Some(p) = self.prepared
+            && fixed_moment
+            && (motion.held() || self.field[usize::from(!rail)] == 0.0)
+        {
+            let table = if rail { &p.rails } else { &p.gimbals };
+            return with(&table[i][usize::from(motion.0)]);
         }
         with(&self.compute(rail, i, motion, moment))
     }
@@ -266,40 +271,43 @@ impl Mount<'_> {
     /// The step [`Self::with_axis`] applies, computed from the parameters.
     fn compute(&self, rail: bool, i: usize, motion: Motion, moment: f64) -> AxisStep {
         let p = self.params;
-        let friction = if rail { &p.linear } else { &p.angular };
+        let (friction, holds) = if rail { (&p.linear, self.holds.rails) } else { (&p.angular, self.holds.gimbals) };
         let viscous = friction.viscous[i] + self.field[usize::from(!rail)];
-        let (damping, spring) = match motion {
-            Motion::Free => (viscous, 0.0),
+        if holds.locked >> i & 1 != 0 {
+            AxisStep::LOCKED
+        } else if motion.held() {
+            AxisStep::new(p.integrator, moment, friction.damping[i], friction.spring[i], self.dt)
+        } else if motion.braked() {
             // At least `moment × 1/s` (with the principal moment, also for the level head's yaw)
             // so that the brake also stops a frictionless camera.
-            Motion::Braked => (viscous.max(if rail { p.mass } else { p.principal_inertia()[i] }) * p.brake, 0.0),
-            Motion::Held => (friction.damping[i], friction.spring[i]),
-            Motion::Locked => return AxisStep::LOCKED,
-        };
-        AxisStep::new(p.integrator, moment, damping, spring, self.dt)
+            let floor = if rail { p.mass } else { p.principal_inertia()[i] };
+            AxisStep::dynamic(p.integrator, moment, viscous.max(floor) * p.brake, self.dt)
+        } else {
+            AxisStep::dynamic(p.integrator, moment, viscous, self.dt)
+        }
     }
 }
 
-/// Three axes after one step: how far each moved, the new speeds, and the new deflections (the
+/// `N` axes after one step: how far each moved, the new speeds, and the new deflections (the
 /// spring's stretch; zero unless static).
-struct Moved {
-    moved: [f64; 3],
-    speed: [f64; 3],
-    deflection: [f64; 3],
+struct Moved<const N: usize> {
+    moved: [f64; N],
+    speed: [f64; N],
+    deflection: [f64; N],
 }
 
-/// Moves three axes one step, each from its deflection `x0` and speed `v` under `drive`, with
+/// Moves `N` axes one step, each from its deflection `x0` and speed `v` under `drive`, with
 /// `axis(i, motion, with)` handing axis `i`'s step to `with`.
 #[inline(always)]
-fn move_axes(
+fn move_axes<const N: usize>(
     kinds: Kinds,
-    drive: [f64; 3],
-    x0: [f64; 3],
-    v: [f64; 3],
+    drive: [f64; N],
+    x0: [f64; N],
+    v: [f64; N],
     axis: impl Fn(usize, Motion, &dyn Fn(&AxisStep) -> (f64, f64)) -> (f64, f64),
-) -> Moved {
-    let mut out = Moved { moved: [0.0; 3], speed: [0.0; 3], deflection: [0.0; 3] };
-    for i in 0..3 {
+) -> Moved<N> {
+    let mut out = Moved { moved: [0.0; N], speed: [0.0; N], deflection: [0.0; N] };
+    for i in 0..N {
         let (x, vel) = axis(i, kinds.motion(i), &|a| a.apply(drive[i], x0[i], v[i]));
         out.moved[i] = x - x0[i];
         out.speed[i] = vel;
@@ -385,7 +393,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
         let (t, moment, inv) = (torque.to_array(), inertia.to_array(), inv.to_array());
         let mut l: [f64; 3] = std::array::from_fn(|i| {
-            let w = mount.with_axis(false, i, kinds.dynamic, moment[i], true, |a| a.velocity(t[i], l[i] * inv[i]));
+            let w = mount.with_axis(false, i, kinds.dynamic(), moment[i], true, |a| a.velocity(t[i], l[i] * inv[i]));
             moment[i] * w
         });
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
@@ -425,18 +433,20 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
     });
     let w = state.angular_velocity;
     let up = head.up_in_body(); // world up in the body frame; in the body y–z plane
-    let moment = [inertia.x, (inertia * up * up).element_sum().max(f64::MIN_POSITIVE), inertia.z];
+    let moment = [inertia.x, (inertia * up * up).element_sum().max(f64::MIN_POSITIVE)];
     let head_rate = DVec3::new(w.x, w.dot(up), 0.0);
     let head_torque = DVec3::new(torque.x, torque.dot(up), 0.0);
     let kinds = classify(mount.holds.head, &mount.params.angular, head_rate, head_torque, mount.brake);
-    let m = move_axes(kinds, head_torque.to_array(), state.angular_deflection.to_array(), head_rate.to_array(), |i, motion, with| {
+    // Pitch and yaw; the head has no roll axis (its bit is locked in `Holds::head`).
+    let d = state.angular_deflection;
+    let m = move_axes(kinds, [head_torque.x, head_torque.y], [d.x, d.y], [head_rate.x, head_rate.y], |i, motion, with| {
         mount.with_axis(false, i, motion, moment[i], i != 1, with)
     });
     let next = head.turned(m.moved[1], m.moved[0]);
     Turned {
         orientation: next.quat(),
         angular_velocity: DVec3::X * m.speed[0] + next.up_in_body() * m.speed[1],
-        deflection: DVec3::from_array(m.deflection),
+        deflection: DVec3::new(m.deflection[0], m.deflection[1], 0.0),
         fixed: kinds.fixed(),
         rails: head.rails_between(next),
     }
@@ -456,7 +466,7 @@ fn classify(holds: AxisHolds, friction: &AxisFriction, speed: DVec3, drive: DVec
         }
         held &= holds.can_hold;
     }
-    Kinds { held, locked: holds.locked, dynamic: if brake { Motion::Braked } else { Motion::Free } }
+    Kinds { held, locked: holds.locked, brake }
 }
 
 /// Removes roll relative to world up: body x made horizontal, and the angular velocity restricted
