@@ -57,18 +57,17 @@ impl AxisStep {
         let z = damping * inv_m * dt;
         // p1 = (1 − e^{−z})/z, p2 = (z − 1 + e^{−z})/z², em1 = e^{−z} − 1.
         let (p1, p2, em1) = if z < SERIES_LIMIT {
-            // p2 = Σ (−z)ⁿ/(n+2)!; p1 = 1 − z·p2 and em1 = −z·p1 follow from it exactly (at z = 0,
-            // Newton's second law). Cheaper than `exp_m1` and two divisions, which matters for the
-            // level head's yaw, whose moment changes every step.
-            let y = -z;
-            let p2 = 1.0 / 2.0
-                + y * (1.0 / 6.0
-                    + y * (1.0 / 24.0
-                        + y * (1.0 / 120.0
-                            + y * (1.0 / 720.0
-                                + y * (1.0 / 5_040.0
-                                    + y * (1.0 / 40_320.0
-                                        + y * (1.0 / 362_880.0 + y * (1.0 / 3_628_800.0 + y * (1.0 / 39_916_800.0)))))))));
+            // p2 = Σ (−z)ⁿ/(n+2)!, n < 10; p1 = 1 − z·p2 and em1 = −z·p1 follow from it exactly
+            // (at z = 0, Newton's second law). Cheaper than `exp_m1` and two divisions, which
+            // matters for the level head's yaw, whose moment changes every step; summed in pairs
+            // (Estrin's scheme) so the chain of dependent operations is 4 deep, not 10.
+            let (y, y2) = (-z, z * z);
+            let y4 = y2 * y2;
+            let pair = |a: f64, b: f64| a + y * b;
+            let low = pair(1.0 / 2.0, 1.0 / 6.0) + y2 * pair(1.0 / 24.0, 1.0 / 120.0);
+            let mid = pair(1.0 / 720.0, 1.0 / 5_040.0) + y2 * pair(1.0 / 40_320.0, 1.0 / 362_880.0);
+            let high = pair(1.0 / 3_628_800.0, 1.0 / 39_916_800.0);
+            let p2 = low + y4 * (mid + y4 * high);
             let p1 = 1.0 - z * p2;
             (p1, p2, -z * p1)
         } else {

@@ -127,6 +127,14 @@ pub(crate) fn spin(q: &mut DQuat, l: &[f64; 3], rate: f64) {
     );
 }
 
+/// World up in the body frame for a unit quaternion `q` with no roll (its x component, zero for a
+/// level `q`, is taken as exactly zero): the middle row of its rotation matrix.
+#[inline]
+pub(crate) fn level_up_in_body(q: DQuat) -> DVec3 {
+    let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+    DVec3::new(0.0, 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x))
+}
+
 /// A level orientation: yaw `ψ` about world up, then pitch `θ` about body x, each held as the unit
 /// pair `(cos, sin)` of its half angle. `q = yaw · pitch` has no roll relative to world up.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -258,6 +266,7 @@ mod tests {
                 let head = Head::of(q).expect("level");
                 assert!(head.quat().dot(q).abs() > 1.0 - 1e-15, "yaw {yaw} pitch {pitch}");
                 assert!(head.up_in_body().abs_diff_eq(q.inverse() * DVec3::Y, 1e-15));
+                assert!(level_up_in_body(q).abs_diff_eq(q.inverse() * DVec3::Y, 1e-15));
                 let turned = head.turned(0.01, -0.02).quat();
                 let expect = DQuat::from_rotation_y(0.01) * q * DQuat::from_rotation_x(-0.02);
                 assert!(turned.dot(expect).abs() > 1.0 - 1e-15);

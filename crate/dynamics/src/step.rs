@@ -425,14 +425,19 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
 /// taken about world up; the head takes the gyroscopic coupling.
 #[inline(always)]
 fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: DVec3) -> Turned {
-    let head = Head::of(state.orientation).unwrap_or_else(|| {
-        // Rolled (the lock was just switched on): level it first, keeping the view direction.
-        let (mut q, mut w) = (state.orientation, state.angular_velocity);
-        level(&mut q, &mut w);
-        Head::of(q).unwrap_or(Head { yaw: [1.0, 0.0], pitch: [1.0, 0.0] })
-    });
+    // World up in the body frame (in the body y–z plane), straight from the quaternion when it is
+    // level, so the moment about it need not wait for the head's square root.
+    let (head, up) = match Head::of(state.orientation) {
+        Some(head) => (head, rotation::level_up_in_body(state.orientation)),
+        None => {
+            // Rolled (the lock was just switched on): level it first, keeping the view direction.
+            let (mut q, mut w) = (state.orientation, state.angular_velocity);
+            level(&mut q, &mut w);
+            let head = Head::of(q).unwrap_or(Head { yaw: [1.0, 0.0], pitch: [1.0, 0.0] });
+            (head, head.up_in_body())
+        }
+    };
     let w = state.angular_velocity;
-    let up = head.up_in_body(); // world up in the body frame; in the body y–z plane
     let moment = [inertia.x, (inertia * up * up).element_sum().max(f64::MIN_POSITIVE)];
     let head_rate = DVec3::new(w.x, w.dot(up), 0.0);
     let head_torque = DVec3::new(torque.x, torque.dot(up), 0.0);
