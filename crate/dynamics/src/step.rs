@@ -21,8 +21,9 @@
 //! static or locked the body is not free: the mount takes the gyroscopic coupling and each gimbal
 //! turns by its own exact motion.
 //!
-//! Translation solves each rail exactly in the mount's frame at mid-step orientation: the body frame,
-//! or with the horizon locked the level (heading) frame.
+//! Translation solves each rail exactly in the mount's frame at mid-step orientation: the body frame
+//! (for the free body, the orientation between the split's two halves), or with the horizon locked
+//! the level (heading) frame.
 //!
 //! # The paper's integrator
 //! Eq. B3 for each of the six axes, with `a` the mass or moment, `b` the viscous or spring damping,
@@ -379,7 +380,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
     let kinds = classify(mount.holds.gimbals, &params.angular, state.angular_velocity, torque, mount.brake);
     let q0 = state.orientation;
     let w = state.angular_velocity;
-    let (q, omega, deflection) = if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
+    let (q, omega, deflection, mid) = if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
         // A free body on a frictional mount (see the module docs):
         // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2). The substeps leave q scaled by their
         // Cayley factors' lengths; it is normalised once at the end.
@@ -391,6 +392,10 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
+        // The orientation between the split's halves: the rails' frame. It is also what a step
+        // backwards from the end would reach half-way, so translation stays time-symmetric, and
+        // it is ready early, so translation need not wait for the second half.
+        let mid = q;
         let (t, moment, inv) = (torque.to_array(), inertia.to_array(), inv.to_array());
         let mut l: [f64; 3] = std::array::from_fn(|i| {
             let w = mount.with_axis(false, i, kinds.dynamic(), moment[i], true, |a| a.velocity(t[i], l[i] * inv[i]));
@@ -399,7 +404,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
-        (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO)
+        (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO, mid)
     } else {
         // Some axis held (static or locked), or the paper's scheme: the mount takes the gyroscopic
         // coupling (the paper holds it constant over the step), and each gimbal turns by its own
@@ -413,11 +418,12 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         let m = move_axes(kinds, (torque - gyro).to_array(), state.angular_deflection.to_array(), w.to_array(), |i, motion, with| {
             mount.with_axis(false, i, motion, moment[i], true, with)
         });
-        let turn = DVec3::from_array(m.moved);
-        (rotation::renormalize(q0 * rotation::from_rotation_vector(turn)), DVec3::from_array(m.speed), DVec3::from_array(m.deflection))
+        let q = rotation::renormalize(q0 * rotation::from_rotation_vector(DVec3::from_array(m.moved)));
+        // Half-way along the turn (the turn is small, so q and q0 are in the same hemisphere).
+        let q_end = if q0.dot(q) < 0.0 { -q } else { q };
+        (q, DVec3::from_array(m.speed), DVec3::from_array(m.deflection), q0 + q_end)
     };
-    let q_end = if q0.dot(q) < 0.0 { -q } else { q };
-    Turned { orientation: q, angular_velocity: omega, deflection, fixed: kinds.fixed(), rails: rotation::matrix_of_direction(q0 + q_end) }
+    Turned { orientation: q, angular_velocity: omega, deflection, fixed: kinds.fixed(), rails: rotation::matrix_of_direction(mid) }
 }
 
 /// Rotation on a level two-axis head (horizon locked): pitch about body x, yaw about world up, no
