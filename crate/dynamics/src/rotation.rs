@@ -190,24 +190,18 @@ impl Head {
         DVec3::new(0.0, cx * cx - sx * sx, -2.0 * cx * sx)
     }
 
-    /// The head after turning `yaw` radians about world up and `pitch` radians about body x.
-    pub fn turned(self, yaw: f64, pitch: f64) -> Self {
-        let rot = |p: [f64; 2], a: f64| {
-            let [c, s] = half_angle(a);
-            [p[0] * c - p[1] * s, p[1] * c + p[0] * s]
-        };
-        Self { yaw: rot(self.yaw, yaw), pitch: rot(self.pitch, pitch) }.renormalized()
-    }
-
-    /// The level rails half-way between `self` and `next`, as columns: x horizontal right, world
-    /// up, z horizontal backwards (one division).
-    pub fn rails_between(self, next: Self) -> DMat3 {
-        let ([a0, a1], [b0, b1]) = (self.yaw, next.yaw);
-        let sign = if a0 * b0 + a1 * b1 < 0.0 { -1.0 } else { 1.0 };
-        let (c, s) = (a0 + sign * b0, a1 + sign * b1);
-        let inv = 1.0 / (c * c + s * s);
-        let (cos, sin) = ((c * c - s * s) * inv, 2.0 * c * s * inv);
-        DMat3::from_cols(DVec3::new(cos, 0.0, -sin), DVec3::Y, DVec3::new(sin, 0.0, cos))
+    /// The head after turning `yaw` radians about world up and `pitch` radians about body x, and
+    /// the level rails half-way along the yaw turn, as columns: x horizontal right, world up, z
+    /// horizontal backwards. The half-way heading comes from the quarter angle, and the turn's
+    /// half angle from it by doubling, so the rails need no division and do not wait for the end.
+    pub fn turned(self, yaw: f64, pitch: f64) -> (Self, DMat3) {
+        let rot = |p: [f64; 2], [c, s]: [f64; 2]| [p[0] * c - p[1] * s, p[1] * c + p[0] * s];
+        let [c, s] = half_angle(0.5 * yaw);
+        let [hc, hs] = rot(self.yaw, [c, s]); // (cos, sin) of half the heading, half-way
+        let (cos, sin) = (hc * hc - hs * hs, 2.0 * hc * hs);
+        let rails = DMat3::from_cols(DVec3::new(cos, 0.0, -sin), DVec3::Y, DVec3::new(sin, 0.0, cos));
+        let next = Self { yaw: rot(self.yaw, [c * c - s * s, 2.0 * c * s]), pitch: rot(self.pitch, half_angle(pitch)) };
+        (next.renormalized(), rails)
     }
 }
 
@@ -267,7 +261,7 @@ mod tests {
                 assert!(head.quat().dot(q).abs() > 1.0 - 1e-15, "yaw {yaw} pitch {pitch}");
                 assert!(head.up_in_body().abs_diff_eq(q.inverse() * DVec3::Y, 1e-15));
                 assert!(level_up_in_body(q).abs_diff_eq(q.inverse() * DVec3::Y, 1e-15));
-                let turned = head.turned(0.01, -0.02).quat();
+                let turned = head.turned(0.01, -0.02).0.quat();
                 let expect = DQuat::from_rotation_y(0.01) * q * DQuat::from_rotation_x(-0.02);
                 assert!(turned.dot(expect).abs() > 1.0 - 1e-15);
             }
@@ -277,10 +271,13 @@ mod tests {
 
     #[test]
     fn level_rails_follow_the_heading() {
-        let a = Head::of(DQuat::from_rotation_y(0.4) * DQuat::from_rotation_x(0.3)).expect("level");
-        let b = Head::of(DQuat::from_rotation_y(0.6) * DQuat::from_rotation_x(-0.2)).expect("level");
-        let rails = a.rails_between(b);
-        let expect = DMat3::from_quat(DQuat::from_rotation_y(0.5));
-        assert!(rails.abs_diff_eq(expect, 1e-15), "{rails} vs {expect}");
+        for (yaw, turn) in [(0.4, 0.2), (-3.0, -0.3), (3.1, 0.1), (1.0, 4.0)] {
+            let a = Head::of(DQuat::from_rotation_y(yaw) * DQuat::from_rotation_x(0.3)).expect("level");
+            let (next, rails) = a.turned(turn, -0.5);
+            let expect = DMat3::from_quat(DQuat::from_rotation_y(yaw + turn / 2.0));
+            assert!(rails.abs_diff_eq(expect, 1e-15), "{rails} vs {expect}");
+            let q = DQuat::from_rotation_y(yaw + turn) * DQuat::from_rotation_x(-0.2);
+            assert!(next.quat().dot(q).abs() > 1.0 - 1e-15);
+        }
     }
 }

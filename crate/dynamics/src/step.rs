@@ -453,13 +453,13 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
     let m = move_axes(kinds, [head_torque.x, head_torque.y], [d.x, d.y], [head_rate.x, head_rate.y], |i, motion, with| {
         mount.with_axis(false, i, motion, moment[i], i != 1, with)
     });
-    let next = head.turned(m.moved[1], m.moved[0]);
+    let (next, rails) = head.turned(m.moved[1], m.moved[0]);
     Turned {
         orientation: next.quat(),
         angular_velocity: DVec3::X * m.speed[0] + next.up_in_body() * m.speed[1],
         deflection: DVec3::new(m.deflection[0], m.deflection[1], 0.0),
         fixed: kinds.fixed(),
-        rails: head.rails_between(next),
+        rails,
     }
 }
 
