@@ -10,8 +10,10 @@ use std::hint::black_box;
 
 const DT: f64 = 1.0 / 120.0;
 
+/// Restarts a run that has flown off (or diverged: any NaN reaches the position within a step).
+/// One comparison, so the figure is the step's and not the harness's.
 fn keep_bounded(s: &mut CameraState) {
-    if !s.is_finite() || s.position.length() > 1e6 {
+    if !(s.position.length_squared() < 1e12) {
         *s = CameraState::default();
     }
 }

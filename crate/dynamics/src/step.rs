@@ -380,7 +380,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
     let kinds = classify(mount.holds.gimbals, &params.angular, state.angular_velocity, torque, mount.brake);
     let q0 = state.orientation;
     let w = state.angular_velocity;
-    let (q, omega, deflection, mid) = if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
+    let (q, omega, deflection, rails) = if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
         // A free body on a frictional mount (see the module docs):
         // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2). The substeps leave q scaled by their
         // Cayley factors' lengths; it is normalised once at the end.
@@ -404,7 +404,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
-        (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO, mid)
+        (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO, rotation::matrix_of_direction(mid))
     } else {
         // Some axis held (static or locked), or the paper's scheme: the mount takes the gyroscopic
         // coupling (the paper holds it constant over the step), and each gimbal turns by its own
@@ -418,12 +418,13 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         let m = move_axes(kinds, (torque - gyro).to_array(), state.angular_deflection.to_array(), w.to_array(), |i, motion, with| {
             mount.with_axis(false, i, motion, moment[i], true, with)
         });
-        let q = rotation::renormalize(q0 * rotation::from_rotation_vector(DVec3::from_array(m.moved)));
-        // Half-way along the turn (the turn is small, so q and q0 are in the same hemisphere).
-        let q_end = if q0.dot(q) < 0.0 { -q } else { q };
-        (q, DVec3::from_array(m.speed), DVec3::from_array(m.deflection), q0 + q_end)
+        let turn = DVec3::from_array(m.moved);
+        let q = rotation::renormalize(q0 * rotation::from_rotation_vector(turn));
+        // The rails half-way along the turn, computed alongside it rather than after it.
+        let mid = q0 * rotation::from_rotation_vector(0.5 * turn);
+        (q, DVec3::from_array(m.speed), DVec3::from_array(m.deflection), DMat3::from_quat(mid))
     };
-    Turned { orientation: q, angular_velocity: omega, deflection, fixed: kinds.fixed(), rails: rotation::matrix_of_direction(mid) }
+    Turned { orientation: q, angular_velocity: omega, deflection, fixed: kinds.fixed(), rails }
 }
 
 /// Rotation on a level two-axis head (horizon locked): pitch about body x, yaw about world up, no
