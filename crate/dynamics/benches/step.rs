@@ -13,7 +13,8 @@ const DT: f64 = 1.0 / 120.0;
 /// Restarts a run that has flown off (or diverged: any NaN reaches the position within a step).
 /// One comparison, so the figure is the step's and not the harness's.
 fn keep_bounded(s: &mut CameraState) {
-    if !(s.position.length_squared() < 1e12) {
+    let r2 = s.position.length_squared();
+    if r2.is_nan() || r2 > 1e12 {
         *s = CameraState::default();
     }
 }
