@@ -194,6 +194,7 @@ impl Head {
     /// the level rails half-way along the yaw turn, as columns: x horizontal right, world up, z
     /// horizontal backwards. The half-way heading comes from the quarter angle, and the turn's
     /// half angle from it by doubling, so the rails need no division and do not wait for the end.
+    #[inline]
     pub fn turned(self, yaw: f64, pitch: f64) -> (Self, DMat3) {
         let rot = |p: [f64; 2], [c, s]: [f64; 2]| [p[0] * c - p[1] * s, p[1] * c + p[0] * s];
         let [c, s] = half_angle(0.5 * yaw);

@@ -72,7 +72,9 @@ pub fn step(state: &CameraState, params: &Params, drive: &Drive, dt: f64) -> Cam
 /// [`step`] in a scene whose distance query drives the viscosity field.
 #[must_use]
 pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, scene: &dyn DistanceField) -> CameraState {
-    advance(state, params, drive, dt, scene, None)
+    let mut next = *state;
+    advance(&mut next, params, drive, dt, scene, None);
+    next
 }
 
 /// A run's parameters and physics step with the mount's per-axis coefficients computed once
@@ -86,7 +88,7 @@ pub struct PreparedStep {
     /// Whether `dt` is > 0 and finite.
     dt_ok: bool,
     inertia: DVec3,
-    inv_inertia: DVec3,
+    split: FreeSplit,
     holds: Holds,
     /// Per rail, then per gimbal: the step in each [`Motion`] (all [`AxisStep::LOCKED`] for a
     /// locked axis).
@@ -200,7 +202,7 @@ impl PreparedStep {
             dt,
             dt_ok: valid_step(dt),
             inertia,
-            inv_inertia: inertia.recip(),
+            split: FreeSplit::new(inertia, h),
             holds,
             rails: std::array::from_fn(|i| table(true, i, params.mass)),
             gimbals: std::array::from_fn(|i| table(false, i, inertia[i])),
@@ -223,14 +225,17 @@ impl PreparedStep {
     #[inline]
     #[must_use]
     pub fn step(&self, state: &CameraState, drive: &Drive, scene: &dyn DistanceField) -> CameraState {
-        advance(state, &self.params, drive, self.dt, scene, Some(self))
+        let mut next = *state;
+        self.step_in_place(&mut next, drive, scene);
+        next
     }
 
     /// [`Self::step`] with the new state written over `state`, as the viewer's stepper and replay
-    /// take it (it saves copying the returned state).
-    #[inline]
+    /// take it (it saves copying the returned state). Never inlined, so every caller runs the
+    /// same machine code and the benchmark measures what the viewer runs.
+    #[inline(never)]
     pub fn step_in_place(&self, state: &mut CameraState, drive: &Drive, scene: &dyn DistanceField) {
-        *state = advance(state, &self.params, drive, self.dt, scene, Some(self));
+        advance(state, &self.params, drive, self.dt, scene, Some(self));
     }
 }
 
@@ -318,20 +323,15 @@ fn move_axes<const N: usize>(
     out
 }
 
-/// One step, with coefficients from `prepared` where they apply.
-#[inline]
-fn advance(
-    state: &CameraState,
-    params: &Params,
-    drive: &Drive,
-    dt: f64,
-    scene: &dyn DistanceField,
-    prepared: Option<&PreparedStep>,
-) -> CameraState {
+/// One step of `state`, in place (so the new state is stored once, not built and copied), with
+/// coefficients from `prepared` where they apply.
+#[inline(always)]
+fn advance(next: &mut CameraState, params: &Params, drive: &Drive, dt: f64, scene: &dyn DistanceField, prepared: Option<&PreparedStep>) {
     let dt_ok = prepared.map_or_else(|| valid_step(dt), |p| p.dt_ok);
     if !(dt_ok && drive.wrench.is_finite()) {
-        return *state;
+        return;
     }
+    let state: &CameraState = next;
     let weight = if params.field.enabled { params.field.weight(scene.distance(state.position)) } else { 0.0 };
     let holds = prepared.map_or_else(|| Holds::of(params), |p| p.holds);
     let mount =
@@ -350,7 +350,7 @@ fn advance(
     let m = move_axes(kinds, drive.wrench.force.to_array(), state.linear_deflection.to_array(), v_rail.to_array(), |i, motion, with| {
         mount.with_axis(true, i, motion, params.mass, true, with)
     });
-    CameraState {
+    *next = CameraState {
         time: state.time + dt,
         position: state.position + rails * DVec3::from_array(m.moved),
         orientation: turned.orientation,
@@ -359,6 +359,27 @@ fn advance(
         linear_deflection: DVec3::from_array(m.deflection),
         angular_deflection: turned.deflection,
         static_mask: kinds.fixed() | turned.fixed << 3,
+    };
+}
+
+/// The free body's split for one step (see the module docs), from the principal moments and the
+/// step alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct FreeSplit {
+    /// The inverse principal moments, 1/(kg·m²).
+    inv: DVec3,
+    /// `τ c / 2` of the `X` and `Z` substeps (τ = h/2, c = 1/I_x − 1/I_y or 1/I_z − 1/I_y).
+    ux: f64,
+    uz: f64,
+    /// `τ / I_y` of the spin `S` (τ = h/2).
+    spin: f64,
+}
+
+impl FreeSplit {
+    fn new(inertia: DVec3, dt: f64) -> Self {
+        let inv = inertia.recip();
+        let tau = 0.5 * dt;
+        Self { inv, ux: 0.5 * tau * (inv.x - inv.y), uz: 0.5 * tau * (inv.z - inv.y), spin: tau * inv.y }
     }
 }
 
@@ -384,14 +405,12 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         // A free body on a frictional mount (see the module docs):
         // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2). The substeps leave q scaled by their
         // Cayley factors' lengths; it is normalised once at the end.
-        let inv = mount.prepared.map_or_else(|| inertia.recip(), |p| p.inv_inertia);
-        let spin = inv.y;
-        let (ux, uz) = (0.25 * mount.dt * (inv.x - spin), 0.25 * mount.dt * (inv.z - spin)); // u = τ c L / 2, τ = h/2
+        let FreeSplit { inv, ux, uz, spin } = mount.prepared.map_or_else(|| FreeSplit::new(inertia, mount.dt), |p| p.split);
         let mut q = q0;
         let mut l = (inertia * w).to_array();
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
-        rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
+        rotation::spin(&mut q, &l, spin);
         // The orientation between the split's halves: the rails' frame. It is also what a step
         // backwards from the end would reach half-way, so translation stays time-symmetric, and
         // it is ready early, so translation need not wait for the second half.
@@ -401,7 +420,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
             let w = mount.with_axis(false, i, kinds.dynamic(), moment[i], true, |a| a.velocity(t[i], l[i] * inv[i]));
             moment[i] * w
         });
-        rotation::spin(&mut q, &l, 0.5 * mount.dt * spin);
+        rotation::spin(&mut q, &l, spin);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
         (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO, rotation::matrix_of_direction(mid))
