@@ -24,7 +24,16 @@ fn cos_sinc(x2: f64) -> (f64, f64) {
         let c = 1.0 + x2 * (-1.0 / 2.0 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0)));
         let s = 1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5_040.0)));
         (c, s)
-    } else if x2 < SERIES_LIMIT {
+    } else {
+        cos_sinc_large(x2)
+    }
+}
+
+/// [`cos_sinc`] for larger angles, out of line so that the usual case stays small enough to inline.
+#[cold]
+#[inline(never)]
+fn cos_sinc_large(x2: f64) -> (f64, f64) {
+    if x2 < SERIES_LIMIT {
         // Horner in x²; coefficients 1/(2n)! and 1/(2n+1)!.
         let c = 1.0
             + x2 * (-1.0 / 2.0
@@ -194,7 +203,7 @@ impl Head {
     /// the level rails half-way along the yaw turn, as columns: x horizontal right, world up, z
     /// horizontal backwards. The half-way heading comes from the quarter angle, and the turn's
     /// half angle from it by doubling, so the rails need no division and do not wait for the end.
-    #[inline]
+    #[inline(always)]
     pub fn turned(self, yaw: f64, pitch: f64) -> (Self, DMat3) {
         let rot = |p: [f64; 2], [c, s]: [f64; 2]| [p[0] * c - p[1] * s, p[1] * c + p[0] * s];
         let [c, s] = half_angle(0.5 * yaw);
