@@ -23,7 +23,9 @@
 //! assert!(s.position.z < 0.0);
 //! ```
 //! [`step`] reads no clock: the caller passes `dt`. [`FixedStepper`] turns display frames into fixed
-//! steps with interpolation, so the trajectory does not depend on the frame rate.
+//! steps with interpolation, so the trajectory does not depend on the frame rate. For many steps
+//! with the same parameters, [`PreparedStep::step_in_place`] computes the mount's coefficients once
+//! and gives the same results to the bit.
 
 mod axis;
 #[cfg(feature = "serde")]

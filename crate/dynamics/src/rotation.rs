@@ -1,10 +1,12 @@
 //! Small rotations without trigonometry or square roots on the hot path.
 //!
 //! One physics step turns the camera by a few milliradians, so the half-angle sine and cosine are
-//! evaluated by their Taylor series (exact to rounding below a quarter radian) instead of libm's
-//! `sin_cos`, and unit quaternions are renormalised by one Newton step instead of a division by a
-//! square root. The level (horizon-locked) head is kept as two half-angle pairs, yaw about world up
-//! and pitch about body x, so it stays level by construction.
+//! evaluated by their Taylor series (exact to rounding below a quarter radian; a shorter one, inline,
+//! for the usual half angle below 1/32 rad) instead of libm's `sin_cos`. Unit quaternions are
+//! renormalised by one Newton step instead of a division by a square root, except after the free
+//! body's split, whose Cayley factors are multiplied in unnormalised and removed by one exact
+//! normalisation per step. The level (horizon-locked) head is kept as two half-angle pairs, yaw
+//! about world up and pitch about body x, so it stays level by construction.
 
 use glam::{DMat3, DQuat, DVec3};
 

@@ -25,6 +25,15 @@
 //! (for the free body, the orientation between the split's two halves), or with the horizon locked
 //! the level (heading) frame.
 //!
+//! # Cost
+//! The viewer and replay run [`PreparedStep::step_in_place`]: one out-of-line function, so the
+//! benchmark measures the code they run. Static and locked axes are bit masks, fixed per
+//! parameter set where they can be (a set that cannot hold any axis skips the comparisons), and a
+//! locked axis' prepared steps are [`AxisStep::LOCKED`], so an axis' table index is built without
+//! branches. The order of operations keeps the dependent chains short: the rails' frame is ready
+//! half-way through the rotation, and the level head's moment about world up comes straight from
+//! the quaternion.
+//!
 //! # The paper's integrator
 //! Eq. B3 for each of the six axes, with `a` the mass or moment, `b` the viscous or spring damping,
 //! `c` the spring constant while static, and `d` the gyroscopic term held constant over the step
