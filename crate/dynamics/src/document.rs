@@ -19,9 +19,8 @@ use std::fmt;
 use glam::DVec3;
 use serde_json::{Map, Value, json};
 
-use crate::params::{
-    AxisFriction, Integrator, Locks, MAX_COEFFICIENT, MAX_INERTIA, MAX_MASS, MIN_INERTIA, MIN_MASS, Params, ViscosityField,
-};
+use crate::params::{AxisFriction, Integrator, Locks, Params, ViscosityField};
+use crate::schema::{self, Key};
 
 /// The document version this build reads and writes.
 pub const VERSION: u64 = 1;
@@ -84,17 +83,17 @@ impl<'a> Obj<'a> {
         self.map.get(key).map(|v| (join(&self.path, key), v))
     }
 
-    fn number(&self, key: &str, min: f64, max: f64, default: f64) -> Result<f64, DocumentError> {
-        match self.get(key) {
+    fn number(&self, key: &Key, default: f64) -> Result<f64, DocumentError> {
+        match self.get(key.name()) {
             None => Ok(default),
-            Some((path, v)) => number(&path, v, min, max),
+            Some((path, v)) => number(&path, v, key.min, key.max),
         }
     }
 
-    fn vec3(&self, key: &str, min: f64, max: f64, default: DVec3) -> Result<DVec3, DocumentError> {
-        match self.get(key) {
+    fn vec3(&self, key: &Key, default: DVec3) -> Result<DVec3, DocumentError> {
+        match self.get(key.name()) {
             None => Ok(default),
-            Some((path, v)) => vec3(&path, v, min, max),
+            Some((path, v)) => vec3(&path, v, key.min, key.max),
         }
     }
 
@@ -145,21 +144,38 @@ fn vec3(path: &str, v: &Value, min: f64, max: f64) -> Result<DVec3, DocumentErro
     Ok(out)
 }
 
-fn friction(parent: &Obj<'_>, key: &str, threshold_key: &'static str, default: &AxisFriction) -> Result<AxisFriction, DocumentError> {
+/// The five keys of the rails (`linear`) or the gimbals (`angular`): viscous, threshold, speed,
+/// spring, damping.
+type FrictionKeys = [&'static Key; 5];
+const LINEAR_KEYS: FrictionKeys = [
+    &schema::LINEAR_VISCOUS,
+    &schema::LINEAR_STATIC_FORCE,
+    &schema::LINEAR_STATIC_SPEED,
+    &schema::LINEAR_SPRING,
+    &schema::LINEAR_DAMPING,
+];
+const ANGULAR_KEYS: FrictionKeys = [
+    &schema::ANGULAR_VISCOUS,
+    &schema::ANGULAR_STATIC_TORQUE,
+    &schema::ANGULAR_STATIC_SPEED,
+    &schema::ANGULAR_SPRING,
+    &schema::ANGULAR_DAMPING,
+];
+
+fn friction(parent: &Obj<'_>, key: &str, keys: FrictionKeys, default: &AxisFriction) -> Result<AxisFriction, DocumentError> {
     let Some((path, v)) = parent.get(key) else { return Ok(*default) };
-    let known: &'static [&'static str] = if threshold_key == "static_force" {
+    let known: &'static [&'static str] = if keys[1].name() == "static_force" {
         &["viscous", "static_force", "static_speed", "spring", "damping"]
     } else {
         &["viscous", "static_torque", "static_speed", "spring", "damping"]
     };
     let o = Obj::new(path, v, known)?;
-    let m = MAX_COEFFICIENT;
     Ok(AxisFriction {
-        viscous: o.vec3("viscous", 0.0, m, default.viscous)?,
-        static_threshold: o.vec3(threshold_key, 0.0, m, default.static_threshold)?,
-        static_speed: o.vec3("static_speed", 0.0, m, default.static_speed)?,
-        spring: o.vec3("spring", 0.0, m, default.spring)?,
-        damping: o.vec3("damping", 0.0, m, default.damping)?,
+        viscous: o.vec3(keys[0], default.viscous)?,
+        static_threshold: o.vec3(keys[1], default.static_threshold)?,
+        static_speed: o.vec3(keys[2], default.static_speed)?,
+        spring: o.vec3(keys[3], default.spring)?,
+        damping: o.vec3(keys[4], default.damping)?,
     })
 }
 
@@ -203,17 +219,20 @@ impl Params {
             Some((path, v)) => match v.as_str() {
                 Some("stable") => Integrator::Stable,
                 Some("paper") => Integrator::Paper,
-                _ => return Err(err(&path, format!("must be \"stable\" or \"paper\", got {v}"))),
+                _ => {
+                    let options = schema::INTEGRATOR.options().iter().map(|o| format!("\"{o}\"")).collect::<Vec<_>>().join(" or ");
+                    return Err(err(&path, format!("must be {options}, got {v}")));
+                }
             },
         };
-        let mass = top.number("mass", MIN_MASS, MAX_MASS, d.mass)?;
-        let size = top.vec3("size", 1e-3, 1e3, d.size)?;
+        let mass = top.number(&schema::MASS, d.mass)?;
+        let size = top.vec3(&schema::SIZE, d.size)?;
         let inertia = match top.get("inertia") {
             None => None,
-            Some((path, v)) => Some(vec3(&path, v, MIN_INERTIA, MAX_INERTIA)?),
+            Some((path, v)) => Some(vec3(&path, v, schema::INERTIA.min, schema::INERTIA.max)?),
         };
-        let linear = friction(&top, "linear", "static_force", &d.linear)?;
-        let angular = friction(&top, "angular", "static_torque", &d.angular)?;
+        let linear = friction(&top, "linear", LINEAR_KEYS, &d.linear)?;
+        let angular = friction(&top, "angular", ANGULAR_KEYS, &d.angular)?;
         let locks = match top.get("locks") {
             None => d.locks,
             Some((path, v)) => {
@@ -225,7 +244,7 @@ impl Params {
                 }
             }
         };
-        let brake = top.number("brake", 1.0, 1e3, d.brake)?;
+        let brake = top.number(&schema::BRAKE, d.brake)?;
         let field = match top.get("field") {
             None => d.field,
             Some((path, v)) => {
@@ -233,13 +252,16 @@ impl Params {
                 let df = ViscosityField::default();
                 let field = ViscosityField {
                     enabled: o.boolean("enabled", df.enabled)?,
-                    near: o.number("near", 1e-6, 1e6, df.near)?,
-                    far: o.number("far", 1e-6, 1e6, df.far)?,
-                    linear: o.number("linear", 0.0, MAX_COEFFICIENT, df.linear)?,
-                    angular: o.number("angular", 0.0, MAX_COEFFICIENT, df.angular)?,
+                    near: o.number(&schema::FIELD_NEAR, df.near)?,
+                    far: o.number(&schema::FIELD_FAR, df.far)?,
+                    linear: o.number(&schema::FIELD_LINEAR, df.linear)?,
+                    angular: o.number(&schema::FIELD_ANGULAR, df.angular)?,
                 };
-                if field.far <= field.near {
-                    return Err(err(&join(&path, "far"), format!("must be greater than near ({}), got {}", field.near, field.far)));
+                if !field.is_ordered() {
+                    return Err(err(
+                        &join(&path, "far"),
+                        format!("must be greater than near ({}) by at least 0.01 %, got {}", field.near, field.far),
+                    ));
                 }
                 field
             }
@@ -282,5 +304,32 @@ impl Params {
     #[must_use]
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(&self.to_value()).unwrap_or_default()
+    }
+}
+
+/// The README's parameter table (markdown), from [`schema::KEYS`] and the default document: key,
+/// unit, range, default, meaning. `tests/document.rs` fails when the README's copy differs.
+#[must_use]
+pub fn parameter_table() -> String {
+    let defaults = Params::default().to_value();
+    let mut out = String::from("| key | unit | range | default | meaning |\n|---|---|---|---|---|\n");
+    for key in schema::KEYS {
+        let default = key.path.split('.').try_fold(&defaults, |v, k| v.get(k)).map_or_else(|| key.default_text.to_owned(), |v| {
+            match v {
+                Value::Array(items) if items.windows(2).all(|w| w[0] == w[1]) && !items.is_empty() => format!("{} each", cell(&items[0])),
+                Value::Array(items) => items.iter().map(cell).collect::<Vec<_>>().join(", "),
+                other => cell(other),
+            }
+        });
+        out.push_str(&format!("| `{}` | {} | {} | {} | {} |\n", key.path, key.unit, key.range_text(), default, key.meaning));
+    }
+    out
+}
+
+fn cell(v: &Value) -> String {
+    match v {
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), schema::short_number),
+        Value::String(s) => format!("`\"{s}\"`"),
+        other => other.to_string(),
     }
 }

@@ -34,15 +34,14 @@ mod params;
 pub mod presets;
 pub mod replay;
 mod rotation;
+pub mod schema;
 mod state;
 mod step;
 mod stepper;
 
-pub use params::{
-    AxisFriction, Integrator, Locks, MAX_COEFFICIENT, MAX_INERTIA, MAX_MASS, MIN_INERTIA, MIN_MASS, Params, ViscosityField, box_inertia,
-};
+pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};
 pub use presets::{PRESETS, Preset, blend, preset};
-pub use state::{CameraState, Drive, Wrench, angular_bit, linear_bit};
+pub use state::{CameraState, Drive, Wrench};
 pub use step::{DistanceField, EmptyScene, PreparedStep, step, step_in};
 pub use stepper::{DEFAULT_STEP, FixedStepper, MAX_FRAME};
 

@@ -2,18 +2,7 @@
 
 use glam::DVec3;
 
-/// Largest value the panel and the parameter document allow for a friction, spring or threshold.
-/// A static threshold at this value holds any force the input devices can produce ("lock" by very
-/// high static friction, §3.3).
-pub const MAX_COEFFICIENT: f64 = 1e6;
-/// Smallest camera mass, kg.
-pub const MIN_MASS: f64 = 0.01;
-/// Largest camera mass, kg.
-pub const MAX_MASS: f64 = 1e6;
-/// Smallest principal moment of inertia, kg·m².
-pub const MIN_INERTIA: f64 = 1e-6;
-/// Largest principal moment of inertia, kg·m².
-pub const MAX_INERTIA: f64 = 1e6;
+use crate::schema;
 
 /// Which integrator [`crate::step`] uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -105,6 +94,22 @@ impl Default for ViscosityField {
 }
 
 impl ViscosityField {
+    /// `far` must exceed `near` by at least this factor: the smoothstep divides by `ln(far/near)`.
+    pub const MIN_SPAN: f64 = 1.0001;
+
+    /// Whether `far` exceeds `near` by at least [`Self::MIN_SPAN`] (the one rule the document, the
+    /// blend and the panel apply).
+    #[must_use]
+    pub fn is_ordered(&self) -> bool {
+        self.far >= self.near * Self::MIN_SPAN
+    }
+
+    /// The same field with `far` raised to the smallest value the rule allows, if it is below it.
+    #[must_use]
+    pub fn ordered(self) -> Self {
+        Self { far: self.far.max(self.near * Self::MIN_SPAN), ..self }
+    }
+
     /// Weight of the extra friction at `distance` metres from the scene: 1 at or inside `near`, 0 at
     /// or beyond `far`, a smoothstep in log distance between (scenes span decades).
     #[must_use]
@@ -146,12 +151,6 @@ pub struct Params {
     pub field: ViscosityField,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        crate::presets::velocity_control()
-    }
-}
-
 impl Params {
     /// The principal moments of inertia in use: `inertia` if set, else the homogeneous box of
     /// eq. A3, `I_xx = m/12 (d_y² + d_z²)` and so on, clamped to the allowed range.
@@ -161,9 +160,11 @@ impl Params {
     }
 }
 
-/// Principal moments of inertia of a homogeneous box (eq. A3), clamped to `MIN_INERTIA..=MAX_INERTIA`.
+/// Principal moments of inertia of a homogeneous box (eq. A3), clamped to the range of
+/// [`schema::INERTIA`].
 #[must_use]
 pub fn box_inertia(mass: f64, size: DVec3) -> DVec3 {
     let d2 = size * size;
-    (DVec3::new(d2.y + d2.z, d2.x + d2.z, d2.x + d2.y) * (mass / 12.0)).clamp(DVec3::splat(MIN_INERTIA), DVec3::splat(MAX_INERTIA))
+    (DVec3::new(d2.y + d2.z, d2.x + d2.z, d2.x + d2.y) * (mass / 12.0))
+        .clamp(DVec3::splat(schema::INERTIA.min), DVec3::splat(schema::INERTIA.max))
 }

@@ -98,6 +98,13 @@ pub fn velocity_control() -> Params {
     Params { linear: AxisFriction::viscous(4.0), angular: AxisFriction::viscous(0.1), ..base() }
 }
 
+/// The default parameter set is the velocity-control preset: the gentlest to fly.
+impl Default for Params {
+    fn default() -> Self {
+        velocity_control()
+    }
+}
+
 /// See [`PRESETS`].
 #[must_use]
 pub fn position_control() -> Params {
@@ -261,9 +268,10 @@ pub fn blend(a: &Params, b: &Params, s: f64) -> Params {
         field: ViscosityField {
             enabled: near.field.enabled,
             near: geo(a.field.near, b.field.near),
-            far: geo(a.field.far, b.field.far).max(geo(a.field.near, b.field.near) * 1.0001),
+            far: geo(a.field.far, b.field.far),
             linear: blend_positive(a.field.linear, b.field.linear, s),
             angular: blend_positive(a.field.angular, b.field.angular, s),
-        },
+        }
+        .ordered(),
     }
 }

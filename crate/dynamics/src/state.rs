@@ -2,18 +2,6 @@
 
 use glam::{DQuat, DVec3};
 
-/// Bit of [`CameraState::static_mask`] for linear axis `i` (0 = x, 1 = y, 2 = z).
-#[must_use]
-pub const fn linear_bit(i: usize) -> u8 {
-    1 << i
-}
-
-/// Bit of [`CameraState::static_mask`] for angular axis `i` (0 = x, 1 = y, 2 = z).
-#[must_use]
-pub const fn angular_bit(i: usize) -> u8 {
-    1 << (i + 3)
-}
-
 /// Where the camera is and how it moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraState {

@@ -105,3 +105,59 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_readme_parameter_table_is_the_schema() {
+    // The README's table is a copy of `parameter_table()`; regenerate it with
+    // `cargo run -p physcam-dynamics --features serde --example parameter_table`.
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let table = physcam_dynamics::document::parameter_table();
+    let start = readme.find("| key | unit | range | default | meaning |").expect("the README has the parameter table");
+    let end = readme[start..].find("\n\n").map_or(readme.len(), |n| start + n + 1);
+    assert_eq!(&readme[start..end], table, "README's parameter table differs from the schema");
+}
+
+#[test]
+fn validation_ranges_are_the_schema_ranges() {
+    // For each numeric key: the schema's bounds are accepted and a value just outside is refused
+    // with the key's path, so the document and the schema cannot drift apart.
+    use physcam_dynamics::schema::{KEYS, Kind};
+    for key in KEYS {
+        let doc = |x: f64| {
+            let value = match key.kind {
+                Kind::Triple => serde_json::json!([x, x, x]),
+                _ => serde_json::json!(x),
+            };
+            let mut parts: Vec<&str> = key.path.split('.').collect();
+            let last = parts.pop().unwrap();
+            let mut v = serde_json::json!({ last: value });
+            for p in parts.iter().rev() {
+                v = serde_json::json!({ *p: v });
+            }
+            v["version"] = serde_json::json!(1);
+            // The field's other end is put where the ordering rule (far > near) stays out of the way.
+            match key.path {
+                "field.near" => v["field"]["far"] = serde_json::json!(key.max),
+                "field.far" => v["field"]["near"] = serde_json::json!(key.min),
+                _ => {}
+            }
+            Params::from_value(&v)
+        };
+        match key.kind {
+            Kind::Number | Kind::Triple => {
+                if key.path != "field.far" {
+                    assert!(doc(key.min).is_ok(), "{} accepts its minimum {}: {:?}", key.path, key.min, doc(key.min).err());
+                }
+                if key.path != "field.near" {
+                    assert!(doc(key.max).is_ok(), "{} accepts its maximum {}: {:?}", key.path, key.max, doc(key.max).err());
+                }
+                let below = if key.min == 0.0 { -1e-9 } else { key.min * (1.0 - 1e-9) };
+                let e = doc(below).unwrap_err().to_string();
+                assert!(e.starts_with(key.path), "{}: {e}", key.path);
+                let e = doc(key.max * (1.0 + 1e-9)).unwrap_err().to_string();
+                assert!(e.starts_with(key.path), "{}: {e}", key.path);
+            }
+            _ => {}
+        }
+    }
+}

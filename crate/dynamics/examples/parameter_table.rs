@@ -1,0 +1,6 @@
+//! Prints the README's parameter table from the schema: `cargo run -p physcam-dynamics --features
+//! serde --example parameter_table`.
+
+fn main() {
+    print!("{}", physcam_dynamics::document::parameter_table());
+}
