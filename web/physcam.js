@@ -96,9 +96,9 @@ function copyText(text) {
   if (navigator.clipboard) navigator.clipboard.writeText(text).catch(() => {});
 }
 
-function download(name, text) {
+function download(name, mime, text) {
   const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+  a.href = URL.createObjectURL(new Blob([text], { type: mime }));
   a.download = name;
   a.click();
   setTimeout(() => URL.revokeObjectURL(a.href), 10000);
@@ -176,16 +176,18 @@ function firstFrame(backend) { queueMicrotask(() => onFirstFrame(backend)); }
 window.physcamPage = { showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest, copyText, download };
 
 // ---- window.physcam -----------------------------------------------------------------------
+// Every member but `ready` reads or drives the running app, so each refuses clearly until the
+// first frame (instead of failing inside the half-initialised wasm module).
 let resolveReady;
 let rejectReady;
+let isReady = false;
 const ready = new Promise((res, rej) => { resolveReady = res; rejectReady = rej; });
-window.physcam = {
-  ready,
+const api = {
   state: () => JSON.parse(wasm.api_state()),
   params: () => JSON.parse(wasm.api_params()),
   setParams: (doc) => { wasm.api_set_params(typeof doc === 'string' ? doc : JSON.stringify(doc)); },
   loadScene,
-  shareUrl: () => `${location.origin}${location.pathname}${location.search}#${wasm.api_fragment()}`,
+  shareUrl: () => wasm.api_share_url(),
   stats: () => JSON.parse(wasm.api_stats()),
   presets: () => JSON.parse(wasm.api_presets()),
   messages: () => JSON.parse(wasm.api_messages()),
@@ -193,6 +195,13 @@ window.physcam = {
   resetCamera: () => wasm.api_reset_camera(),
   __panicForTest: () => wasm.api_test_panic(),
 };
+window.physcam = { ready };
+for (const [name, member] of Object.entries(api)) {
+  window.physcam[name] = (...args) => {
+    if (!isReady) throw new Error(`physcam is not ready yet: await physcam.ready before calling physcam.${name}()`);
+    return member(...args);
+  };
+}
 
 async function main() {
   const query = new URLSearchParams(location.search);
@@ -208,15 +217,15 @@ async function main() {
   onFirstFrame = (backend) => {
     window.physcamTimings.firstFrame = performance.now();
     $('loading').style.display = 'none';
+    isReady = true;
     resolveReady({ backend });
-    const scene = query.get('scene');
-    if (scene) loadScene(scene).catch((e) => console.warn(e.message));
   };
   try {
     await init({ module_or_path: new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url) });
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
-    await wasm.start('physcam_canvas', forceWebgl2 || !navigator.gpu);
+    // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
+    await wasm.start('physcam_canvas', forceWebgl2 || !navigator.gpu, query.get('scene') || undefined);
     window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);

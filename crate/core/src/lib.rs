@@ -2,14 +2,25 @@
 //!
 //! What the viewer does that needs no browser, so it is tested natively (the ruffle pattern: the web
 //! shell only maps browser events to these calls):
-//! - [`Rig`]: the camera in the loop: fixed steps, scene scaling, the home pose, recording.
-//! - [`share`]: the parameter document, input gains and scene URL in a compact, versioned URL fragment.
-//! - [`History`]: the last seconds of input and motion for the panel's plots.
+//! - [`Session`]: the cameras, the live input and its routing, saved sets, presets and blend,
+//!   recording, the scene and the messages — every operation the panel and the page API offer.
+//! - [`Rig`]: one camera in the loop: fixed steps, scene scaling, the home pose, recording.
+//! - [`live`]: the input sources and their sum; [`share`]: the share fragment; [`page`]: what
+//!   `window.physcam` returns; [`storage`]: what outlives a page load; [`History`]: the plots' data.
 
+pub mod camera;
 pub mod history;
+pub mod live;
+pub mod messages;
+pub mod page;
 pub mod rig;
+pub mod session;
 pub mod share;
+pub mod storage;
 
+pub use camera::{Camera, CameraId, FOV_Y};
 pub use history::{History, Sample};
+pub use messages::{Level, Message};
 pub use rig::{REFERENCE_SCENE_SIZE_M, Recording, Rig};
+pub use session::{BlendState, MAX_CAMERAS, Routing, Session};
 pub use share::{ShareError, Shared};

@@ -110,6 +110,22 @@ impl ViscosityField {
         Self { far: self.far.max(self.near * Self::MIN_SPAN), ..self }
     }
 
+    /// After `near` was moved: `far` is pushed out to keep the rule, and `near` held back where
+    /// `far` would pass its largest allowed value.
+    #[must_use]
+    pub fn ordered_from_near(self) -> Self {
+        let far = self.far.max(self.near * Self::MIN_SPAN).min(schema::FIELD_FAR.max);
+        Self { far, near: self.near.min(far / Self::MIN_SPAN), ..self }
+    }
+
+    /// After `far` was moved: `near` is pulled in to keep the rule, and `far` held back where
+    /// `near` would pass its smallest allowed value.
+    #[must_use]
+    pub fn ordered_from_far(self) -> Self {
+        let near = self.near.min(self.far / Self::MIN_SPAN).max(schema::FIELD_NEAR.min);
+        Self { near, far: self.far.max(near * Self::MIN_SPAN), ..self }
+    }
+
     /// Weight of the extra friction at `distance` metres from the scene: 1 at or inside `near`, 0 at
     /// or beyond `far`, a smoothstep in log distance between (scenes span decades).
     #[must_use]

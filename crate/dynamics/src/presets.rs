@@ -247,6 +247,10 @@ fn blend_friction(a: &AxisFriction, b: &AxisFriction, s: f64) -> AxisFriction {
 #[must_use]
 pub fn blend(a: &Params, b: &Params, s: f64) -> Params {
     let s = if s.is_finite() { s.clamp(0.0, 1.0) } else { 0.0 };
+    // The ends are the presets themselves, exactly (the logarithms below round in the last bit).
+    if s == 0.0 || s == 1.0 {
+        return if s == 0.0 { a.clone() } else { b.clone() };
+    }
     let near = if s < 0.5 { a } else { b };
     let geo = |x: f64, y: f64| x.powf(1.0 - s) * y.powf(s);
     let inertia = match (a.inertia, b.inertia) {

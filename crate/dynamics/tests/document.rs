@@ -161,3 +161,24 @@ fn validation_ranges_are_the_schema_ranges() {
         }
     }
 }
+
+#[test]
+fn the_field_stays_ordered_whichever_end_moves() {
+    // Whatever near or far the panel sets, the result is a field the document accepts.
+    use physcam_dynamics::ViscosityField;
+    for near in [1e-6, 0.5, 4.9, 5.0, 7.0, 1e6] {
+        for far in [1e-6, 0.5, 5.0, 1e6] {
+            for f in [ViscosityField { near, far, ..Default::default() }.ordered_from_near(), ViscosityField { near, far, ..Default::default() }.ordered_from_far()] {
+                assert!(f.is_ordered(), "{near} {far}: {f:?}");
+                let mut p = Params::default();
+                p.field = f;
+                assert_eq!(Params::from_json(&p.to_json()).unwrap(), p, "{near} {far}");
+            }
+        }
+    }
+    // The moved end keeps its value where it can.
+    let f = ViscosityField { near: 7.0, far: 5.0, ..Default::default() }.ordered_from_near();
+    assert_eq!(f.near, 7.0);
+    let f = ViscosityField { near: 0.5, far: 0.1, ..Default::default() }.ordered_from_far();
+    assert_eq!(f.far, 0.1);
+}

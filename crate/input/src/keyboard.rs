@@ -53,22 +53,23 @@ impl Key {
         Key::Brake,
     ];
 
-    /// The key for a DOM `KeyboardEvent.code` (layout independent: W is where W is on QWERTY).
+    /// The key for a DOM `KeyboardEvent.code` (layout independent: W is where W is on QWERTY), or
+    /// for the same name without the `Key` prefix (`"W"`, as egui names its physical keys).
     #[must_use]
     pub fn from_code(code: &str) -> Option<Self> {
-        Some(match code {
-            "KeyW" => Key::Forward,
-            "KeyS" => Key::Back,
-            "KeyA" => Key::Left,
-            "KeyD" => Key::Right,
-            "KeyR" => Key::Up,
-            "KeyF" => Key::Down,
+        Some(match code.strip_prefix("Key").unwrap_or(code) {
+            "W" => Key::Forward,
+            "S" => Key::Back,
+            "A" => Key::Left,
+            "D" => Key::Right,
+            "R" => Key::Up,
+            "F" => Key::Down,
             "ArrowLeft" => Key::YawLeft,
             "ArrowRight" => Key::YawRight,
             "ArrowUp" => Key::PitchUp,
             "ArrowDown" => Key::PitchDown,
-            "KeyQ" => Key::RollLeft,
-            "KeyE" => Key::RollRight,
+            "Q" => Key::RollLeft,
+            "E" => Key::RollRight,
             "Space" => Key::Brake,
             _ => return None,
         })

@@ -38,15 +38,11 @@ use crate::Wrench;
 pub const VENDOR_3DCONNEXION: u16 = 0x256f;
 /// Logitech's vendor id, used by the older 3Dconnexion devices.
 pub const VENDOR_LOGITECH: u16 = 0x046d;
-/// HID usage page "Generic Desktop".
-pub const USAGE_PAGE_GENERIC_DESKTOP: u16 = 0x01;
-/// HID usage "Multi-axis Controller".
-pub const USAGE_MULTI_AXIS: u16 = 0x08;
 /// Nominal full-scale raw value when the descriptor does not say.
 pub const NOMINAL_FULL_SCALE: i32 = 350;
 
 /// Known products: (vendor, product, name). Unknown products of these vendors still work.
-pub const KNOWN_PRODUCTS: &[(u16, u16, &str)] = &[
+const KNOWN_PRODUCTS: &[(u16, u16, &str)] = &[
     (VENDOR_LOGITECH, 0xc603, "SpaceMouse Plus XT"),
     (VENDOR_LOGITECH, 0xc605, "CadMan"),
     (VENDOR_LOGITECH, 0xc606, "SpaceMouse Classic"),
@@ -78,10 +74,14 @@ pub fn product_name(vendor: u16, product: u16) -> String {
         .map_or_else(|| format!("3D mouse {vendor:04x}:{product:04x}"), |(_, _, n)| (*n).to_owned())
 }
 
-/// Whether a vendor id is one of the 3D-mouse vendors.
+/// Whether a Gamepad API id names a 3D mouse. Chromium writes ids as
+/// `"Name (Vendor: 256f Product: c635)"`; Logitech's vendor id also makes ordinary gamepads, so it
+/// counts only with a `Space…` product name.
 #[must_use]
-pub fn is_known_vendor(vendor: u16) -> bool {
-    vendor == VENDOR_3DCONNEXION || vendor == VENDOR_LOGITECH
+pub fn is_3d_mouse_pad_id(id: &str) -> bool {
+    let lower = id.to_lowercase();
+    let vendor = |v: u16| lower.contains(&format!("{v:04x}"));
+    lower.contains("3dconnexion") || vendor(VENDOR_3DCONNEXION) || (vendor(VENDOR_LOGITECH) && lower.contains("space"))
 }
 
 /// How the device lays out its axes, learned from the first motion report.

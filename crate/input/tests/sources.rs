@@ -222,3 +222,24 @@ proptest::proptest! {
         proptest::prop_assert_eq!(m.reports + m.ignored, 1);
     }
 }
+
+#[test]
+fn gamepad_ids_of_3d_mice_are_recognised_by_vendor() {
+    use physcam_input::spacemouse::is_3d_mouse_pad_id;
+    // Chromium's id format, "Name (Vendor: vvvv Product: pppp)".
+    assert!(is_3d_mouse_pad_id("SpaceMouse Compact (Vendor: 256f Product: c635)"));
+    assert!(is_3d_mouse_pad_id("3Dconnexion Universal Receiver"));
+    assert!(is_3d_mouse_pad_id("SpaceNavigator (Vendor: 046d Product: c626)"));
+    // Logitech also makes ordinary gamepads: its vendor id alone is not enough.
+    assert!(!is_3d_mouse_pad_id("Logitech F310 Gamepad (Vendor: 046d Product: c216)"));
+    assert!(!is_3d_mouse_pad_id("Xbox Wireless Controller (Vendor: 045e Product: 0b13)"));
+}
+
+#[test]
+fn egui_key_names_map_like_dom_codes() {
+    // The viewer passes egui's physical key names, which are DOM codes without `Key`.
+    for (dom, egui) in [("KeyW", "W"), ("KeyE", "E"), ("ArrowUp", "ArrowUp"), ("Space", "Space")] {
+        assert_eq!(Key::from_code(dom), Key::from_code(egui), "{dom}");
+        assert!(Key::from_code(egui).is_some(), "{egui}");
+    }
+}

@@ -6,10 +6,12 @@
 //!
 //! Loading never panics: a malformed or unsupported file is a [`SceneError`] naming what is wrong.
 
+#[cfg(feature = "writer")]
 mod builder;
 mod bvh;
 mod load;
 
+#[cfg(feature = "writer")]
 pub use builder::{GlbBuilder, Place, Shape, checker_png, default_scene_glb};
 pub use bvh::Bvh;
 pub use load::{external_uris, load, load_with};

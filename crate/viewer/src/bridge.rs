@@ -34,18 +34,19 @@ pub enum Command {
     Panic,
 }
 
-/// The app's state as the page reads it (JSON strings, ready for `JSON.parse`).
+/// The app's state as the page reads it: JSON of the typed values in `physcam_core::page`, ready
+/// for `JSON.parse`.
 #[derive(Clone, Debug, Default)]
 pub struct Snapshot {
-    /// `state()`.
+    /// `state()`: a `PageState`.
     pub state: String,
-    /// `params()`.
+    /// `params()`: the parameter document.
     pub params: String,
-    /// `shareUrl()` fragment part (`p=…`).
-    pub fragment: String,
-    /// `stats()`.
+    /// `shareUrl()`: the whole link, built by the session.
+    pub share_url: String,
+    /// `stats()`: a `PageStats`.
     pub stats: String,
-    /// `messages()`: recent messages `[{text, level}]`, newest last.
+    /// `messages()`: `PageMessage`s, newest last.
     pub messages: String,
     /// The rendering backend once known: `webgpu` or `webgl2`.
     pub backend: Option<String>,

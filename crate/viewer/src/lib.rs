@@ -4,12 +4,16 @@
 //! moves the camera with `physcam-dynamics` under the summed forces of keyboard, mouse, touch,
 //! gamepad and 3D mouse, and tunes every parameter live in an egui panel.
 //!
-//! The browser-free logic lives in `physcam-core`; [`web`] maps the page onto it.
+//! The browser-free logic is `physcam_core::Session`; [`app`] draws it, [`panel`]'s sections edit
+//! it, and [`web`] maps the page onto it.
 
 pub mod app;
 pub mod bridge;
+mod input;
+mod overlay;
 pub mod panel;
 pub mod platform;
 pub mod render;
+mod stats;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -1,38 +1,18 @@
-//! Services the browser provides, behind a trait so the app's logic has no web-sys in it.
+//! Services the browser provides, behind a trait so the app's logic has no web-sys in it. Storage
+//! is `physcam_core::storage::Storage`, a trait of its own, since the session owns it.
 
-use physcam_input::gamepad::PadReading;
-
-/// One gamepad seen by the Gamepad API.
-#[derive(Clone, Debug)]
-pub enum PadInput {
-    /// A pad with the standard mapping.
-    Standard(PadReading),
-    /// A 3D mouse that the browser exposes as a gamepad: six normalised axes (x y z rx ry rz,
-    /// device frame) and its buttons.
-    SpaceMouse {
-        /// The Gamepad API's id string.
-        name: String,
-        /// Axes, −1..=1.
-        axes: [f64; 6],
-        /// Button bitfield.
-        buttons: u32,
-    },
-}
+use physcam_core::live::PadInput;
 
 /// What the app asks of its host page.
 pub trait Platform {
-    /// `localStorage.getItem`.
-    fn storage_get(&self, key: &str) -> Option<String>;
-    /// `localStorage.setItem` (ignored when storage is unavailable).
-    fn storage_set(&self, key: &str, value: &str);
     /// Replaces the URL fragment without adding history (`history.replaceState`).
     fn set_fragment(&self, fragment: &str);
     /// The page URL without its fragment.
     fn page_url(&self) -> String;
     /// Copies text to the clipboard.
     fn copy_text(&self, text: &str);
-    /// Offers a text file for download.
-    fn download(&self, name: &str, text: &str);
+    /// Offers a file for download: `name` with its extension, `mime` its media type.
+    fn download(&self, name: &str, mime: &str, text: &str);
     /// Opens a file picker: `"scene"` (glTF) or `"params"` (JSON).
     fn pick_file(&self, kind: &str);
     /// Fetches and loads a scene from a URL (the result arrives as a bridge command).
@@ -55,16 +35,12 @@ pub trait Platform {
 pub struct NoPlatform;
 
 impl Platform for NoPlatform {
-    fn storage_get(&self, _key: &str) -> Option<String> {
-        None
-    }
-    fn storage_set(&self, _key: &str, _value: &str) {}
     fn set_fragment(&self, _fragment: &str) {}
     fn page_url(&self) -> String {
         "http://127.0.0.1:8080/".into()
     }
     fn copy_text(&self, _text: &str) {}
-    fn download(&self, _name: &str, _text: &str) {}
+    fn download(&self, _name: &str, _mime: &str, _text: &str) {}
     fn pick_file(&self, _kind: &str) {}
     fn load_scene_url(&self, _url: &str) {}
     fn hid_available(&self) -> Result<(), String> {

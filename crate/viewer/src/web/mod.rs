@@ -10,9 +10,16 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::ViewerApp;
 use crate::bridge::{Bridge, BridgeHandle, Command};
-use crate::platform::{PadInput, Platform};
 use physcam_dynamics::Params;
-use physcam_input::gamepad::PadReading;
+
+mod browser;
+
+#[wasm_bindgen]
+extern "C" {
+    /// `web/physcam.js`: shows the error overlay.
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = showFatal)]
+    fn show_fatal(title: &str, detail: &str);
+}
 
 thread_local! {
     static BRIDGE: BridgeHandle = Rc::new(RefCell::new(Bridge::default()));
@@ -26,114 +33,13 @@ fn push(c: Command) {
     bridge().borrow_mut().commands.push(c);
 }
 
-#[wasm_bindgen]
-extern "C" {
-    /// `web/physcam.js`: shows the error overlay.
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = showFatal)]
-    fn show_fatal(title: &str, detail: &str);
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = pickFile)]
-    fn js_pick_file(kind: &str);
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = loadSceneUrl)]
-    fn js_load_scene_url(url: &str);
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = hidStatus)]
-    fn js_hid_status() -> String;
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = hidRequest)]
-    fn js_hid_request();
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = copyText)]
-    fn js_copy_text(text: &str);
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = download)]
-    fn js_download(name: &str, text: &str);
-    #[wasm_bindgen(js_namespace = physcamPage, js_name = firstFrame)]
-    fn js_first_frame(backend: &str);
-}
-
-/// The browser as the app's [`Platform`].
-struct Browser;
-
-impl Platform for Browser {
-    fn storage_get(&self, key: &str) -> Option<String> {
-        web_sys::window()?.local_storage().ok()??.get_item(key).ok()?
-    }
-    fn storage_set(&self, key: &str, value: &str) {
-        if let Some(s) = web_sys::window().and_then(|w| w.local_storage().ok().flatten()) {
-            let _ = s.set_item(key, value); // quota or privacy mode: autosave is best effort
-        }
-    }
-    fn set_fragment(&self, fragment: &str) {
-        if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
-            let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));
-        }
-    }
-    fn page_url(&self) -> String {
-        let Some(loc) = web_sys::window().map(|w| w.location()) else { return String::new() };
-        format!("{}{}{}", loc.origin().unwrap_or_default(), loc.pathname().unwrap_or_default(), loc.search().unwrap_or_default())
-    }
-    fn copy_text(&self, text: &str) {
-        js_copy_text(text);
-    }
-    fn download(&self, name: &str, text: &str) {
-        js_download(name, text);
-    }
-    fn pick_file(&self, kind: &str) {
-        js_pick_file(kind);
-    }
-    fn load_scene_url(&self, url: &str) {
-        js_load_scene_url(url);
-    }
-    fn hid_available(&self) -> Result<(), String> {
-        let status = js_hid_status();
-        if status == "ok" { Ok(()) } else { Err(status) }
-    }
-    fn hid_request(&self) {
-        js_hid_request();
-    }
-    fn gamepads(&self) -> Vec<PadInput> {
-        let Some(pads) = web_sys::window().and_then(|w| w.navigator().get_gamepads().ok()) else { return Vec::new() };
-        let mut out = Vec::new();
-        for pad in pads.iter() {
-            if pad.is_null() || pad.is_undefined() {
-                continue;
-            }
-            // Unchecked: page scripts (tests, polyfills) may supply plain objects with the same shape.
-            let pad = pad.unchecked_into::<web_sys::Gamepad>();
-            if !pad.connected() {
-                continue;
-            }
-            let axes: Vec<f64> = pad.axes().iter().filter_map(|a| a.as_f64()).collect();
-            let buttons: Vec<f64> = pad.buttons().iter().map(|b| b.unchecked_into::<web_sys::GamepadButton>().value()).collect();
-            let id = pad.id();
-            let lower = id.to_lowercase();
-            // Chromium names pads "Name (Vendor: 256f Product: c635)"; Logitech's 046d also makes
-            // ordinary gamepads, so it counts only with a Space… product name.
-            let is_3d_mouse =
-                lower.contains("3dconnexion") || lower.contains("256f") || (lower.contains("046d") && lower.contains("space"));
-            if pad.mapping() != web_sys::GamepadMappingType::Standard && is_3d_mouse && axes.len() >= 6 {
-                let mut a = [0.0; 6];
-                a.copy_from_slice(&axes[..6]);
-                let bits = buttons.iter().enumerate().filter(|(_, v)| **v > 0.5).fold(0u32, |acc, (i, _)| acc | (1 << i.min(31)));
-                out.push(PadInput::SpaceMouse { name: id, axes: a, buttons: bits });
-            } else {
-                out.push(PadInput::Standard(PadReading { axes, buttons }));
-            }
-        }
-        out
-    }
-    fn first_frame(&self, backend: &str) {
-        js_first_frame(backend);
-    }
-    fn page_active(&self) -> bool {
-        web_sys::window()
-            .and_then(|w| w.document())
-            .is_some_and(|d| d.visibility_state() == web_sys::VisibilityState::Visible && d.has_focus().unwrap_or(true))
-    }
-}
-
-/// Starts the viewer on the canvas with id `canvas_id`. `force_webgl2` skips WebGPU.
+/// Starts the viewer on the canvas with id `canvas_id`. `force_webgl2` skips WebGPU; `scene` is
+/// the page's `?scene=` URL, if any (the one scene the app fetches, instead of the link's).
 ///
 /// # Errors
 /// No canvas, or neither WebGPU nor WebGL2 could be initialised.
 #[wasm_bindgen]
-pub async fn start(canvas_id: String, force_webgl2: bool) -> Result<(), JsValue> {
+pub async fn start(canvas_id: String, force_webgl2: bool, scene: Option<String>) -> Result<(), JsValue> {
     let _ = console_log();
     std::panic::set_hook(Box::new(|info| {
         let message = info.to_string();
@@ -151,7 +57,16 @@ pub async fn start(canvas_id: String, force_webgl2: bool) -> Result<(), JsValue>
     }
     let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
     let runner = eframe::WebRunner::new();
-    runner.start(canvas, options, Box::new(move |cc| Ok(Box::new(ViewerApp::new(cc, Box::new(Browser), bridge(), &fragment))))).await
+    runner.start(canvas, options, Box::new(move |cc| {
+                Ok(Box::new(ViewerApp::new(
+                    cc,
+                    Box::new(browser::Browser),
+                    Box::new(browser::LocalStorage),
+                    bridge(),
+                    &fragment,
+                    scene.as_deref(),
+                )))
+            })).await
 }
 
 fn console_log() -> Result<(), log::SetLoggerError> {
@@ -189,11 +104,7 @@ pub fn api_params() -> String {
 #[wasm_bindgen]
 #[must_use]
 pub fn api_presets() -> String {
-    let list: Vec<serde_json::Value> = physcam_dynamics::PRESETS
-        .iter()
-        .map(|p| serde_json::json!({ "name": p.name, "comment": p.comment, "params": (p.build)().to_value() }))
-        .collect();
-    serde_json::Value::Array(list).to_string()
+    serde_json::to_string(&physcam_core::page::presets()).unwrap_or_default()
 }
 
 /// `physcam.messages()`: the messages shown over the view recently, as JSON.
@@ -210,11 +121,11 @@ pub fn api_stats() -> String {
     bridge().borrow().snapshot.stats.clone()
 }
 
-/// The share link's fragment (`p=…`).
+/// `physcam.shareUrl()`: the share link, built by the session.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_fragment() -> String {
-    bridge().borrow().snapshot.fragment.clone()
+pub fn api_share_url() -> String {
+    bridge().borrow().snapshot.share_url.clone()
 }
 
 /// The backend once the first frame with the scene was rendered, else empty.

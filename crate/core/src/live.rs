@@ -1,0 +1,165 @@
+//! The live input sources — keyboard, pointer, gamepads, 3D mice — and their sum, the drive that
+//! the cameras following live input receive. The shell feeds events in; nothing here reads a
+//! device itself.
+
+use std::collections::HashMap;
+
+use physcam_dynamics::{Drive, Wrench};
+use physcam_input::Gains;
+use physcam_input::gamepad::PadReading;
+use physcam_input::keyboard::Keyboard;
+use physcam_input::pointer::Pointer;
+use physcam_input::spacemouse::{AxisFormat, ButtonAction, ButtonEvent, Calibration, SpaceMouse, product_name};
+
+/// One gamepad as the Gamepad API shows it this frame.
+#[derive(Clone, Debug)]
+pub enum PadInput {
+    /// A pad with the standard mapping.
+    Standard(PadReading),
+    /// A 3D mouse that the browser exposes as a gamepad: six normalised axes (x y z rx ry rz,
+    /// device frame) and its buttons.
+    SpaceMouse {
+        /// The Gamepad API's id string.
+        name: String,
+        /// Axes, −1..=1.
+        axes: [f64; 6],
+        /// Button bitfield.
+        buttons: u32,
+    },
+}
+
+/// A connected 3D mouse (WebHID).
+#[derive(Clone, Debug)]
+pub struct Device {
+    /// The page's id for it.
+    pub id: u32,
+    /// Display name.
+    pub name: String,
+    /// Parser state.
+    pub mouse: SpaceMouse,
+}
+
+/// Every live source's state.
+#[derive(Clone, Debug)]
+pub struct LiveInput {
+    /// The fallbacks' gains (keyboard, pointer, gamepad).
+    pub gains: Gains,
+    /// Held keys.
+    pub keyboard: Keyboard,
+    /// Mouse and touch gestures since the last frame.
+    pub pointer: Pointer,
+    /// Connected 3D mice, in the order they connected.
+    pub devices: Vec<Device>,
+    /// Calibrations by device key (`vendor:product`), saved per device.
+    pub calibrations: HashMap<String, Calibration>,
+    /// The device whose calibration the panel edits (and that a gamepad-API 3D mouse uses).
+    pub selected_device: Option<String>,
+    /// Ignore device input while the page is hidden or unfocused.
+    pub ignore_unfocused: bool,
+    /// A device button held as the brake.
+    brake_from_device: bool,
+    /// The last frame's summed drive (for the HUD and plots).
+    pub last: Drive,
+}
+
+impl Default for LiveInput {
+    fn default() -> Self {
+        Self {
+            gains: Gains::default(),
+            keyboard: Keyboard::default(),
+            pointer: Pointer::default(),
+            devices: Vec::new(),
+            calibrations: HashMap::new(),
+            selected_device: None,
+            ignore_unfocused: true,
+            brake_from_device: false,
+            last: Drive::IDLE,
+        }
+    }
+}
+
+impl LiveInput {
+    /// The calibration in use for a device key.
+    #[must_use]
+    pub fn calibration(&self, key: &str) -> Calibration {
+        self.calibrations.get(key).cloned().unwrap_or_default()
+    }
+
+    /// A 3D mouse was opened; `bits` and `full_scale` come from its report descriptor (0: unknown).
+    /// Returns the message to show.
+    pub fn connect(&mut self, id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32) -> String {
+        let format = if bits == 0 { AxisFormat::default() } else { AxisFormat::from_descriptor(u32::from(bits), -full_scale, full_scale) };
+        let name = if name.is_empty() { product_name(vendor, product) } else { name };
+        self.devices.retain(|d| d.id != id);
+        let mouse = SpaceMouse::new(vendor, product, format);
+        self.selected_device.get_or_insert_with(|| mouse.key());
+        let text = format!("3D mouse connected: {name}");
+        self.devices.push(Device { id, name, mouse });
+        text
+    }
+
+    /// A 3D mouse went away: its force is no longer summed from this frame on. Returns its name.
+    pub fn disconnect(&mut self, id: u32) -> Option<String> {
+        let name = self.devices.iter().find(|d| d.id == id).map(|d| d.name.clone());
+        self.devices.retain(|d| d.id != id);
+        name
+    }
+
+    /// An input report from device `id`; returns the button changes. A report from an unknown
+    /// device is ignored.
+    pub fn report(&mut self, id: u32, report_id: u8, data: &[u8], time_s: f64) -> Vec<ButtonEvent> {
+        let Some(index) = self.devices.iter().position(|d| d.id == id) else { return Vec::new() };
+        let cal = self.calibration(&self.devices[index].mouse.key());
+        let events = self.devices[index].mouse.on_report(report_id, data, time_s, &cal);
+        for e in &events {
+            if e.action == ButtonAction::Brake {
+                self.brake_from_device = e.pressed;
+            }
+        }
+        events
+    }
+
+    /// Flips dominant-axis mode on every connected device's calibration.
+    pub fn toggle_dominant(&mut self) {
+        for key in self.devices.iter().map(|d| d.mouse.key()).collect::<Vec<_>>() {
+            let mut c = self.calibration(&key);
+            c.dominant = !c.dominant;
+            self.calibrations.insert(key, c);
+        }
+    }
+
+    /// Sums every source for a frame of `dt` seconds. `active`: the page is visible and focused
+    /// (device input is dropped otherwise, unless [`LiveInput::ignore_unfocused`] is off).
+    pub fn drive(&mut self, pads: &[PadInput], active: bool, dt: f64) -> Drive {
+        let gains = self.gains;
+        let mut wrench = self.keyboard.wrench(&gains).plus(self.pointer.take_wrench(&gains, dt));
+        let mut brake = self.keyboard.brake() || self.brake_from_device;
+        let active = active || !self.ignore_unfocused;
+        for pad in pads {
+            match pad {
+                PadInput::Standard(p) => {
+                    wrench = wrench.plus(p.wrench(&gains));
+                    brake |= p.brake();
+                }
+                PadInput::SpaceMouse { axes, buttons, .. } if active => {
+                    let cal = self.selected_device.as_deref().map(|k| self.calibration(k)).unwrap_or_default();
+                    wrench = wrench.plus(cal.wrench(*axes));
+                    brake |= (0..32).any(|i| buttons & (1 << i) != 0 && cal.button_action(i) == ButtonAction::Brake);
+                }
+                PadInput::SpaceMouse { .. } => {}
+            }
+        }
+        if active {
+            for d in &self.devices {
+                let cal = self.calibration(&d.mouse.key());
+                wrench = wrench.plus(d.mouse.wrench(&cal));
+                brake |= d.mouse.brake(&cal);
+            }
+        }
+        if !wrench.is_finite() {
+            wrench = Wrench::ZERO;
+        }
+        self.last = Drive { wrench, brake };
+        self.last
+    }
+}

@@ -1,0 +1,87 @@
+//! What `window.physcam` returns, as typed values: the web shell serialises these (JSON with the
+//! page's camelCase names), so the page boundary has one definition.
+
+use serde::Serialize;
+
+/// `state()`: the selected camera in world metres.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PageState {
+    /// Simulated time, s.
+    pub t: f64,
+    /// Position, m.
+    pub position: [f64; 3],
+    /// Orientation `[w, x, y, z]`, body → world.
+    pub orientation: [f64; 4],
+    /// World velocity, m/s.
+    pub velocity: [f64; 3],
+    /// Body angular velocity, rad/s.
+    pub angular_velocity: [f64; 3],
+    /// Static axes: bits 0–2 rails, 3–5 gimbals.
+    pub static_mask: u8,
+    /// Whether the brake was held in the last frame.
+    pub brake: bool,
+    /// World metres per rig metre.
+    pub scale: f64,
+    /// The selected camera's name.
+    pub camera: String,
+    /// Connected 3D mice.
+    pub devices: Vec<PageDevice>,
+}
+
+/// A connected 3D mouse in `state().devices`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PageDevice {
+    /// Display name.
+    pub name: String,
+    /// Report layout seen so far.
+    pub layout: &'static str,
+    /// Raw axis values x y z rx ry rz.
+    pub raw: [i32; 6],
+    /// Reports read.
+    pub reports: u64,
+    /// Reports ignored as malformed.
+    pub ignored: u64,
+}
+
+/// `stats()`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PageStats {
+    /// Median CPU time of the app's frame over the last 300 frames, ms.
+    pub frame_ms: f64,
+    /// `webgpu` or `webgl2`.
+    pub backend: String,
+    /// Triangles of the scene shown.
+    pub triangles: usize,
+    /// Frames rendered.
+    pub frames: u64,
+    /// Frame times the median is taken over.
+    pub frame_samples: usize,
+}
+
+/// One of `messages()`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PageMessage {
+    /// Text.
+    pub text: String,
+    /// `info` or `error`.
+    pub level: &'static str,
+}
+
+/// One of `presets()`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PagePreset {
+    /// Name (kebab-case).
+    pub name: &'static str,
+    /// Why its values are what they are.
+    pub comment: &'static str,
+    /// Its parameter document.
+    pub params: serde_json::Value,
+}
+
+/// `presets()`: every preset in the panel's order.
+#[must_use]
+pub fn presets() -> Vec<PagePreset> {
+    physcam_dynamics::PRESETS.iter().map(|p| PagePreset { name: p.name, comment: p.comment, params: (p.build)().to_value() }).collect()
+}

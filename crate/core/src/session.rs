@@ -1,0 +1,573 @@
+//! The browser-free state of a viewing session and every operation on it: the cameras (each with
+//! its own parameter set and input routing), the live input sources and their calibrations, saved
+//! sets, the preset/blend selection, recording, the scene and the messages. The eframe app draws a
+//! `Session` and forwards the browser's events to it; tests drive it directly.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use physcam_dynamics::{Drive, EmptyScene, PRESETS, Params, blend};
+use physcam_input::spacemouse::{ButtonAction, ButtonEvent, Calibration};
+use physcam_scene::Scene;
+use serde_json::Value;
+
+use crate::camera::{Camera, CameraId, FOV_Y, matching_preset};
+use crate::live::{LiveInput, PadInput};
+use crate::messages::{Level, Messages};
+use crate::page::{PageDevice, PageMessage, PageState};
+use crate::rig::{Recording, Rig};
+use crate::share::Shared;
+use crate::storage::{Storage, keys};
+
+/// The most cameras a session holds (four views side by side).
+pub const MAX_CAMERAS: usize = 4;
+
+/// The blend between two presets (§4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlendState {
+    /// Whether moving the slider sets the selected camera's parameters.
+    pub active: bool,
+    /// Preset index at 0.
+    pub a: usize,
+    /// Preset index at 1.
+    pub b: usize,
+    /// Position 0..=1.
+    pub s: f64,
+}
+
+/// Which cameras the live input drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Routing {
+    /// Only this camera; the others receive no force.
+    Only(CameraId),
+    /// Every camera (a comparison under the same input).
+    All,
+}
+
+/// A finished recording with the camsim command that replays it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Finished {
+    /// The start state and the drives.
+    pub recording: Recording,
+    /// The recorded camera's parameters.
+    pub params: Params,
+    /// `camsim run …` with the file names the panel downloads.
+    pub command: String,
+}
+
+/// The session.
+pub struct Session {
+    cameras: Vec<Camera>,
+    selected: CameraId,
+    next_id: u32,
+    /// The live input sources.
+    pub live: LiveInput,
+    saved_sets: BTreeMap<String, Value>,
+    /// The preset blend of the panel.
+    pub blend: BlendState,
+    messages: Messages,
+    scene: Option<Arc<Scene>>,
+    scene_name: String,
+    scene_url: Option<String>,
+    storage: Box<dyn Storage>,
+    clock: f64,
+    last_shared: Option<Shared>,
+}
+
+impl Session {
+    /// A session with one camera (the default parameters) that keeps what outlives a page load in
+    /// `storage`.
+    #[must_use]
+    pub fn new(storage: Box<dyn Storage>) -> Self {
+        let first = Camera::new(CameraId(1), "camera 1".into(), Rig::default());
+        Self {
+            cameras: vec![first],
+            selected: CameraId(1),
+            next_id: 2,
+            live: LiveInput::default(),
+            saved_sets: BTreeMap::new(),
+            blend: BlendState { active: false, a: 0, b: 1, s: 0.0 },
+            messages: Messages::default(),
+            scene: None,
+            scene_name: String::new(),
+            scene_url: None,
+            storage,
+            clock: 0.0,
+            last_shared: None,
+        }
+    }
+
+    /// Restores saved sets and calibrations, then the parameters: the link's `fragment` first,
+    /// else the last session's autosave (a damaged link gives a message and the defaults). Returns
+    /// the one scene URL to fetch: `?scene=` (`query_scene`) wins over the link's or autosave's.
+    pub fn restore(&mut self, fragment: &str, query_scene: Option<&str>) -> Option<String> {
+        if let Some(text) = self.storage.get(keys::SETS)
+            && let Ok(Value::Object(map)) = serde_json::from_str(&text)
+        {
+            self.saved_sets = map.into_iter().collect();
+        }
+        if let Some(text) = self.storage.get(keys::DEVICES)
+            && let Ok(map) = serde_json::from_str(&text)
+        {
+            self.live.calibrations = map;
+        }
+        let shared = match Shared::from_fragment(fragment) {
+            Ok(Some(s)) => Some(s),
+            Ok(None) => self.storage.get(keys::LAST).and_then(|f| Shared::from_fragment(&f).ok().flatten()),
+            Err(e) => {
+                self.post(Level::Error, format!("{e}. Using the default parameters."));
+                None
+            }
+        };
+        let mut scene = None;
+        if let Some(s) = shared {
+            let preset = matching_preset(&s.params);
+            self.selected_mut().set_params(s.params, preset);
+            self.live.gains = s.gains;
+            scene = s.scene;
+        }
+        query_scene.filter(|q| !q.is_empty()).map(str::to_owned).or(scene)
+    }
+
+    // ---- cameras ---------------------------------------------------------------------------
+
+    /// Every camera, in the order they were added.
+    #[must_use]
+    pub fn cameras(&self) -> &[Camera] {
+        &self.cameras
+    }
+
+    /// The camera with `id`.
+    #[must_use]
+    pub fn camera(&self, id: CameraId) -> Option<&Camera> {
+        self.cameras.iter().find(|c| c.id == id)
+    }
+
+    /// The camera with `id`, to change.
+    pub fn camera_mut(&mut self, id: CameraId) -> Option<&mut Camera> {
+        self.cameras.iter_mut().find(|c| c.id == id)
+    }
+
+    /// The camera the panel edits and the main view shows.
+    #[must_use]
+    pub fn selected(&self) -> &Camera {
+        self.camera(self.selected).unwrap_or(&self.cameras[0])
+    }
+
+    /// The selected camera, to change.
+    pub fn selected_mut(&mut self) -> &mut Camera {
+        let index = self.cameras.iter().position(|c| c.id == self.selected).unwrap_or(0);
+        &mut self.cameras[index]
+    }
+
+    /// Selects camera `id`; false (nothing changes) when there is none.
+    pub fn select(&mut self, id: CameraId) -> bool {
+        let found = self.camera(id).is_some();
+        if found {
+            self.selected = id;
+        }
+        found
+    }
+
+    /// Adds a camera with `params` at the scene's home pose, following the live input, and selects
+    /// it.
+    ///
+    /// # Errors
+    /// The session already holds [`MAX_CAMERAS`].
+    pub fn add_camera(&mut self, params: Params) -> Result<CameraId, String> {
+        if self.cameras.len() >= MAX_CAMERAS {
+            return Err(format!("a session holds at most {MAX_CAMERAS} cameras; remove one first"));
+        }
+        let id = CameraId(self.next_id);
+        self.next_id += 1;
+        let mut rig = self.selected().rig.clone();
+        rig.stop_recording();
+        rig.params = params;
+        rig.reset();
+        self.cameras.push(Camera::new(id, format!("camera {}", id.0), rig));
+        self.selected = id;
+        Ok(id)
+    }
+
+    /// Removes camera `id`; the selection moves to the first camera if it was selected.
+    ///
+    /// # Errors
+    /// No such camera, or it is the last one.
+    pub fn remove_camera(&mut self, id: CameraId) -> Result<(), String> {
+        if self.camera(id).is_none() {
+            return Err(format!("there is no camera {}", id.0));
+        }
+        if self.cameras.len() == 1 {
+            return Err("the last camera cannot be removed".into());
+        }
+        self.cameras.retain(|c| c.id != id);
+        if self.selected == id {
+            self.selected = self.cameras[0].id;
+        }
+        Ok(())
+    }
+
+    /// Renames camera `id` (blank names are refused: every view needs a label).
+    ///
+    /// # Errors
+    /// No such camera, or a blank name.
+    pub fn rename_camera(&mut self, id: CameraId, name: &str) -> Result<(), String> {
+        let name = name.trim();
+        if name.is_empty() {
+            return Err("a camera's name cannot be blank".into());
+        }
+        let camera = self.camera_mut(id).ok_or_else(|| format!("there is no camera {}", id.0))?;
+        camera.name = name.to_owned();
+        Ok(())
+    }
+
+    /// Routes the live input to one camera or to all.
+    pub fn route(&mut self, routing: Routing) {
+        for c in &mut self.cameras {
+            c.live = match routing {
+                Routing::All => true,
+                Routing::Only(id) => c.id == id,
+            };
+        }
+    }
+
+    // ---- the frame -------------------------------------------------------------------------
+
+    /// Sets the session's clock (the app's time, s): messages are stamped with it.
+    pub fn set_clock(&mut self, now: f64) {
+        self.clock = now;
+    }
+
+    /// One displayed frame of `frame_dt` seconds: sums the live sources (`pads` this frame;
+    /// `active`: the page is visible and focused) and steps every camera, those that follow the
+    /// live input under its drive and the others under none. Returns the live drive.
+    pub fn advance(&mut self, pads: &[PadInput], active: bool, frame_dt: f64) -> Drive {
+        let drive = self.live.drive(pads, active, frame_dt);
+        self.step_cameras(&drive, frame_dt);
+        drive
+    }
+
+    /// Steps every camera one frame under `drive` (the cameras that follow the live input) and no
+    /// force (the others).
+    pub fn step_cameras(&mut self, drive: &Drive, frame_dt: f64) {
+        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
+            Some(s) => s.as_ref(),
+            None => &EmptyScene,
+        };
+        for c in &mut self.cameras {
+            let d = if c.live { *drive } else { Drive::IDLE };
+            c.advance(&d, frame_dt, scene);
+        }
+    }
+
+    /// Puts the selected camera back where the scene started it.
+    pub fn reset_camera(&mut self) {
+        self.selected_mut().rig.reset();
+    }
+
+    /// How much of the viscosity field's extra friction acts on camera `id` now (0..=1).
+    #[must_use]
+    pub fn field_weight(&self, id: CameraId) -> f64 {
+        let (Some(c), Some(scene)) = (self.camera(id), &self.scene) else { return 0.0 };
+        let field = &c.rig.params.field;
+        if !field.enabled {
+            return 0.0;
+        }
+        let world = c.rig.display_world();
+        field.weight(physcam_dynamics::DistanceField::distance(scene.as_ref(), world.position) / c.rig.scale())
+    }
+
+    // ---- parameters ------------------------------------------------------------------------
+
+    /// The selected camera's parameters.
+    #[must_use]
+    pub fn params(&self) -> &Params {
+        &self.selected().rig.params
+    }
+
+    /// Replaces the selected camera's parameters (from the panel, a file or the API); they are
+    /// labelled with the preset they equal, if any.
+    pub fn set_params(&mut self, params: Params) {
+        let preset = matching_preset(&params);
+        self.selected_mut().set_params(params, preset);
+    }
+
+    /// The selected camera's parameters were edited in place (the panel): it is now custom unless
+    /// the edit landed on a preset; the blend lets go.
+    pub fn params_edited(&mut self) {
+        let preset = matching_preset(self.params());
+        self.selected_mut().preset = preset;
+        self.blend.active = false;
+    }
+
+    /// Applies preset `index` to the selected camera.
+    pub fn apply_preset(&mut self, index: usize) {
+        if let Some(p) = PRESETS.get(index) {
+            self.selected_mut().set_params((p.build)(), Some(p.name));
+            self.blend.active = false;
+        }
+    }
+
+    /// Applies the preset after the selected camera's (or the first) and says which.
+    pub fn next_preset(&mut self) {
+        let current = self.selected().preset.and_then(|n| PRESETS.iter().position(|p| p.name == n));
+        let next = current.map_or(0, |i| (i + 1) % PRESETS.len());
+        self.apply_preset(next);
+        self.post(Level::Info, format!("preset: {}", PRESETS[next].name));
+    }
+
+    /// Sets the selected camera's parameters from the blend.
+    pub fn apply_blend(&mut self) {
+        let (a, b) = (PRESETS.get(self.blend.a), PRESETS.get(self.blend.b));
+        if let (Some(a), Some(b)) = (a, b) {
+            let params = blend(&(a.build)(), &(b.build)(), self.blend.s);
+            let preset = matching_preset(&params);
+            self.selected_mut().set_params(params, preset);
+            self.blend.active = true;
+        }
+    }
+
+    /// Imports a parameter document for the selected camera; a bad one leaves the parameters and
+    /// posts why.
+    pub fn import_params(&mut self, text: &str) {
+        match Params::from_json(text) {
+            Ok(p) => {
+                self.set_params(p);
+                self.post(Level::Info, "parameters imported");
+            }
+            Err(e) => self.post(Level::Error, format!("import refused: {e}")),
+        }
+    }
+
+    // ---- saved sets ------------------------------------------------------------------------
+
+    /// The names of the saved sets, sorted.
+    pub fn saved_set_names(&self) -> impl Iterator<Item = &String> {
+        self.saved_sets.keys()
+    }
+
+    /// Saves the selected camera's parameters as `name` (replacing a set of that name).
+    ///
+    /// # Errors
+    /// A blank name.
+    pub fn save_set(&mut self, name: &str) -> Result<(), String> {
+        let name = name.trim();
+        if name.is_empty() {
+            return Err("a saved set needs a name".into());
+        }
+        self.saved_sets.insert(name.to_owned(), self.params().to_value());
+        self.store_sets();
+        self.post(Level::Info, format!("saved “{name}”"));
+        Ok(())
+    }
+
+    /// Loads the saved set `name` into the selected camera.
+    ///
+    /// # Errors
+    /// No such set, or it no longer validates (the parameters stay).
+    pub fn load_set(&mut self, name: &str) -> Result<(), String> {
+        let doc = self.saved_sets.get(name).ok_or_else(|| format!("there is no saved set “{name}”"))?;
+        let params = Params::from_value(doc).map_err(|e| format!("saved set “{name}” is invalid: {e}"))?;
+        self.set_params(params);
+        Ok(())
+    }
+
+    /// Deletes the saved set `name` (nothing happens when there is none).
+    pub fn delete_set(&mut self, name: &str) {
+        if self.saved_sets.remove(name).is_some() {
+            self.store_sets();
+        }
+    }
+
+    fn store_sets(&self) {
+        let map: serde_json::Map<String, Value> = self.saved_sets.clone().into_iter().collect();
+        self.storage.set(keys::SETS, &Value::Object(map).to_string());
+    }
+
+    /// Replaces the calibration of device `key` and saves the calibrations.
+    pub fn set_calibration(&mut self, key: String, calibration: Calibration) {
+        self.live.calibrations.insert(key, calibration);
+        self.store_calibrations();
+    }
+
+    fn store_calibrations(&self) {
+        if let Ok(text) = serde_json::to_string(&self.live.calibrations) {
+            self.storage.set(keys::DEVICES, &text);
+        }
+    }
+
+    // ---- devices ---------------------------------------------------------------------------
+
+    /// A 3D mouse was opened (WebHID).
+    pub fn hid_connected(&mut self, id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32) {
+        let text = self.live.connect(id, vendor, product, name, bits, full_scale);
+        self.post(Level::Info, text);
+    }
+
+    /// An input report from 3D mouse `id`; its buttons' actions are carried out.
+    pub fn hid_report(&mut self, id: u32, report_id: u8, data: &[u8], time_s: f64) {
+        for e in self.live.report(id, report_id, data, time_s) {
+            self.button(e);
+        }
+    }
+
+    /// 3D mouse `id` went away: its force is gone from this frame on.
+    pub fn hid_disconnected(&mut self, id: u32) {
+        if let Some(name) = self.live.disconnect(id) {
+            self.post(Level::Info, format!("3D mouse disconnected: {name}"));
+        }
+    }
+
+    fn button(&mut self, e: ButtonEvent) {
+        if !e.pressed {
+            return;
+        }
+        match e.action {
+            ButtonAction::NextPreset => self.next_preset(),
+            ButtonAction::ResetCamera => self.reset_camera(),
+            ButtonAction::ToggleDominant => {
+                self.live.toggle_dominant();
+                self.store_calibrations();
+            }
+            ButtonAction::None | ButtonAction::Brake => {} // the brake is read from the held state
+        }
+    }
+
+    // ---- scene -----------------------------------------------------------------------------
+
+    /// Shows `scene` (already uploaded by the renderer): every camera is fitted to it and starts
+    /// from its overview. `url`: where it came from, for share links.
+    pub fn show_scene(&mut self, scene: Arc<Scene>, name: String, url: Option<String>) {
+        let (eye, target) = scene.overview(FOV_Y);
+        let diagonal = f64::from(scene.bounds.diagonal());
+        for c in &mut self.cameras {
+            c.rig.fit_scene(diagonal, eye.as_dvec3(), target.as_dvec3());
+            c.history.clear();
+        }
+        self.scene = Some(scene);
+        self.scene_name = name;
+        self.scene_url = url;
+    }
+
+    /// The scene shown, if any.
+    #[must_use]
+    pub fn scene(&self) -> Option<&Arc<Scene>> {
+        self.scene.as_ref()
+    }
+
+    /// The scene's display name.
+    #[must_use]
+    pub fn scene_name(&self) -> &str {
+        &self.scene_name
+    }
+
+    /// Triangles of the scene shown.
+    #[must_use]
+    pub fn triangles(&self) -> usize {
+        self.scene.as_ref().map_or(0, |s| s.triangle_count())
+    }
+
+    // ---- sharing ---------------------------------------------------------------------------
+
+    /// What a share link carries: the selected camera's parameters, the gains and the scene URL.
+    #[must_use]
+    pub fn shared(&self) -> Shared {
+        Shared { params: self.params().clone(), gains: self.live.gains, scene: self.scene_url.clone() }
+    }
+
+    /// The share link for the page at `page_url` (without fragment).
+    #[must_use]
+    pub fn share_url(&self, page_url: &str) -> String {
+        format!("{page_url}#{}", self.shared().to_fragment())
+    }
+
+    /// The share fragment when it changed since the last call (and autosaves it then), else `None`:
+    /// the address bar and the autosave are written only when something shared changes.
+    pub fn changed_fragment(&mut self) -> Option<String> {
+        let shared = self.shared();
+        if self.last_shared.as_ref() == Some(&shared) {
+            return None;
+        }
+        let fragment = shared.to_fragment();
+        self.storage.set(keys::LAST, &fragment);
+        self.last_shared = Some(shared);
+        Some(fragment)
+    }
+
+    // ---- recording -------------------------------------------------------------------------
+
+    /// Starts recording the selected camera's input stream.
+    pub fn start_recording(&mut self) {
+        self.selected_mut().rig.start_recording();
+    }
+
+    /// Whether the selected camera is recording.
+    #[must_use]
+    pub fn is_recording(&self) -> bool {
+        self.selected().rig.is_recording()
+    }
+
+    /// Stops the selected camera's recording and returns it with its camsim command. Posts a note
+    /// when the viscosity field is on (camsim has no scene to replay it against).
+    pub fn stop_recording(&mut self) -> Option<Finished> {
+        let recording = self.selected_mut().rig.stop_recording()?;
+        let params = self.params().clone();
+        if params.field.enabled {
+            self.post(Level::Error, "camsim has no scene: the viscosity field is not replayed");
+        }
+        let command = format!("camsim run --params physcam-params.json --input physcam-input.csv --start {}", recording.start_arg());
+        Some(Finished { recording, params, command })
+    }
+
+    // ---- messages --------------------------------------------------------------------------
+
+    /// Posts a message over the view (and to the log the page API reads).
+    pub fn post(&mut self, level: Level, text: impl Into<String>) {
+        self.messages.post(level, text.into(), self.clock);
+    }
+
+    /// The messages.
+    #[must_use]
+    pub fn messages(&self) -> &Messages {
+        &self.messages
+    }
+
+    // ---- the page API ----------------------------------------------------------------------
+
+    /// `window.physcam.state()`: the selected camera in world metres, and the devices.
+    #[must_use]
+    pub fn page_state(&self) -> PageState {
+        let c = self.selected();
+        let s = c.rig.state_world();
+        let q = s.orientation;
+        PageState {
+            t: s.time,
+            position: s.position.to_array(),
+            orientation: [q.w, q.x, q.y, q.z],
+            velocity: s.linear_velocity.to_array(),
+            angular_velocity: s.angular_velocity.to_array(),
+            static_mask: s.static_mask,
+            brake: c.last_drive.brake,
+            scale: c.rig.scale(),
+            camera: c.name.clone(),
+            devices: self
+                .live
+                .devices
+                .iter()
+                .map(|d| PageDevice {
+                    name: d.name.clone(),
+                    layout: d.mouse.layout.name(),
+                    raw: d.mouse.raw,
+                    reports: d.mouse.reports,
+                    ignored: d.mouse.ignored,
+                })
+                .collect(),
+        }
+    }
+
+    /// `window.physcam.messages()`: the kept messages, oldest first.
+    #[must_use]
+    pub fn page_messages(&self) -> Vec<PageMessage> {
+        self.messages.all().map(|m| PageMessage { text: m.text.clone(), level: m.level.name() }).collect()
+    }
+}

@@ -1,0 +1,284 @@
+//! The session: cameras added and removed, live input routed to one or all, saved sets, messages,
+//! restoring from links and storage, devices, recording.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::rc::Rc;
+
+use glam::DVec3;
+use physcam_core::live::PadInput;
+use physcam_core::storage::{MemoryStorage, Storage, keys};
+use physcam_core::{CameraId, Level, MAX_CAMERAS, Routing, Session, Shared};
+use physcam_dynamics::{PRESETS, Params, presets};
+use physcam_input::Gains;
+use physcam_input::keyboard::Key;
+
+/// A store the test keeps a handle on, to look at what the session wrote.
+#[derive(Clone, Default)]
+struct Shared_(Rc<MemoryStorage>);
+
+impl Storage for Shared_ {
+    fn get(&self, key: &str) -> Option<String> {
+        self.0.get(key)
+    }
+    fn set(&self, key: &str, value: &str) {
+        self.0.set(key, value);
+    }
+}
+
+fn session() -> (Session, Shared_) {
+    let store = Shared_::default();
+    (Session::new(Box::new(store.clone())), store)
+}
+
+/// Holds W for `frames` frames of 1/60 s.
+fn push_forward(s: &mut Session, frames: usize) {
+    s.live.keyboard.set(Key::Forward, true);
+    for _ in 0..frames {
+        s.advance(&[], true, 1.0 / 60.0);
+    }
+    s.live.keyboard.set(Key::Forward, false);
+}
+
+#[test]
+fn cameras_are_added_selected_renamed_and_removed() {
+    let (mut s, _) = session();
+    assert_eq!(s.cameras().len(), 1);
+    let first = s.selected().id;
+    let b = s.add_camera(presets::acceleration_control()).unwrap();
+    assert_eq!(s.selected().id, b, "a new camera is selected");
+    assert_eq!(s.selected().preset, Some("acceleration-control"), "labelled with its preset");
+    assert_ne!(b, first);
+    for _ in 2..MAX_CAMERAS {
+        s.add_camera(Params::default()).unwrap();
+    }
+    let err = s.add_camera(Params::default()).unwrap_err();
+    assert!(err.contains("at most 4 cameras"), "{err}");
+    assert_eq!(s.cameras().len(), MAX_CAMERAS);
+
+    s.rename_camera(b, "  drifting  ").unwrap();
+    assert_eq!(s.camera(b).unwrap().name, "drifting");
+    assert!(s.rename_camera(b, "   ").unwrap_err().contains("blank"));
+    assert!(s.rename_camera(CameraId(99), "x").is_err());
+
+    assert!(s.select(first));
+    assert!(!s.select(CameraId(99)), "selecting a missing camera changes nothing");
+    assert_eq!(s.selected().id, first);
+    s.remove_camera(first).unwrap();
+    assert_ne!(s.selected().id, first, "the selection moves off a removed camera");
+    assert!(s.camera(first).is_none());
+    while s.cameras().len() > 1 {
+        let id = s.cameras()[0].id;
+        s.remove_camera(id).unwrap();
+    }
+    let last = s.cameras()[0].id;
+    assert!(s.remove_camera(last).unwrap_err().contains("last camera"));
+    assert!(s.remove_camera(CameraId(99)).is_err());
+}
+
+#[test]
+fn live_input_drives_the_routed_cameras_only() {
+    let (mut s, _) = session();
+    let a = s.selected().id;
+    let b = s.add_camera(presets::velocity_control()).unwrap();
+    let start = |s: &Session, id| s.camera(id).unwrap().rig.state().position;
+    let (a0, b0) = (start(&s, a), start(&s, b));
+
+    s.route(Routing::Only(a));
+    push_forward(&mut s, 30);
+    assert!((start(&s, a) - a0).length() > 1e-3, "the routed camera moved");
+    assert_eq!(start(&s, b), b0, "the other camera received no force");
+
+    s.route(Routing::All);
+    let (a1, b1) = (start(&s, a), start(&s, b));
+    push_forward(&mut s, 30);
+    assert!((start(&s, a) - a1).length() > 1e-3);
+    assert!((start(&s, b) - b1).length() > 1e-3, "routed to all, both move");
+    assert!(s.cameras().iter().all(|c| c.live));
+    // Every camera keeps its own history of what drove it.
+    assert!(s.camera(b).unwrap().history.iter().any(|h| h.force[2] < 0.0));
+}
+
+#[test]
+fn two_metaphors_under_one_input_diverge() {
+    // Acceleration control keeps the speed a push gave it; velocity control (time constant
+    // m/k = 0.25 s) has lost all but e^-8 of it two seconds after release.
+    let (mut s, _) = session();
+    let accel = s.add_camera(presets::acceleration_control()).unwrap();
+    let velocity = s.cameras()[0].id;
+    s.route(Routing::All);
+    push_forward(&mut s, 30);
+    for _ in 0..120 {
+        s.advance(&[], true, 1.0 / 60.0);
+    }
+    let speed = |id| s.camera(id).unwrap().rig.state().speed();
+    assert!(speed(accel) > 1.0, "acceleration control drifts: {}", speed(accel));
+    assert!(speed(velocity) < speed(accel) * 1e-3, "velocity control stopped: {}", speed(velocity));
+}
+
+#[test]
+fn parameters_presets_and_blend_apply_to_the_selected_camera() {
+    let (mut s, _) = session();
+    let a = s.selected().id;
+    let b = s.add_camera(Params::default()).unwrap();
+    s.apply_preset(PRESETS.iter().position(|p| p.name == "rail").unwrap());
+    assert_eq!(s.camera(b).unwrap().preset, Some("rail"));
+    assert_eq!(s.camera(a).unwrap().preset, Some("velocity-control"), "the other camera is untouched");
+    s.selected_mut().rig.params.mass = 7.0;
+    s.params_edited();
+    assert_eq!(s.selected().preset, None, "edited: custom");
+    s.set_params(presets::tripod());
+    assert_eq!(s.selected().preset, Some("tripod"), "a document equal to a preset is labelled with it");
+    s.next_preset();
+    assert_eq!(s.selected().preset, Some("dolly"));
+    s.blend = physcam_core::BlendState { active: false, a: 0, b: 1, s: 1.0 };
+    s.apply_blend();
+    assert!(s.blend.active);
+    assert_eq!(*s.params(), presets::velocity_control(), "the blend's end is the preset itself");
+    s.import_params("{\"version\": 1, \"mass\": -1}");
+    assert_eq!(*s.params(), presets::velocity_control(), "a bad import changes nothing");
+    let last = s.messages().all().last().unwrap();
+    assert_eq!(last.level, Level::Error);
+    assert!(last.text.starts_with("import refused: mass"), "{}", last.text);
+}
+
+#[test]
+fn saved_sets_persist_and_refuse_bad_input() {
+    let (mut s, store) = session();
+    s.set_params(presets::hand_held());
+    s.save_set(" bouncy ").unwrap();
+    assert!(s.save_set("  ").unwrap_err().contains("needs a name"));
+    assert_eq!(s.saved_set_names().collect::<Vec<_>>(), ["bouncy"]);
+    assert!(store.get(keys::SETS).unwrap().contains("bouncy"));
+
+    // A new session on the same storage finds the set; loading it sets the parameters.
+    let mut again = Session::new(Box::new(store.clone()));
+    again.restore("", None);
+    again.load_set("bouncy").unwrap();
+    assert_eq!(*again.params(), presets::hand_held());
+    assert!(again.load_set("missing").unwrap_err().contains("no saved set"));
+
+    // A stored set that no longer validates is refused with its name; the parameters stay.
+    store.set(keys::SETS, r#"{"broken": {"version": 1, "mass": 0}}"#);
+    let mut third = Session::new(Box::new(store.clone()));
+    third.restore("", None);
+    let before = third.params().clone();
+    let e = third.load_set("broken").unwrap_err();
+    assert!(e.starts_with("saved set “broken” is invalid: mass"), "{e}");
+    assert_eq!(*third.params(), before);
+    third.delete_set("broken");
+    assert_eq!(third.saved_set_names().count(), 0);
+    assert_eq!(store.get(keys::SETS).unwrap(), "{}");
+}
+
+#[test]
+fn restore_prefers_the_link_then_the_autosave_and_fetches_one_scene() {
+    let (mut s, store) = session();
+    let link = Shared { params: presets::rail(), gains: Gains { key_force: 9.0, ..Gains::default() }, scene: Some("/a.glb".into()) };
+    assert_eq!(s.restore(&link.to_fragment(), None), Some("/a.glb".into()));
+    assert_eq!(s.selected().preset, Some("rail"), "an exact preset arrives labelled, not custom");
+    assert_eq!(s.live.gains.key_force, 9.0);
+    // `?scene=` wins over the link's scene: one fetch.
+    let (mut q, _) = session();
+    assert_eq!(q.restore(&link.to_fragment(), Some("/b.glb")), Some("/b.glb".into()));
+
+    // The autosave is written when something shared changes, and only then.
+    assert!(s.changed_fragment().is_some());
+    assert!(s.changed_fragment().is_none(), "nothing changed");
+    let saved = store.get(keys::LAST).unwrap();
+    s.set_params(presets::dolly());
+    assert!(s.changed_fragment().is_some());
+    assert_ne!(store.get(keys::LAST).unwrap(), saved);
+
+    // No link: the autosave comes back.
+    let mut next = Session::new(Box::new(store.clone()));
+    next.restore("", None);
+    assert_eq!(*next.params(), presets::dolly());
+
+    // A damaged link: a message and the defaults.
+    let (mut bad, _) = session();
+    assert_eq!(bad.restore("#p=%%%", None), None);
+    assert_eq!(*bad.params(), Params::default());
+    let m = bad.messages().all().next().unwrap();
+    assert_eq!(m.level, Level::Error);
+    assert!(m.text.contains("damaged") && m.text.ends_with("Using the default parameters."), "{}", m.text);
+}
+
+#[test]
+fn messages_are_kept_shown_for_a_while_and_counted() {
+    let (mut s, _) = session();
+    s.set_clock(100.0);
+    s.post(Level::Info, "hello");
+    s.post(Level::Error, "broken");
+    assert_eq!(s.messages().posted(), 2);
+    assert_eq!(s.messages().shown(101.0).count(), 2);
+    assert_eq!(s.messages().shown(105.0).map(|m| m.text.as_str()).collect::<Vec<_>>(), ["broken"], "errors stay longer");
+    assert_eq!(s.messages().shown(111.0).count(), 0);
+    for i in 0..80 {
+        s.post(Level::Info, format!("m{i}"));
+    }
+    assert_eq!(s.messages().all().count(), physcam_core::messages::Messages::KEPT);
+    assert_eq!(s.messages().shown(100.0).count(), physcam_core::messages::Messages::SHOWN);
+    let page = s.page_messages();
+    assert_eq!(page.last().unwrap().text, "m79");
+    assert_eq!(page.last().unwrap().level, "info");
+}
+
+#[test]
+fn a_3d_mouse_pushes_until_it_is_unplugged_and_its_buttons_act() {
+    let (mut s, store) = session();
+    s.hid_connected(7, 0x256f, 0xc635, String::new(), 0, 0);
+    assert_eq!(s.live.devices.len(), 1);
+    assert!(s.messages().all().last().unwrap().text.contains("SpaceMouse Compact"));
+    // Report 1, six 16-bit little-endian axes: push forward (−y) at full scale.
+    let mut data = vec![0u8; 12];
+    data[2..4].copy_from_slice(&(-350i16).to_le_bytes());
+    s.hid_report(7, 1, &data, 0.0);
+    let d = s.advance(&[], true, 1.0 / 60.0);
+    assert!(d.wrench.force.z < 0.0, "pushing forward: {:?}", d.wrench.force);
+    let hidden = s.advance(&[], false, 1.0 / 60.0);
+    assert_eq!(hidden.wrench.force, DVec3::ZERO, "ignored while the page is hidden");
+    // Button 2 (next preset) pressed: report 3, bit 1.
+    s.hid_report(7, 3, &[0b10, 0, 0, 0], 0.1);
+    assert_eq!(s.selected().preset, Some("position-control"));
+    s.hid_disconnected(7);
+    assert!(s.live.devices.is_empty());
+    assert_eq!(s.advance(&[], true, 1.0 / 60.0).wrench.force, DVec3::ZERO, "its force is gone at once");
+    // Calibrations are saved per device.
+    s.set_calibration("256f:c635".into(), physcam_input::spacemouse::Calibration { dominant: true, ..Default::default() });
+    assert!(store.get(keys::DEVICES).unwrap().contains("256f:c635"));
+    // A gamepad-API 3D mouse and a standard pad add up.
+    let pads = [
+        PadInput::SpaceMouse { name: "SpaceMouse (Vendor: 256f Product: c635)".into(), axes: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0], buttons: 0 },
+        PadInput::Standard(physcam_input::gamepad::PadReading { axes: vec![1.0, 0.0, 0.0, 0.0], buttons: vec![] }),
+    ];
+    let both = s.advance(&pads, true, 1.0 / 60.0);
+    assert!(both.wrench.force.x > Gains::default().pad_force, "{:?}", both.wrench.force);
+}
+
+#[test]
+fn recording_the_selected_camera_gives_a_camsim_command() {
+    let (mut s, _) = session();
+    s.start_recording();
+    assert!(s.is_recording());
+    push_forward(&mut s, 10);
+    let done = s.stop_recording().unwrap();
+    assert!(!s.is_recording());
+    assert!(done.command.starts_with("camsim run --params physcam-params.json --input physcam-input.csv --start "));
+    assert!(done.recording.rows.len() >= 2);
+    assert_eq!(done.params, Params::default());
+    assert!(s.stop_recording().is_none());
+}
+
+#[test]
+fn the_page_state_is_the_selected_camera_in_world_metres() {
+    let (mut s, _) = session();
+    push_forward(&mut s, 20);
+    let p = s.page_state();
+    let world = s.selected().rig.state_world();
+    assert_eq!(p.position, world.position.to_array());
+    assert_eq!(p.camera, "camera 1");
+    let json = serde_json::to_value(&p).unwrap();
+    for key in ["t", "position", "orientation", "velocity", "angularVelocity", "staticMask", "brake", "scale", "devices"] {
+        assert!(json.get(key).is_some(), "state() has `{key}`: {json}");
+    }
+}

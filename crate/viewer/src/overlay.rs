@@ -1,0 +1,67 @@
+//! What is drawn over the 3D view: the heads-up display and the messages.
+
+use egui::{Color32, Ui};
+use physcam_core::{Level, Session};
+
+/// The frame figures the HUD shows.
+pub struct FrameInfo<'a> {
+    /// Median CPU time per frame, ms.
+    pub frame_ms: f64,
+    /// Rendering backend.
+    pub backend: &'a str,
+    /// Whether the panel is shown (else the HUD says how to bring it back).
+    pub panel_visible: bool,
+}
+
+/// The heads-up display: speed, mode, static axes, frame time, the field's strength.
+pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
+    let camera = session.selected();
+    let s = camera.rig.state_world();
+    let mode = camera.preset.unwrap_or(if session.blend.active { "blend" } else { "custom" });
+    let statics: String = (0..6).map(|b| if s.static_mask & (1 << b) != 0 { 'S' } else { '·' }).collect();
+    let cameras = if session.cameras().len() > 1 { format!("{} · ", camera.name) } else { String::new() };
+    let text = format!(
+        "{:.2} m/s · {:.0}°/s\n{cameras}{mode}{}\nstatic {statics}\n{:.2} ms/frame · {}",
+        s.speed(),
+        s.angular_velocity.length().to_degrees(),
+        if camera.last_drive.brake { " · BRAKE" } else { "" },
+        info.frame_ms,
+        info.backend,
+    );
+    let pos = egui::pos2(rect.right() - 8.0, rect.top() + 8.0);
+    ui.painter().text(pos, egui::Align2::RIGHT_TOP, text, egui::FontId::monospace(12.0), Color32::from_rgba_unmultiplied(20, 20, 20, 230));
+    let weight = session.field_weight(camera.id);
+    if weight > 0.0 {
+        let pos = egui::pos2(rect.right() - 8.0, rect.top() + 80.0);
+        ui.painter().text(
+            pos,
+            egui::Align2::RIGHT_TOP,
+            format!("field {:.0} %", weight * 100.0),
+            egui::FontId::monospace(12.0),
+            Color32::from_rgb(40, 90, 200),
+        );
+    }
+    if !info.panel_visible {
+        ui.painter().text(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            "Shift+Tab: panel",
+            egui::FontId::proportional(12.0),
+            Color32::from_gray(40),
+        );
+    }
+}
+
+/// The messages still shown at `now`, over the bottom of the view, newest lowest.
+pub fn messages(ui: &Ui, rect: egui::Rect, session: &Session, now: f64) {
+    let mut y = rect.bottom() - 12.0;
+    let shown: Vec<_> = session.messages().shown(now).collect();
+    for m in shown.iter().rev() {
+        let color = if m.level == Level::Error { Color32::from_rgb(150, 20, 20) } else { Color32::from_rgb(20, 60, 20) };
+        let galley = ui.painter().layout(m.text.clone(), egui::FontId::proportional(14.0), Color32::WHITE, rect.width() - 40.0);
+        let r = egui::Rect::from_min_size(egui::pos2(rect.left() + 12.0, y - galley.size().y - 8.0), galley.size() + egui::vec2(16.0, 8.0));
+        ui.painter().rect_filled(r, 4.0, color.gamma_multiply(0.9));
+        ui.painter().galley(r.min + egui::vec2(8.0, 4.0), galley, Color32::WHITE);
+        y = r.top() - 6.0;
+    }
+}

@@ -1,0 +1,104 @@
+//! The side panel: one section per concern, each its own type in its own file (the way
+//! egui_demo_lib gives each demo a struct), drawing from and editing the [`Session`].
+
+mod body;
+mod cameras;
+mod field;
+mod friction;
+mod gains;
+mod integrator;
+mod locks;
+mod plots;
+mod presets;
+mod scene;
+mod sharing;
+mod spacemouse;
+mod widgets;
+
+use egui::{RichText, Ui};
+use physcam_core::Session;
+
+use crate::platform::Platform;
+
+/// View settings the panel changes and the renderer reads.
+#[derive(Clone, Copy, Debug)]
+pub struct ViewOptions {
+    /// Tint surfaces within reach of the viscosity field.
+    pub field_tint: bool,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        Self { field_tint: true }
+    }
+}
+
+/// What a section works on.
+pub struct Context<'a> {
+    /// The session it shows and edits.
+    pub session: &'a mut Session,
+    /// The browser's services (file pickers, clipboard, downloads, WebHID).
+    pub platform: &'a dyn Platform,
+    /// The view settings.
+    pub view: &'a mut ViewOptions,
+}
+
+/// One collapsible section of the panel.
+pub trait Section {
+    /// The header.
+    fn title(&self) -> &'static str;
+    /// Whether it starts open.
+    fn open_by_default(&self) -> bool {
+        false
+    }
+    /// Draws the section's contents.
+    fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>);
+}
+
+/// The panel: its sections, in order.
+pub struct Panel {
+    sections: Vec<Box<dyn Section>>,
+}
+
+impl Default for Panel {
+    fn default() -> Self {
+        Self {
+            sections: vec![
+                Box::new(presets::Presets),
+                Box::new(cameras::Cameras::default()),
+                Box::new(scene::SceneSection),
+                Box::new(body::Body),
+                Box::new(friction::Friction::RAILS),
+                Box::new(friction::Friction::GIMBALS),
+                Box::new(locks::Locks),
+                Box::new(integrator::Integrator),
+                Box::new(field::Field),
+                Box::new(gains::Gains),
+                Box::new(spacemouse::SpaceMouse),
+                Box::new(sharing::Sharing::default()),
+                Box::new(plots::Plots),
+            ],
+        }
+    }
+}
+
+impl Panel {
+    /// Draws the panel.
+    pub fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.heading("physcam");
+            ui.label(RichText::new("The camera is a rigid body on a mount with friction and springs (Turner et al. 1991).").small());
+            ui.separator();
+            for section in &mut self.sections {
+                egui::CollapsingHeader::new(section.title()).default_open(section.open_by_default()).show(ui, |ui| section.ui(ui, cx));
+            }
+            ui.separator();
+            ui.label(
+                RichText::new(
+                    "Shift+Tab hides this panel. Keys: W/S A/D R/F move, arrows yaw/pitch, Q/E roll, Space brake. Mouse: left-drag look, right-drag move, wheel forward.",
+                )
+                .small(),
+            );
+        });
+    }
+}

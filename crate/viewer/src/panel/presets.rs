@@ -1,0 +1,53 @@
+//! The preset in use, resetting the camera, and the blend between two presets (§4).
+
+use egui::Ui;
+use physcam_dynamics::PRESETS;
+
+use super::{Context, Section};
+
+/// The preset picker and the blend.
+pub struct Presets;
+
+impl Section for Presets {
+    fn title(&self) -> &'static str {
+        "Preset"
+    }
+    fn open_by_default(&self) -> bool {
+        true
+    }
+    fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
+        let session = &mut *cx.session;
+        ui.horizontal(|ui| {
+            let current = session.selected().preset;
+            let shown = current.unwrap_or(if session.blend.active { "blend" } else { "custom" });
+            egui::ComboBox::from_label("preset").selected_text(shown).show_ui(ui, |ui| {
+                for (i, p) in PRESETS.iter().enumerate() {
+                    if ui.selectable_label(current == Some(p.name), p.name).on_hover_text(p.comment).clicked() {
+                        session.apply_preset(i);
+                    }
+                }
+            });
+            if ui.button("reset camera").on_hover_text("Back to where the scene started the camera, at rest.").clicked() {
+                session.reset_camera();
+            }
+        });
+        egui::CollapsingHeader::new("Blend two presets (§4)").show(ui, |ui| {
+            let mut changed = false;
+            let blend = &mut session.blend;
+            for (label, idx) in [("from", &mut blend.a), ("to", &mut blend.b)] {
+                egui::ComboBox::from_label(label).selected_text(PRESETS[*idx].name).show_ui(ui, |ui| {
+                    for (i, p) in PRESETS.iter().enumerate() {
+                        changed |= ui.selectable_value(idx, i, p.name).changed();
+                    }
+                });
+            }
+            changed |= ui
+                .add(egui::Slider::new(&mut blend.s, 0.0..=1.0).text("blend"))
+                .on_hover_text("§4: \"a continuously variable set of behaviors\": positive values blend geometrically.")
+                .changed();
+            if changed {
+                session.apply_blend();
+            }
+        });
+    }
+}

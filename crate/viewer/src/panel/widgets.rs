@@ -1,0 +1,54 @@
+//! Controls built from the parameter schema: the range, scale, unit and hover text of every slider
+//! come from `physcam_dynamics::schema`, as document validation does.
+
+use egui::Ui;
+use glam::DVec3;
+use physcam_dynamics::schema::Key;
+
+/// Smallest positive value a logarithmic slider that reaches 0 shows before 0.
+const SMALLEST_POSITIVE: f64 = 1e-3;
+
+/// A slider for one number of the document: `key`'s range, scale, unit and meaning.
+pub fn slider(ui: &mut Ui, key: &Key, value: &mut f64, text: &str) -> bool {
+    let mut s = egui::Slider::new(value, key.min..=key.max).logarithmic(key.log).max_decimals(4);
+    if key.min == 0.0 && key.log {
+        s = s.smallest_positive(SMALLEST_POSITIVE.min(key.max));
+    }
+    if !key.unit.is_empty() {
+        s = s.suffix(format!(" {}", key.unit));
+    }
+    if !text.is_empty() {
+        s = s.text(text);
+    }
+    ui.add(s).on_hover_text(key.hover()).changed()
+}
+
+/// One labelled row per axis for a `[x, y, z]` key, in a two-column grid.
+pub fn triple(ui: &mut Ui, key: &Key, v: &mut DVec3, axes: [&str; 3]) -> bool {
+    let mut changed = false;
+    ui.label(key.label).on_hover_text(key.hover());
+    ui.end_row();
+    for (i, axis) in axes.iter().enumerate() {
+        ui.label(format!("  {axis}"));
+        changed |= slider(ui, key, &mut v[i], "");
+        ui.end_row();
+    }
+    changed
+}
+
+/// A checkbox for a flag of the document.
+pub fn flag(ui: &mut Ui, key: &Key, value: &mut bool) -> bool {
+    ui.checkbox(value, key.label).on_hover_text(key.hover()).changed()
+}
+
+/// Checkboxes for a `[bool; 3]` key, named `names`.
+pub fn flags(ui: &mut Ui, key: &Key, value: &mut [bool; 3], names: [&str; 3]) -> bool {
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(key.label).on_hover_text(key.hover());
+        for (i, n) in names.iter().enumerate() {
+            changed |= ui.checkbox(&mut value[i], *n).changed();
+        }
+    });
+    changed
+}
