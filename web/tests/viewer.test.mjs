@@ -210,6 +210,43 @@ for (const backend of ['webgl2', 'webgpu']) {
       await back.context().close();
     });
 
+    test('members called before ready throw a clear Error', async () => {
+      const ctx = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+      const page = await ctx.newPage();
+      await page.bringToFront();
+      // Module scripts run before DOMContentLoaded; the wasm is still loading then.
+      await page.addInitScript(() => {
+        document.addEventListener('DOMContentLoaded', () => {
+          window.__early = {};
+          for (const k of ['state', 'params', 'stats', 'messages', 'shareUrl', 'presets', 'resetCamera', 'setParams']) {
+            try { window.physcam[k](); window.__early[k] = 'no error'; } catch (e) { window.__early[k] = `${e.constructor.name}: ${e.message}`; }
+          }
+        });
+      });
+      await page.goto(`${BASE}${backend === 'webgl2' ? '?backend=webgl2' : ''}`);
+      const early = await page.evaluate(() => window.__early);
+      for (const [k, v] of Object.entries(early)) assert.match(v, /^Error: physcam is not ready yet/, `${k}: ${v}`);
+      await page.evaluate(() => window.physcam.ready);
+      assert.ok((await page.evaluate(() => window.physcam.stats())).frames > 0, 'after ready the members work');
+      await ctx.close();
+    });
+
+    test('a ?scene= model is fetched once, also when the autosave names it too', async () => {
+      const page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb' });
+      const fetched = [];
+      page.on('request', (r) => { if (new URL(r.url()).pathname === '/fixtures/terrain.glb') fetched.push(r.url()); });
+      await page.waitForFunction(() => window.physcam.stats().triangles === 12);
+      await frames(page, 3);
+      // Reload: the autosave now holds the same scene URL as ?scene=.
+      fetched.length = 0;
+      await page.reload();
+      await page.evaluate(() => window.physcam.ready);
+      await page.waitForFunction(() => window.physcam.stats().triangles === 12, null, { timeout: 30000 });
+      await page.waitForTimeout(500);
+      assert.equal(fetched.length, 1, `fetched ${fetched.length} times: ${fetched.join(', ')}`);
+      await page.context().close();
+    });
+
     test('a Rust panic shows the error overlay', async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => window.physcam.__panicForTest());
