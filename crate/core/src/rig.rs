@@ -127,6 +127,7 @@ impl Rig {
         s.position *= self.scale;
         s.linear_velocity *= self.scale;
         s.linear_deflection *= self.scale;
+        s.linear_rest = s.linear_rest.map(|p| p * self.scale);
         s
     }
 

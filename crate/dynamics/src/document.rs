@@ -147,13 +147,8 @@ fn vec3(path: &str, v: &Value, min: f64, max: f64) -> Result<DVec3, DocumentErro
 /// The five keys of the rails (`linear`) or the gimbals (`angular`): viscous, threshold, speed,
 /// spring, damping.
 type FrictionKeys = [&'static Key; 5];
-const LINEAR_KEYS: FrictionKeys = [
-    &schema::LINEAR_VISCOUS,
-    &schema::LINEAR_STATIC_FORCE,
-    &schema::LINEAR_STATIC_SPEED,
-    &schema::LINEAR_SPRING,
-    &schema::LINEAR_DAMPING,
-];
+const LINEAR_KEYS: FrictionKeys =
+    [&schema::LINEAR_VISCOUS, &schema::LINEAR_STATIC_FORCE, &schema::LINEAR_STATIC_SPEED, &schema::LINEAR_SPRING, &schema::LINEAR_DAMPING];
 const ANGULAR_KEYS: FrictionKeys = [
     &schema::ANGULAR_VISCOUS,
     &schema::ANGULAR_STATIC_TORQUE,
@@ -314,13 +309,14 @@ pub fn parameter_table() -> String {
     let defaults = Params::default().to_value();
     let mut out = String::from("| key | unit | range | default | meaning |\n|---|---|---|---|---|\n");
     for key in schema::KEYS {
-        let default = key.path.split('.').try_fold(&defaults, |v, k| v.get(k)).map_or_else(|| key.default_text.to_owned(), |v| {
-            match v {
+        let default = key.path.split('.').try_fold(&defaults, |v, k| v.get(k)).map_or_else(
+            || key.default_text.to_owned(),
+            |v| match v {
                 Value::Array(items) if items.windows(2).all(|w| w[0] == w[1]) && !items.is_empty() => format!("{} each", cell(&items[0])),
                 Value::Array(items) => items.iter().map(cell).collect::<Vec<_>>().join(", "),
                 other => cell(other),
-            }
-        });
+            },
+        );
         out.push_str(&format!("| `{}` | {} | {} | {} | {} |\n", key.path, key.unit, key.range_text(), default, key.meaning));
     }
     out

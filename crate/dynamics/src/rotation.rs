@@ -66,6 +66,54 @@ pub(crate) fn from_rotation_vector(v: DVec3) -> DQuat {
     DQuat::from_xyzw(s.x, s.y, s.z, c)
 }
 
+/// The half-angle pair `(cos, sin)` of `a + b` from those of `a` and `b`.
+#[inline(always)]
+pub(crate) fn rotate_pair(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] * b[0] - a[1] * b[1], a[1] * b[0] + a[0] * b[1]]
+}
+
+/// Below this `s²` (half angles under ~11.5°, whole angles under ~23°) [`angle_per_half_sine`]
+/// sums a series: its first dropped term is below 1e-17 there.
+const HALF_SINE_SERIES_LIMIT: f64 = 0.04;
+
+/// `asin(s)/s = Σ (2n)! / (4ⁿ (n!)² (2n+1)) s²ⁿ`, highest power first (for Horner's rule).
+const ASIN_SERIES: [f64; 12] = [
+    88179.0 / 12058624.0,
+    46189.0 / 5505024.0,
+    12155.0 / 1245184.0,
+    6435.0 / 557056.0,
+    143.0 / 10240.0,
+    231.0 / 13312.0,
+    63.0 / 2816.0,
+    35.0 / 1152.0,
+    5.0 / 112.0,
+    3.0 / 40.0,
+    1.0 / 6.0,
+    1.0,
+];
+
+/// `2 asin(s) / s` for the sine `s` of a half angle (`s2 = s²`, `c = cos`, `c ≥ 0`): the factor
+/// from a half-angle sine to the whole angle. Static springs deflect little, so the usual case is
+/// the series (no square root, division or arc tangent: this runs every step a gimbal is static).
+#[inline]
+pub(crate) fn angle_per_half_sine(s2: f64, c: f64) -> f64 {
+    if s2 < HALF_SINE_SERIES_LIMIT {
+        2.0 * ASIN_SERIES.iter().fold(0.0, |acc, k| acc * s2 + k)
+    } else {
+        let s = s2.sqrt();
+        2.0 * s.atan2(c) / s
+    }
+}
+
+/// The rotation vector (axis × angle, rad, the short way round) of a unit quaternion: the inverse
+/// of [`from_rotation_vector`].
+pub(crate) fn to_rotation_vector(q: DQuat) -> DVec3 {
+    // q and −q are the same rotation; w ≥ 0 picks the angle in [0, π].
+    let q = if q.w < 0.0 { -q } else { q };
+    let v = DVec3::new(q.x, q.y, q.z);
+    v * angle_per_half_sine(v.length_squared(), q.w)
+}
+
 /// `q` scaled back to unit length by one Newton step of `1/√n` about 1: exact to rounding for the
 /// ~1e-15 drift a step leaves, with no square root or division.
 #[inline]
@@ -207,7 +255,7 @@ impl Head {
     /// half angle from it by doubling, so the rails need no division and do not wait for the end.
     #[inline(always)]
     pub fn turned(self, yaw: f64, pitch: f64) -> (Self, DMat3) {
-        let rot = |p: [f64; 2], [c, s]: [f64; 2]| [p[0] * c - p[1] * s, p[1] * c + p[0] * s];
+        let rot = rotate_pair;
         let [c, s] = half_angle(0.5 * yaw);
         let [hc, hs] = rot(self.yaw, [c, s]); // (cos, sin) of half the heading, half-way
         let (cos, sin) = (hc * hc - hs * hs, 2.0 * hc * hs);
@@ -220,6 +268,22 @@ impl Head {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rotation_vectors_round_trip_across_the_series_limit() {
+        // The series and the arc tangent agree where they meet, and both invert the exponential.
+        for angle in [0.0, 1e-9, 1e-4, 0.05, 0.1, 0.4, 0.4027, 0.4028, 0.5, 2.0, 3.1] {
+            for axis in [DVec3::X, DVec3::new(0.3, -0.5, 0.8).normalize()] {
+                let v = axis * angle;
+                let back = to_rotation_vector(from_rotation_vector(v));
+                assert!((back - v).length() <= 4e-16 * angle.max(1.0), "{angle}: {back:?} vs {v:?}");
+                assert!((to_rotation_vector(-from_rotation_vector(v)) - v).length() <= 4e-16 * angle.max(1.0));
+            }
+        }
+        let s2 = HALF_SINE_SERIES_LIMIT * (1.0 - 1e-12);
+        let (series, exact) = (angle_per_half_sine(s2, (1.0 - s2).sqrt()), 2.0 * s2.sqrt().asin() / s2.sqrt());
+        assert!((series - exact).abs() < 1e-15, "{series} vs {exact}");
+    }
 
     #[test]
     fn small_rotations_match_glam() {

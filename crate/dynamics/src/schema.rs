@@ -109,16 +109,24 @@ pub const LINEAR_STATIC_FORCE: Key = coefficient(
     "F_s (§3.3): a rail is static while the driving force is below it and the speed below `static_speed`; 0 = never static",
 );
 /// `linear.static_speed`.
-pub const LINEAR_STATIC_SPEED: Key =
-    coefficient("linear.static_speed", "m/s", "static threshold speed", "v_s (§3.3): below it (and below F_s) a rail stops; 0 = never static");
+pub const LINEAR_STATIC_SPEED: Key = coefficient(
+    "linear.static_speed",
+    "m/s",
+    "static threshold speed",
+    "v_s (§3.3): below it (and below F_s) a rail stops; 0 = never static",
+);
 /// `linear.spring`.
 pub const LINEAR_SPRING: Key =
     coefficient("linear.spring", "N/m", "spring", "k_ss (eq. 2): pulls a static rail back to where it became static");
 /// `linear.damping`.
 pub const LINEAR_DAMPING: Key = coefficient("linear.damping", "N·s/m", "spring damping", "k_vs (eq. 2): damps the spring, while static");
 /// `angular.viscous`.
-pub const ANGULAR_VISCOUS: Key =
-    coefficient("angular.viscous", "N·m·s/rad", "viscous friction", "k_vd of the gimbals (eq. 6): velocity control of turning, while dynamic");
+pub const ANGULAR_VISCOUS: Key = coefficient(
+    "angular.viscous",
+    "N·m·s/rad",
+    "viscous friction",
+    "k_vd of the gimbals (eq. 6): velocity control of turning, while dynamic",
+);
 /// `angular.static_torque`.
 pub const ANGULAR_STATIC_TORQUE: Key = coefficient(
     "angular.static_torque",
@@ -127,8 +135,12 @@ pub const ANGULAR_STATIC_TORQUE: Key = coefficient(
     "T_s (§3.3): a gimbal is static while the driving torque is below it and the rate below `static_speed`; 0 = never static",
 );
 /// `angular.static_speed`.
-pub const ANGULAR_STATIC_SPEED: Key =
-    coefficient("angular.static_speed", "rad/s", "static threshold rate", "ω_s (§3.3): below it (and below T_s) a gimbal stops; 0 = never static");
+pub const ANGULAR_STATIC_SPEED: Key = coefficient(
+    "angular.static_speed",
+    "rad/s",
+    "static threshold rate",
+    "ω_s (§3.3): below it (and below T_s) a gimbal stops; 0 = never static",
+);
 /// `angular.spring`.
 pub const ANGULAR_SPRING: Key =
     coefficient("angular.spring", "N·m/rad", "spring", "k_ss of the gimbals (eq. 5): turns a static gimbal back to where it became static");

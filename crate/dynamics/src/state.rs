@@ -15,13 +15,26 @@ pub struct CameraState {
     pub linear_velocity: DVec3,
     /// Angular velocity in the body frame, rad/s.
     pub angular_velocity: DVec3,
-    /// Spring deflection of each static rail from where it entered the static state (`X − X₀` of
-    /// eq. 2), m, along the mount's rail axes. Zero on dynamic axes.
+    /// Spring deflection of each static rail (`X − X₀` of eq. 2 along the mount's rail axes), m,
+    /// at the end of the last step. Zero on dynamic axes. Reported; the step derives it from
+    /// [`CameraState::linear_rest`].
     pub linear_deflection: DVec3,
-    /// Spring deflection of each static gimbal (`θ − θ₀` of eq. 5), rad. Zero on dynamic axes.
+    /// Spring deflection of each static gimbal (`θ − θ₀` of eq. 5: the rotation from the rest
+    /// orientation, as a rotation vector's components, or the level head's pitch and yaw angles),
+    /// rad. Zero on dynamic axes. Reported; the step derives it from [`CameraState::angular_rest`].
     pub angular_deflection: DVec3,
     /// Static axes: bits 0–2 linear x, y, z; bits 3–5 angular x, y, z. Locked axes count as static.
     pub static_mask: u8,
+    /// Where each rail entered the static state, `X₀` of eq. 2 (world, m): a fixed point, so the
+    /// spring pulls back to the same place however the camera turned meanwhile. Set while the
+    /// rail's bit of [`CameraState::rest_mask`] is.
+    pub linear_rest: [DVec3; 3],
+    /// The orientation at which each gimbal entered the static state, `θ₀` of eq. 5. Set while
+    /// the gimbal's bit of [`CameraState::rest_mask`] is.
+    pub angular_rest: [DQuat; 3],
+    /// The axes whose rest pose is set: those static (not locked) at the end of the last step, bits
+    /// as in [`CameraState::static_mask`].
+    pub rest_mask: u8,
 }
 
 impl Default for CameraState {
@@ -43,6 +56,9 @@ impl CameraState {
             linear_deflection: DVec3::ZERO,
             angular_deflection: DVec3::ZERO,
             static_mask: 0,
+            linear_rest: [position; 3],
+            angular_rest: [orientation; 3],
+            rest_mask: 0,
         }
     }
 

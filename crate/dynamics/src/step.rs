@@ -290,6 +290,10 @@ impl Mount<'_> {
         let viscous = friction.viscous[i] + self.field[usize::from(!rail)];
         if holds.locked >> i & 1 != 0 {
             AxisStep::LOCKED
+        } else if motion.held() && friction.spring[i] == 0.0 && friction.damping[i] == 0.0 {
+            // §3.3: below the thresholds static friction holds the axis ("the camera will stay
+            // stationary"); with no spring and no damping nothing else acts, so it stays put.
+            AxisStep::LOCKED
         } else if motion.held() {
             AxisStep::new(p.integrator, moment, friction.damping[i], friction.spring[i], self.dt)
         } else if motion.braked() {
@@ -352,11 +356,17 @@ fn advance(next: &mut CameraState, params: &Params, drive: &Drive, dt: f64, scen
     let turned =
         if params.locks.horizon { rotate_level(state, &mount, inertia, torque) } else { rotate_free(state, &mount, inertia, torque) };
 
-    // Translation along the rails.
+    // Translation along the rails. A static rail's spring stretch is measured from the fixed point
+    // X₀ where it became static (eq. 2), along the rail as it points now.
     let rails = turned.rails;
     let v_rail = rails.transpose() * state.linear_velocity;
     let kinds = classify(holds.rails, &params.linear, v_rail, drive.wrench.force, drive.brake);
-    let m = move_axes(kinds, drive.wrench.force.to_array(), state.linear_deflection.to_array(), v_rail.to_array(), |i, motion, with| {
+    let (stretch, linear_rest) = if kinds.held == 0 {
+        ([0.0; 3], state.linear_rest)
+    } else {
+        rail_rests(kinds.held, state.rest_mask, rails, state.position, state.linear_rest)
+    };
+    let m = move_axes(kinds, drive.wrench.force.to_array(), stretch, v_rail.to_array(), |i, motion, with| {
         mount.with_axis(true, i, motion, params.mass, true, with)
     });
     *next = CameraState {
@@ -368,7 +378,57 @@ fn advance(next: &mut CameraState, params: &Params, drive: &Drive, dt: f64, scen
         linear_deflection: DVec3::from_array(m.deflection),
         angular_deflection: turned.deflection,
         static_mask: kinds.fixed() | turned.fixed << 3,
+        linear_rest,
+        angular_rest: turned.rest,
+        rest_mask: kinds.held | turned.held << 3,
     };
+}
+
+/// For the `held` rails: each one's stretch along its rail now (`rails`' columns) from its rest
+/// point, and the rest points, a rail that was not resting (bit clear in `resting`) coming to rest
+/// at `position` with no stretch.
+#[inline(always)]
+fn rail_rests(held: u8, resting: u8, rails: DMat3, position: DVec3, rest: [DVec3; 3]) -> ([f64; 3], [DVec3; 3]) {
+    let mut stretch = [0.0; 3];
+    let mut out = rest;
+    for i in 0..3 {
+        if held >> i & 1 == 0 {
+            continue;
+        }
+        if resting >> i & 1 == 0 {
+            out[i] = position;
+        } else {
+            stretch[i] = rails.col(i).dot(position - rest[i]);
+        }
+    }
+    (stretch, out)
+}
+
+/// For the `held` gimbals: each one's deflection from its rest orientation (the component along
+/// its axis of the rotation vector of `q₀⁻¹ q`), and the rest orientations, a gimbal that was not
+/// resting coming to rest at `q`.
+#[inline(always)]
+fn gimbal_rests(held: u8, resting: u8, q: DQuat, rest: [DQuat; 3]) -> ([f64; 3], [DQuat; 3]) {
+    let mut deflection = [0.0; 3];
+    let mut out = rest;
+    // Gimbals that came to rest together share θ₀: one rotation vector serves them all.
+    let mut last: Option<(DQuat, DVec3)> = None;
+    for i in 0..3 {
+        if held >> i & 1 == 0 {
+            continue;
+        }
+        if resting >> (i + 3) & 1 == 0 {
+            out[i] = q;
+        } else {
+            let v = match last {
+                Some((at, v)) if at == rest[i] => v,
+                _ => rotation::to_rotation_vector(rest[i].conjugate() * q),
+            };
+            last = Some((rest[i], v));
+            deflection[i] = v[i];
+        }
+    }
+    (deflection, out)
 }
 
 /// The free body's split for one step (see the module docs), from the principal moments and the
@@ -399,6 +459,9 @@ struct Turned {
     deflection: DVec3,
     /// The static and locked gimbals, bit `i` for axis `i`.
     fixed: u8,
+    /// The static (not locked) gimbals, bit `i` for axis `i`, and their rest orientations.
+    held: u8,
+    rest: [DQuat; 3],
     /// The mount's rails (columns: world directions of rail x, y, z) at mid-step orientation.
     rails: DMat3,
 }
@@ -410,7 +473,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
     let kinds = classify(mount.holds.gimbals, &params.angular, state.angular_velocity, torque, mount.brake);
     let q0 = state.orientation;
     let w = state.angular_velocity;
-    let (q, omega, deflection, rails) = if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
+    if params.integrator == Integrator::Stable && kinds.fixed() == 0 {
         // A free body on a frictional mount (see the module docs):
         // X(h/2) Z(h/2) S(h/2) M(h) S(h/2) Z(h/2) X(h/2). The substeps leave q scaled by their
         // Cayley factors' lengths; it is normalised once at the end.
@@ -432,32 +495,56 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         rotation::spin(&mut q, &l, spin);
         rotation::dlm_substep::<2>(&mut q, &mut l, uz);
         rotation::dlm_substep::<0>(&mut q, &mut l, ux);
-        (rotation::normalize(q), DVec3::from_array(l) * DVec3::from_array(inv), DVec3::ZERO, rotation::matrix_of_direction(mid))
-    } else {
-        // Some axis held (static or locked), or the paper's scheme: the mount takes the gyroscopic
-        // coupling (the paper holds it constant over the step), and each gimbal turns by its own
-        // exact (or eq. B3) motion.
-        let gyro = if params.integrator == Integrator::Paper {
-            DVec3::new((inertia.z - inertia.y) * w.y * w.z, (inertia.x - inertia.z) * w.x * w.z, (inertia.y - inertia.x) * w.x * w.y)
-        } else {
-            DVec3::ZERO
+        return Turned {
+            orientation: rotation::normalize(q),
+            angular_velocity: DVec3::from_array(l) * DVec3::from_array(inv),
+            deflection: DVec3::ZERO,
+            fixed: 0,
+            held: 0,
+            rest: state.angular_rest,
+            rails: rotation::matrix_of_direction(mid),
         };
-        let moment = inertia.to_array();
-        let m = move_axes(kinds, (torque - gyro).to_array(), state.angular_deflection.to_array(), w.to_array(), |i, motion, with| {
-            mount.with_axis(false, i, motion, moment[i], true, with)
-        });
-        let turn = DVec3::from_array(m.moved);
-        let q = rotation::renormalize(q0 * rotation::from_rotation_vector(turn));
-        // The rails half-way along the turn, computed alongside it rather than after it.
-        let mid = q0 * rotation::from_rotation_vector(0.5 * turn);
-        (q, DVec3::from_array(m.speed), DVec3::from_array(m.deflection), DMat3::from_quat(mid))
-    };
-    Turned { orientation: q, angular_velocity: omega, deflection, fixed: kinds.fixed(), rails }
+    }
+    // Some axis held (static or locked), or the paper's scheme: the mount takes the gyroscopic
+    // coupling of eq. 4, −ω × Iω, held constant over the step as the paper does, and each gimbal
+    // turns by its own exact (or eq. B3) motion. On a locked gimbal the coupling of the other two
+    // vanishes (its rate is zero), so locking stays exact. A static gimbal's spring pulls towards
+    // the fixed orientation θ₀ at which it became static (eq. 5).
+    let gyro = DVec3::new((inertia.z - inertia.y) * w.y * w.z, (inertia.x - inertia.z) * w.x * w.z, (inertia.y - inertia.x) * w.x * w.y);
+    let (deflection, rest) =
+        if kinds.held == 0 { ([0.0; 3], state.angular_rest) } else { gimbal_rests(kinds.held, state.rest_mask, q0, state.angular_rest) };
+    let moment = inertia.to_array();
+    let m = move_axes(kinds, (torque - gyro).to_array(), deflection, w.to_array(), |i, motion, with| {
+        mount.with_axis(false, i, motion, moment[i], true, with)
+    });
+    let turn = DVec3::from_array(m.moved);
+    let q = rotation::renormalize(q0 * rotation::from_rotation_vector(turn));
+    // The rails half-way along the turn, computed alongside it rather than after it.
+    let mid = q0 * rotation::from_rotation_vector(0.5 * turn);
+    Turned {
+        orientation: q,
+        angular_velocity: DVec3::from_array(m.speed),
+        deflection: DVec3::from_array(m.deflection),
+        fixed: kinds.fixed(),
+        held: kinds.held,
+        rest,
+        rails: DMat3::from_quat(mid),
+    }
 }
 
-/// Rotation on a level two-axis head (horizon locked): pitch about body x, yaw about world up, no
-/// roll. Each head axis is solved like a gimbal, with the yaw axis' moment of inertia and torque
-/// taken about world up; the head takes the gyroscopic coupling.
+/// Rotation on a level two-axis head (horizon locked): pitch θ about body x, yaw ψ about world up,
+/// no roll. A pan–tilt head is a two-axis mechanism: with world up `u = (0, cos θ, −sin θ)` in the
+/// body, its energy is `T = ½ I_x θ'² + ½ J(θ) ψ'²` with the yaw moment `J(θ) = I_y cos²θ +
+/// I_z sin²θ`, and Lagrange's equations (friction and torques as generalised forces) are
+///
+/// `I_x θ'' = τ_θ + ½ J'(θ) ψ'²`, `d/dt (J(θ) ψ') = τ_ψ`,
+///
+/// so `p_ψ = J ψ'`, the angular momentum about world up, is conserved with no torque and friction.
+/// The stable integrator splits a step as `A(h/2) B(h) A(h/2)`: `A` is the frictionless head
+/// (Störmer–Verlet in θ with `p_ψ` fixed, then `θ'` set from the energy, so `A` keeps energy and
+/// `p_ψ` to rounding) and `B` the mount's exact viscous step of both rates with `J` held. With an
+/// axis static, or with the paper's scheme, each axis is solved on its own with the coupling held
+/// constant over the step (as the paper holds the gyroscopic term).
 #[inline(always)]
 fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: DVec3) -> Turned {
     // World up in the body frame (in the body y–z plane), straight from the quaternion when it is
@@ -473,23 +560,134 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
         }
     };
     let w = state.angular_velocity;
-    let moment = [inertia.x, (inertia * up * up).element_sum().max(f64::MIN_POSITIVE)];
+    let yaw_moment = |up: DVec3| (inertia * up * up).element_sum().max(f64::MIN_POSITIVE);
+    let moment = [inertia.x, yaw_moment(up)];
     let head_rate = DVec3::new(w.x, w.dot(up), 0.0);
     let head_torque = DVec3::new(torque.x, torque.dot(up), 0.0);
     let kinds = classify(mount.holds.head, &mount.params.angular, head_rate, head_torque, mount.brake);
-    // Pitch and yaw; the head has no roll axis (its bit is locked in `Holds::head`).
-    let d = state.angular_deflection;
-    let m = move_axes(kinds, [head_torque.x, head_torque.y], [d.x, d.y], [head_rate.x, head_rate.y], |i, motion, with| {
-        mount.with_axis(false, i, motion, moment[i], i != 1, with)
-    });
-    let (next, rails) = head.turned(m.moved[1], m.moved[0]);
+    // dJ/dθ = 2 (I_z − I_y) sin θ cos θ, with (cos θ, −sin θ) = (up.y, up.z).
+    let slope = |up: DVec3| -2.0 * (inertia.z - inertia.y) * up.y * up.z;
+    let step = if mount.params.integrator == Integrator::Stable && kinds.fixed() & 0b11 == 0 {
+        // A(h/2) B(h) A(h/2), see above, with A as Störmer–Verlet in θ (p_ψ fixed). Energy is then
+        // restored once, at the end: A keeps it exactly in the continuous flow, and B's change is
+        // known exactly (its moments are held), so the end energy is the start's plus B's.
+        let (i_x, inv_x, half) = (inertia.x, 1.0 / inertia.x, 0.5 * mount.dt);
+        // Half a kick of the generalised force ½ J'(θ) ψ'² = p_ψ² J'/(2 J²).
+        let kick = |up: DVec3, p2: f64, inv_j: f64| 0.25 * half * p2 * slope(up) * inv_j * inv_j;
+        let drift = |pitch: [f64; 2], p: f64| {
+            let turn = half * p * inv_x;
+            let pitch = rotation::rotate_pair(pitch, rotation::half_angle(turn));
+            (turn, pitch, Head { yaw: [1.0, 0.0], pitch }.up_in_body())
+        };
+        let (p_yaw, inv_j0) = (moment[1] * head_rate.y, 1.0 / moment[1]);
+        let p2 = p_yaw * p_yaw;
+        let energy = 0.5 * (i_x * head_rate.x * head_rate.x + p2 * inv_j0);
+        let p = i_x * head_rate.x + kick(up, p2, inv_j0);
+        let (pitch1, pitch_mid, up_mid) = drift(head.pitch, p);
+        let j_mid = yaw_moment(up_mid);
+        let inv_mid = 1.0 / j_mid;
+        let rate = (p + kick(up_mid, p2, inv_mid)) * inv_x;
+        let yaw1 = 0.5 * half * p_yaw * (inv_j0 + inv_mid);
+        // B(h): both rates' viscous steps, the yaw moment held at its mid-step value.
+        let yaw_rate = p_yaw * inv_mid;
+        let rate_b = mount.with_axis(false, 0, kinds.dynamic(), moment[0], true, |a| a.velocity(head_torque.x, rate));
+        let yaw_b = mount.with_axis(false, 1, kinds.dynamic(), j_mid, false, |a| a.velocity(torque.dot(up_mid), yaw_rate));
+        let energy = energy + 0.5 * (i_x * (rate_b * rate_b - rate * rate) + j_mid * (yaw_b * yaw_b - yaw_rate * yaw_rate));
+        let p_yaw = j_mid * yaw_b;
+        let p2 = p_yaw * p_yaw;
+        let p = i_x * rate_b + kick(up_mid, p2, inv_mid);
+        let (pitch2, _, up_end) = drift(pitch_mid, p);
+        let inv_end = 1.0 / yaw_moment(up_end);
+        let p = p + kick(up_end, p2, inv_end);
+        let kinetic = energy - 0.5 * p2 * inv_end;
+        let rate = if kinetic > 0.0 { (2.0 * kinetic * inv_x).sqrt().copysign(p) } else { p * inv_x };
+        let yaw2 = 0.5 * half * p_yaw * (inv_mid + inv_end);
+        HeadStep {
+            yaw: yaw1 + yaw2,
+            pitch: pitch1 + pitch2,
+            pitch_rate: rate,
+            yaw_rate: p_yaw * inv_end,
+            deflection: [0.0; 2],
+            rest: state.angular_rest,
+        }
+    } else {
+        // Pitch and yaw each on their own (the head has no roll axis: its bit is locked in
+        // `Holds::head`), with the coupling held at its start value; a static axis' spring pulls
+        // towards the head angle at which it became static.
+        let j_slope = slope(up);
+        let coupling = [0.5 * j_slope * head_rate.y * head_rate.y, -j_slope * head_rate.x * head_rate.y];
+        let (stretch, rest) = if kinds.held == 0 {
+            ([0.0; 2], state.angular_rest)
+        } else {
+            head_rests(kinds.held, state.rest_mask, head, state.angular_rest)
+        };
+        let drive = [head_torque.x + coupling[0], head_torque.y + coupling[1]];
+        let m = move_axes(kinds, drive, stretch, [head_rate.x, head_rate.y], |i, motion, with| {
+            mount.with_axis(false, i, motion, moment[i], i != 1, with)
+        });
+        HeadStep {
+            yaw: m.moved[1],
+            pitch: m.moved[0],
+            pitch_rate: m.speed[0],
+            yaw_rate: m.speed[1],
+            deflection: m.deflection,
+            rest,
+        }
+    };
+    let (next, rails) = head.turned(step.yaw, step.pitch);
     Turned {
         orientation: next.quat(),
-        angular_velocity: DVec3::X * m.speed[0] + next.up_in_body() * m.speed[1],
-        deflection: DVec3::new(m.deflection[0], m.deflection[1], 0.0),
+        angular_velocity: DVec3::X * step.pitch_rate + next.up_in_body() * step.yaw_rate,
+        deflection: DVec3::new(step.deflection[0], step.deflection[1], 0.0),
         fixed: kinds.fixed(),
+        held: kinds.held,
+        rest: step.rest,
         rails,
     }
+}
+
+/// One step of the level head: how far it yawed and pitched, the rates at the end and the static
+/// axes' springs.
+struct HeadStep {
+    yaw: f64,
+    pitch: f64,
+    pitch_rate: f64,
+    yaw_rate: f64,
+    deflection: [f64; 2],
+    rest: [DQuat; 3],
+}
+
+/// For the level head's `held` axes (bit 0 pitch, bit 1 yaw): each one's angle from the head
+/// angle at which it came to rest, and the rest orientations (pitch's in slot 0, yaw's in slot 1),
+/// an axis that was not resting coming to rest at `head`.
+#[inline(never)]
+fn head_rests(held: u8, resting: u8, head: Head, rest: [DQuat; 3]) -> ([f64; 2], [DQuat; 3]) {
+    let mut angle = [0.0; 2];
+    let mut out = rest;
+    // Axes that came to rest together share the rest head: it is read once.
+    let mut last: Option<(DQuat, Option<Head>)> = None;
+    for i in 0..2 {
+        if held >> i & 1 == 0 {
+            continue;
+        }
+        if resting >> (i + 3) & 1 == 0 {
+            out[i] = head.quat();
+            continue;
+        }
+        let at_rest = match last {
+            Some((at, h)) if at == rest[i] => h,
+            _ => Head::of(rest[i]),
+        };
+        last = Some((rest[i], at_rest));
+        if let Some(at_rest) = at_rest {
+            let (now, then) = if i == 0 { (head.pitch, at_rest.pitch) } else { (head.yaw, at_rest.yaw) };
+            // The half-angle pair of now − then; the angle the short way round.
+            let [c, s] = rotation::rotate_pair(now, [then[0], -then[1]]);
+            let [c, s] = if c < 0.0 { [-c, -s] } else { [c, s] };
+            angle[i] = s * rotation::angle_per_half_sine(s * s, c);
+        }
+    }
+    (angle, out)
 }
 
 /// §2.2: an axis is static while its speed is below the threshold speed and the driving force is

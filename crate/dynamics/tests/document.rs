@@ -168,7 +168,10 @@ fn the_field_stays_ordered_whichever_end_moves() {
     use physcam_dynamics::ViscosityField;
     for near in [1e-6, 0.5, 4.9, 5.0, 7.0, 1e6] {
         for far in [1e-6, 0.5, 5.0, 1e6] {
-            for f in [ViscosityField { near, far, ..Default::default() }.ordered_from_near(), ViscosityField { near, far, ..Default::default() }.ordered_from_far()] {
+            for f in [
+                ViscosityField { near, far, ..Default::default() }.ordered_from_near(),
+                ViscosityField { near, far, ..Default::default() }.ordered_from_far(),
+            ] {
                 assert!(f.is_ordered(), "{near} {far}: {f:?}");
                 let mut p = Params::default();
                 p.field = f;
