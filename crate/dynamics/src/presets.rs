@@ -26,7 +26,7 @@ pub const PRESETS: [Preset; 9] = [
     },
     Preset {
         name: "velocity-control",
-        comment: "§3.2: viscous friction dominates mass (time constant m/k_vd = 0.25 s, about I/k = 0.2 s in rotation), so speed follows force: pure velocity control for close work.",
+        comment: "§3.2: viscous friction dominates mass (time constant m/k_vd = 0.25 s; I/k = 0.11–0.21 s in rotation), so speed follows force: pure velocity control for close work.",
         build: velocity_control,
     },
     Preset {
@@ -36,17 +36,17 @@ pub const PRESETS: [Preset; 9] = [
     },
     Preset {
         name: "flying-vehicle",
-        comment: "§3.3: rails x and y locked so the camera only moves along its view; heavy (2 kg) with little friction so it coasts like a vehicle; damped rotation steers.",
+        comment: "§3.3: rails x and y locked so the camera only moves along its view; heavy (2 kg) with little friction so it coasts like a vehicle (time constant 5 s); damped rotation steers (I/k = 0.14–0.28 s).",
         build: flying_vehicle,
     },
     Preset {
         name: "walkthrough",
-        comment: "§3.2-3.3: level horizon, height rail locked (eye height fixed), roll locked; viscous 6 N·s/m on 1 kg mixes mostly velocity with a little acceleration control.",
+        comment: "§3.2-3.3: level horizon, height rail locked (eye height fixed), roll locked; viscous 6 N·s/m on 1 kg (time constant 0.17 s) mixes mostly velocity with a little acceleration control.",
         build: walkthrough,
     },
     Preset {
         name: "tripod",
-        comment: "§2.1: all three rails locked (no translation); level horizon; damped pan and tilt with a small static torque so the view rests where you leave it.",
+        comment: "§2.1: all three rails locked (no translation); level horizon; damped pan and tilt that stay put below 0.01 N·m and spring back to where you left them (threshold rate 0.1 rad/s, above 0.01 N·m over the damping 0.15, so a small twist cannot break away).",
         build: tripod,
     },
     Preset {
@@ -56,12 +56,12 @@ pub const PRESETS: [Preset; 9] = [
     },
     Preset {
         name: "rail",
-        comment: "§2.1: one rail (forward/back along the start view) and no rotation at all; 5 kg for steady tracking shots.",
+        comment: "§2.1: one rail (forward/back along the start view) and no rotation at all; 5 kg for steady tracking shots (time constant 2.5 s).",
         build: rail,
     },
     Preset {
         name: "hand-held",
-        comment: "§3.4: static thresholds with stiff, lightly damped springs (damping ratio about 0.1) so small pushes bob and pop back: a bouncy hand-held camera.",
+        comment: "§3.4: static thresholds (2 N, 0.05 N·m) with stiff, lightly damped springs (damping ratio 0.1) so a push below them bobs and pops back, a larger one moves: a bouncy hand-held camera.",
         build: hand_held,
     },
 ];
@@ -160,7 +160,10 @@ pub fn tripod() -> Params {
         angular: AxisFriction {
             viscous: DVec3::splat(0.15),
             static_threshold: DVec3::splat(0.01),
-            static_speed: DVec3::splat(0.02),
+            // A static axis under a torque T never turns faster than T/k_vs (at its fastest the
+            // spring and damper balance T), so a rate threshold above T_s/k_vs = 0.067 rad/s
+            // keeps every twist below T_s from breaking away through the rate.
+            static_speed: DVec3::splat(0.1),
             spring: DVec3::splat(0.2),
             damping: DVec3::splat(0.15),
         },
@@ -195,23 +198,29 @@ pub fn rail() -> Params {
 /// See [`PRESETS`].
 #[must_use]
 pub fn hand_held() -> Params {
+    let p = Params { mass: 0.8, ..base() };
+    let (mass, inertia, ratio) = (p.mass, p.principal_inertia(), 0.1);
+    let (k, k_rot) = (30.0, 1.0);
     Params {
-        mass: 0.8,
         linear: AxisFriction {
             viscous: DVec3::splat(3.0),
             static_threshold: DVec3::splat(2.0),
-            static_speed: DVec3::splat(0.3),
-            spring: DVec3::splat(30.0),
-            damping: DVec3::splat(1.0),
+            // The fastest a lightly damped static rail moves under a step below F_s is about
+            // F_s/√(k m) e^{−ζ π/2} ≈ 0.31 m/s here (and again when released): the rate threshold
+            // stays above it, so a push below F_s never breaks away.
+            static_speed: DVec3::splat(0.5),
+            spring: DVec3::splat(k),
+            damping: DVec3::splat(2.0 * ratio * (k * mass).sqrt()),
         },
         angular: AxisFriction {
             viscous: DVec3::splat(0.1),
             static_threshold: DVec3::splat(0.05),
-            static_speed: DVec3::splat(0.5),
-            spring: DVec3::splat(1.0),
-            damping: DVec3::splat(0.01),
+            // As for the rails: at most ≈ T_s/√(k I) e^{−ζ π/2} ≈ 0.46 rad/s on the lightest axis.
+            static_speed: DVec3::splat(0.8),
+            spring: DVec3::splat(k_rot),
+            damping: (inertia * k_rot).powf(0.5) * (2.0 * ratio),
         },
-        ..base()
+        ..p
     }
 }
 
