@@ -121,9 +121,14 @@ pub fn drive_at(rows: &[InputRow], t: f64) -> Drive {
 /// Replays `rows` from `start` with physics steps of at most `dt` seconds, calling `output` at
 /// t = start time, every `every` seconds (`None`: after every step), and at the end.
 ///
-/// Steps end exactly on row boundaries and output times: between two such events the interval is
-/// split into equal steps no longer than `dt`. With `every` a multiple of `dt` and rows on step
-/// boundaries (as the viewer records them) every step is exactly `dt`.
+/// The stable integrator's steps end exactly on row boundaries and output times: between two such
+/// events the interval is split into equal steps no longer than `dt`. With `every` a multiple of
+/// `dt` and rows on step boundaries (as the viewer records them) every step is exactly `dt`.
+///
+/// The paper's integrator (eq. B3) depends on its Δt, so a split step would change the path: with
+/// it every step is exactly `dt`, a row takes effect at the first step that starts at or after its
+/// time, output comes at the first step end at or after each multiple of `every`, and the run ends
+/// at the first step end at or after the last row's time.
 pub fn replay(
     params: &Params,
     rows: &[InputRow],
@@ -133,6 +138,9 @@ pub fn replay(
     scene: &dyn DistanceField,
     mut output: impl FnMut(&CameraState),
 ) -> CameraState {
+    if params.integrator == crate::params::Integrator::Paper {
+        return replay_fixed(params, rows, start, dt, every, scene, output);
+    }
     let end = rows.last().map_or(0.0, |r| r.t);
     let mut events: Vec<f64> = rows.iter().map(|r| r.t).filter(|&t| t > 0.0 && t < end).collect();
     if let Some(every) = every {
@@ -168,6 +176,46 @@ pub fn replay(
         state.time = event;
         let on_output = every.is_none_or(|e| ((event / e) - (event / e).round()).abs() < 1e-9 || event == end);
         if on_output {
+            output(&state);
+        }
+    }
+    state
+}
+
+/// [`replay`] in steps of exactly `dt` (the paper's integrator).
+fn replay_fixed(
+    params: &Params,
+    rows: &[InputRow],
+    start: CameraState,
+    dt: f64,
+    every: Option<f64>,
+    scene: &dyn DistanceField,
+    mut output: impl FnMut(&CameraState),
+) -> CameraState {
+    let end = rows.last().map_or(0.0, |r| r.t);
+    // Step times are k·dt; a row or output time within a billionth of a step of one counts as on it.
+    let slack = 1e-9 * dt;
+    let steps = ((end - slack) / dt).ceil().max(0.0) as u64;
+    let prepared = PreparedStep::new(params, dt);
+    let mut state = start;
+    state.time = 0.0;
+    output(&state);
+    let mut next_output = every.unwrap_or(0.0);
+    for k in 0..steps {
+        let t0 = k as f64 * dt;
+        prepared.step_in_place(&mut state, &drive_at(rows, t0 + slack), scene);
+        state.time = (k + 1) as f64 * dt;
+        let due = match every {
+            None => true,
+            Some(e) => {
+                let due = state.time >= next_output - slack;
+                if due {
+                    next_output = (((state.time + slack) / e).floor() + 1.0) * e;
+                }
+                due
+            }
+        };
+        if due || k + 1 == steps {
             output(&state);
         }
     }

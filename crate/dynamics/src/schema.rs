@@ -116,8 +116,12 @@ pub const LINEAR_STATIC_SPEED: Key = coefficient(
     "v_s (§3.3): below it (and below F_s) a rail stops; 0 = never static",
 );
 /// `linear.spring`.
-pub const LINEAR_SPRING: Key =
-    coefficient("linear.spring", "N/m", "spring", "k_ss (eq. 2): pulls a static rail back to where it became static");
+pub const LINEAR_SPRING: Key = coefficient(
+    "linear.spring",
+    "N/m",
+    "spring",
+    "k_ss (eq. 2): pulls a static rail back to the fixed point X₀ where it became static; with no spring and no damping a static rail is held where it is",
+);
 /// `linear.damping`.
 pub const LINEAR_DAMPING: Key = coefficient("linear.damping", "N·s/m", "spring damping", "k_vs (eq. 2): damps the spring, while static");
 /// `angular.viscous`.
@@ -142,8 +146,12 @@ pub const ANGULAR_STATIC_SPEED: Key = coefficient(
     "ω_s (§3.3): below it (and below T_s) a gimbal stops; 0 = never static",
 );
 /// `angular.spring`.
-pub const ANGULAR_SPRING: Key =
-    coefficient("angular.spring", "N·m/rad", "spring", "k_ss of the gimbals (eq. 5): turns a static gimbal back to where it became static");
+pub const ANGULAR_SPRING: Key = coefficient(
+    "angular.spring",
+    "N·m/rad",
+    "spring",
+    "k_ss of the gimbals (eq. 5): turns a static gimbal back to the orientation θ₀ where it became static; with no spring and no damping a static gimbal is held where it is",
+);
 /// `angular.damping`.
 pub const ANGULAR_DAMPING: Key =
     coefficient("angular.damping", "N·m·s/rad", "spring damping", "k_vs of the gimbals (eq. 5): damps the spring, while static");

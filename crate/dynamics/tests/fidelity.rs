@@ -175,3 +175,38 @@ fn static_friction_holds_an_axis_with_no_spring() {
     let s = run(&p, &push(DVec3::new(2.5, 0.0, 0.0), DVec3::ZERO), 1.0, DT, s);
     assert!(s.position.x > 0.5, "{}", s.position.x);
 }
+
+#[test]
+fn the_paper_integrator_replays_in_steps_of_exactly_dt() {
+    // Eq. B3's result depends on Δt, so a replay must not split steps at row or output times: it
+    // equals stepping `step()` at exactly dt, each row taking effect at the first step that
+    // starts at or after it.
+    use physcam_dynamics::replay::{InputRow, replay};
+    let mut p = presets::hand_held();
+    p.integrator = Integrator::Paper;
+    let dt = 0.01;
+    let rows = [
+        InputRow { t: 0.0, drive: push(DVec3::new(1.0, 0.0, -3.0), DVec3::new(0.0, 0.06, 0.0)) },
+        InputRow { t: 0.123, drive: push(DVec3::new(-1.0, 0.5, 0.0), DVec3::ZERO) },
+        InputRow { t: 0.3, drive: Drive::IDLE },
+        InputRow { t: 0.4567, drive: Drive::IDLE },
+    ];
+    let mut times = Vec::new();
+    let end = replay(&p, &rows, CameraState::default(), dt, Some(0.05), &physcam_dynamics::EmptyScene, |s| times.push(s.time));
+    let mut s = CameraState::default();
+    for k in 0..46 {
+        let t0 = f64::from(k) * dt;
+        // Row 0.123 first acts on the step starting at 0.13; row 0.3 on the step starting at 0.3.
+        let drive = if t0 < 0.125 { rows[0].drive } else if t0 < 0.295 { rows[1].drive } else { Drive::IDLE };
+        s = physcam_dynamics::step(&s, &p, &drive, dt);
+    }
+    assert_eq!(end.position, s.position, "46 steps of exactly dt, ending at the first step end after 0.4567");
+    assert_eq!(end.orientation, s.orientation);
+    assert!((end.time - 0.46).abs() < 1e-12);
+    // Output at 0, at the first step end at or after each multiple of 0.05, and at the end.
+    let expected = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.46];
+    assert_eq!(times.len(), expected.len(), "{times:?}");
+    for (t, e) in times.iter().zip(expected) {
+        assert!((t - e).abs() < 1e-12, "{times:?}");
+    }
+}
