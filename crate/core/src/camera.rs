@@ -1,7 +1,7 @@
 //! One camera of a session: a rig with its own parameter set, a name, whether it follows the live
 //! input, and its recent history for the plots.
 
-use physcam_dynamics::{DistanceField, Drive, Params, PRESETS};
+use physcam_dynamics::{DistanceField, Drive, PRESETS, Params};
 
 use crate::history::{History, Sample};
 use crate::rig::Rig;

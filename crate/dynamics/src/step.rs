@@ -408,9 +408,10 @@ fn rail_rests(held: u8, resting: u8, rails: DMat3, position: DVec3, rest: [DVec3
 /// its axis of the rotation vector of `q₀⁻¹ q`), and the rest orientations, a gimbal that was not
 /// resting coming to rest at `q`.
 #[inline(always)]
-fn gimbal_rests(held: u8, resting: u8, q: DQuat, rest: [DQuat; 3]) -> ([f64; 3], [DQuat; 3]) {
+fn gimbal_rests(held: u8, resting: u8, q: DQuat, rest: [DQuat; 3]) -> ([f64; 3], [DQuat; 3], [DVec3; 3]) {
     let mut deflection = [0.0; 3];
     let mut out = rest;
+    let mut vectors = [DVec3::ZERO; 3];
     // Gimbals that came to rest together share θ₀: one rotation vector serves them all.
     let mut last: Option<(DQuat, DVec3)> = None;
     for i in 0..3 {
@@ -426,9 +427,10 @@ fn gimbal_rests(held: u8, resting: u8, q: DQuat, rest: [DQuat; 3]) -> ([f64; 3],
             };
             last = Some((rest[i], v));
             deflection[i] = v[i];
+            vectors[i] = v;
         }
     }
-    (deflection, out)
+    (deflection, out, vectors)
 }
 
 /// The free body's split for one step (see the module docs), from the principal moments and the
@@ -511,8 +513,11 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
     // vanishes (its rate is zero), so locking stays exact. A static gimbal's spring pulls towards
     // the fixed orientation θ₀ at which it became static (eq. 5).
     let gyro = DVec3::new((inertia.z - inertia.y) * w.y * w.z, (inertia.x - inertia.z) * w.x * w.z, (inertia.y - inertia.x) * w.x * w.y);
-    let (deflection, rest) =
-        if kinds.held == 0 { ([0.0; 3], state.angular_rest) } else { gimbal_rests(kinds.held, state.rest_mask, q0, state.angular_rest) };
+    let (deflection, rest, from_rest) = if kinds.held == 0 {
+        ([0.0; 3], state.angular_rest, [DVec3::ZERO; 3])
+    } else {
+        gimbal_rests(kinds.held, state.rest_mask, q0, state.angular_rest)
+    };
     let moment = inertia.to_array();
     let m = move_axes(kinds, (torque - gyro).to_array(), deflection, w.to_array(), |i, motion, with| {
         mount.with_axis(false, i, motion, moment[i], true, with)
@@ -521,6 +526,24 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
     let q = rotation::renormalize(q0 * rotation::from_rotation_vector(turn));
     // The rails half-way along the turn, computed alongside it rather than after it.
     let mid = q0 * rotation::from_rotation_vector(0.5 * turn);
+    // The gimbals that turn freely carry the static ones' rest with them (a static pitch gimbal
+    // holds its pitch while the camera pans): the rest turns by the free axes' part of the step
+    // and of its rotation to the camera (what small loops of the static axes leave about the free
+    // ones), so a deflection is the static axes' own and stays small.
+    let free = !kinds.fixed() & 0b111;
+    let mut rest = rest;
+    if kinds.held != 0 && free != 0 {
+        let free_part = |v: DVec3| DVec3::from_array(std::array::from_fn(|i| if free >> i & 1 != 0 { v[i] } else { 0.0 }));
+        let mut last: Option<(DQuat, DQuat)> = None;
+        for i in (0..3).filter(|i| kinds.held >> i & 1 != 0) {
+            let moved = match last {
+                Some((from, to)) if from == rest[i] => to,
+                _ => rotation::renormalize(rest[i] * rotation::from_rotation_vector(free_part(turn + from_rest[i]))),
+            };
+            last = Some((rest[i], moved));
+            rest[i] = moved;
+        }
+    }
     Turned {
         orientation: q,
         angular_velocity: DVec3::from_array(m.speed),
@@ -568,12 +591,14 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
     // dJ/dθ = 2 (I_z − I_y) sin θ cos θ, with (cos θ, −sin θ) = (up.y, up.z).
     let slope = |up: DVec3| -2.0 * (inertia.z - inertia.y) * up.y * up.z;
     let step = if mount.params.integrator == Integrator::Stable && kinds.fixed() & 0b11 == 0 {
-        // A(h/2) B(h) A(h/2), see above, with A as Störmer–Verlet in θ (p_ψ fixed). Energy is then
-        // restored once, at the end: A keeps it exactly in the continuous flow, and B's change is
-        // known exactly (its moments are held), so the end energy is the start's plus B's.
+        // Störmer–Verlet for the free head with the mount's step B in the middle of its drift:
+        // K(h/2) D(h/2) B(h) D(h/2) K(h/2), where K kicks p_θ by the generalised force
+        // ½ J'(θ) ψ'² = p_ψ² J'/(2 J²) and D drifts θ and ψ. The sequence is a palindrome of exact
+        // (or second-order) flows, so the step is second order. Energy is then restored once at
+        // the end: the free head keeps it, and B's change is known exactly (its moments are held),
+        // so the end energy is the start's plus B's.
         let (i_x, inv_x, half) = (inertia.x, 1.0 / inertia.x, 0.5 * mount.dt);
-        // Half a kick of the generalised force ½ J'(θ) ψ'² = p_ψ² J'/(2 J²).
-        let kick = |up: DVec3, p2: f64, inv_j: f64| 0.25 * half * p2 * slope(up) * inv_j * inv_j;
+        let kick = |up: DVec3, p2: f64, inv_j: f64| 0.25 * mount.dt * p2 * slope(up) * inv_j * inv_j;
         let drift = |pitch: [f64; 2], p: f64| {
             let turn = half * p * inv_x;
             let pitch = rotation::rotate_pair(pitch, rotation::half_angle(turn));
@@ -586,16 +611,15 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
         let (pitch1, pitch_mid, up_mid) = drift(head.pitch, p);
         let j_mid = yaw_moment(up_mid);
         let inv_mid = 1.0 / j_mid;
-        let rate = (p + kick(up_mid, p2, inv_mid)) * inv_x;
         let yaw1 = 0.5 * half * p_yaw * (inv_j0 + inv_mid);
         // B(h): both rates' viscous steps, the yaw moment held at its mid-step value.
-        let yaw_rate = p_yaw * inv_mid;
+        let (rate, yaw_rate) = (p * inv_x, p_yaw * inv_mid);
         let rate_b = mount.with_axis(false, 0, kinds.dynamic(), moment[0], true, |a| a.velocity(head_torque.x, rate));
         let yaw_b = mount.with_axis(false, 1, kinds.dynamic(), j_mid, false, |a| a.velocity(torque.dot(up_mid), yaw_rate));
         let energy = energy + 0.5 * (i_x * (rate_b * rate_b - rate * rate) + j_mid * (yaw_b * yaw_b - yaw_rate * yaw_rate));
         let p_yaw = j_mid * yaw_b;
         let p2 = p_yaw * p_yaw;
-        let p = i_x * rate_b + kick(up_mid, p2, inv_mid);
+        let p = i_x * rate_b;
         let (pitch2, _, up_end) = drift(pitch_mid, p);
         let inv_end = 1.0 / yaw_moment(up_end);
         let p = p + kick(up_end, p2, inv_end);
@@ -625,14 +649,7 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
         let m = move_axes(kinds, drive, stretch, [head_rate.x, head_rate.y], |i, motion, with| {
             mount.with_axis(false, i, motion, moment[i], i != 1, with)
         });
-        HeadStep {
-            yaw: m.moved[1],
-            pitch: m.moved[0],
-            pitch_rate: m.speed[0],
-            yaw_rate: m.speed[1],
-            deflection: m.deflection,
-            rest,
-        }
+        HeadStep { yaw: m.moved[1], pitch: m.moved[0], pitch_rate: m.speed[0], yaw_rate: m.speed[1], deflection: m.deflection, rest }
     };
     let (next, rails) = head.turned(step.yaw, step.pitch);
     Turned {

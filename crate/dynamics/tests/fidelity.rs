@@ -4,7 +4,9 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use glam::{DQuat, DVec3};
-use physcam_dynamics::{AxisFriction, CameraState, Drive, Integrator, Params, PreparedStep, presets, world_angular_momentum, kinetic_energy};
+use physcam_dynamics::{
+    AxisFriction, CameraState, Drive, Integrator, Params, PreparedStep, kinetic_energy, presets, world_angular_momentum,
+};
 
 const DT: f64 = 1.0 / 120.0;
 
@@ -50,30 +52,28 @@ fn position_control_returns_exactly_to_its_rest_pose() {
     assert!(angle < 1e-6, "back to θ₀: {angle} rad");
 }
 
-/// Eqs. 4–6 for a body whose x gimbal is static (spring `k`, damping `c` towards the identity)
-/// and whose y and z gimbals are dynamic (viscous `v`): RK4 on `I ω' = −ω × Iω − F(ω, q)`,
-/// `q' = ½ q ω`, with the static gimbal's deflection the x component of q's rotation vector.
+/// Eqs. 4–6 for a body whose x gimbal is static (spring `k`, damping `c`) and whose y and z
+/// gimbals are dynamic (viscous `v`): RK4 on `I ω' = −ω × Iω − F`, `q' = ½ q ω`. The free gimbals
+/// carry the static one's rest pose with them, so writing `q = q_rest · R_x(φ)` with the rest
+/// turning about y and z only, the static gimbal's deflection obeys `φ' = ω_x` (the x part of
+/// `q' = ½ q ω`), and `F = (c ω_x + k φ, v ω_y, v ω_z)`.
 fn reference_spin(inertia: DVec3, k: f64, c: f64, v: f64, w0: DVec3, seconds: f64, h: f64) -> (DQuat, DVec3) {
-    let rotvec_x = |q: DQuat| {
-        let q = if q.w < 0.0 { -q } else { q };
-        let s = q.xyz().length();
-        if s < 1e-12 { 2.0 * q.x / q.w } else { q.x * 2.0 * s.atan2(q.w) / s }
-    };
-    let deriv = |q: DQuat, w: DVec3| {
+    let deriv = |q: DQuat, w: DVec3, phi: f64| {
         let gyro = w.cross(inertia * w);
-        let friction = DVec3::new(c * w.x + k * rotvec_x(q), v * w.y, v * w.z);
+        let friction = DVec3::new(c * w.x + k * phi, v * w.y, v * w.z);
         let dw = (-gyro - friction) / inertia;
         let dq = q * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
-        (dq, dw)
+        (dq, dw, w.x)
     };
-    let (mut q, mut w) = (DQuat::IDENTITY, w0);
+    let (mut q, mut w, mut phi) = (DQuat::IDENTITY, w0, 0.0);
     for _ in 0..(seconds / h).round() as usize {
-        let (q1, w1) = deriv(q, w);
-        let (q2, w2) = deriv(q + q1 * (0.5 * h), w + w1 * (0.5 * h));
-        let (q3, w3) = deriv(q + q2 * (0.5 * h), w + w2 * (0.5 * h));
-        let (q4, w4) = deriv(q + q3 * h, w + w3 * h);
+        let (q1, w1, p1) = deriv(q, w, phi);
+        let (q2, w2, p2) = deriv(q + q1 * (0.5 * h), w + w1 * (0.5 * h), phi + p1 * 0.5 * h);
+        let (q3, w3, p3) = deriv(q + q2 * (0.5 * h), w + w2 * (0.5 * h), phi + p2 * 0.5 * h);
+        let (q4, w4, p4) = deriv(q + q3 * h, w + w3 * h, phi + p3 * h);
         q = (q + (q1 + q2 * 2.0 + q3 * 2.0 + q4) * (h / 6.0)).normalize();
         w += (w1 + w2 * 2.0 + w3 * 2.0 + w4) * (h / 6.0);
+        phi += (p1 + 2.0 * p2 + 2.0 * p3 + p4) * (h / 6.0);
     }
     (q, w)
 }
@@ -197,7 +197,13 @@ fn the_paper_integrator_replays_in_steps_of_exactly_dt() {
     for k in 0..46 {
         let t0 = f64::from(k) * dt;
         // Row 0.123 first acts on the step starting at 0.13; row 0.3 on the step starting at 0.3.
-        let drive = if t0 < 0.125 { rows[0].drive } else if t0 < 0.295 { rows[1].drive } else { Drive::IDLE };
+        let drive = if t0 < 0.125 {
+            rows[0].drive
+        } else if t0 < 0.295 {
+            rows[1].drive
+        } else {
+            Drive::IDLE
+        };
         s = physcam_dynamics::step(&s, &p, &drive, dt);
     }
     assert_eq!(end.position, s.position, "46 steps of exactly dt, ending at the first step end after 0.4567");
@@ -209,4 +215,35 @@ fn the_paper_integrator_replays_in_steps_of_exactly_dt() {
     for (t, e) in times.iter().zip(expected) {
         assert!((t - e).abs() < 1e-12, "{times:?}");
     }
+}
+
+#[test]
+fn a_static_tilt_gimbal_holds_its_tilt_while_the_camera_pans_round() {
+    // Pitch and roll static (below T_s), yaw free: the camera pans two full turns under a yaw
+    // torque while a small pitch torque T deflects the pitch spring by T/k. The free yaw carries
+    // the rest pose with it, so the spring measures the tilt alone however far the camera has
+    // panned (from the fixed start orientation the tilt would be lost at half a turn), and on
+    // release the camera comes back level: body x and z horizontal.
+    let mut p = presets::acceleration_control();
+    let i = p.principal_inertia();
+    let k = 1.0;
+    p.angular = AxisFriction {
+        viscous: DVec3::splat(0.1),
+        static_threshold: DVec3::new(0.05, 0.0, 0.05),
+        static_speed: DVec3::new(0.8, 0.0, 0.8),
+        spring: DVec3::splat(k),
+        damping: (i * k).powf(0.5) * 2.0, // critical
+    };
+    let mut s = run(&p, &push(DVec3::ZERO, DVec3::new(0.02, 0.1, 0.0)), 2.0, DT, CameraState::default());
+    let mut panned = 0.0;
+    while panned < 4.0 * std::f64::consts::PI {
+        let before = s.forward();
+        s = run(&p, &push(DVec3::ZERO, DVec3::new(0.02, 0.1, 0.0)), DT, DT, s);
+        panned += before.cross(s.forward()).y.abs().asin();
+        assert_eq!(s.static_mask & 0b101_000, 0b101_000, "pitch and roll stay static");
+        assert!((s.angular_deflection.x - 0.02 / k).abs() < 2e-3, "tilt T/k while panning: {}", s.angular_deflection.x);
+    }
+    let s = run(&p, &Drive::IDLE, 20.0, DT, s);
+    let (right, back) = (s.orientation * DVec3::X, s.orientation * DVec3::Z);
+    assert!(right.y.abs() < 1e-6 && back.y.abs() < 1e-6, "level again: {right:?} {back:?}");
 }

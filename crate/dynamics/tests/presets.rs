@@ -27,10 +27,7 @@ fn comment(name: &str) -> &'static str {
 /// Time constants `m/k` of the rails and `I/k` of the gimbals.
 fn time_constants(p: &Params) -> ([f64; 3], [f64; 3]) {
     let i = p.principal_inertia();
-    (
-        std::array::from_fn(|a| p.mass / p.linear.viscous[a]),
-        std::array::from_fn(|a| i[a] / p.angular.viscous[a]),
-    )
+    (std::array::from_fn(|a| p.mass / p.linear.viscous[a]), std::array::from_fn(|a| i[a] / p.angular.viscous[a]))
 }
 
 /// Damping ratios `ζ = k_vs / (2 √(k_ss m))` of the static springs.
@@ -54,7 +51,11 @@ fn acceleration_control_keeps_its_velocity() {
     // "every parameter but mass and inertia is zero": F = m a, and no force leaves v unchanged.
     let p = params("acceleration-control");
     assert_eq!((p.linear, p.angular), (AxisFriction::FREE, AxisFriction::FREE));
-    let out = run(&p, &[(0.0, Drive::new(DVec3::new(0.0, 0.0, -2.0), DVec3::ZERO)), (1.0, Drive::IDLE), (3.0, Drive::IDLE)], CameraState::default());
+    let out = run(
+        &p,
+        &[(0.0, Drive::new(DVec3::new(0.0, 0.0, -2.0), DVec3::ZERO)), (1.0, Drive::IDLE), (3.0, Drive::IDLE)],
+        CameraState::default(),
+    );
     let at = |t: f64| out.iter().find(|s| s.time >= t - 1e-9).unwrap();
     assert!((at(1.0).linear_velocity.z + 2.0).abs() < 1e-12, "v = F t / m");
     assert_eq!(at(3.0).linear_velocity, at(1.0).linear_velocity, "it keeps its velocity");
@@ -80,7 +81,8 @@ fn position_control_is_critically_damped_and_proportional() {
     assert!(damping_ratios(&p.angular, p.principal_inertia()).iter().all(|z| (z - 1.0).abs() < 1e-12));
     assert_eq!((p.linear.spring, p.angular.spring), (DVec3::splat(10.0), DVec3::splat(0.5)));
     // Displacement proportional to force: x = F/k at equilibrium, θ = T/k.
-    let out = run(&p, &[(0.0, Drive::new(DVec3::new(3.0, 0.0, 0.0), DVec3::new(0.0, 0.05, 0.0))), (20.0, Drive::IDLE)], CameraState::default());
+    let out =
+        run(&p, &[(0.0, Drive::new(DVec3::new(3.0, 0.0, 0.0), DVec3::new(0.0, 0.05, 0.0))), (20.0, Drive::IDLE)], CameraState::default());
     let end = out.last().unwrap();
     // The stretch is measured along the rail as it points now (the camera turned by θ meanwhile).
     let stretch = (end.orientation * DVec3::X).dot(end.position);
@@ -121,7 +123,8 @@ fn walkthrough_dolly_and_rail_time_constants_and_locks() {
     let look_down = CameraState::at_rest(DVec3::new(0.0, 1.6, 0.0), DQuat::from_rotation_x(-0.5));
     let out = run(&w, &[(0.0, Drive::new(DVec3::new(0.5, 1.0, -3.0), DVec3::new(0.0, 0.02, 0.0))), (3.0, Drive::IDLE)], look_down);
     assert!(out.iter().all(|s| s.position.y == 1.6));
-    let out = run(&r, &[(0.0, Drive::new(DVec3::new(1.0, 1.0, -3.0), DVec3::new(0.1, 0.1, 0.1))), (3.0, Drive::IDLE)], CameraState::default());
+    let out =
+        run(&r, &[(0.0, Drive::new(DVec3::new(1.0, 1.0, -3.0), DVec3::new(0.1, 0.1, 0.1))), (3.0, Drive::IDLE)], CameraState::default());
     assert!(out.iter().all(|s| s.orientation == DQuat::IDENTITY && s.position.x == 0.0 && s.position.y == 0.0));
 }
 
@@ -148,7 +151,8 @@ fn tripod_never_translates() {
     for a in 0..3 {
         assert!(p.angular.static_speed[a] > p.angular.static_threshold[a] / p.angular.damping[a]);
     }
-    let out = run(&p, &[(0.0, Drive::new(DVec3::new(5.0, 5.0, -5.0), DVec3::new(0.05, 0.05, 0.0))), (2.0, Drive::IDLE)], CameraState::default());
+    let out =
+        run(&p, &[(0.0, Drive::new(DVec3::new(5.0, 5.0, -5.0), DVec3::new(0.05, 0.05, 0.0))), (2.0, Drive::IDLE)], CameraState::default());
     assert!(out.iter().all(|s| s.position == DVec3::ZERO));
 }
 

@@ -86,7 +86,10 @@ impl Section for Cameras {
                 }
             });
             let can_add = session.cameras().len() < MAX_CAMERAS;
-            if ui.add_enabled(can_add, egui::Button::new("add camera")).on_disabled_hover_text(format!("at most {MAX_CAMERAS} cameras")).clicked()
+            if ui
+                .add_enabled(can_add, egui::Button::new("add camera"))
+                .on_disabled_hover_text(format!("at most {MAX_CAMERAS} cameras"))
+                .clicked()
                 && let Err(e) = session.add_camera((PRESETS[self.new_preset].build)())
             {
                 session.post(Level::Error, e);

@@ -108,4 +108,3 @@ impl Platform for Browser {
             .is_some_and(|d| d.visibility_state() == web_sys::VisibilityState::Visible && d.has_focus().unwrap_or(true))
     }
 }
-

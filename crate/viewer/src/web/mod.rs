@@ -57,7 +57,11 @@ pub async fn start(canvas_id: String, force_webgl2: bool, scene: Option<String>)
     }
     let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
     let runner = eframe::WebRunner::new();
-    runner.start(canvas, options, Box::new(move |cc| {
+    runner
+        .start(
+            canvas,
+            options,
+            Box::new(move |cc| {
                 Ok(Box::new(ViewerApp::new(
                     cc,
                     Box::new(browser::Browser),
@@ -66,7 +70,9 @@ pub async fn start(canvas_id: String, force_webgl2: bool, scene: Option<String>)
                     &fragment,
                     scene.as_deref(),
                 )))
-            })).await
+            }),
+        )
+        .await
 }
 
 fn console_log() -> Result<(), log::SetLoggerError> {
