@@ -76,29 +76,37 @@ pub(crate) fn rotate_pair(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 /// sums a series: its first dropped term is below 1e-17 there.
 const HALF_SINE_SERIES_LIMIT: f64 = 0.04;
 
-/// `asin(s)/s = Σ (2n)! / (4ⁿ (n!)² (2n+1)) s²ⁿ`, highest power first (for Horner's rule).
+/// `asin(s)/s = Σ (2n)! / (4ⁿ (n!)² (2n+1)) s²ⁿ`, n = 0..=11.
 const ASIN_SERIES: [f64; 12] = [
-    88179.0 / 12058624.0,
-    46189.0 / 5505024.0,
-    12155.0 / 1245184.0,
-    6435.0 / 557056.0,
-    143.0 / 10240.0,
-    231.0 / 13312.0,
-    63.0 / 2816.0,
-    35.0 / 1152.0,
-    5.0 / 112.0,
-    3.0 / 40.0,
-    1.0 / 6.0,
     1.0,
+    1.0 / 6.0,
+    3.0 / 40.0,
+    5.0 / 112.0,
+    35.0 / 1152.0,
+    63.0 / 2816.0,
+    231.0 / 13312.0,
+    143.0 / 10240.0,
+    6435.0 / 557056.0,
+    12155.0 / 1245184.0,
+    46189.0 / 5505024.0,
+    88179.0 / 12058624.0,
 ];
 
 /// `2 asin(s) / s` for the sine `s` of a half angle (`s2 = s²`, `c = cos`, `c ≥ 0`): the factor
 /// from a half-angle sine to the whole angle. Static springs deflect little, so the usual case is
-/// the series (no square root, division or arc tangent: this runs every step a gimbal is static).
+/// the series (no square root, division or arc tangent: this runs every step a gimbal is static),
+/// summed by Estrin's scheme so its dependent chain is four multiply-adds deep, not twelve.
 #[inline]
 pub(crate) fn angle_per_half_sine(s2: f64, c: f64) -> f64 {
     if s2 < HALF_SINE_SERIES_LIMIT {
-        2.0 * ASIN_SERIES.iter().fold(0.0, |acc, k| acc * s2 + k)
+        let a = &ASIN_SERIES;
+        let (x, x2) = (s2, s2 * s2);
+        let x4 = x2 * x2;
+        let pair = |i: usize| a[i] + x * a[i + 1];
+        let low = pair(0) + x2 * pair(2);
+        let mid = pair(4) + x2 * pair(6);
+        let high = pair(8) + x2 * pair(10);
+        2.0 * (low + x4 * (mid + x4 * high))
     } else {
         let s = s2.sqrt();
         2.0 * s.atan2(c) / s
