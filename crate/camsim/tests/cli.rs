@@ -154,3 +154,26 @@ fn bad_input_gives_one_clear_line() {
     fails_with(&["run", "--params", good, "--input", input, "--start", "0,0,0,0,0,0,0"], "must not be zero");
     fails_with(&["run", "--params", good, "--input", input, "--start", "a,b"], "--start must be 7 or 13 finite numbers");
 }
+
+#[test]
+fn the_paper_integrator_runs_in_steps_of_exactly_dt() {
+    // Acceleration control under the paper's scheme: B3 with no friction or spring is exact for a
+    // constant force, x = F t²/2m at step ends. With --dt 0.1 and a row at 0.25, the push lasts the
+    // three steps starting at 0, 0.1, 0.2 and stops from the step starting at 0.3; the end row at
+    // 0.55 ends the run at the first step end after it, 0.6. Output at each 0.2 multiple's first
+    // step end, and at the end.
+    let params =
+        temp("paper.json", r#"{"version": 1, "integrator": "paper", "linear": {"viscous": [0, 0, 0]}, "angular": {"viscous": [0, 0, 0]}}"#);
+    let input = temp("paper.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,0,-2,0,0,0\n0.25,0,0,0,0,0,0\n0.55,0,0,0,0,0,0\n");
+    let out = camsim(&["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--dt", "0.1", "--every", "0.2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = rows(&out);
+    let times: Vec<f64> = r.iter().map(|row| row[0]).collect();
+    let want = [0.0, 0.2, 0.4, 0.6];
+    assert_eq!(times.len(), want.len(), "{times:?}");
+    for (t, w) in times.iter().zip(want) {
+        assert!((t - w).abs() < 1e-12, "{times:?}");
+    }
+    // Velocity after three steps of 2 N on 1 kg: 0.6 m/s, then constant.
+    assert!((r[3][10] + 0.6).abs() < 1e-12, "vz {}", r[3][10]);
+}
