@@ -1,20 +1,44 @@
 //! `camsim`: runs the physcam camera without a browser.
 //!
 //! ```text
-//! camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS]
+//! camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start …]
+//!            [--max-steps N] [--max-rows N]
 //! camsim presets
 //! camsim preset NAME
+//! camsim --help
 //! ```
-//! Output CSV: `t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask`.
+//! Output CSV: `t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask`. Every error is one line on
+//! stderr (user text quoted, escaped and shortened) and exit code 2.
 
 use std::io::{self, Write};
 use std::process::ExitCode;
 
+use physcam_dynamics::text::{quote, shown};
 use physcam_dynamics::{CameraState, DEFAULT_STEP, EmptyScene, PRESETS, Params, preset, replay};
 
 const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start P,Q[,V,W]]
+                  [--max-steps N] [--max-rows N]
        camsim presets
-       camsim preset NAME";
+       camsim preset NAME
+
+run      replays the input CSV (t,fx,fy,fz,tx,ty,tz[,brake]) through the parameter document and
+         prints t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask
+--dt     the physics step, s (default 1/120, at most 10)
+--every  the output interval, s (default: every step, at most 10)
+--start  px,py,pz,qw,qx,qy,qz[,vx,vy,vz,wx,wy,wz]: start pose (|p| <= 1e9 m) and motion
+         (|v| <= 1e6 m/s, |w| <= 1e6 rad/s)
+--max-steps  refuse runs of more physics steps than this (default 1e8, about ten seconds)
+--max-rows   refuse runs that print more rows than this (default 1e6, about 150 MB)";
+
+/// One line saying where the usage is, for errors.
+const SEE_HELP: &str = "see `camsim --help`";
+/// Default `--max-steps`.
+const MAX_STEPS: f64 = 1e8;
+/// Default `--max-rows`.
+const MAX_ROWS: f64 = 1e6;
+/// The largest start position, m, and start speed or rate (m/s, rad/s).
+const MAX_START_POSITION: f64 = 1e9;
+const MAX_START_SPEED: f64 = 1e6;
 
 /// The output header.
 const OUTPUT_HEADER: &str = "t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask";
@@ -34,7 +58,15 @@ fn seconds(flag: &str, value: Option<&String>) -> Result<f64, String> {
     let value = value.ok_or_else(|| format!("{flag} needs a value in seconds"))?;
     match value.parse::<f64>() {
         Ok(x) if x.is_finite() && x > 0.0 && x <= 10.0 => Ok(x),
-        _ => Err(format!("{flag} must be a number of seconds above 0 and at most 10, got `{value}`")),
+        _ => Err(format!("{flag} must be a number of seconds above 0 and at most 10, got {}", quote(value))),
+    }
+}
+
+fn count(flag: &str, value: Option<&String>) -> Result<f64, String> {
+    let value = value.ok_or_else(|| format!("{flag} needs a number"))?;
+    match value.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 1.0 => Ok(x.floor()),
+        _ => Err(format!("{flag} must be a number of at least 1, got {}", quote(value))),
     }
 }
 
@@ -45,23 +77,24 @@ fn run(args: &[String]) -> Result<(), String> {
         Some("preset") => {
             let name = args.get(1).ok_or("preset needs a NAME; `camsim presets` lists them")?;
             if args.len() > 2 {
-                return Err(format!("unexpected argument `{}`\n{USAGE}", args[2]));
+                return Err(format!("unexpected argument {}; {SEE_HELP}", quote(&args[2])));
             }
             let p = preset(name).ok_or_else(|| {
-                format!("no preset named `{name}`; known: {}", PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "))
+                format!("no preset named {}; known: {}", quote(name), PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "))
             })?;
             writeln!(out, "{}", (p.build)().to_json())
         }
         Some("run") => return simulate(&args[1..], &mut out),
         Some("-h" | "--help" | "help") => writeln!(out, "{USAGE}"),
-        Some(other) => return Err(format!("unknown command `{other}`\n{USAGE}")),
-        None => return Err(USAGE.to_owned()),
+        Some(other) => return Err(format!("unknown command {}; {SEE_HELP}", quote(other))),
+        None => return Err(format!("no command given (usage: camsim run | presets | preset NAME); {SEE_HELP}")),
     };
     written.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))
 }
 
 fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
     let (mut params_path, mut input_path, mut dt, mut every) = (None, None, DEFAULT_STEP, None);
+    let (mut max_steps, mut max_rows) = (MAX_STEPS, MAX_ROWS);
     let mut start = CameraState::default();
     let mut it = args.iter();
     while let Some(flag) = it.next() {
@@ -71,14 +104,30 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
             "--dt" => dt = seconds("--dt", it.next())?,
             "--every" => every = Some(seconds("--every", it.next())?),
             "--start" => start = start_state(it.next())?,
-            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
+            "--max-steps" => max_steps = count("--max-steps", it.next())?,
+            "--max-rows" => max_rows = count("--max-rows", it.next())?,
+            other => return Err(format!("unknown argument {}; {SEE_HELP}", quote(other))),
         }
     }
-    let params_path = params_path.ok_or_else(|| format!("run needs --params P.json\n{USAGE}"))?;
-    let input_path = input_path.ok_or_else(|| format!("run needs --input I.csv\n{USAGE}"))?;
-    let read = |path: &str| std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"));
-    let params = Params::from_json(&read(params_path)?).map_err(|e| format!("{params_path}: {e}"))?;
-    let rows = replay::parse_csv(&read(input_path)?).map_err(|e| format!("{input_path}: {e}"))?;
+    let params_path = params_path.ok_or_else(|| format!("run needs --params P.json; {SEE_HELP}"))?;
+    let input_path = input_path.ok_or_else(|| format!("run needs --input I.csv; {SEE_HELP}"))?;
+    let read =
+        |path: &str| std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {}", shown(path), first_line(&e.to_string())));
+    let params = Params::from_json(&read(params_path)?).map_err(|e| format!("{}: {}", shown(params_path), first_line(&e.to_string())))?;
+    let rows = replay::parse_csv(&read(input_path)?).map_err(|e| format!("{}: {}", shown(input_path), first_line(&e.to_string())))?;
+    let (steps, outputs) = replay::size(&params, &rows, dt, every);
+    let end = rows.last().map_or(0.0, |r| r.t);
+    if steps > max_steps {
+        return Err(format!(
+            "the run needs about {steps:.3e} physics steps ({end} s at --dt {dt}), more than the limit of {max_steps:.0}; use a larger --dt or raise --max-steps"
+        ));
+    }
+    if outputs > max_rows {
+        return Err(format!(
+            "the run would print about {outputs:.3e} rows ({end} s every {} s), more than the limit of {max_rows:.0}; use a larger --every or raise --max-rows",
+            every.unwrap_or(dt)
+        ));
+    }
     let mut result = writeln!(out, "{OUTPUT_HEADER}");
     replay::replay(&params, &rows, start, dt, every, &EmptyScene, |s| {
         if result.is_ok() {
@@ -96,23 +145,37 @@ fn start_state(value: Option<&String>) -> Result<CameraState, String> {
         .split(',')
         .map(|x| x.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
         .collect::<Option<_>>()
-        .ok_or_else(|| format!("--start must be 7 or 13 finite numbers separated by commas, got `{value}`"))?;
+        .ok_or_else(|| format!("--start must be 7 or 13 finite numbers separated by commas, got {}", quote(value)))?;
     if v.len() != 7 && v.len() != 13 {
         return Err(format!(
             "--start must be 7 or 13 numbers (position, orientation w x y z, then optionally velocity and body rates), got {}",
             v.len()
         ));
     }
+    if let Some(x) = v[..3].iter().find(|x| x.abs() > MAX_START_POSITION) {
+        return Err(format!("--start: a position component must be within ±{MAX_START_POSITION:e} m, got {x}"));
+    }
+    if let Some(x) = v.get(7..).unwrap_or(&[]).iter().find(|x| x.abs() > MAX_START_SPEED) {
+        return Err(format!("--start: a velocity or body rate component must be within ±{MAX_START_SPEED:e}, got {x}"));
+    }
+    // Scaled by its largest component first, so components near f64::MAX or 1e-300 normalise.
     let q = glam::DQuat::from_xyzw(v[4], v[5], v[6], v[3]);
-    if q.length() < 1e-9 {
+    let largest = v[3..7].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if largest == 0.0 {
         return Err("--start: the orientation quaternion must not be zero".into());
     }
-    let mut s = CameraState::at_rest(glam::DVec3::new(v[0], v[1], v[2]), q.normalize());
+    let q = (q * (1.0 / largest)).normalize();
+    let mut s = CameraState::at_rest(glam::DVec3::new(v[0], v[1], v[2]), q);
     if v.len() == 13 {
         s.linear_velocity = glam::DVec3::new(v[7], v[8], v[9]);
         s.angular_velocity = glam::DVec3::new(v[10], v[11], v[12]);
     }
     Ok(s)
+}
+
+/// The first line of a message from a library (an OS or parser error), for a one-line error.
+fn first_line(text: &str) -> &str {
+    text.lines().next().unwrap_or("")
 }
 
 fn write_row(out: &mut impl Write, s: &CameraState) -> io::Result<()> {

@@ -177,3 +177,79 @@ fn the_paper_integrator_runs_in_steps_of_exactly_dt() {
     // Velocity after three steps of 2 N on 1 kg: 0.6 m/s, then constant.
     assert!((r[3][10] + 0.6).abs() < 1e-12, "vz {}", r[3][10]);
 }
+
+#[test]
+fn work_is_bounded_and_refused_in_one_line_beyond_the_limits() {
+    let params = temp("bound.json", r#"{"version": 1}"#);
+    let short = temp("short.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0,0\n1,0,0,0,0,0,0\n");
+    let long = temp("long.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0,0\n1e9,0,0,0,0,0,0\n");
+    let forever = temp("forever.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0,0\n1e12,0,0,0,0,0,0\n");
+    let (p, s) = (params.to_str().unwrap(), short.to_str().unwrap());
+    let started = std::time::Instant::now();
+    for dt in ["1e-9", "5e-324"] {
+        fails_with(
+            &["run", "--params", p, "--input", s, "--dt", dt],
+            "more than the limit of 100000000; use a larger --dt or raise --max-steps",
+        );
+    }
+    fails_with(&["run", "--params", p, "--input", long.to_str().unwrap()], "raise --max-steps");
+    fails_with(&["run", "--params", p, "--input", forever.to_str().unwrap(), "--every", "1"], "raise --max-steps");
+    fails_with(&["run", "--params", p, "--input", s, "--every", "1e-9", "--dt", "10"], "use a larger --every or raise --max-rows");
+    assert!(started.elapsed().as_secs() < 5, "refused before running: {:?}", started.elapsed());
+    // Raising the limit lets a run through.
+    let out = camsim(&["run", "--params", p, "--input", s, "--dt", "1e-5", "--every", "0.5", "--max-steps", "200000"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    fails_with(&["run", "--params", p, "--input", s, "--max-steps", "0"], "--max-steps must be a number of at least 1");
+}
+
+#[test]
+fn errors_are_one_line_with_user_text_escaped_and_short() {
+    let params = temp("esc.json", r#"{"version": 1}"#);
+    let p = params.to_str().unwrap();
+    let one_line = |args: &[&str]| {
+        let out = camsim(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.len() < 400, "{args:?}: {} bytes", err.len());
+        assert!(!err.contains("usage:\n") && !err.contains("camsim presets\n"), "no usage text: {err}");
+        err
+    };
+    one_line(&["frobnicate"]);
+    one_line(&["run", "--params", p, "--bogus"]);
+    let e = one_line(&["run", "--params", p, "--input", "x.csv", "--dt", "0.1\n\nrm -rf"]);
+    assert!(e.contains("`0.1\\n\\nrm -rf`"), "{e}");
+    let key = temp("key.json", "{\"version\": 1, \"ma\\nss\": 1}");
+    let input = temp("ok.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n");
+    let e = one_line(&["run", "--params", key.to_str().unwrap(), "--input", input.to_str().unwrap()]);
+    assert!(e.contains("`ma\\nss`: unknown key"), "{e}");
+    // Lone CR line ends are line ends; a huge garbage header is not echoed whole.
+    let cr = temp("cr.csv", "t,fx,fy,fz,tx,ty,tz\r0,1,0,0,0,0,0\r1,0,0,0,0,0,0\r");
+    let out = camsim(&["run", "--params", p, "--input", cr.to_str().unwrap(), "--every", "0.5"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let garbage = temp("garbage.csv", &"x".repeat(10_000_000));
+    let e = one_line(&["run", "--params", p, "--input", garbage.to_str().unwrap()]);
+    assert!(e.contains("(10000000 characters)"), "{e}");
+    // Forces beyond the documented range are refused with the line and the limit.
+    let huge = temp("huge.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,0,0,1e50,0,0\n1,0,0,0,0,0,0\n");
+    let e = one_line(&["run", "--params", p, "--input", huge.to_str().unwrap()]);
+    assert!(e.contains("line 2: `tx` must be within ±1000000 N·m"), "{e}");
+    // --help still prints the whole usage, on stdout.
+    let help = camsim(&["--help"]);
+    assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("--max-steps"));
+}
+
+#[test]
+fn extreme_start_states_are_refused_or_normalised() {
+    let params = temp("start.json", r#"{"version": 1}"#);
+    let input = temp("start.csv", "t,fx,fy,fz,tx,ty,tz\n0,1,0,0,0,0.01,0\n1,0,0,0,0,0,0\n");
+    let (p, i) = (params.to_str().unwrap(), input.to_str().unwrap());
+    // Quaternion components of 1e154 (their squares overflow) normalise to the same rotation.
+    let big = camsim(&["run", "--params", p, "--input", i, "--start", "0,0,0,1e154,0,1e154,0"]);
+    let small = camsim(&["run", "--params", p, "--input", i, "--start", "0,0,0,1,0,1,0"]);
+    assert!(big.status.success(), "{}", String::from_utf8_lossy(&big.stderr));
+    assert_eq!(rows(&big), rows(&small));
+    assert!(rows(&big).iter().flatten().all(|x| x.is_finite()));
+    fails_with(&["run", "--params", p, "--input", i, "--start", "1.7e308,0,0,1,0,0,0"], "--start: a position component must be within");
+    fails_with(&["run", "--params", p, "--input", i, "--start", "0,0,0,1,0,0,0,1e300,0,0,0,0,0"], "velocity or body rate");
+}

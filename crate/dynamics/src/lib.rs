@@ -38,10 +38,11 @@ pub mod schema;
 mod state;
 mod step;
 mod stepper;
+pub mod text;
 
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};
 pub use presets::{PRESETS, Preset, blend, preset};
-pub use state::{CameraState, Drive, Wrench};
+pub use state::{CameraState, Drive, MAX_DRIVE, Wrench};
 pub use step::{DistanceField, EmptyScene, PreparedStep, step, step_in};
 pub use stepper::{DEFAULT_STEP, FixedStepper, MAX_FRAME};
 

@@ -52,6 +52,9 @@ pub const HEADER_WITH_BRAKE: &str = "t,fx,fy,fz,tx,ty,tz,brake";
 /// A missing or wrong header, a row with the wrong number of fields, a field that is not a finite
 /// number, a negative time, times that go backwards, or no rows at all.
 pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
+    // Lone CR line ends (old Mac files) count as line ends too.
+    let text: std::borrow::Cow<'_, str> =
+        if text.contains('\r') { text.replace("\r\n", "\n").replace('\r', "\n").into() } else { text.into() };
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let Some((_, header)) = lines.next() else {
         return Err(StreamError { line: 0, message: format!("empty input; expected the header `{HEADER}`") });
@@ -61,7 +64,10 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
         HEADER => 7,
         HEADER_WITH_BRAKE => 8,
         _ => {
-            return Err(StreamError { line: 1, message: format!("expected the header `{HEADER}` (optionally `,brake`), got `{header}`") });
+            return Err(StreamError {
+                line: 1,
+                message: format!("expected the header `{HEADER}` (optionally `,brake`), got {}", crate::text::quote(&header)),
+            });
         }
     };
     let mut rows: Vec<InputRow> = Vec::new();
@@ -74,11 +80,18 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
         let mut v = [0.0; 8];
         for (i, field) in fields.iter().enumerate() {
             let name = HEADER_WITH_BRAKE.split(',').nth(i).unwrap_or("?");
-            v[i] = field
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| StreamError { line: line_no, message: format!("`{name}` is not a finite number: `{field}`") })?;
+            v[i] = field.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| StreamError {
+                line: line_no,
+                message: format!("`{name}` is not a finite number: {}", crate::text::quote(field)),
+            })?;
+        }
+        if let Some(i) = (1..7).find(|&i| v[i].abs() > crate::MAX_DRIVE) {
+            let name = HEADER_WITH_BRAKE.split(',').nth(i).unwrap_or("?");
+            let unit = if i < 4 { "N" } else { "N·m" };
+            return Err(StreamError {
+                line: line_no,
+                message: format!("`{name}` must be within ±{} {unit} (the largest input physcam applies), got {}", crate::MAX_DRIVE, v[i]),
+            });
         }
         if v[0] < 0.0 {
             return Err(StreamError { line: line_no, message: format!("time must not be negative, got {}", v[0]) });
@@ -142,24 +155,24 @@ pub fn replay(
         return replay_fixed(params, rows, start, dt, every, scene, output);
     }
     let end = rows.last().map_or(0.0, |r| r.t);
-    let mut events: Vec<f64> = rows.iter().map(|r| r.t).filter(|&t| t > 0.0 && t < end).collect();
-    if let Some(every) = every {
-        let n = (end / every).floor() as u64;
-        events.extend((1..=n).map(|k| k as f64 * every).filter(|&t| t < end));
-    }
-    events.push(end);
-    events.sort_by(f64::total_cmp);
-    events.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end.max(1.0));
+    // Event times closer than this are one event.
+    let tol = 1e-12 * end.max(1.0);
     let mut state = start;
     state.time = 0.0;
     output(&state);
     let mut t = 0.0;
     let mut prepared = PreparedStep::new(params, dt);
-    for &event in &events {
-        let span = event - t;
-        if span <= 0.0 {
-            continue;
+    // The next row and output times are found as the run goes (not collected first), so a long run
+    // with many outputs needs no memory for them.
+    let mut next_row = 0;
+    while t < end - tol {
+        while next_row < rows.len() && rows[next_row].t <= t + tol {
+            next_row += 1;
         }
+        let row_time = rows.get(next_row).map_or(end, |r| r.t).min(end);
+        let output_time = every.map_or(end, |e| ((((t + tol) / e).floor() + 1.0) * e).min(end));
+        let event = if end - row_time.min(output_time) <= tol { end } else { row_time.min(output_time) };
+        let span = event - t;
         let n = (span / dt - 1e-9).ceil().max(1.0);
         let h = span / n;
         if prepared.dt() != h {
@@ -180,6 +193,17 @@ pub fn replay(
         }
     }
     state
+}
+
+/// How many physics steps and output rows [`replay`] of `rows` with `dt` and `every` takes, about
+/// (within the number of rows): for refusing runs beyond a limit before starting them.
+#[must_use]
+pub fn size(params: &Params, rows: &[InputRow], dt: f64, every: Option<f64>) -> (f64, f64) {
+    let end = rows.last().map_or(0.0, |r| r.t);
+    let splits = if params.integrator == crate::params::Integrator::Paper { 0.0 } else { rows.len() as f64 };
+    let steps = (end / dt).ceil() + splits;
+    let outputs = every.map_or(steps, |e| (end / e).ceil()) + 2.0;
+    (steps, outputs)
 }
 
 /// [`replay`] in steps of exactly `dt` (the paper's integrator).

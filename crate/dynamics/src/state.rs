@@ -99,6 +99,12 @@ impl CameraState {
     }
 }
 
+/// The largest force (N) or torque (N·m) component an input may apply: input streams beyond it
+/// are refused, and the viewer clamps its summed sources to it. It keeps every state the step
+/// reaches finite for every allowed parameter set (the lightest camera, 0.01 kg, then accelerates
+/// at 1e8 m/s²).
+pub const MAX_DRIVE: f64 = 1e6;
+
 /// A force and a torque on the camera, both in the body frame.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Wrench {
