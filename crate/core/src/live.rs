@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use physcam_dynamics::{Drive, Wrench};
+use physcam_dynamics::{Drive, MAX_DRIVE, Wrench};
 use physcam_input::Gains;
 use physcam_input::gamepad::PadReading;
 use physcam_input::keyboard::Keyboard;
@@ -60,6 +60,7 @@ pub struct LiveInput {
     brake_from_device: bool,
     /// The last frame's summed drive (for the HUD and plots).
     pub last: Drive,
+    clamped: bool,
 }
 
 impl Default for LiveInput {
@@ -74,6 +75,7 @@ impl Default for LiveInput {
             ignore_unfocused: true,
             brake_from_device: false,
             last: Drive::IDLE,
+            clamped: false,
         }
     }
 }
@@ -159,7 +161,17 @@ impl LiveInput {
         if !wrench.is_finite() {
             wrench = Wrench::ZERO;
         }
-        self.last = Drive { wrench, brake };
+        // The physics takes at most MAX_DRIVE per component (its documented range).
+        let limit = glam::DVec3::splat(MAX_DRIVE);
+        let clamped = Wrench { force: wrench.force.clamp(-limit, limit), torque: wrench.torque.clamp(-limit, limit) };
+        self.clamped = clamped != wrench;
+        self.last = Drive { wrench: clamped, brake };
         self.last
+    }
+
+    /// Whether the last frame's summed input was beyond [`MAX_DRIVE`] and clamped to it.
+    #[must_use]
+    pub fn clamped(&self) -> bool {
+        self.clamped
     }
 }

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use physcam_dynamics::{Drive, EmptyScene, PRESETS, Params, blend};
+use physcam_dynamics::{Drive, EmptyScene, MAX_DRIVE, PRESETS, Params, blend};
 use physcam_input::spacemouse::{ButtonAction, ButtonEvent, Calibration};
 use physcam_scene::Scene;
 use serde_json::Value;
@@ -242,7 +242,11 @@ impl Session {
     /// `active`: the page is visible and focused) and steps every camera, those that follow the
     /// live input under its drive and the others under none. Returns the live drive.
     pub fn advance(&mut self, pads: &[PadInput], active: bool, frame_dt: f64) -> Drive {
+        let was_clamped = self.live.clamped();
         let drive = self.live.drive(pads, active, frame_dt);
+        if self.live.clamped() && !was_clamped {
+            self.post(Level::Error, format!("The input is beyond the ±{MAX_DRIVE:e} N / N·m physcam applies; it is clamped to that."));
+        }
         self.step_cameras(&drive, frame_dt);
         drive
     }
@@ -254,9 +258,19 @@ impl Session {
             Some(s) => s.as_ref(),
             None => &EmptyScene,
         };
+        let mut lost = Vec::new();
         for c in &mut self.cameras {
             let d = if c.live { *drive } else { Drive::IDLE };
             c.advance(&d, frame_dt, scene);
+            // Never show a camera that is not a place: put it back home and say so.
+            if !c.rig.state().is_finite() {
+                c.rig.reset();
+                c.history.clear();
+                lost.push(c.name.clone());
+            }
+        }
+        for name in lost {
+            self.post(Level::Error, format!("{name}'s state stopped being finite numbers; it was put back home."));
         }
     }
 

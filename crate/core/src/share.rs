@@ -124,10 +124,11 @@ impl Shared {
             None => Params::default(),
             Some(p) => Params::from_value(p).map_err(|e| ShareError(format!("the link's parameters are invalid: {e}")))?,
         };
-        let gains = match obj.get("gains") {
+        let gains: Gains = match obj.get("gains") {
             None => Gains::default(),
             Some(g) => serde_json::from_value(g.clone()).map_err(|e| ShareError(format!("the link's input gains are invalid: {e}")))?,
         };
+        gains.check().map_err(|e| ShareError(format!("the link's input gains are invalid: {e}")))?;
         let scene = match obj.get("scene") {
             None | Some(Value::Null) => None,
             Some(Value::String(s)) => Some(s.clone()),

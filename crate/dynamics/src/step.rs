@@ -82,8 +82,41 @@ pub fn step(state: &CameraState, params: &Params, drive: &Drive, dt: f64) -> Cam
 #[must_use]
 pub fn step_in(state: &CameraState, params: &Params, drive: &Drive, dt: f64, scene: &dyn DistanceField) -> CameraState {
     let mut next = *state;
-    advance(&mut next, params, drive, dt, scene, None);
+    if params.integrator == Integrator::Paper {
+        paper_checked(&mut next, params, drive, dt, scene, None);
+    } else {
+        stable(&mut next, params, drive, dt, scene, None);
+    }
     next
+}
+
+/// [`advance`] with the stable integrator (out of line, like [`paper_checked`], so each is laid
+/// out on its own).
+#[inline(never)]
+fn stable(next: &mut CameraState, params: &Params, drive: &Drive, dt: f64, scene: &dyn DistanceField, prepared: Option<&PreparedStep>) {
+    advance(next, params, drive, dt, scene, prepared);
+}
+
+/// [`advance`] for the paper's scheme, which diverges by design where ω·Δt > 2 (Appendix B): it
+/// may grow without bound, but never past finite numbers; a step that would overflow leaves the
+/// camera where it was, at rest. (The stable integrator stays finite for every allowed input, as
+/// `tests/hardening.rs` checks, so its hot path carries no such test.)
+#[inline(never)]
+fn paper_checked(
+    next: &mut CameraState,
+    params: &Params,
+    drive: &Drive,
+    dt: f64,
+    scene: &dyn DistanceField,
+    prepared: Option<&PreparedStep>,
+) {
+    let (time, position, orientation) = (next.time, next.position, next.orientation);
+    advance(next, params, drive, dt, scene, prepared);
+    let finite =
+        next.position.is_finite() && next.orientation.is_finite() && next.linear_velocity.is_finite() && next.angular_velocity.is_finite();
+    if !finite && position.is_finite() && orientation.is_finite() {
+        *next = CameraState { time: time + dt, ..CameraState::at_rest(position, orientation) };
+    }
 }
 
 /// A run's parameters and physics step with the mount's per-axis coefficients computed once
@@ -244,7 +277,11 @@ impl PreparedStep {
     /// same machine code and the benchmark measures what the viewer runs.
     #[inline(never)]
     pub fn step_in_place(&self, state: &mut CameraState, drive: &Drive, scene: &dyn DistanceField) {
-        advance(state, &self.params, drive, self.dt, scene, Some(self));
+        if self.params.integrator == Integrator::Paper {
+            paper_checked(state, &self.params, drive, self.dt, scene, Some(self));
+        } else {
+            stable(state, &self.params, drive, self.dt, scene, Some(self));
+        }
     }
 }
 
@@ -508,11 +545,22 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         };
     }
     // Some axis held (static or locked), or the paper's scheme: the mount takes the gyroscopic
-    // coupling of eq. 4, −ω × Iω, held constant over the step as the paper does, and each gimbal
-    // turns by its own exact (or eq. B3) motion. On a locked gimbal the coupling of the other two
-    // vanishes (its rate is zero), so locking stays exact. A static gimbal's spring pulls towards
-    // the fixed orientation θ₀ at which it became static (eq. 5).
-    let gyro = DVec3::new((inertia.z - inertia.y) * w.y * w.z, (inertia.x - inertia.z) * w.x * w.z, (inertia.y - inertia.x) * w.x * w.y);
+    // coupling of eq. 4, −ω × Iω, as a force held over the step, and each gimbal turns by its own
+    // exact (or eq. B3) motion. On a locked gimbal the coupling of the other two vanishes (its rate
+    // is zero), so locking stays exact. A static gimbal's spring pulls towards the orientation θ₀
+    // at which it became static (eq. 5).
+    let gyro = if params.integrator == Integrator::Paper {
+        // The paper holds the term itself constant (Appendix B).
+        DVec3::new((inertia.z - inertia.y) * w.y * w.z, (inertia.x - inertia.z) * w.x * w.z, (inertia.y - inertia.x) * w.x * w.y)
+    } else {
+        // The term only turns body L about ω (it keeps |L|): the force is that turn over the step,
+        // made by a Cayley rotation, so it cannot feed itself as −ω × Iω held explicitly does when
+        // the moments differ by decades.
+        let l = inertia * w;
+        let a = w * (-0.5 * mount.dt);
+        let turned = l + (a.cross(l) + a.cross(a.cross(l))) * (2.0 / (1.0 + a.length_squared()));
+        (l - turned) * (1.0 / mount.dt)
+    };
     let (deflection, rest, from_rest) = if kinds.held == 0 {
         ([0.0; 3], state.angular_rest, [DVec3::ZERO; 3])
     } else {
@@ -636,10 +684,12 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
         }
     } else {
         // Pitch and yaw each on their own (the head has no roll axis: its bit is locked in
-        // `Holds::head`), with the coupling held at its start value; a static axis' spring pulls
-        // towards the head angle at which it became static.
-        let j_slope = slope(up);
-        let coupling = [0.5 * j_slope * head_rate.y * head_rate.y, -j_slope * head_rate.x * head_rate.y];
+        // `Holds::head`); a static axis' spring pulls towards the head angle at which it became
+        // static. The yaw is solved for its momentum J ψ' (what torques change), and its rate at
+        // the end follows from the end pitch's moment, so J's change needs no explicit force; the
+        // pitch takes ½ J'(θ) ψ'² held at its start value. (Both held explicitly feed each other
+        // and grow without bound when the moments differ by decades.)
+        let coupling = [0.5 * slope(up) * head_rate.y * head_rate.y, 0.0];
         let (stretch, rest) = if kinds.held == 0 {
             ([0.0; 2], state.angular_rest)
         } else {
@@ -649,7 +699,9 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
         let m = move_axes(kinds, drive, stretch, [head_rate.x, head_rate.y], |i, motion, with| {
             mount.with_axis(false, i, motion, moment[i], i != 1, with)
         });
-        HeadStep { yaw: m.moved[1], pitch: m.moved[0], pitch_rate: m.speed[0], yaw_rate: m.speed[1], deflection: m.deflection, rest }
+        let end_up = Head { yaw: [1.0, 0.0], pitch: rotation::rotate_pair(head.pitch, rotation::half_angle(m.moved[0])) }.up_in_body();
+        let yaw_rate = m.speed[1] * moment[1] / yaw_moment(end_up);
+        HeadStep { yaw: m.moved[1], pitch: m.moved[0], pitch_rate: m.speed[0], yaw_rate, deflection: m.deflection, rest }
     };
     let (next, rails) = head.turned(step.yaw, step.pitch);
     Turned {

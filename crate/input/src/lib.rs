@@ -46,7 +46,59 @@ impl Default for Gains {
     }
 }
 
+/// One gain's name, label, unit and largest value (each is at least 0): what the panel's sliders
+/// offer and what a share link may carry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GainRange {
+    /// The key in the share link's `gains`.
+    pub key: &'static str,
+    /// The panel's label.
+    pub label: &'static str,
+    /// Unit.
+    pub unit: &'static str,
+    /// Largest value.
+    pub max: f64,
+}
+
 impl Gains {
+    /// Every gain, in the order of the struct's fields.
+    pub const RANGES: [GainRange; 7] = [
+        GainRange { key: "key_force", label: "keyboard force", unit: "N", max: 1e3 },
+        GainRange { key: "key_torque", label: "keyboard torque", unit: "N·m", max: 10.0 },
+        GainRange { key: "drag_torque", label: "mouse look", unit: "N·m·s/px", max: 0.1 },
+        GainRange { key: "drag_force", label: "mouse move", unit: "N·s/px", max: 1.0 },
+        GainRange { key: "wheel_force", label: "wheel push", unit: "N", max: 1e3 },
+        GainRange { key: "pad_force", label: "gamepad force", unit: "N", max: 1e3 },
+        GainRange { key: "pad_torque", label: "gamepad torque", unit: "N·m", max: 10.0 },
+    ];
+
+    /// The gains as a mutable array, in [`Gains::RANGES`]' order.
+    pub fn values_mut(&mut self) -> [&mut f64; 7] {
+        [
+            &mut self.key_force,
+            &mut self.key_torque,
+            &mut self.drag_torque,
+            &mut self.drag_force,
+            &mut self.wheel_force,
+            &mut self.pad_force,
+            &mut self.pad_torque,
+        ]
+    }
+
+    /// Checks every gain against [`Gains::RANGES`].
+    ///
+    /// # Errors
+    /// The first gain out of its range (or not finite), named with its range.
+    pub fn check(&self) -> Result<(), String> {
+        let mut copy = *self;
+        for (range, value) in Self::RANGES.iter().zip(copy.values_mut()) {
+            if !(0.0..=range.max).contains(value) {
+                return Err(format!("`{}` must be a number from 0 to {} {}, got {}", range.key, range.max, range.unit, value));
+            }
+        }
+        Ok(())
+    }
+
     /// Every gain multiplied: forces by `force`, torques by `torque` (scene scaling).
     #[must_use]
     pub fn scaled(&self, force: f64, torque: f64) -> Self {

@@ -19,6 +19,10 @@ pub use load::{external_uris, load, load_with};
 use glam::{DVec3, Vec3};
 use std::fmt;
 
+/// The farthest a vertex may lie from the origin along any axis, m. Beyond it a scene's diagonal
+/// (and the squares the renderer and the camera's home need) would overflow in f32.
+pub const MAX_EXTENT_M: f32 = 1e9;
+
 /// An axis-aligned box, metres, world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {

@@ -225,6 +225,12 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
     if world_positions.iter().any(|p| !p.iter().all(|c| c.is_finite())) {
         return Err("vertex positions are not finite".into());
     }
+    if let Some(far) = world_positions.iter().flatten().find(|c| c.abs() > crate::MAX_EXTENT_M) {
+        return Err(format!(
+            "a vertex lies {far:e} m from the origin, beyond the {:e} m physcam can fly (its size would overflow)",
+            crate::MAX_EXTENT_M
+        ));
+    }
     let normals: Vec<[f32; 3]> = match reader.read_normals() {
         Some(ns) if n > 0 => ns.map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero().to_array()).collect(),
         _ => smooth_normals(&world_positions, &indices),

@@ -166,3 +166,20 @@ fn random_bytes_never_panic() {
         let _ = load(&bytes);
     }
 }
+
+#[test]
+fn a_vertex_beyond_the_flyable_extent_is_refused() {
+    // A vertex at x = 1e20 m: the diagonal's square overflows f32 (the camera's home would be
+    // NaN), so the file is refused with the reason first; a scene within 1e9 m still loads.
+    for (at, ok) in [(1e20f32, false), (5e8, true)] {
+        let mut b = GlbBuilder::new();
+        let m = b.material("grey", [0.5, 0.5, 0.5, 1.0], None);
+        let mesh = b.mesh("box", &Shape::cuboid(Vec3::splat(1.0)), m);
+        let n = b.node("far", Some(mesh), Place::at(Vec3::new(at, 0.0, 0.0)), &[]);
+        let result = load(&b.finish(&[n]));
+        match result {
+            Ok(s) => assert!(ok && s.bounds.diagonal().is_finite()),
+            Err(e) => assert!(!ok && e.to_string().contains("beyond the 1e9 m physcam can fly"), "{e}"),
+        }
+    }
+}
