@@ -282,3 +282,55 @@ fn the_page_state_is_the_selected_camera_in_world_metres() {
         assert!(json.get(key).is_some(), "state() has `{key}`: {json}");
     }
 }
+
+#[test]
+fn a_camera_that_stops_being_finite_is_put_back_home_with_a_message() {
+    // Parameters can only arrive through the document (validated), but the state is guarded
+    // anyway: a NaN mass set directly makes the step produce NaN, and the session resets it.
+    let (mut s, _) = session();
+    let home = s.selected().rig.state_world().position;
+    s.selected_mut().rig.params.mass = f64::NAN;
+    push_forward(&mut s, 3);
+    assert!(s.selected().rig.state().is_finite());
+    assert_eq!(s.selected().rig.state_world().position, home);
+    let m = s.messages().all().last().unwrap();
+    assert_eq!(m.level, Level::Error);
+    assert!(m.text.starts_with("camera 1's state stopped being finite numbers"), "{}", m.text);
+}
+
+#[test]
+fn extreme_gains_in_a_link_are_refused_and_the_summed_input_is_clamped() {
+    let g = |json: &str| {
+        let f = format!("p={}", base64::Engine::encode(&base64::engine::general_purpose::URL_SAFE_NO_PAD, json));
+        Shared::from_fragment(&f).map(|s| s.map(|s| s.gains))
+    };
+    let e = g(r#"{"v": 1, "gains": {"key_force": 1e60}}"#).unwrap_err().to_string();
+    assert!(e.contains("`key_force` must be a number from 0 to 1000 N"), "{e}");
+    assert!(g(r#"{"v": 1, "gains": {"key_torque": -1}}"#).is_err());
+    assert_eq!(g(r#"{"v": 1, "gains": {"key_force": 1000}}"#).unwrap().unwrap().key_force, 1000.0);
+    // Gains set directly past their range (not through a link) are clamped at the physics' input.
+    let (mut s, _) = session();
+    s.live.gains.key_force = 1e60;
+    s.live.keyboard.set(Key::Forward, true);
+    let d = s.advance(&[], true, 1.0 / 60.0);
+    assert_eq!(d.wrench.force.z, -physcam_dynamics::MAX_DRIVE);
+    assert!(s.messages().all().any(|m| m.text.starts_with("The input is beyond")));
+    assert!(s.selected().rig.state().is_finite());
+}
+
+mod fragments {
+    use physcam_core::Shared;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn any_fragment_is_read_or_refused_in_one_line(text in "\\PC{0,200}", json in "\\PC{0,200}") {
+            for f in [format!("p={text}"), format!("p={}", base64::Engine::encode(&base64::engine::general_purpose::URL_SAFE_NO_PAD, &json)), text.clone()] {
+                if let Err(e) = Shared::from_fragment(&f) {
+                    let m = e.to_string();
+                    prop_assert!(!m.contains('\n') && m.len() < 600, "{m}");
+                }
+            }
+        }
+    }
+}

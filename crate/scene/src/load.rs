@@ -41,10 +41,53 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
             Some(_) => {}
         }
     }
+    references_exist(bytes, is_glb)?;
     gltf::Gltf::from_slice(bytes).map_err(|e| {
         let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
         fail(format!("malformed {kind}: {e}"))
     })
+}
+
+/// gltf 1.4 panics instead of reporting on a few malformed documents: its validation looks up each
+/// primitive's POSITION accessor without a bounds check, and an image's source unwraps its
+/// `mimeType` or `uri`. Those are checked first, in the JSON itself.
+fn references_exist(bytes: &[u8], is_glb: bool) -> Result<(), SceneError> {
+    let json = if is_glb {
+        let len = bytes.get(12..16).map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+        match bytes.get(20..20usize.saturating_add(len)) {
+            Some(chunk) if bytes.get(16..20) == Some(b"JSON") => chunk,
+            _ => return Ok(()), // not a JSON chunk: gltf's reader says what is wrong
+        }
+    } else {
+        bytes
+    };
+    // Lossy: gltf's reader accepts what serde_json reads from the bytes, bad UTF-8 included.
+    let Ok(value) = serde_json::from_str::<serde_json::Value>(&String::from_utf8_lossy(json)) else { return Ok(()) };
+    let accessors = value.get("accessors").and_then(serde_json::Value::as_array).map_or(0, Vec::len);
+    let meshes = value.get("meshes").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
+    for (m, mesh) in meshes.iter().enumerate() {
+        let primitives = mesh.get("primitives").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
+        for (p, primitive) in primitives.iter().enumerate() {
+            if let Some(i) = primitive.pointer("/attributes/POSITION").and_then(serde_json::Value::as_u64)
+                && i as usize >= accessors
+            {
+                return Err(fail(format!(
+                    "mesh {m} primitive {p} takes its positions from accessor {i}, which does not exist (the file has {accessors})"
+                )));
+            }
+        }
+    }
+    let views = value.get("bufferViews").and_then(serde_json::Value::as_array).map_or(0, Vec::len);
+    let images = value.get("images").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
+    for (i, image) in images.iter().enumerate() {
+        let has_uri = image.get("uri").is_some_and(serde_json::Value::is_string);
+        let view = image.get("bufferView").and_then(serde_json::Value::as_u64);
+        let has_view = view.is_some_and(|v| (v as usize) < views) && image.get("mimeType").is_some_and(serde_json::Value::is_string);
+        if !has_uri && !has_view {
+            return Err(fail(format!("image {i} has neither a `uri` nor a buffer view with a `mimeType`")));
+        }
+    }
+    Ok(())
 }
 
 /// The external (non-data) URIs of buffers and images a `.gltf` refers to, for the caller to fetch
@@ -201,11 +244,21 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
 }
 
 fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: Mat4) -> Result<Mesh, String> {
+    use gltf::Semantic;
+    use gltf::accessor::{DataType as T, Dimensions as D};
     for (semantic, accessor) in primitive.attributes() {
         check_accessor(&accessor, buffers).map_err(|e| format!("attribute {semantic:?}: {e}"))?;
+        // gltf's readers assume the layouts the specification allows (and panic on others).
+        let allowed: &[(D, T)] = match semantic {
+            Semantic::Positions | Semantic::Normals => &[(D::Vec3, T::F32)],
+            Semantic::TexCoords(_) => &[(D::Vec2, T::F32), (D::Vec2, T::U8), (D::Vec2, T::U16)],
+            _ => &[],
+        };
+        check_layout(&accessor, allowed).map_err(|e| format!("attribute {semantic:?}: {e}"))?;
     }
     if let Some(a) = primitive.indices() {
         check_accessor(&a, buffers).map_err(|e| format!("indices: {e}"))?;
+        check_layout(&a, &[(D::Scalar, T::U8), (D::Scalar, T::U16), (D::Scalar, T::U32)]).map_err(|e| format!("indices: {e}"))?;
     }
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("has no POSITION attribute")?.collect();
@@ -265,6 +318,15 @@ fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Result<(), Str
         return Err(format!("accessor {} refers to a missing buffer", a.index()));
     }
     Ok(())
+}
+
+/// Whether accessor `a` has one of the `allowed` layouts (any when `allowed` is empty).
+fn check_layout(a: &gltf::Accessor<'_>, allowed: &[(gltf::accessor::Dimensions, gltf::accessor::DataType)]) -> Result<(), String> {
+    if allowed.is_empty() || allowed.contains(&(a.dimensions(), a.data_type())) {
+        Ok(())
+    } else {
+        Err(format!("accessor {} holds {:?} of {:?}, which glTF does not allow here", a.index(), a.dimensions(), a.data_type()))
+    }
 }
 
 fn smooth_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {

@@ -183,3 +183,64 @@ fn a_vertex_beyond_the_flyable_extent_is_refused() {
         }
     }
 }
+
+mod damaged {
+    use physcam_scene::{GlbBuilder, Place, Shape, load};
+    use proptest::prelude::*;
+
+    fn small_glb() -> Vec<u8> {
+        let mut b = GlbBuilder::new();
+        let m = b.material("grey", [0.5, 0.5, 0.5, 1.0], None);
+        let mesh = b.mesh("box", &Shape::cuboid(glam::Vec3::splat(1.0)), m);
+        let n = b.node("box", Some(mesh), Place::at(glam::Vec3::ZERO), &[]);
+        b.finish(&[n])
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+        #[test]
+        fn damaged_files_are_refused_in_one_line_or_load_finite(edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 1..8), cut in any::<prop::sample::Index>()) {
+            // Random bytes changed and the file cut short anywhere: never a panic; a refusal is one
+            // line; what loads has finite bounds.
+            // Most edits land in the JSON chunk (after the 20 bytes of headers), where the structure is.
+            let mut bytes = small_glb();
+            let json = u32::from_le_bytes([bytes[12], bytes[13], bytes[14], bytes[15]]) as usize;
+            for (k, (at, value)) in edits.iter().enumerate() {
+                let i = if k % 4 == 3 { at.index(bytes.len()) } else { 20 + at.index(json) };
+                bytes[i] = *value;
+            }
+            let len = bytes.len();
+            for data in [&bytes[..], &bytes[..cut.index(len)]] {
+                match load(data) {
+                    Ok(scene) => prop_assert!(scene.bounds.diagonal().is_finite()),
+                    Err(e) => {
+                        let m = e.to_string();
+                        prop_assert!(!m.contains('\n') && m.len() < 2000, "{m}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn documents_the_gltf_crate_would_panic_on_are_refused() {
+    // gltf 1.4 panics (index out of bounds, unreachable, unwrap) on these instead of reporting;
+    // the loader checks them first and says what is wrong.
+    let (b, n) = one_box(Vec3::ZERO);
+    let gltf = String::from_utf8(as_gltf(&b, &[n], None)).unwrap();
+    let cases = [
+        (gltf.replacen("\"accessors\"", "\"accessorz\"", 1), "takes its positions from accessor 0, which does not exist (the file has 0)"),
+        (gltf.replacen("\"componentType\":5125", "\"componentType\":5126", 1), "indices: accessor 3 holds Scalar of F32"),
+        (
+            gltf.replacen("\"asset\"", "\"images\":[{\"bufferView\":0}],\"asset\"", 1),
+            "image 0 has neither a `uri` nor a buffer view with a `mimeType`",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = load(text.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains(want), "{e}");
+        assert!(!e.contains('\n'));
+    }
+}
