@@ -5,7 +5,12 @@ import init, * as wasm from './pkg/physcam_viewer.js';
 
 const $ = (id) => document.getElementById(id);
 
+// A lost GPU (context or device) is said once, and stays said: a panic that may follow inside the
+// renderer does not replace the reason.
+let gpuLost = false;
+
 function showFatal(title, detail) {
+  if (gpuLost) return;
   $('loading').style.display = 'none';
   if (rejectReady) rejectReady(new Error(`${title}: ${detail || ''}`));
   $('fatal_title').textContent = title;
@@ -203,6 +208,35 @@ for (const [name, member] of Object.entries(api)) {
   };
 }
 
+// ---- a lost GPU ---------------------------------------------------------------------------
+// eframe cannot rebuild its surface and GPU resources after a loss, so the page says what happened,
+// keeps what the autosave holds (parameters, gains, scene) and offers a reload.
+function gpuWasLost(what) {
+  showFatal('physcam lost its graphics device', `${what} Your parameters, gains and scene are saved: reload to continue.`);
+  gpuLost = true;
+  window.physcamGpuLost = what;
+}
+
+function watchGpu(canvas) {
+  canvas.addEventListener('webglcontextlost', (e) => {
+    e.preventDefault(); // lets the browser restore the context, and says the page handles it
+    gpuWasLost('The WebGL context was lost (a GPU reset, a driver update or too many open tabs).');
+  });
+  if (navigator.gpu && typeof GPUAdapter !== 'undefined') {
+    const request = GPUAdapter.prototype.requestDevice;
+    GPUAdapter.prototype.requestDevice = async function (...args) {
+      const device = await request.apply(this, args);
+      window.physcamGpuDevice = device; // for tests that simulate a loss
+      device.lost.then((info) => {
+        if (!unloading) gpuWasLost(`The WebGPU device was lost (${info.reason || 'unknown'}: ${info.message || 'no message'}).`);
+      });
+      return device;
+    };
+  }
+}
+let unloading = false;
+window.addEventListener('pagehide', () => { unloading = true; });
+
 async function main() {
   const query = new URLSearchParams(location.search);
   const forceWebgl2 = query.get('backend') === 'webgl2';
@@ -220,6 +254,7 @@ async function main() {
     isReady = true;
     resolveReady({ backend });
   };
+  watchGpu($('physcam_canvas'));
   try {
     await init({ module_or_path: new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url) });
     window.physcamTimings.wasmReady = performance.now();

@@ -247,6 +247,59 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a lost GPU says so, and the reload brings the parameters back', async () => {
+      const page = await open(browser, backend);
+      await page.evaluate(() => {
+        const p = window.physcam.presets().find((x) => x.name === 'dolly').params;
+        p.mass = 3.25;
+        window.physcam.setParams(p);
+      });
+      await frames(page, 3);
+      if (backend === 'webgl2') {
+        await page.evaluate(() => document.getElementById('physcam_canvas').getContext('webgl2').getExtension('WEBGL_lose_context').loseContext());
+      } else {
+        await page.evaluate(() => window.physcamGpuDevice.destroy());
+      }
+      await page.locator('#fatal').waitFor({ state: 'visible', timeout: 20000 });
+      assert.match(await page.locator('#fatal_title').textContent(), /lost its graphics device/);
+      const detail = await page.locator('#fatal_detail').textContent();
+      assert.match(detail, backend === 'webgl2' ? /WebGL context was lost/ : /WebGPU device was lost/);
+      assert.match(detail, /reload to continue/);
+      await frames(page, 5);
+      assert.match(await page.locator('#fatal_detail').textContent(), /graphics|WebGL|WebGPU/, 'the reason stays on screen');
+      saveArtifact(`${backend}-gpu-lost.png`, await page.screenshot());
+      await Promise.all([page.waitForNavigation(), page.click('#fatal button')]);
+      await page.evaluate(() => window.physcam.ready);
+      assert.equal((await page.evaluate(() => window.physcam.params())).mass, 3.25, 'the autosave restored the parameters');
+      await page.context().close();
+    });
+
+    test('a link with extreme gains is refused and flying stays finite', async () => {
+      const link = Buffer.from(JSON.stringify({ v: 1, gains: { key_force: 1e60, key_torque: 1e60 } })).toString('base64url');
+      const page = await open(browser, backend, { hash: `#p=${link}` });
+      const messages = await page.evaluate(() => window.physcam.messages());
+      assert.ok(messages.some((m) => m.level === 'error' && /input gains are invalid: `key_force` must be a number from 0 to 1000 N/.test(m.text)), JSON.stringify(messages));
+      await hold(page, 'w', 400);
+      await hold(page, 'ArrowLeft', 300);
+      const s = await state(page);
+      for (const v of [...s.position, ...s.orientation, ...s.velocity, ...s.angularVelocity]) assert.ok(Number.isFinite(v), JSON.stringify(s));
+      await page.context().close();
+    });
+
+    test('a model with a vertex 1e20 m out is refused and the old scene stays', async () => {
+      const page = await open(browser, backend);
+      const before = (await page.evaluate(() => window.physcam.stats())).triangles;
+      const error = await page.evaluate(async () => { try { await window.physcam.loadScene('/fixtures/far.glb'); return null; } catch (e) { return e.message; } });
+      assert.match(error ?? 'loaded', /beyond the 1e9 m physcam can fly/);
+      await frames(page, 3);
+      assert.equal((await page.evaluate(() => window.physcam.stats())).triangles, before);
+      await page.evaluate(() => window.physcam.resetCamera());
+      await frames(page, 3);
+      const s = await state(page);
+      assert.ok([...s.position, ...s.orientation].every(Number.isFinite), JSON.stringify(s));
+      await page.context().close();
+    });
+
     test('a Rust panic shows the error overlay', async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => window.physcam.__panicForTest());

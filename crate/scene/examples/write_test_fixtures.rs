@@ -23,6 +23,12 @@ fn main() -> std::io::Result<()> {
     let mesh = t.mesh("slab", &Shape::cuboid(Vec3::new(1000.0, 20.0, 1000.0)), m);
     let n = t.node("terrain", Some(mesh), Place::at(Vec3::new(0.0, -10.0, 0.0)), &[]);
     std::fs::write(dir.join("terrain.glb"), t.finish(&[n]))?;
+    // A box with a vertex 1e20 m out: its size would overflow f32, so it is refused.
+    let mut f = GlbBuilder::new();
+    let m = f.material("far", [0.8, 0.8, 0.8, 1.0], None);
+    let mesh = f.mesh("far", &Shape::cuboid(Vec3::ONE), m);
+    let n = f.node("far", Some(mesh), Place::at(Vec3::new(1e20, 0.0, 0.0)), &[]);
+    std::fs::write(dir.join("far.glb"), f.finish(&[n]))?;
     // Not glTF at all, and a .glb cut in half.
     std::fs::write(dir.join("malformed.glb"), b"glTF\x02\x00\x00\x00garbage that is not a glb")?;
     let whole = physcam_scene::default_scene_glb();
