@@ -253,3 +253,41 @@ fn extreme_start_states_are_refused_or_normalised() {
     fails_with(&["run", "--params", p, "--input", i, "--start", "1.7e308,0,0,1,0,0,0"], "--start: a position component must be within");
     fails_with(&["run", "--params", p, "--input", i, "--start", "0,0,0,1,0,0,0,1e300,0,0,0,0,0"], "velocity or body rate");
 }
+
+mod start_property {
+    use super::{camsim, temp};
+    use proptest::prelude::*;
+
+    fn number() -> impl Strategy<Value = String> {
+        prop_oneof![
+            any::<f64>().prop_map(|x| format!("{x:e}")),
+            (-1e3..1e3f64).prop_map(|x| x.to_string()),
+            Just("1e308".to_owned()),
+            Just("-0".to_owned()),
+            "[0-9a-z.e+-]{0,6}",
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+        #[test]
+        fn any_start_runs_finite_or_is_refused_in_one_line(parts in proptest::collection::vec(number(), 1..15)) {
+            let params = temp("prop.json", r#"{"version": 1, "linear": {"viscous": [0, 0, 0]}}"#);
+            let input = temp("prop.csv", "t,fx,fy,fz,tx,ty,tz\n0,1000000,0,0,0,1000000,0\n0.5,0,0,0,0,0,0\n");
+            let start = parts.join(",");
+            let out = camsim(&["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--every", "0.1", "--start", &start]);
+            let err = String::from_utf8_lossy(&out.stderr).into_owned();
+            if out.status.success() {
+                let text = String::from_utf8(out.stdout).unwrap();
+                for line in text.lines().skip(1) {
+                    prop_assert!(line.split(',').all(|f| f.parse::<f64>().is_ok_and(f64::is_finite)), "{start}: {line}");
+                }
+            } else {
+                prop_assert_eq!(out.status.code(), Some(2));
+                prop_assert_eq!(err.lines().count(), 1, "{}", err);
+                prop_assert!(err.len() < 400 && !err.contains("panicked"), "{}", err);
+            }
+        }
+    }
+}
