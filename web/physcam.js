@@ -134,6 +134,13 @@ function descriptorFormat(device) {
   return { bits: 0, max: 0 };
 }
 
+// Each top-level collection's usage and the input report ids declared in it (children included):
+// the app feeds the camera only from the multi-axis collection's reports.
+function collectionsOf(device) {
+  const ids = (c) => [...(c.inputReports || []).map((r) => r.reportId), ...(c.children || []).flatMap(ids)];
+  return (device.collections || []).map((c) => ({ usagePage: c.usagePage, usage: c.usage, reportIds: ids(c) }));
+}
+
 async function openDevice(device) {
   for (const d of hidDevices.values()) if (d === device) return;
   try {
@@ -149,7 +156,7 @@ async function openDevice(device) {
     wasm.hid_report(id, ev.reportId, new Uint8Array(d.buffer, d.byteOffset, d.byteLength), ev.timeStamp);
   });
   const f = descriptorFormat(device);
-  wasm.hid_connected(id, device.vendorId, device.productId, device.productName || '', f.bits, f.max);
+  wasm.hid_connected(id, device.vendorId, device.productId, device.productName || '', f.bits, f.max, JSON.stringify(collectionsOf(device)));
 }
 
 async function hidRequest() {

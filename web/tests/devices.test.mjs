@@ -103,6 +103,35 @@ for (const backend of ['webgl2']) {
       await page.context().close();
     });
 
+    test('a receiver with several interfaces: only the multi-axis one moves the camera', async () => {
+      // A universal receiver appears as several HIDDevices with the same vendor and product: the
+      // 3D mouse (usage page 1, usage 8), a mouse and a vendor page, the last two sending reports
+      // of the sizes a 3D mouse sends. Once granted, all come back from getDevices().
+      const multi = [{ usagePage: 1, usage: 8, inputReports: [{ reportId: 1 }, { reportId: 2 }, { reportId: 3 }] }];
+      const mouse = [{ usagePage: 1, usage: 2, inputReports: [{ reportId: 1 }] }];
+      const vendor = [{ usagePage: 0xff00, usage: 1, inputReports: [{ reportId: 1 }] }];
+      const page = await open(browser, backend, { init: hidMock([{ ...RECEIVER, collections: multi }, { ...RECEIVER, collections: mouse }, { ...RECEIVER, collections: vendor }]) });
+      await page.waitForFunction(() => window.physcam.state().ignoredInterfaces.length === 2);
+      assert.equal((await devices(page)).length, 1, 'one 3D mouse');
+      await preset(page, 'velocity-control');
+      const s0 = await state(page);
+      for (let k = 0; k < 10; k++) {
+        await send(page, 1, 1, [300, -300, 200]); // 6-byte report 1 from the mouse interface
+        await send(page, 2, 1, [0, -350, 0, 100, 0, 300]); // 12-byte report 1 from the vendor page
+        await frames(page, 2);
+      }
+      await waitSim(page, 0.3);
+      const s1 = await state(page);
+      assert.equal(norm(sub(s1.position, s0.position)), 0, 'the camera did not drift');
+      assert.equal(norm(s1.angularVelocity), 0);
+      const ignored = (await state(page)).ignoredInterfaces;
+      assert.ok(ignored.every((i) => /no multi-axis collection/.test(i.reason)), JSON.stringify(ignored));
+      await send(page, 0, 1, [0, -350, 0]); // the 3D mouse itself
+      await page.waitForTimeout(700);
+      assert.ok(dot(sub((await state(page)).position, s1.position), forward(s1)) > 0.05, 'the 3D mouse moves it');
+      await page.context().close();
+    });
+
     test('field sizes and ranges come from the report descriptor', async () => {
       // An 8-bit device with a ±127 logical range: full deflection is 127, not 350.
       const collections = [{ usagePage: 1, usage: 8, inputReports: [{ reportId: 1, items: [

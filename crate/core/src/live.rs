@@ -9,7 +9,7 @@ use physcam_input::Gains;
 use physcam_input::gamepad::PadReading;
 use physcam_input::keyboard::Keyboard;
 use physcam_input::pointer::Pointer;
-use physcam_input::spacemouse::{AxisFormat, ButtonAction, ButtonEvent, Calibration, SpaceMouse, product_name};
+use physcam_input::spacemouse::{AxisFormat, ButtonAction, ButtonEvent, Calibration, Collection, Interface, SpaceMouse, product_name};
 
 /// One gamepad as the Gamepad API shows it this frame.
 #[derive(Clone, Debug)]
@@ -50,6 +50,9 @@ pub struct LiveInput {
     pub pointer: Pointer,
     /// Connected 3D mice, in the order they connected.
     pub devices: Vec<Device>,
+    /// Interfaces of granted devices that do not feed the camera (a receiver's mouse or vendor
+    /// interfaces): page id, name and why.
+    pub ignored_interfaces: Vec<(u32, String, String)>,
     /// Calibrations by device key (`vendor:product`), saved per device.
     pub calibrations: HashMap<String, Calibration>,
     /// The device whose calibration the panel edits (and that a gamepad-API 3D mouse uses).
@@ -70,6 +73,7 @@ impl Default for LiveInput {
             keyboard: Keyboard::default(),
             pointer: Pointer::default(),
             devices: Vec::new(),
+            ignored_interfaces: Vec::new(),
             calibrations: HashMap::new(),
             selected_device: None,
             ignore_unfocused: true,
@@ -87,13 +91,35 @@ impl LiveInput {
         self.calibrations.get(key).cloned().unwrap_or_default()
     }
 
-    /// A 3D mouse was opened; `bits` and `full_scale` come from its report descriptor (0: unknown).
-    /// Returns the message to show.
-    pub fn connect(&mut self, id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32) -> String {
+    /// A HID interface of a granted device was opened; `bits` and `full_scale` come from its report
+    /// descriptor (0: unknown), `collections` from WebHID. Only an interface with the multi-axis
+    /// collection becomes a 3D mouse (reading only the report ids it declares); others are listed
+    /// as ignored. Returns the message to show.
+    #[allow(clippy::too_many_arguments)] // the fields of one WebHID event
+    pub fn connect(
+        &mut self,
+        id: u32,
+        vendor: u16,
+        product: u16,
+        name: String,
+        bits: u8,
+        full_scale: i32,
+        collections: &[Collection],
+    ) -> String {
         let format = if bits == 0 { AxisFormat::default() } else { AxisFormat::from_descriptor(u32::from(bits), -full_scale, full_scale) };
         let name = if name.is_empty() { product_name(vendor, product) } else { name };
         self.devices.retain(|d| d.id != id);
-        let mouse = SpaceMouse::new(vendor, product, format);
+        self.ignored_interfaces.retain(|(i, _, _)| *i != id);
+        let interface = Interface::of(collections);
+        if let Some(reason) = interface.reason() {
+            let text = format!("{name}: an interface without the 3D mouse's axes is ignored ({reason})");
+            self.ignored_interfaces.push((id, name, reason));
+            return text;
+        }
+        let mut mouse = SpaceMouse::new(vendor, product, format);
+        if let Interface::MultiAxis(ids) = interface {
+            mouse.report_ids = ids;
+        }
         self.selected_device.get_or_insert_with(|| mouse.key());
         let text = format!("3D mouse connected: {name}");
         self.devices.push(Device { id, name, mouse });
@@ -104,6 +130,7 @@ impl LiveInput {
     pub fn disconnect(&mut self, id: u32) -> Option<String> {
         let name = self.devices.iter().find(|d| d.id == id).map(|d| d.name.clone());
         self.devices.retain(|d| d.id != id);
+        self.ignored_interfaces.retain(|(i, _, _)| *i != id);
         name
     }
 

@@ -27,6 +27,17 @@ pub struct PageState {
     pub camera: String,
     /// Connected 3D mice.
     pub devices: Vec<PageDevice>,
+    /// Interfaces of granted devices that do not feed the camera.
+    pub ignored_interfaces: Vec<PageInterface>,
+}
+
+/// An interface in `state().ignoredInterfaces`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PageInterface {
+    /// The device's name.
+    pub name: String,
+    /// Why it is ignored.
+    pub reason: String,
 }
 
 /// A connected 3D mouse in `state().devices`.

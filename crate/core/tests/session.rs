@@ -226,7 +226,7 @@ fn messages_are_kept_shown_for_a_while_and_counted() {
 #[test]
 fn a_3d_mouse_pushes_until_it_is_unplugged_and_its_buttons_act() {
     let (mut s, store) = session();
-    s.hid_connected(7, 0x256f, 0xc635, String::new(), 0, 0);
+    s.hid_connected(7, 0x256f, 0xc635, String::new(), 0, 0, &[]);
     assert_eq!(s.live.devices.len(), 1);
     assert!(s.messages().all().last().unwrap().text.contains("SpaceMouse Compact"));
     // Report 1, six 16-bit little-endian axes: push forward (−y) at full scale.
@@ -333,4 +333,29 @@ mod fragments {
             }
         }
     }
+}
+
+#[test]
+fn a_receivers_other_interfaces_never_move_the_camera() {
+    use physcam_input::spacemouse::Collection;
+    let c = |usage_page, usage, report_ids: &[u8]| Collection { usage_page, usage, report_ids: report_ids.to_vec() };
+    let (mut s, _) = session();
+    s.hid_connected(1, 0x256f, 0xc652, "Universal Receiver".into(), 0, 0, &[c(1, 8, &[1, 2, 3])]);
+    s.hid_connected(2, 0x256f, 0xc652, "Universal Receiver".into(), 0, 0, &[c(1, 2, &[1])]);
+    s.hid_connected(3, 0x256f, 0xc652, "Universal Receiver".into(), 0, 0, &[c(0xff00, 1, &[1, 7])]);
+    assert_eq!(s.live.devices.len(), 1, "one 3D mouse");
+    assert_eq!(s.page_state().ignored_interfaces.len(), 2, "two interfaces listed as ignored");
+    // Six-axis-sized reports 1 from the mouse and vendor interfaces, and an undeclared id 7 from the
+    // 3D mouse: no force.
+    let full = [0x5e, 0x01].repeat(6);
+    s.hid_report(2, 1, &full, 0.0);
+    s.hid_report(3, 1, &full, 0.0);
+    s.hid_report(1, 7, &full, 0.0);
+    assert_eq!(s.advance(&[], true, 1.0 / 60.0).wrench, physcam_dynamics::Wrench::ZERO);
+    assert_eq!(s.live.devices[0].mouse.ignored, 1, "the undeclared id is counted as ignored");
+    // The 3D mouse's own report 1 pushes.
+    s.hid_report(1, 1, &full[..6], 0.1);
+    assert_ne!(s.advance(&[], true, 1.0 / 60.0).wrench.force, DVec3::ZERO);
+    s.hid_disconnected(2);
+    assert_eq!(s.page_state().ignored_interfaces.len(), 1);
 }

@@ -38,6 +38,69 @@ use crate::Wrench;
 pub const VENDOR_3DCONNEXION: u16 = 0x256f;
 /// Logitech's vendor id, used by the older 3Dconnexion devices.
 pub const VENDOR_LOGITECH: u16 = 0x046d;
+/// HID usage page "Generic Desktop".
+pub const USAGE_PAGE_GENERIC_DESKTOP: u16 = 0x01;
+/// HID usage "Multi-axis Controller" (on the Generic Desktop page): the 3D mouse's own collection.
+pub const USAGE_MULTI_AXIS: u16 = 0x08;
+
+/// One top-level HID collection of an interface, as WebHID lists it: its usage and the input report
+/// ids it declares (its own and its children's).
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "camelCase"))]
+pub struct Collection {
+    /// Usage page.
+    pub usage_page: u16,
+    /// Usage.
+    pub usage: u16,
+    /// Input report ids declared inside it.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub report_ids: Vec<u8>,
+}
+
+/// What an interface of a granted device may do. A receiver shows WebHID several interfaces with
+/// the same vendor and product (mouse, keyboard, vendor pages); only the one with the multi-axis
+/// collection feeds the camera, and only with the report ids that collection declares.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Interface {
+    /// The 3D mouse: these report ids (empty: the collection declares none, so any).
+    MultiAxis(Vec<u8>),
+    /// Another interface (a mouse, keyboard or vendor page): ignored, with the usages it has.
+    Other(Vec<(u16, u16)>),
+}
+
+impl Interface {
+    /// Classifies an interface by its collections. With none listed (a browser that does not say)
+    /// the interface is taken as the 3D mouse, with any report id.
+    #[must_use]
+    pub fn of(collections: &[Collection]) -> Self {
+        if collections.is_empty() {
+            return Self::MultiAxis(Vec::new());
+        }
+        let multi: Vec<&Collection> =
+            collections.iter().filter(|c| c.usage_page == USAGE_PAGE_GENERIC_DESKTOP && c.usage == USAGE_MULTI_AXIS).collect();
+        if multi.is_empty() {
+            return Self::Other(collections.iter().map(|c| (c.usage_page, c.usage)).collect());
+        }
+        let mut ids: Vec<u8> = multi.iter().flat_map(|c| c.report_ids.iter().copied()).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        Self::MultiAxis(ids)
+    }
+
+    /// Why an ignored interface is ignored, for the diagnostics.
+    #[must_use]
+    pub fn reason(&self) -> Option<String> {
+        match self {
+            Self::MultiAxis(_) => None,
+            Self::Other(usages) => Some(format!(
+                "no multi-axis collection (usages {})",
+                usages.iter().map(|(p, u)| format!("{p:#04x}:{u:#04x}")).collect::<Vec<_>>().join(", ")
+            )),
+        }
+    }
+}
+
 /// Nominal full-scale raw value when the descriptor does not say.
 pub const NOMINAL_FULL_SCALE: i32 = 350;
 
@@ -378,6 +441,8 @@ pub struct SpaceMouse {
     pub last_error: Option<ReportError>,
     /// Time of the first and latest report, s (for the report rate).
     times: Option<(f64, f64)>,
+    /// The report ids its multi-axis collection declares; empty: any.
+    pub report_ids: Vec<u8>,
 }
 
 impl SpaceMouse {
@@ -395,6 +460,7 @@ impl SpaceMouse {
             ignored: 0,
             last_error: None,
             times: None,
+            report_ids: Vec::new(),
         }
     }
 
@@ -407,6 +473,11 @@ impl SpaceMouse {
     /// Feeds one input report received at `time_s`. Returns the button changes it caused; a bad
     /// report changes nothing and is counted.
     pub fn on_report(&mut self, id: u8, data: &[u8], time_s: f64, calibration: &Calibration) -> Vec<ButtonEvent> {
+        if !self.report_ids.is_empty() && !self.report_ids.contains(&id) {
+            self.ignored += 1;
+            self.last_error = Some(ReportError::UnknownId(id));
+            return Vec::new();
+        }
         match parse_report(id, data, self.format) {
             Err(e) => {
                 self.ignored += 1;

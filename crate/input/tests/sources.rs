@@ -243,3 +243,19 @@ fn egui_key_names_map_like_dom_codes() {
         assert!(Key::from_code(egui).is_some(), "{egui}");
     }
 }
+
+#[test]
+fn only_the_multi_axis_interface_of_a_receiver_feeds_the_camera() {
+    use physcam_input::spacemouse::{Collection, Interface};
+    let c = |usage_page, usage, report_ids: &[u8]| Collection { usage_page, usage, report_ids: report_ids.to_vec() };
+    // A 3Dconnexion universal receiver (256f:c652): the 3D mouse, a mouse, a keyboard, a vendor page.
+    assert_eq!(Interface::of(&[c(1, 8, &[1, 2, 3])]), Interface::MultiAxis(vec![1, 2, 3]));
+    let mouse = Interface::of(&[c(1, 2, &[1])]);
+    assert_eq!(mouse, Interface::Other(vec![(1, 2)]));
+    assert!(mouse.reason().unwrap().contains("0x01:0x02"));
+    assert!(matches!(Interface::of(&[c(1, 6, &[1]), c(0xff00, 1, &[1])]), Interface::Other(_)));
+    // A multi-axis collection beside others: its own report ids only.
+    assert_eq!(Interface::of(&[c(0xff00, 1, &[5]), c(1, 8, &[3, 1, 1])]), Interface::MultiAxis(vec![1, 3]));
+    // No collections listed: taken as the 3D mouse, any report id.
+    assert_eq!(Interface::of(&[]), Interface::MultiAxis(vec![]));
+}

@@ -48,6 +48,11 @@ impl Section for SpaceMouse {
                 ui.label(format!("buttons: {:#06b}", m.buttons));
             });
         }
+        for (_, name, reason) in &live.ignored_interfaces {
+            ui.label(RichText::new(format!("{name}: ignored interface — {reason}")).small()).on_hover_text(
+                "A receiver shows the browser several interfaces; only the one with the multi-axis collection moves the camera.",
+            );
+        }
         let keys: Vec<String> = live.devices.iter().map(|d| d.mouse.key()).collect();
         if let Some(first) = keys.first()
             && !live.selected_device.as_ref().is_some_and(|k| keys.contains(k))

@@ -216,10 +216,12 @@ pub fn api_test_panic() {
     push(Command::Panic);
 }
 
-/// WebHID: a device was opened. `bits` and `full_scale` come from the report descriptor (0: unknown).
+/// WebHID: a device interface was opened. `bits` and `full_scale` come from the report descriptor
+/// (0: unknown); `collections` is JSON `[{usagePage, usage, reportIds}]` (unreadable: none listed).
 #[wasm_bindgen]
-pub fn hid_connected(id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32) {
-    push(Command::HidConnected { id, vendor, product, name, bits, full_scale });
+pub fn hid_connected(id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32, collections: &str) {
+    let collections = serde_json::from_str(collections).unwrap_or_default();
+    push(Command::HidConnected { id, vendor, product, name, bits, full_scale, collections });
 }
 
 /// WebHID: an input report (`data` without the id byte), at `time_ms` (event timeStamp).
