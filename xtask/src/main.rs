@@ -5,7 +5,8 @@
 //! - `cargo xtask dist` — the same without serving.
 //! - `cargo xtask test` — every test: native (`cargo test`), shader validation, and the browser tests in
 //!   headless Chromium for WebGPU and WebGL2 (installing Chromium and the npm packages when missing).
-//! - `cargo xtask measure` — wasm size, time to first frame and CPU time per frame, for both backends.
+//! - `cargo xtask measure` — wasm size, time to first frame and CPU time per frame, for both backends;
+//!   ns per physics step native and as wasm.
 
 use std::io::{BufRead, BufReader, Write};
 use std::net::{TcpListener, TcpStream};
@@ -222,5 +223,52 @@ fn measure() -> Result {
         out.stdout.len()
     };
     println!("wasm raw: {:.2} MB, gzip -9: {:.2} MB", wasm.len() as f64 / 1e6, gz as f64 / 1e6);
-    browser_tests(&dist, "tests/measure.mjs", &[])
+    browser_tests(&dist, "tests/measure.mjs", &[])?;
+    step_cost()
+}
+
+/// ns per prepared physics step, native (release) and as wasm (the shipped `wasm-release` profile,
+/// wasm32-wasip1 under Node's WASI), with their ratio.
+fn step_cost() -> Result {
+    let root = root();
+    step("physics step cost: native and wasm (wasm32-wasip1 under node:wasi)");
+    if have("rustup") {
+        run(Command::new("rustup").args(["target", "add", "wasm32-wasip1"]))?;
+    }
+    let cargo = |args: &[&str]| run(Command::new(env!("CARGO")).current_dir(&root).args(args));
+    cargo(&["build", "--quiet", "--release", "-p", "physcam-step-timing"])?;
+    cargo(&["build", "--quiet", "--profile", "wasm-release", "--target", "wasm32-wasip1", "-p", "physcam-step-timing"])?;
+    let output = |cmd: &mut Command| -> Result<String> {
+        let out = cmd.env("STEPS", "300000").output().map_err(|e| format!("could not run {cmd:?}: {e}"))?;
+        if !out.status.success() {
+            return Err(format!("{cmd:?} failed: {}", String::from_utf8_lossy(&out.stderr)));
+        }
+        Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+    };
+    let native = output(&mut Command::new(root.join("target/release/physcam-step-timing")))?;
+    let wasm = output(
+        Command::new("node")
+            .current_dir(root.join("web"))
+            .arg("--no-warnings")
+            .arg("tests/wasi-step.mjs")
+            .arg(root.join("target/wasm32-wasip1/wasm-release/physcam-step-timing.wasm")),
+    )?;
+    let parse = |text: &str| -> Vec<(String, f64)> {
+        text.lines()
+            .filter_map(|l| {
+                let mut f = l.split_whitespace();
+                let (name, integrator, ns) = (f.next()?, f.next()?, f.next()?.parse().ok()?);
+                Some((format!("{name} {integrator}"), ns))
+            })
+            .collect()
+    };
+    let (native, wasm) = (parse(&native), parse(&wasm));
+    println!("{:<34} {:>9} {:>9} {:>7}", "preset, integrator (prepared)", "native", "wasm", "ratio");
+    let mut worst: f64 = 0.0;
+    for ((name, n), (_, w)) in native.iter().zip(&wasm) {
+        println!("{name:<34} {n:>7.1}ns {w:>7.1}ns {:>6.2}×", w / n);
+        worst = worst.max(w / n);
+    }
+    println!("wasm / native, worst: {worst:.2}× (target ≤ 1.5×)");
+    Ok(())
 }
