@@ -33,7 +33,11 @@ async function loadScene(src, name) {
     try {
       response = await fetch(url);
     } catch (e) {
-      const msg = `${name}: could not fetch ${url} (${e.message})`;
+      // fetch says only "Failed to fetch"; from another origin the usual reason is CORS.
+      const host = new URL(url).host;
+      const msg = new URL(url).origin !== location.origin
+        ? `${name}: the server at ${host} does not allow this page to read the file (CORS), or cannot be reached (${e.message})`
+        : `${name}: could not fetch ${url} (${e.message})`;
       wasm.api_scene_error(msg);
       throw new Error(msg);
     }

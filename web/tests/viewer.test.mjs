@@ -286,6 +286,18 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a model on a server that does not allow this page (CORS) says so', async () => {
+      const page = await open(browser, backend);
+      // The same test server under another name is another origin, and it sends no CORS headers.
+      const other = BASE.replace('127.0.0.1', 'localhost');
+      const error = await page.evaluate(async (u) => { try { await window.physcam.loadScene(u); return null; } catch (e) { return e.message; } }, `${other}fixtures/terrain.glb`);
+      assert.match(error ?? 'loaded', /terrain\.glb: the server at localhost:\d+ does not allow this page to read the file \(CORS\)/);
+      await frames(page, 3);
+      const messages = await page.evaluate(() => window.physcam.messages());
+      assert.ok(messages.some((m) => /\(CORS\)/.test(m.text) && /previous scene stays/.test(m.text)), JSON.stringify(messages));
+      await page.context().close();
+    });
+
     test('a model with a vertex 1e20 m out is refused and the old scene stays', async () => {
       const page = await open(browser, backend);
       const before = (await page.evaluate(() => window.physcam.stats())).triangles;

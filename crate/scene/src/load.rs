@@ -44,7 +44,19 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
     references_exist(bytes, is_glb)?;
     gltf::Gltf::from_slice(bytes).map_err(|e| {
         let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
-        fail(format!("malformed {kind}: {e}"))
+        match e {
+            // The first problem first; a damaged file can list hundreds.
+            gltf::Error::Validation(problems) if !problems.is_empty() => {
+                let (path, what) = &problems[0];
+                let more = match problems.len() - 1 {
+                    0 => String::new(),
+                    1 => " (and 1 more problem)".to_owned(),
+                    n => format!(" (and {n} more problems)"),
+                };
+                fail(format!("malformed {kind}: {path}: {what}{more}"))
+            }
+            e => fail(format!("malformed {kind}: {e}")),
+        }
     })
 }
 
@@ -63,6 +75,17 @@ fn references_exist(bytes: &[u8], is_glb: bool) -> Result<(), SceneError> {
     };
     // Lossy: gltf's reader accepts what serde_json reads from the bytes, bad UTF-8 included.
     let Ok(value) = serde_json::from_str::<serde_json::Value>(&String::from_utf8_lossy(json)) else { return Ok(()) };
+    // A required extension changes what the data means (compressed or quantized meshes): said first,
+    // not as the hundred missing-data problems it causes further on.
+    let required = value.get("extensionsRequired").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
+    if let Some(name) = required.iter().filter_map(serde_json::Value::as_str).next() {
+        let hint = match name {
+            "KHR_draco_mesh_compression" | "EXT_meshopt_compression" => "; export it without mesh compression",
+            "KHR_mesh_quantization" => "; export it without quantization",
+            _ => "",
+        };
+        return Err(fail(format!("the file uses {name}, which physcam does not read{hint}")));
+    }
     let accessors = value.get("accessors").and_then(serde_json::Value::as_array).map_or(0, Vec::len);
     let meshes = value.get("meshes").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
     for (m, mesh) in meshes.iter().enumerate() {

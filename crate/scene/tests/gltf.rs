@@ -244,3 +244,25 @@ fn documents_the_gltf_crate_would_panic_on_are_refused() {
         assert!(!e.contains('\n'));
     }
 }
+
+#[test]
+fn refusals_say_the_reason_first() {
+    let (b, n) = one_box(Vec3::ZERO);
+    let gltf = String::from_utf8(as_gltf(&b, &[n], None)).unwrap();
+    for (ext, hint) in [
+        ("KHR_draco_mesh_compression", "without mesh compression"),
+        ("EXT_meshopt_compression", "without mesh compression"),
+        ("KHR_mesh_quantization", "without quantization"),
+        ("EXT_other", ""),
+    ] {
+        let text = gltf.replacen("\"asset\"", &format!("\"extensionsRequired\":[\"{ext}\"],\"extensionsUsed\":[\"{ext}\"],\"asset\""), 1);
+        let e = load(text.as_bytes()).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("the file uses {ext}, which physcam does not read")), "{e}");
+        assert!(e.contains(hint), "{e}");
+    }
+    // Many validation problems: the first, then how many more, in one line.
+    let broken = gltf.replace("\"bufferView\":", "\"bufferVew\":");
+    let e = load(broken.as_bytes()).unwrap_err().to_string();
+    assert!(e.starts_with("malformed glTF JSON: "), "{e}");
+    assert!(e.len() < 300 && !e.contains('\n'), "{} bytes: {e}", e.len());
+}
