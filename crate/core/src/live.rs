@@ -28,6 +28,25 @@ pub enum PadInput {
     },
 }
 
+/// A HID interface of a granted device as WebHID opened it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HidInterface {
+    /// The page's id for it.
+    pub id: u32,
+    /// USB vendor id.
+    pub vendor: u16,
+    /// USB product id.
+    pub product: u16,
+    /// The browser's product name (empty: physcam names it).
+    pub name: String,
+    /// Axis field size from the report descriptor, bits (0: unknown).
+    pub bits: u8,
+    /// Axis logical maximum from the report descriptor (0: unknown).
+    pub full_scale: i32,
+    /// Its top-level collections.
+    pub collections: Vec<Collection>,
+}
+
 /// A connected 3D mouse (WebHID).
 #[derive(Clone, Debug)]
 pub struct Device {
@@ -91,26 +110,16 @@ impl LiveInput {
         self.calibrations.get(key).cloned().unwrap_or_default()
     }
 
-    /// A HID interface of a granted device was opened; `bits` and `full_scale` come from its report
-    /// descriptor (0: unknown), `collections` from WebHID. Only an interface with the multi-axis
+    /// A HID interface of a granted device was opened. Only an interface with the multi-axis
     /// collection becomes a 3D mouse (reading only the report ids it declares); others are listed
     /// as ignored. Returns the message to show.
-    #[allow(clippy::too_many_arguments)] // the fields of one WebHID event
-    pub fn connect(
-        &mut self,
-        id: u32,
-        vendor: u16,
-        product: u16,
-        name: String,
-        bits: u8,
-        full_scale: i32,
-        collections: &[Collection],
-    ) -> String {
+    pub fn connect(&mut self, interface: HidInterface) -> String {
+        let HidInterface { id, vendor, product, name, bits, full_scale, collections } = interface;
         let format = if bits == 0 { AxisFormat::default() } else { AxisFormat::from_descriptor(u32::from(bits), -full_scale, full_scale) };
         let name = if name.is_empty() { product_name(vendor, product) } else { name };
         self.devices.retain(|d| d.id != id);
         self.ignored_interfaces.retain(|(i, _, _)| *i != id);
-        let interface = Interface::of(collections);
+        let interface = Interface::of(&collections);
         if let Some(reason) = interface.reason() {
             let text = format!("{name}: an interface without the 3D mouse's axes is ignored ({reason})");
             self.ignored_interfaces.push((id, name, reason));

@@ -7,12 +7,12 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use physcam_dynamics::{Drive, EmptyScene, MAX_DRIVE, PRESETS, Params, blend};
-use physcam_input::spacemouse::{ButtonAction, ButtonEvent, Calibration, Collection};
+use physcam_input::spacemouse::{ButtonAction, ButtonEvent, Calibration};
 use physcam_scene::Scene;
 use serde_json::Value;
 
 use crate::camera::{Camera, CameraId, FOV_Y, matching_preset};
-use crate::live::{LiveInput, PadInput};
+use crate::live::{HidInterface, LiveInput, PadInput};
 use crate::messages::{Level, Messages};
 use crate::page::{PageDevice, PageInterface, PageMessage, PageState};
 use crate::rig::{Recording, Rig};
@@ -412,19 +412,9 @@ impl Session {
 
     // ---- devices ---------------------------------------------------------------------------
 
-    /// A HID interface of a granted 3D mouse was opened (WebHID), with its `collections`.
-    #[allow(clippy::too_many_arguments)] // the fields of one WebHID event
-    pub fn hid_connected(
-        &mut self,
-        id: u32,
-        vendor: u16,
-        product: u16,
-        name: String,
-        bits: u8,
-        full_scale: i32,
-        collections: &[Collection],
-    ) {
-        let text = self.live.connect(id, vendor, product, name, bits, full_scale, collections);
+    /// A HID interface of a granted 3D mouse was opened (WebHID).
+    pub fn hid_connected(&mut self, interface: HidInterface) {
+        let text = self.live.connect(interface);
         self.post(Level::Info, text);
     }
 

@@ -30,6 +30,11 @@ fn session() -> (Session, Shared_) {
     (Session::new(Box::new(store.clone())), store)
 }
 
+/// A 3Dconnexion interface with no descriptor figures.
+fn hid(id: u32, product: u16, name: &str, collections: Vec<physcam_input::spacemouse::Collection>) -> physcam_core::live::HidInterface {
+    physcam_core::live::HidInterface { id, vendor: 0x256f, product, name: name.into(), bits: 0, full_scale: 0, collections }
+}
+
 /// Holds W for `frames` frames of 1/60 s.
 fn push_forward(s: &mut Session, frames: usize) {
     s.live.keyboard.set(Key::Forward, true);
@@ -226,7 +231,7 @@ fn messages_are_kept_shown_for_a_while_and_counted() {
 #[test]
 fn a_3d_mouse_pushes_until_it_is_unplugged_and_its_buttons_act() {
     let (mut s, store) = session();
-    s.hid_connected(7, 0x256f, 0xc635, String::new(), 0, 0, &[]);
+    s.hid_connected(hid(7, 0xc635, "", vec![]));
     assert_eq!(s.live.devices.len(), 1);
     assert!(s.messages().all().last().unwrap().text.contains("SpaceMouse Compact"));
     // Report 1, six 16-bit little-endian axes: push forward (−y) at full scale.
@@ -340,9 +345,9 @@ fn a_receivers_other_interfaces_never_move_the_camera() {
     use physcam_input::spacemouse::Collection;
     let c = |usage_page, usage, report_ids: &[u8]| Collection { usage_page, usage, report_ids: report_ids.to_vec() };
     let (mut s, _) = session();
-    s.hid_connected(1, 0x256f, 0xc652, "Universal Receiver".into(), 0, 0, &[c(1, 8, &[1, 2, 3])]);
-    s.hid_connected(2, 0x256f, 0xc652, "Universal Receiver".into(), 0, 0, &[c(1, 2, &[1])]);
-    s.hid_connected(3, 0x256f, 0xc652, "Universal Receiver".into(), 0, 0, &[c(0xff00, 1, &[1, 7])]);
+    s.hid_connected(hid(1, 0xc652, "Universal Receiver", vec![c(1, 8, &[1, 2, 3])]));
+    s.hid_connected(hid(2, 0xc652, "Universal Receiver", vec![c(1, 2, &[1])]));
+    s.hid_connected(hid(3, 0xc652, "Universal Receiver", vec![c(0xff00, 1, &[1, 7])]));
     assert_eq!(s.live.devices.len(), 1, "one 3D mouse");
     assert_eq!(s.page_state().ignored_interfaces.len(), 2, "two interfaces listed as ignored");
     // Six-axis-sized reports 1 from the mouse and vendor interfaces, and an undeclared id 7 from the

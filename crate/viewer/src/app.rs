@@ -112,9 +112,7 @@ impl ViewerApp {
                 }
                 Command::SceneError(e) => self.session.post(Level::Error, format!("scene not loaded: {e} (the previous scene stays)")),
                 Command::ImportParams(text) => self.session.import_params(&text),
-                Command::HidConnected { id, vendor, product, name, bits, full_scale, collections } => {
-                    self.session.hid_connected(id, vendor, product, name, bits, full_scale, &collections);
-                }
+                Command::HidConnected(interface) => self.session.hid_connected(interface),
                 Command::HidReport { id, report_id, data, time_s } => self.session.hid_report(id, report_id, &data, time_s),
                 Command::HidDisconnected { id } => self.session.hid_disconnected(id),
                 Command::HidMessage(text) => self.session.post(Level::Error, text),

@@ -6,8 +6,8 @@ use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::Arc;
 
+use physcam_core::live::HidInterface;
 use physcam_dynamics::Params;
-use physcam_input::spacemouse::Collection;
 use physcam_scene::Scene;
 
 /// A request from the page.
@@ -22,7 +22,7 @@ pub enum Command {
     /// Imported parameter JSON text from a file.
     ImportParams(String),
     /// A 3D mouse was opened.
-    HidConnected { id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32, collections: Vec<Collection> },
+    HidConnected(HidInterface),
     /// An input report from a 3D mouse (data without the report id byte).
     HidReport { id: u32, report_id: u8, data: Vec<u8>, time_s: f64 },
     /// A 3D mouse went away.

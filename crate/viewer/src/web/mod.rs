@@ -10,6 +10,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::ViewerApp;
 use crate::bridge::{Bridge, BridgeHandle, Command};
+use physcam_core::live::HidInterface;
 use physcam_dynamics::Params;
 
 mod browser;
@@ -221,7 +222,7 @@ pub fn api_test_panic() {
 #[wasm_bindgen]
 pub fn hid_connected(id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32, collections: &str) {
     let collections = serde_json::from_str(collections).unwrap_or_default();
-    push(Command::HidConnected { id, vendor, product, name, bits, full_scale, collections });
+    push(Command::HidConnected(HidInterface { id, vendor, product, name, bits, full_scale, collections }));
 }
 
 /// WebHID: an input report (`data` without the id byte), at `time_ms` (event timeStamp).
