@@ -71,7 +71,7 @@ impl AxisStep {
             let p1 = 1.0 - z * p2;
             (p1, p2, -z * p1)
         } else {
-            let em1 = (-z).exp_m1();
+            let em1 = crate::math::exp_m1(-z);
             (-em1 / z, (z + em1) / (z * z), em1)
         };
         Self { xx: 1.0, xv: dt * p1, xf: dt * dt * p2 * inv_m, vx: 0.0, vv: 1.0 + em1, vf: dt * p1 * inv_m }
@@ -104,22 +104,22 @@ impl AxisStep {
         // Transition matrix [[m11, m12], [m21, m22]] of (x − x_eq, v), x_eq = f / k.
         let (m11, m12, m22) = if gamma2.abs() * t * t < 1e-6 {
             let g = gamma2 * t * t;
-            let eb = (-beta * t).exp();
+            let eb = crate::math::exp(-beta * t);
             let cc = eb * (1.0 + g / 2.0 + g * g / 24.0);
             let ss = eb * t * (1.0 + g / 6.0 + g * g / 120.0);
             (cc + beta * ss, ss, cc - beta * ss)
         } else if gamma2 < 0.0 {
             let omega = (-gamma2).sqrt();
-            let eb = (-beta * t).exp();
-            let (sin, cos) = (omega * t).sin_cos();
+            let eb = crate::math::exp(-beta * t);
+            let (sin, cos) = crate::math::sin_cos(omega * t);
             let (cc, ss) = (eb * cos, eb * sin / omega);
             (cc + beta * ss, ss, cc - beta * ss)
         } else {
             let gamma = gamma2.sqrt();
             let r1 = -w2 / (beta + gamma); // slow root, in the form that does not cancel
             let r2 = -(beta + gamma);
-            let e1 = (r1 * t).exp();
-            let e2 = (r2 * t).exp();
+            let e1 = crate::math::exp(r1 * t);
+            let e2 = crate::math::exp(r2 * t);
             let inv = 1.0 / (2.0 * gamma);
             ((-r2 * e1 + r1 * e2) * inv, (e1 - e2) * inv, (r1 * e1 - r2 * e2) * inv)
         };
@@ -198,7 +198,7 @@ mod tests {
     fn viscous_series_agrees_with_exp_m1_across_its_limit() {
         // The viscous step sums a series below z = c Δt / m = 1/8 and uses exp_m1 above.
         let closed = |z: f64| {
-            let em1 = (-z).exp_m1();
+            let em1 = crate::math::exp_m1(-z);
             (-em1 / z, (z + em1) / (z * z), 1.0 + em1)
         };
         for z in [0.01, 0.05, 0.1, 0.124_999, 0.125, 0.125_001] {

@@ -28,6 +28,7 @@
 //! and gives the same results to the bit.
 
 mod axis;
+pub mod math;
 #[cfg(feature = "serde")]
 pub mod document;
 mod params;

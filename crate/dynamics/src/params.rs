@@ -136,7 +136,8 @@ impl ViscosityField {
         if distance <= self.near {
             return 1.0;
         }
-        let s = (self.far.ln() - distance.ln()) / (self.far.ln() - self.near.ln());
+        let ln = crate::math::ln;
+        let s = (ln(self.far) - ln(distance)) / (ln(self.far) - ln(self.near));
         s * s * (3.0 - 2.0 * s)
     }
 }

@@ -124,7 +124,7 @@ pub fn position_control() -> Params {
             static_threshold: DVec3::splat(1e6),
             static_speed: DVec3::splat(1e6),
             spring: DVec3::splat(k_rot),
-            damping: (i * k_rot * 4.0).powf(0.5),
+            damping: (i * k_rot * 4.0).map(f64::sqrt),
         },
         ..p
     }
@@ -218,7 +218,7 @@ pub fn hand_held() -> Params {
             // As for the rails: at most ≈ T_s/√(k I) e^{−ζ π/2} ≈ 0.46 rad/s on the lightest axis.
             static_speed: DVec3::splat(0.8),
             spring: DVec3::splat(k_rot),
-            damping: (inertia * k_rot).powf(0.5) * (2.0 * ratio),
+            damping: (inertia * k_rot).map(f64::sqrt) * (2.0 * ratio),
         },
         ..p
     }
@@ -230,9 +230,9 @@ const BLEND_FLOOR: f64 = 1e-3;
 
 /// Geometric blend of non-negative quantities: linear in `ln(1 + x/floor)`.
 fn blend_positive(a: f64, b: f64, s: f64) -> f64 {
-    let la = (a / BLEND_FLOOR).ln_1p();
-    let lb = (b / BLEND_FLOOR).ln_1p();
-    (la + (lb - la) * s).exp_m1() * BLEND_FLOOR
+    let la = crate::math::ln_1p(a / BLEND_FLOOR);
+    let lb = crate::math::ln_1p(b / BLEND_FLOOR);
+    crate::math::exp_m1(la + (lb - la) * s) * BLEND_FLOOR
 }
 
 fn blend_vec(a: DVec3, b: DVec3, s: f64) -> DVec3 {
@@ -261,7 +261,7 @@ pub fn blend(a: &Params, b: &Params, s: f64) -> Params {
         return if s == 0.0 { a.clone() } else { b.clone() };
     }
     let near = if s < 0.5 { a } else { b };
-    let geo = |x: f64, y: f64| x.powf(1.0 - s) * y.powf(s);
+    let geo = |x: f64, y: f64| crate::math::powf(x, 1.0 - s) * crate::math::powf(y, s);
     let inertia = match (a.inertia, b.inertia) {
         (None, None) => None,
         _ => {

@@ -44,7 +44,7 @@ fn cos_sinc_large(x2: f64) -> (f64, f64) {
         (c, s)
     } else {
         let x = x2.sqrt();
-        let (s, c) = x.sin_cos();
+        let (s, c) = crate::math::sin_cos(x);
         (c, s / x)
     }
 }
@@ -109,7 +109,7 @@ pub(crate) fn angle_per_half_sine(s2: f64, c: f64) -> f64 {
         2.0 * (low + x4 * (mid + x4 * high))
     } else {
         let s = s2.sqrt();
-        2.0 * s.atan2(c) / s
+        2.0 * crate::math::atan2(s, c) / s
     }
 }
 
