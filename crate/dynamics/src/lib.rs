@@ -36,6 +36,8 @@ pub mod presets;
 pub mod replay;
 mod rotation;
 pub mod schema;
+#[cfg(feature = "serde")]
+pub mod take;
 mod state;
 mod step;
 mod stepper;
