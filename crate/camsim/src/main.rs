@@ -3,21 +3,27 @@
 //! ```text
 //! camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start …]
 //!            [--max-steps N] [--max-rows N]
+//! camsim replay TAKE.json [--every SECONDS] [--scene FILE.glb]
+//! camsim verify TAKE.json [--scene FILE.glb]
 //! camsim presets
 //! camsim preset NAME
 //! camsim --help
 //! ```
 //! Output CSV: `t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask`. Every error is one line on
-//! stderr (user text quoted, escaped and shortened) and exit code 2.
+//! stderr (user text quoted, escaped and shortened) and exit code 2; `verify` exits 1 when the
+//! take's path differs from its recomputation.
 
 use std::io::{self, Write};
 use std::process::ExitCode;
 
 use physcam_dynamics::text::{quote, shown};
-use physcam_dynamics::{CameraState, DEFAULT_STEP, EmptyScene, PRESETS, Params, preset, replay};
+use physcam_dynamics::take::{Player, Take};
+use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, EmptyScene, PRESETS, Params, ScaledField, preset, replay};
 
 const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start P,Q[,V,W]]
                   [--max-steps N] [--max-rows N]
+       camsim replay TAKE.json [--every SECONDS] [--scene FILE.glb]
+       camsim verify TAKE.json [--scene FILE.glb]
        camsim presets
        camsim preset NAME
 
@@ -28,7 +34,14 @@ run      replays the input CSV (t,fx,fy,fz,tx,ty,tz[,brake]) through the paramet
 --start  px,py,pz,qw,qx,qy,qz[,vx,vy,vz,wx,wy,wz]: start pose (|p| <= 1e9 m) and motion
          (|v| <= 1e6 m/s, |w| <= 1e6 rad/s)
 --max-steps  refuse runs of more physics steps than this (default 1e8, about ten seconds)
---max-rows   refuse runs that print more rows than this (default 1e6, about 150 MB)";
+--max-rows   refuse runs that print more rows than this (default 1e6, about 150 MB)
+
+replay   recomputes a take (the viewer's Takes panel saves them) from its start and drives and
+         prints the same columns in world metres, time from the take's start: the take's own
+         samples, or with --every the first step at or after each multiple of SECONDS
+verify   exits 0 when the take's stored path equals its recomputation to the bit, else 1 and
+         the first differing sample
+--scene  the glTF scene the take was recorded in, for takes that use the viscosity field";
 
 /// One line saying where the usage is, for errors.
 const SEE_HELP: &str = "see `camsim --help`";
@@ -43,13 +56,37 @@ const MAX_START_SPEED: f64 = 1e6;
 /// The output header.
 const OUTPUT_HEADER: &str = "t,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,static_mask";
 
+/// How a command ended badly.
+enum Failure {
+    /// Bad input or arguments: exit 2.
+    Usage(String),
+    /// `verify` found a difference: exit 1.
+    Differs(String),
+}
+
+impl From<String> for Failure {
+    fn from(s: String) -> Self {
+        Self::Usage(s)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(s: &str) -> Self {
+        Self::Usage(s.to_owned())
+    }
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Usage(message)) => {
             eprintln!("camsim: {message}");
             ExitCode::from(2)
+        }
+        Err(Failure::Differs(message)) => {
+            eprintln!("camsim: {message}");
+            ExitCode::from(1)
         }
     }
 }
@@ -70,26 +107,105 @@ fn count(flag: &str, value: Option<&String>) -> Result<f64, String> {
     }
 }
 
-fn run(args: &[String]) -> Result<(), String> {
+fn run(args: &[String]) -> Result<(), Failure> {
     let mut out = io::BufWriter::new(io::stdout().lock());
     let written = match args.first().map(String::as_str) {
         Some("presets") if args.len() == 1 => PRESETS.iter().try_for_each(|p| writeln!(out, "{:<22} {}", p.name, p.comment)),
         Some("preset") => {
             let name = args.get(1).ok_or("preset needs a NAME; `camsim presets` lists them")?;
             if args.len() > 2 {
-                return Err(format!("unexpected argument {}; {SEE_HELP}", quote(&args[2])));
+                return Err(format!("unexpected argument {}; {SEE_HELP}", quote(&args[2])).into());
             }
             let p = preset(name).ok_or_else(|| {
                 format!("no preset named {}; known: {}", quote(name), PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", "))
             })?;
             writeln!(out, "{}", (p.build)().to_json())
         }
-        Some("run") => return simulate(&args[1..], &mut out),
+        Some("run") => return simulate(&args[1..], &mut out).map_err(Failure::Usage),
+        Some("replay") => return take_command(&args[1..], false, &mut out),
+        Some("verify") => return take_command(&args[1..], true, &mut out),
         Some("-h" | "--help" | "help") => writeln!(out, "{USAGE}"),
-        Some(other) => return Err(format!("unknown command {}; {SEE_HELP}", quote(other))),
-        None => return Err(format!("no command given (usage: camsim run | presets | preset NAME); {SEE_HELP}")),
+        Some(other) => return Err(format!("unknown command {}; {SEE_HELP}", quote(other)).into()),
+        None => return Err(format!("no command given (usage: camsim run | replay | verify | presets | preset NAME); {SEE_HELP}").into()),
     };
-    written.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))
+    Ok(written.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))?)
+}
+
+/// `replay` and `verify`.
+fn take_command(args: &[String], verify: bool, out: &mut impl Write) -> Result<(), Failure> {
+    let (mut path, mut every, mut scene_path) = (None, None, None);
+    let mut it = args.iter();
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--every" if !verify => every = Some(seconds("--every", it.next())?),
+            "--scene" => scene_path = Some(it.next().ok_or("--scene needs a .glb or .gltf file")?),
+            other if !other.starts_with("--") && path.is_none() => path = Some(other),
+            other => return Err(format!("unknown argument {}; {SEE_HELP}", quote(other)).into()),
+        }
+    }
+    let command = if verify { "verify" } else { "replay" };
+    let path = path.ok_or_else(|| format!("{command} needs a take file (TAKE.json); {SEE_HELP}"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {}", shown(path), first_line(&e.to_string())))?;
+    let take = Take::from_json(&text).map_err(|e| format!("{}: {}", shown(path), first_line(&e.to_string())))?;
+    let loaded = match scene_path {
+        Some(p) => {
+            let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {}", shown(p), first_line(&e.to_string())))?;
+            Some(physcam_scene::load(&bytes).map_err(|e| format!("{}: {}", shown(p), first_line(&e.to_string())))?)
+        }
+        None if take.needs_scene() => {
+            return Err(format!(
+                "{}: the take uses the viscosity field, which reads distances to its scene ({}); pass it with --scene FILE.glb",
+                shown(path),
+                quote(&take.scene.name)
+            )
+            .into());
+        }
+        None => None,
+    };
+    let world: &dyn DistanceField = match &loaded {
+        Some(s) => s,
+        None => &EmptyScene,
+    };
+    let scene = ScaledField { scene: world, scale: take.scene.scale };
+    if verify {
+        return match take.verify(&scene) {
+            Ok(()) => {
+                let written = writeln!(out, "ok: {} samples over {} s equal the recomputation to the bit", take.path.len(), take.duration());
+                Ok(written.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))?)
+            }
+            Err(m) => Err(Failure::Differs(format!("{}: {m}", shown(path)))),
+        };
+    }
+    let mut result = writeln!(out, "{OUTPUT_HEADER}");
+    let mut player = Player::new(&take);
+    let scale = take.scene.scale;
+    let mut emit = |s: &CameraState, t: f64, out: &mut dyn Write| {
+        if result.is_ok() {
+            let mut w = *s;
+            w.time = t;
+            w.position *= scale;
+            w.linear_velocity *= scale;
+            result = write_row(out, &w);
+        }
+    };
+    emit(player.state(), 0.0, out);
+    let mut next = every;
+    for k in 1..=take.steps.count() {
+        player.advance(&take, &scene, None);
+        let t = player.time_at(k);
+        let due = match (every, next) {
+            (Some(e), Some(n)) if t >= n - 1e-9 * e => {
+                next = Some((((t + 1e-9 * e) / e).floor() + 1.0) * e);
+                true
+            }
+            (Some(_), _) => k == take.steps.count(),
+            (None, _) => take.is_sample_step(k),
+        };
+        if due {
+            emit(player.state(), t, out);
+        }
+    }
+    Ok(result.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))?)
 }
 
 fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
@@ -178,7 +294,7 @@ fn first_line(text: &str) -> &str {
     text.lines().next().unwrap_or("")
 }
 
-fn write_row(out: &mut impl Write, s: &CameraState) -> io::Result<()> {
+fn write_row(out: &mut (impl Write + ?Sized), s: &CameraState) -> io::Result<()> {
     let (p, q, v, w) = (s.position, s.orientation, s.linear_velocity, s.angular_velocity);
     writeln!(
         out,

@@ -291,3 +291,73 @@ mod start_property {
         }
     }
 }
+
+mod takes {
+    use super::{camsim, fails_with, rows, temp};
+    use glam::DVec3;
+    use physcam_dynamics::take::{Recorder, SceneRef, Take};
+    use physcam_dynamics::{CameraState, Drive, EmptyScene, FixedStepper, presets};
+
+    /// Two seconds flown live under a push and a twist, recorded as the viewer records.
+    fn take(field: bool) -> Take {
+        let mut params = presets::velocity_control();
+        params.field.enabled = field;
+        let mut recorder = Recorder::new(&CameraState::at_rest(DVec3::new(1.0, 2.0, 3.0), glam::DQuat::IDENTITY), &params);
+        let mut live = FixedStepper::new(*recorder.start(), 1.0 / 120.0);
+        for i in 0..120 {
+            let d = Drive::new(DVec3::new(0.0, 0.0, if i < 60 { -2.0 } else { 0.0 }), DVec3::new(0.0, 0.02, 0.0));
+            live.advance(&params, &d, 1.0 / 60.0, &EmptyScene, |h, _| recorder.step(h, &d));
+        }
+        recorder.finish("t".into(), Default::default(), SceneRef { name: "gallery".into(), url: None, scale: 2.5 }, &EmptyScene)
+    }
+
+    #[test]
+    fn verify_accepts_a_take_to_the_bit_and_finds_the_first_changed_sample() {
+        let t = take(false);
+        let good = temp("take.json", &t.to_json());
+        let out = camsim(&["verify", good.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(String::from_utf8_lossy(&out.stdout).starts_with("ok: 61 samples"));
+        let mut bad = t.clone();
+        bad.path[10].orientation.y += 1e-15;
+        let bad = temp("take-changed.json", &bad.to_json());
+        let out = camsim(&["verify", bad.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains("sample 10 (t = 0.3333") && err.contains("qy"), "{err}");
+        assert_eq!(err.trim().lines().count(), 1);
+    }
+
+    #[test]
+    fn replay_prints_the_takes_samples_in_world_metres() {
+        let t = take(false);
+        let path = temp("take-replay.json", &t.to_json());
+        let out = camsim(&["replay", path.to_str().unwrap()]);
+        assert!(out.status.success());
+        let r = rows(&out);
+        assert_eq!(r.len(), t.path.len());
+        for (row, s) in r.iter().zip(&t.path) {
+            assert_eq!(row[..8].iter().map(|x| x.to_bits()).collect::<Vec<_>>(), s.values().map(f64::to_bits).to_vec(), "t={}", s.t);
+        }
+        let out = camsim(&["replay", path.to_str().unwrap(), "--every", "0.5"]);
+        let r = rows(&out);
+        assert_eq!(r.iter().map(|x| (x[0] * 2.0).round() / 2.0).collect::<Vec<_>>(), vec![0.0, 0.5, 1.0, 1.5, 2.0]);
+    }
+
+    #[test]
+    fn bad_takes_exit_2_with_one_line() {
+        let t = take(false);
+        fails_with(&["verify"], "verify needs a take file");
+        fails_with(&["verify", "/no/such/take.json"], "cannot read");
+        let broken = temp("take-broken.json", &t.to_json()[..500]);
+        fails_with(&["verify", broken.to_str().unwrap()], "This is not a take: it is not valid JSON");
+        let newer = temp("take-newer.json", &t.to_json().replacen("\"take\":1", "\"take\":7", 1));
+        fails_with(&["replay", newer.to_str().unwrap()], "`take` is version 7, newer than this physcam reads");
+        for args in [["verify", broken.to_str().unwrap()], ["replay", newer.to_str().unwrap()]] {
+            assert_eq!(camsim(&args).status.code(), Some(2));
+        }
+        let field = temp("take-field.json", &take(true).to_json());
+        fails_with(&["verify", field.to_str().unwrap()], "pass it with --scene FILE.glb");
+        fails_with(&["replay", field.to_str().unwrap(), "--scene", "/no/scene.glb"], "cannot read");
+    }
+}

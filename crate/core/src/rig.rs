@@ -7,22 +7,10 @@
 
 use glam::{DQuat, DVec3};
 use physcam_dynamics::replay::InputRow;
-use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, Drive, FixedStepper, Params};
+use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, Drive, FixedStepper, Params, ScaledField};
 
 /// The scene size (bounding-box diagonal, m) at which parameters are felt as written.
 pub const REFERENCE_SCENE_SIZE_M: f64 = 20.0;
-
-/// A scene's distance query seen in rig units.
-struct Scaled<'a> {
-    scene: &'a dyn DistanceField,
-    scale: f64,
-}
-
-impl DistanceField for Scaled<'_> {
-    fn distance(&self, p: DVec3) -> f64 {
-        self.scene.distance(p * self.scale) / self.scale
-    }
-}
 
 /// An input stream being recorded: where the camera was when it started, and the drives since, with
 /// times relative to the start (as `camsim run --start … --input …` reads them).
@@ -92,7 +80,7 @@ impl Rig {
 
     /// Advances one displayed frame. Returns the physics steps taken.
     pub fn advance(&mut self, drive: &Drive, frame_dt: f64, scene: &dyn DistanceField) -> u32 {
-        let scaled = Scaled { scene, scale: self.scale };
+        let scaled = ScaledField { scene, scale: self.scale };
         let recording = &mut self.recording;
         let last = &mut self.last_drive;
         self.stepper.advance(&self.params, drive, frame_dt, &scaled, |_, s| {

@@ -46,7 +46,7 @@ pub mod text;
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};
 pub use presets::{PRESETS, Preset, blend, preset};
 pub use state::{CameraState, Drive, MAX_DRIVE, Wrench};
-pub use step::{DistanceField, EmptyScene, PreparedStep, step, step_in};
+pub use step::{DistanceField, EmptyScene, PreparedStep, ScaledField, step, step_in};
 pub use stepper::{DEFAULT_STEP, FixedStepper, MAX_FRAME};
 
 /// Kinetic energy of the camera, J: `½ m v² + ½ ωᵀ I ω`.

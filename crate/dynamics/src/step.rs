@@ -69,6 +69,21 @@ impl<F: Fn(DVec3) -> f64> DistanceField for F {
     }
 }
 
+/// A scene's distance query seen at another scale: the viewer runs the physics in *rig units*
+/// (world ÷ `scale`), so distances are measured in the world and divided by the scale.
+pub struct ScaledField<'a> {
+    /// The scene, in world metres.
+    pub scene: &'a dyn DistanceField,
+    /// World metres per rig metre.
+    pub scale: f64,
+}
+
+impl DistanceField for ScaledField<'_> {
+    fn distance(&self, point: DVec3) -> f64 {
+        self.scene.distance(point * self.scale) / self.scale
+    }
+}
+
 /// The camera after `dt` seconds of `drive`, with no scene (so no viscosity field).
 ///
 /// `dt` must be > 0 and finite; a non-positive or non-finite `dt`, or a non-finite drive, returns the
