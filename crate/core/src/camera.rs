@@ -44,6 +44,11 @@ impl Camera {
     pub fn advance(&mut self, drive: &Drive, frame_dt: f64, scene: &dyn DistanceField) {
         self.rig.advance(drive, frame_dt, scene);
         self.last_drive = *drive;
+        self.record_sample(drive);
+    }
+
+    /// Adds a plot sample of the rig's state now under `drive`.
+    pub fn record_sample(&mut self, drive: &Drive) {
         let s = self.rig.state();
         let body_v = s.orientation.inverse() * s.linear_velocity;
         self.history.push(Sample {

@@ -9,10 +9,12 @@
 //!   `window.physcam` returns; [`storage`]: what outlives a page load; [`History`]: the plots' data.
 
 pub mod camera;
+pub mod export;
 pub mod history;
 pub mod live;
 pub mod messages;
 pub mod page;
+pub mod playback;
 pub mod rig;
 pub mod session;
 pub mod share;
@@ -21,6 +23,6 @@ pub mod storage;
 pub use camera::{Camera, CameraId, FOV_Y};
 pub use history::{History, Sample};
 pub use messages::{Level, Message};
-pub use rig::{REFERENCE_SCENE_SIZE_M, Recording, Rig};
+pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
 pub use session::{BlendState, MAX_CAMERAS, Routing, Session};
 pub use share::{ShareError, Shared};

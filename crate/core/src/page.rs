@@ -96,3 +96,29 @@ pub struct PagePreset {
 pub fn presets() -> Vec<PagePreset> {
     physcam_dynamics::PRESETS.iter().map(|p| PagePreset { name: p.name, comment: p.comment, params: (p.build)().to_value() }).collect()
 }
+
+/// `playback()`: the timeline and the take.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PagePlayback {
+    /// A take is on the timeline.
+    pub active: bool,
+    /// It stands still.
+    pub paused: bool,
+    /// Seconds from its start.
+    pub t: f64,
+    /// Its length, s.
+    pub duration: f64,
+    /// Playback speed.
+    pub speed: f64,
+    /// It starts over at the end.
+    pub looping: bool,
+    /// The channels being re-recorded, if re-recording.
+    pub rerecording: Option<Vec<&'static str>>,
+    /// Seconds recorded, while recording a take.
+    pub recording: Option<f64>,
+    /// Changes whenever the current take does.
+    pub take_serial: u64,
+    /// The current take's name, if any.
+    pub take: Option<String>,
+}

@@ -6,31 +6,11 @@
 //! springs and field distances are all felt at the reference size.
 
 use glam::{DQuat, DVec3};
-use physcam_dynamics::replay::InputRow;
+use physcam_dynamics::take::{Recorder, plus_zero_drive};
 use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, Drive, FixedStepper, Params, ScaledField};
 
 /// The scene size (bounding-box diagonal, m) at which parameters are felt as written.
 pub const REFERENCE_SCENE_SIZE_M: f64 = 20.0;
-
-/// An input stream being recorded: where the camera was when it started, and the drives since, with
-/// times relative to the start (as `camsim run --start … --input …` reads them).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Recording {
-    /// The physics state (rig units) when recording began.
-    pub start: CameraState,
-    /// Each change of drive, time from the start (s).
-    pub rows: Vec<InputRow>,
-}
-
-impl Recording {
-    /// The `--start` argument for camsim: `px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz` (rig units).
-    #[must_use]
-    pub fn start_arg(&self) -> String {
-        let s = &self.start;
-        let (p, q, v, w) = (s.position, s.orientation, s.linear_velocity, s.angular_velocity);
-        [p.x, p.y, p.z, q.w, q.x, q.y, q.z, v.x, v.y, v.z, w.x, w.y, w.z].map(|x| format!("{x:?}")).join(",")
-    }
-}
 
 /// The camera, its parameters and where it starts.
 #[derive(Clone, Debug)]
@@ -40,8 +20,9 @@ pub struct Rig {
     stepper: FixedStepper,
     scale: f64,
     home: CameraState,
-    recording: Option<Recording>,
-    last_drive: Option<Drive>,
+    recorder: Option<Recorder>,
+    /// A take that ended on its own (parameters changed, the camera was reset).
+    ended: Option<Recorder>,
 }
 
 impl Default for Rig {
@@ -55,7 +36,7 @@ impl Rig {
     #[must_use]
     pub fn new(params: Params) -> Self {
         let home = CameraState::at_rest(DVec3::new(0.0, 1.6, 8.0), DQuat::IDENTITY);
-        Self { params, stepper: FixedStepper::new(home, DEFAULT_STEP), scale: 1.0, home, recording: None, last_drive: None }
+        Self { params, stepper: FixedStepper::new(home, DEFAULT_STEP), scale: 1.0, home, recorder: None, ended: None }
     }
 
     /// Metres of world per rig metre.
@@ -73,24 +54,44 @@ impl Rig {
         self.reset();
     }
 
-    /// Puts the camera back home, at rest.
+    /// Puts the camera back home, at rest (a take being recorded ends there).
     pub fn reset(&mut self) {
+        self.end_take();
         self.stepper.reset(self.home);
     }
 
-    /// Advances one displayed frame. Returns the physics steps taken.
+    /// Shows `state` (rig units at `scale`, a take's) without stepping: the player drives it.
+    pub fn show(&mut self, state: &CameraState, scale: f64) {
+        let mut s = *state;
+        if scale != self.scale {
+            let f = scale / self.scale;
+            s.position *= f;
+            s.linear_velocity *= f;
+            s.linear_deflection *= f;
+            s.linear_rest = s.linear_rest.map(|p| p * f);
+        }
+        self.stepper.reset(s);
+    }
+
+    fn end_take(&mut self) {
+        if let Some(r) = self.recorder.take() {
+            self.ended = Some(r);
+        }
+    }
+
+    /// Advances one displayed frame. Returns the physics steps taken. A take being recorded
+    /// records every step; changed parameters end it first (a take has one parameter set).
     pub fn advance(&mut self, drive: &Drive, frame_dt: f64, scene: &dyn DistanceField) -> u32 {
+        if self.recorder.as_ref().is_some_and(|r| r.params() != &self.params) {
+            self.end_take();
+        }
         let scaled = ScaledField { scene, scale: self.scale };
-        let recording = &mut self.recording;
-        let last = &mut self.last_drive;
-        self.stepper.advance(&self.params, drive, frame_dt, &scaled, |_, s| {
-            if let Some(r) = recording.as_mut()
-                && *last != Some(*drive)
-            {
-                r.rows.push(InputRow { t: s.time - r.start.time, drive: *drive });
-                *last = Some(*drive);
-            }
-        })
+        let Some(recorder) = self.recorder.as_mut() else {
+            return self.stepper.advance(&self.params, drive, frame_dt, &scaled, |_, _| {});
+        };
+        // The take keeps no zero's sign; stepping with the drive it keeps makes the live camera its replay.
+        let drive = plus_zero_drive(drive);
+        self.stepper.advance(&self.params, &drive, frame_dt, &scaled, |dt, _| recorder.step(dt, &drive))
     }
 
     /// The physics state in rig units.
@@ -119,23 +120,28 @@ impl Rig {
         s
     }
 
-    /// Starts recording the input stream (time-stamped drives in rig units), from the next step.
-    pub fn start_recording(&mut self) {
-        self.recording = Some(Recording { start: *self.stepper.state(), rows: Vec::new() });
-        self.last_drive = None;
+    /// Starts recording a take from the current state (a −0 in it made +0, as the take keeps it).
+    pub fn start_take(&mut self) {
+        let recorder = Recorder::new(self.stepper.state(), &self.params);
+        self.stepper.reset(*recorder.start());
+        self.recorder = Some(recorder);
+        self.ended = None;
     }
 
-    /// Whether a recording is running.
+    /// The take being recorded.
     #[must_use]
-    pub fn is_recording(&self) -> bool {
-        self.recording.is_some()
+    pub fn recorder(&self) -> Option<&Recorder> {
+        self.recorder.as_ref()
     }
 
-    /// Stops recording; returns it, the stream closed by a row at the current time (the end).
-    pub fn stop_recording(&mut self) -> Option<Recording> {
-        let mut r = self.recording.take()?;
-        r.rows.push(InputRow { t: self.stepper.state().time - r.start.time, drive: Drive::IDLE });
-        Some(r)
+    /// Stops recording; the recorder, to finish into a take.
+    pub fn stop_take(&mut self) -> Option<Recorder> {
+        self.recorder.take()
+    }
+
+    /// A take that ended on its own since the last call (parameters changed, camera reset).
+    pub fn take_ended(&mut self) -> Option<Recorder> {
+        self.ended.take()
     }
 }
 

@@ -6,7 +6,8 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use physcam_dynamics::{Drive, EmptyScene, MAX_DRIVE, PRESETS, Params, blend};
+use physcam_dynamics::take::{Channels, Recorder, SceneRef, Take};
+use physcam_dynamics::{Drive, EmptyScene, MAX_DRIVE, PRESETS, Params, ScaledField, blend};
 use physcam_input::spacemouse::{ButtonAction, ButtonEvent, Calibration};
 use physcam_scene::Scene;
 use serde_json::Value;
@@ -14,8 +15,9 @@ use serde_json::Value;
 use crate::camera::{Camera, CameraId, FOV_Y, matching_preset};
 use crate::live::{HidInterface, LiveInput, PadInput};
 use crate::messages::{Level, Messages};
-use crate::page::{PageDevice, PageInterface, PageMessage, PageState};
-use crate::rig::{Recording, Rig};
+use crate::page::{PageDevice, PageInterface, PageMessage, PagePlayback, PageState};
+use crate::playback::{Playback, Tick};
+use crate::rig::Rig;
 use crate::share::Shared;
 use crate::storage::{Storage, keys};
 
@@ -44,17 +46,6 @@ pub enum Routing {
     All,
 }
 
-/// A finished recording with the camsim command that replays it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Finished {
-    /// The start state and the drives.
-    pub recording: Recording,
-    /// The recorded camera's parameters.
-    pub params: Params,
-    /// `camsim run …` with the file names the panel downloads.
-    pub command: String,
-}
-
 /// The session.
 pub struct Session {
     cameras: Vec<Camera>,
@@ -72,6 +63,12 @@ pub struct Session {
     storage: Box<dyn Storage>,
     clock: f64,
     last_shared: Option<Shared>,
+    /// The take last recorded, opened or re-recorded.
+    take: Option<Take>,
+    /// Bumped whenever `take` changes (the page waits on it).
+    take_serial: u64,
+    playback: Option<Playback>,
+    takes_recorded: u32,
 }
 
 impl Session {
@@ -94,6 +91,10 @@ impl Session {
             storage,
             clock: 0.0,
             last_shared: None,
+            take: None,
+            take_serial: 0,
+            playback: None,
+            takes_recorded: 0,
         }
     }
 
@@ -181,7 +182,7 @@ impl Session {
         let id = CameraId(self.next_id);
         self.next_id += 1;
         let mut rig = self.selected().rig.clone();
-        rig.stop_recording();
+        let _ = rig.stop_take(); // the copy does not record
         rig.params = params;
         rig.reset();
         self.cameras.push(Camera::new(id, format!("camera {}", id.0), rig));
@@ -199,6 +200,9 @@ impl Session {
         }
         if self.cameras.len() == 1 {
             return Err("the last camera cannot be removed".into());
+        }
+        if self.playback.as_ref().is_some_and(|p| p.camera == id) {
+            self.playback = None;
         }
         self.cameras.retain(|c| c.id != id);
         if self.selected == id {
@@ -252,15 +256,21 @@ impl Session {
     }
 
     /// Steps every camera one frame under `drive` (the cameras that follow the live input) and no
-    /// force (the others).
+    /// force (the others). While a take plays, its camera follows the take (a re-recording takes
+    /// `drive` for its channels) and no camera receives the live input.
     pub fn step_cameras(&mut self, drive: &Drive, frame_dt: f64) {
+        let playing = self.playback.as_ref().map(|p| p.camera);
         let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
             Some(s) => s.as_ref(),
             None => &EmptyScene,
         };
         let mut lost = Vec::new();
+        let mut ended = Vec::new();
         for c in &mut self.cameras {
-            let d = if c.live { *drive } else { Drive::IDLE };
+            if Some(c.id) == playing {
+                continue;
+            }
+            let d = if c.live && playing.is_none() { *drive } else { Drive::IDLE };
             c.advance(&d, frame_dt, scene);
             // Never show a camera that is not a place: put it back home and say so.
             if !c.rig.state().is_finite() {
@@ -268,9 +278,19 @@ impl Session {
                 c.history.clear();
                 lost.push(c.name.clone());
             }
+            if let Some(r) = c.rig.take_ended() {
+                ended.push((c.id, r));
+            }
         }
         for name in lost {
             self.post(Level::Error, format!("{name}'s state stopped being finite numbers; it was put back home."));
+        }
+        for (id, r) in ended {
+            self.post(Level::Info, "The take ended where the parameters changed or the camera was reset (a take has one parameter set).");
+            self.finish_take(id, r);
+        }
+        if playing.is_some() {
+            self.tick_playback(drive, frame_dt);
         }
     }
 
@@ -508,29 +528,248 @@ impl Session {
         Some(fragment)
     }
 
-    // ---- recording -------------------------------------------------------------------------
+    // ---- takes -----------------------------------------------------------------------------
 
-    /// Starts recording the selected camera's input stream.
-    pub fn start_recording(&mut self) {
-        self.selected_mut().rig.start_recording();
+    /// Starts recording a take of the selected camera.
+    ///
+    /// # Errors
+    /// A take is playing or being re-recorded.
+    pub fn start_recording(&mut self) -> Result<(), String> {
+        if self.playback.is_some() {
+            return Err("a take is playing; stop it (Esc) before recording".into());
+        }
+        self.selected_mut().rig.start_take();
+        Ok(())
     }
 
     /// Whether the selected camera is recording.
     #[must_use]
     pub fn is_recording(&self) -> bool {
-        self.selected().rig.is_recording()
+        self.selected().rig.recorder().is_some()
     }
 
-    /// Stops the selected camera's recording and returns it with its camsim command. Posts a note
-    /// when the viscosity field is on (camsim has no scene to replay it against).
-    pub fn stop_recording(&mut self) -> Option<Finished> {
-        let recording = self.selected_mut().rig.stop_recording()?;
-        let params = self.params().clone();
-        if params.field.enabled {
-            self.post(Level::Error, "camsim has no scene: the viscosity field is not replayed");
+    /// Seconds recorded so far by the selected camera.
+    #[must_use]
+    pub fn recording_seconds(&self) -> Option<f64> {
+        self.selected().rig.recorder().map(Recorder::seconds)
+    }
+
+    /// Stops recording; the take (also the session's current take).
+    pub fn stop_recording(&mut self) -> Option<Take> {
+        let id = self.selected;
+        let recorder = self.selected_mut().rig.stop_take()?;
+        self.finish_take(id, recorder);
+        self.take.clone()
+    }
+
+    fn finish_take(&mut self, id: CameraId, recorder: Recorder) {
+        let Some(camera) = self.camera(id) else { return };
+        let scale = camera.rig.scale();
+        let live_end = *camera.rig.state();
+        let steps = recorder.steps();
+        self.takes_recorded += 1;
+        let name = format!("take {}", self.takes_recorded);
+        let gains = self.gains_map();
+        let scene_ref = SceneRef { name: self.scene_name.clone(), url: self.scene_url.clone(), scale };
+        let world = self.world_scene();
+        let take = recorder.finish(name, gains, scene_ref, &ScaledField { scene: world, scale });
+        // The stored path is the replay; the live camera must have flown the same (a check on
+        // the recorder, which the tests make for every preset).
+        let end = take.path.last().map(|s| s.position);
+        if steps > 0 && end != Some(live_end.position * scale) {
+            self.post(Level::Error, "The take's replay differs from the flight just recorded; please report this.");
         }
-        let command = format!("camsim run --params physcam-params.json --input physcam-input.csv --start {}", recording.start_arg());
-        Some(Finished { recording, params, command })
+        self.post(Level::Info, format!("{}: {:.1} s recorded", take.name, take.duration()));
+        self.set_take(take);
+    }
+
+    fn world_scene(&self) -> &dyn physcam_dynamics::DistanceField {
+        match &self.scene {
+            Some(s) => s.as_ref(),
+            None => &EmptyScene,
+        }
+    }
+
+    fn gains_map(&self) -> BTreeMap<String, f64> {
+        let g = serde_json::to_value(self.live.gains).ok();
+        g.and_then(|v| v.as_object().cloned())
+            .map(|m| m.into_iter().filter_map(|(k, v)| Some((k, v.as_f64()?))).collect())
+            .unwrap_or_default()
+    }
+
+    fn set_take(&mut self, take: Take) {
+        self.take = Some(take);
+        self.take_serial += 1;
+    }
+
+    /// The current take: the last recorded, opened or re-recorded.
+    #[must_use]
+    pub fn take(&self) -> Option<&Take> {
+        self.take.as_ref()
+    }
+
+    /// A number that changes whenever the current take does.
+    #[must_use]
+    pub fn take_serial(&self) -> u64 {
+        self.take_serial
+    }
+
+    /// Opens a take document as the current take, ready to play (paused at its start). A bad
+    /// document changes nothing.
+    ///
+    /// # Errors
+    /// The document's first problem, named by key.
+    pub fn open_take(&mut self, text: &str) -> Result<(), String> {
+        let take = Take::from_json(text).map_err(|e| format!("This take cannot be opened: {e}."))?;
+        self.open(take, true);
+        Ok(())
+    }
+
+    /// Makes `take` current and puts it on the timeline (paused at the start when `paused`),
+    /// saying when its stored path differs from its recomputation here.
+    pub fn open(&mut self, take: Take, paused: bool) {
+        self.stop_playback();
+        let scale = take.scene.scale;
+        if take.needs_scene() && self.scene_name != take.scene.name {
+            self.post(
+                Level::Error,
+                format!("This take uses the viscosity field in the scene “{}”, but “{}” is shown; its replay may differ.", take.scene.name, self.scene_name),
+            );
+        }
+        if let Err(m) = take.verify(&ScaledField { scene: self.world_scene(), scale }) {
+            self.post(Level::Error, format!("This take's stored path differs from its recomputation: {m}. It plays as recomputed."));
+        }
+        self.set_take(take);
+        self.play(1.0, false);
+        if let Some(p) = &mut self.playback {
+            p.paused = paused;
+        }
+    }
+
+    /// Plays the current take on the selected camera from its start.
+    pub fn play(&mut self, speed: f64, looping: bool) {
+        let Some(take) = self.take.clone() else {
+            self.post(Level::Error, "There is no take to play: record one or open a take file.");
+            return;
+        };
+        if self.is_recording() {
+            let _ = self.stop_recording();
+        }
+        let scale = take.scene.scale;
+        let camera = self.selected;
+        let p = Playback::play(take, camera, speed, looping, &ScaledField { scene: self.world_scene(), scale });
+        self.playback = Some(p);
+        self.show_playback();
+    }
+
+    /// Re-records `channels` of the current take on the selected camera with its parameters,
+    /// from the start, under the live input.
+    ///
+    /// # Errors
+    /// No current take, or recording.
+    pub fn rerecord(&mut self, channels: Channels) -> Result<(), String> {
+        let take = self.take.clone().ok_or("There is no take to re-record: record one or open a take file.")?;
+        if self.is_recording() {
+            return Err("stop recording before re-recording a take".into());
+        }
+        let params = self.params().clone();
+        let scale = take.scene.scale;
+        let camera = self.selected;
+        self.playback = Some(Playback::overdub(take, camera, channels, &params, &ScaledField { scene: self.world_scene(), scale }));
+        self.show_playback();
+        Ok(())
+    }
+
+    /// Undoes the current take's last re-recording.
+    ///
+    /// # Errors
+    /// Nothing to undo.
+    pub fn undo_layer(&mut self) -> Result<(), String> {
+        let take = self.take.as_ref().ok_or("There is no take.")?;
+        let scale = take.scene.scale;
+        let undone = take.undo_layer(&ScaledField { scene: self.world_scene(), scale }).ok_or("This take has no re-recording to undo.")?;
+        self.post(Level::Info, "last re-recording undone");
+        self.open(undone, true);
+        Ok(())
+    }
+
+    /// The timeline, when a take is on it.
+    #[must_use]
+    pub fn playback(&self) -> Option<&Playback> {
+        self.playback.as_ref()
+    }
+
+    /// The timeline, to pause, loop or change speed.
+    pub fn playback_mut(&mut self) -> Option<&mut Playback> {
+        self.playback.as_mut()
+    }
+
+    /// Goes to `t` s on the timeline.
+    pub fn seek(&mut self, t: f64) {
+        let Some(p) = self.playback.as_mut() else { return };
+        let scale = p.take.scene.scale;
+        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
+            Some(s) => s.as_ref(),
+            None => &EmptyScene,
+        };
+        p.seek(t, &ScaledField { scene, scale });
+        self.show_playback();
+    }
+
+    /// Takes the take off the timeline (Esc): a re-recording keeps what it recorded, the rest of
+    /// its pass idle. The camera stays where the take left it, at rest.
+    pub fn stop_playback(&mut self) {
+        let Some(mut p) = self.playback.take() else { return };
+        let scale = p.take.scene.scale;
+        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
+            Some(s) => s.as_ref(),
+            None => &EmptyScene,
+        };
+        if let Some(t) = p.finish_overdub(&ScaledField { scene, scale }) {
+            self.post(Level::Info, format!("re-recording stopped at {:.1} s; the rest of the pass is idle", p.time));
+            self.set_take(t);
+        }
+        let at = *p.state();
+        if let Some(c) = self.camera_mut(p.camera) {
+            let mut rest = at;
+            rest.linear_velocity = glam::DVec3::ZERO;
+            rest.angular_velocity = glam::DVec3::ZERO;
+            c.rig.show(&rest, scale);
+        }
+    }
+
+    fn tick_playback(&mut self, live: &Drive, frame_dt: f64) {
+        let Some(p) = self.playback.as_mut() else { return };
+        let scale = p.take.scene.scale;
+        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
+            Some(s) => s.as_ref(),
+            None => &EmptyScene,
+        };
+        let tick = p.advance(frame_dt, live, &ScaledField { scene, scale });
+        self.show_playback();
+        match tick {
+            Tick::Running => {}
+            Tick::Ended => {
+                if let Some(p) = self.playback.as_mut() {
+                    p.paused = true;
+                }
+            }
+            Tick::Recorded(take) => {
+                self.post(Level::Info, format!("re-recorded {}", take.layers.last().map(|l| l.channels.names().join(", ")).unwrap_or_default()));
+                self.set_take(*take);
+            }
+        }
+    }
+
+    /// Puts the timeline's state on its camera, with a plot sample.
+    fn show_playback(&mut self) {
+        let Some(p) = &self.playback else { return };
+        let (state, scale, drive, id) = (*p.state(), p.take.scene.scale, p.drive(), p.camera);
+        if let Some(c) = self.camera_mut(id) {
+            c.rig.show(&state, scale);
+            c.last_drive = drive;
+            c.record_sample(&drive);
+        }
     }
 
     // ---- messages --------------------------------------------------------------------------
@@ -582,6 +821,24 @@ impl Session {
                 .iter()
                 .map(|(_, name, reason)| PageInterface { name: name.clone(), reason: reason.clone() })
                 .collect(),
+        }
+    }
+
+    /// `window.physcam.playback()`.
+    #[must_use]
+    pub fn page_playback(&self) -> PagePlayback {
+        let p = self.playback.as_ref();
+        PagePlayback {
+            active: p.is_some(),
+            paused: p.is_some_and(|p| p.paused),
+            t: p.map_or(0.0, |p| p.time),
+            duration: p.map_or(0.0, Playback::duration),
+            speed: p.map_or(1.0, |p| p.speed),
+            looping: p.is_some_and(|p| p.looping),
+            rerecording: p.and_then(Playback::overdub_channels).map(Channels::names),
+            recording: self.recording_seconds(),
+            take_serial: self.take_serial,
+            take: self.take.as_ref().map(|t| t.name.clone()),
         }
     }
 

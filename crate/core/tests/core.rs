@@ -64,12 +64,14 @@ fn the_rig_scales_to_the_scene() {
 }
 
 #[test]
-fn a_recorded_stream_replays_to_the_same_path() {
+fn a_take_recorded_on_the_rig_replays_to_the_bit() {
+    use physcam_dynamics::take::SceneRef;
     let mut rig = Rig::new(presets::hand_held());
+    rig.fit_scene(35.0, DVec3::new(3.0, 2.0, 9.0), DVec3::ZERO); // a scale of 1.75
     for _ in 0..17 {
         rig.advance(&Drive::new(DVec3::X, DVec3::new(0.0, 0.01, 0.0)), 1.0 / 60.0, &EmptyScene); // not at rest when recording starts
     }
-    rig.start_recording();
+    rig.start_take();
     let frames = [
         (Drive::new(DVec3::new(3.0, 0.0, -1.0), DVec3::new(0.0, 0.02, 0.0)), 40),
         (Drive::IDLE, 30),
@@ -80,19 +82,29 @@ fn a_recorded_stream_replays_to_the_same_path() {
             rig.advance(&drive, 1.0 / 61.0, &EmptyScene);
         }
     }
-    let recording = rig.stop_recording().unwrap();
-    let end = *rig.state();
-    assert_eq!(recording.rows[0].t, 0.0);
-    let csv = replay::to_csv(&recording.rows);
-    let parsed = replay::parse_csv(&csv).unwrap();
-    // Moving when the recording started: the start carries the velocities too (camsim --start).
-    assert!(recording.start.speed() > 0.0);
-    let args: Vec<f64> = recording.start_arg().split(',').map(|v| v.parse().unwrap()).collect();
-    assert_eq!(args.len(), 13);
-    let replayed = replay::replay(&rig.params, &parsed, recording.start, physcam_dynamics::DEFAULT_STEP, None, &EmptyScene, |_| {});
-    assert!((replayed.position - end.position).length() < 1e-9, "{:?} vs {:?}", replayed.position, end.position);
-    // Compare components: angle_between is acos-based and resolves only ~1e-8 near zero.
-    assert!((replayed.orientation - end.orientation).length() < 1e-12, "{:?} vs {:?}", replayed.orientation, end.orientation);
+    let recorder = rig.stop_take().unwrap();
+    // Moving when the take started: the start carries the velocities too.
+    assert!(recorder.start().speed() > 0.0);
+    let take = recorder.finish("t".into(), Default::default(), SceneRef { name: String::new(), url: None, scale: rig.scale() }, &EmptyScene);
+    let end = take.path.last().unwrap();
+    assert_eq!(end.position, rig.state_world().position, "the replay ends where the live camera is, to the bit");
+    assert_eq!(end.orientation, rig.state_world().orientation);
+    take.verify(&EmptyScene).unwrap();
+}
+
+#[test]
+fn changing_the_parameters_or_resetting_ends_a_take() {
+    let mut rig = Rig::new(presets::velocity_control());
+    rig.start_take();
+    rig.advance(&Drive::new(DVec3::X, DVec3::ZERO), 1.0 / 60.0, &EmptyScene);
+    rig.params.mass = 2.0;
+    rig.advance(&Drive::new(DVec3::X, DVec3::ZERO), 1.0 / 60.0, &EmptyScene);
+    let ended = rig.take_ended().expect("ended by the parameter change");
+    assert_eq!(ended.steps(), 2, "two steps of 1/120 s before the change");
+    assert!(rig.recorder().is_none());
+    rig.start_take();
+    rig.reset();
+    assert!(rig.take_ended().is_some() && rig.recorder().is_none());
 }
 
 #[test]

@@ -261,20 +261,6 @@ fn a_3d_mouse_pushes_until_it_is_unplugged_and_its_buttons_act() {
 }
 
 #[test]
-fn recording_the_selected_camera_gives_a_camsim_command() {
-    let (mut s, _) = session();
-    s.start_recording();
-    assert!(s.is_recording());
-    push_forward(&mut s, 10);
-    let done = s.stop_recording().unwrap();
-    assert!(!s.is_recording());
-    assert!(done.command.starts_with("camsim run --params physcam-params.json --input physcam-input.csv --start "));
-    assert!(done.recording.rows.len() >= 2);
-    assert_eq!(done.params, Params::default());
-    assert!(s.stop_recording().is_none());
-}
-
-#[test]
 fn the_page_state_is_the_selected_camera_in_world_metres() {
     let (mut s, _) = session();
     push_forward(&mut s, 20);

@@ -413,18 +413,26 @@ pub struct Player {
 }
 
 impl Player {
-    /// A player at step 0 of `take`; the kept states and step times are filled by
+    /// A player at step 0 of `take`; the kept states are filled as it goes, or at once by
     /// [`Player::prepare`].
     #[must_use]
     pub fn new(take: &Take) -> Self {
         let dt0 = if take.steps.count() > 0 { take.steps.dt(0) } else { crate::DEFAULT_STEP };
         let start = plus_zero_state(&take.start);
+        // The step adds each dt to the state's time; the same sums give every step's time.
+        let mut time = start.time;
+        let mut times = Vec::with_capacity(take.steps.count() as usize + 1);
+        times.push(0.0);
+        for k in 0..take.steps.count() {
+            time += take.steps.dt(k);
+            times.push(time - start.time);
+        }
         Self {
             step: 0,
             states: vec![start; take.layers.len()],
             steppers: take.layers.iter().map(|l| LayerStepper::new(&l.params, dt0)).collect(),
             checkpoints: vec![vec![start; take.layers.len()]],
-            times: vec![0.0],
+            times,
         }
     }
 
@@ -446,13 +454,13 @@ impl Player {
         &self.states[i]
     }
 
-    /// Time from the start at step `k` (once prepared up to it).
+    /// Time from the start at step `k`.
     #[must_use]
     pub fn time_at(&self, k: u64) -> f64 {
         self.times.get(k as usize).copied().unwrap_or(f64::NAN)
     }
 
-    /// The last step at or before `t` seconds from the start (once prepared).
+    /// The last step at or before `t` seconds from the start.
     #[must_use]
     pub fn step_at(&self, t: f64) -> u64 {
         (self.times.partition_point(|&x| x <= t).max(1) - 1) as u64
@@ -473,9 +481,6 @@ impl Player {
             self.states[i] = if i == 0 { own } else { compose(&self.states[i - 1], &own, layer.channels) };
         }
         self.step = k + 1;
-        if self.times.len() as u64 == self.step {
-            self.times.push(self.states[0].time - take.start.time);
-        }
         if self.step % CHECKPOINT == 0 && self.checkpoints.len() as u64 == self.step / CHECKPOINT {
             self.checkpoints.push(self.states.clone());
         }
