@@ -85,8 +85,17 @@ function pickFile(kind) {
 }
 
 async function openFile(file, kind) {
-  if (kind === 'params' || file.name.toLowerCase().endsWith('.json')) {
-    wasm.api_import_params(await file.text());
+  const lower = file.name.toLowerCase();
+  if (kind === 'take' || kind === 'params' || lower.endsWith('.json')) {
+    const text = await file.text();
+    // A take names its version under "take"; anything else JSON is a parameter document.
+    let isTake = kind === 'take';
+    if (!isTake) { try { isTake = Object.hasOwn(JSON.parse(text), 'take'); } catch (_) { /* the importer says why */ } }
+    if (isTake) {
+      try { wasm.api_open_take(text, false, 1, false); } catch (e) { wasm.api_take_error(`${file.name}: ${e.message}`); }
+    } else {
+      wasm.api_import_params(text);
+    }
   } else {
     try { await loadScene(await file.arrayBuffer(), file.name); } catch (e) { console.warn(e.message); }
   }
@@ -101,9 +110,16 @@ window.addEventListener('drop', (e) => {
   if (file) openFile(file, 'scene');
 }, { capture: true });
 
+// Ctrl+R records a take: keep the browser from reloading (the app still sees the key).
+window.addEventListener('keydown', (e) => {
+  if (e.ctrlKey && !e.shiftKey && !e.altKey && (e.key === 'r' || e.key === 'R')) e.preventDefault();
+}, { capture: true });
+
 function copyText(text) {
   if (navigator.clipboard) navigator.clipboard.writeText(text).catch(() => {});
 }
+
+function downloadBytes(name, mime, bytes) { download(name, mime, bytes); }
 
 function download(name, mime, text) {
   const a = document.createElement('a');
@@ -111,6 +127,80 @@ function download(name, mime, text) {
   a.download = name;
   a.click();
   setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+}
+
+// ---- takes kept in the browser (IndexedDB) ----------------------------------------------
+// One object store, `takes`: {id, name, duration, layers, created, doc} with the document as text
+// (parsing it again would lose nothing, but text is what download and the app read).
+let takeDb = null;
+function openTakeDb() {
+  if (takeDb) return takeDb;
+  takeDb = new Promise((resolve, reject) => {
+    const request = indexedDB.open('physcam', 1);
+    request.onupgradeneeded = () => request.result.createObjectStore('takes', { keyPath: 'id' });
+    request.onsuccess = () => resolve(request.result);
+    request.onerror = () => reject(request.error);
+  });
+  return takeDb;
+}
+
+async function takeTx(mode, work) {
+  const db = await openTakeDb();
+  return new Promise((resolve, reject) => {
+    const tx = db.transaction('takes', mode);
+    const result = work(tx.objectStore('takes'));
+    tx.oncomplete = () => resolve(result && 'result' in result ? result.result : undefined);
+    tx.onerror = () => reject(tx.error);
+  });
+}
+
+async function listTakes() {
+  const all = (await takeTx('readonly', (store) => store.getAll())) || [];
+  all.sort((a, b) => b.created - a.created);
+  return all.map(({ id, name, duration, layers, created }) => ({ id, name, duration, layers, created }));
+}
+
+async function publishTakes() {
+  try { wasm.api_take_list(JSON.stringify(await listTakes())); } catch (e) { console.warn(`takes list: ${e.message}`); }
+}
+
+async function getTake(id) {
+  const entry = await takeTx('readonly', (store) => store.get(id));
+  if (!entry) throw new Error(`there is no kept take with id ${id}`);
+  return entry;
+}
+
+async function putTake(doc) {
+  const summary = JSON.parse(wasm.api_take_summary(doc)); // throws for a bad take
+  const id = `${Date.now().toString(36)}-${Math.random().toString(36).slice(2, 8)}`;
+  await takeTx('readwrite', (store) => store.put({ id, ...summary, created: Date.now(), doc }));
+  await publishTakes();
+  return id;
+}
+
+async function takeStore(op, id, arg) {
+  try {
+    if (op === 'put') {
+      await putTake(arg);
+    } else if (op === 'delete') {
+      await takeTx('readwrite', (store) => store.delete(id));
+    } else if (op === 'rename') {
+      const entry = await getTake(id);
+      const doc = JSON.parse(entry.doc);
+      doc.name = arg;
+      entry.name = arg;
+      entry.doc = JSON.stringify(doc);
+      await takeTx('readwrite', (store) => store.put(entry));
+    } else if (op === 'open') {
+      wasm.api_open_take((await getTake(id)).doc, false, 1, false);
+    } else if (op === 'download') {
+      const entry = await getTake(id);
+      download(`physcam-${entry.name.replace(/[^\w-]/g, '_') || 'take'}.json`, 'application/json', entry.doc);
+    }
+  } catch (e) {
+    wasm.api_take_error(`The kept takes could not be changed: ${e.message}`);
+  }
+  if (op !== 'put') await publishTakes();
 }
 
 // ---- WebHID: 3D mice ----------------------------------------------------------------------
@@ -189,7 +279,10 @@ function hidSetup() {
 let onFirstFrame = () => {};
 function firstFrame(backend) { queueMicrotask(() => onFirstFrame(backend)); }
 
-window.physcamPage = { showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest, copyText, download };
+window.physcamPage = {
+  showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest,
+  copyText, download, downloadBytes, takeStore,
+};
 
 // ---- window.physcam -----------------------------------------------------------------------
 // Every member but `ready` reads or drives the running app, so each refuses clearly until the
@@ -209,14 +302,79 @@ const api = {
   messages: () => JSON.parse(wasm.api_messages()),
   connect3dMouse: () => hidRequest(),
   resetCamera: () => wasm.api_reset_camera(),
+  record: {
+    start: () => wasm.api_record_start(),
+    // Resolves with the take (a parsed document) once the app has finished it.
+    stop: async () => {
+      const before = JSON.parse(wasm.api_playback()).takeSerial;
+      wasm.api_record_stop();
+      for (let i = 0; i < 600; i++) {
+        await nextFrame();
+        if (JSON.parse(wasm.api_playback()).takeSerial !== before) return JSON.parse(wasm.api_take());
+      }
+      throw new Error('record.stop(): no take arrived (was a take being recorded?)');
+    },
+  },
+  playback: () => JSON.parse(wasm.api_playback()),
+  take: () => { const t = wasm.api_take(); return t ? JSON.parse(t) : null; },
+  // Plays `take` (a document or its text); resolves when it reaches its end or leaves the timeline.
+  replay: async (take, { speed = 1, loop = false } = {}) => {
+    wasm.api_open_take(typeof take === 'string' ? take : JSON.stringify(take), true, speed, loop);
+    await frames(2);
+    for (;;) {
+      const p = JSON.parse(wasm.api_playback());
+      if (!p.active || (p.paused && p.t >= p.duration)) return p;
+      await nextFrame();
+    }
+  },
+  seek: async (t) => { wasm.api_seek(t); await frames(2); return JSON.parse(wasm.api_playback()); },
+  stop: async () => { wasm.api_stop_playback(); await frames(2); },
+  // Re-records `channels` of `take` (null: the current one) under the live input; resolves with
+  // the new take when the pass ends (its end, Esc or stop()).
+  rerecord: async (take, { channels = ['orientation'] } = {}) => {
+    const before = JSON.parse(wasm.api_playback()).takeSerial;
+    const list = Array.isArray(channels) ? channels.join(',') : String(channels);
+    wasm.api_rerecord(take ? (typeof take === 'string' ? take : JSON.stringify(take)) : '', list);
+    await frames(2);
+    for (;;) {
+      const p = JSON.parse(wasm.api_playback());
+      if (!p.rerecording && p.takeSerial !== before) return JSON.parse(wasm.api_take());
+      if (!p.rerecording && !p.active) throw new Error('rerecord(): the re-recording did not start (see messages())');
+      await nextFrame();
+    }
+  },
+  exportTake: (take, format = 'json') => wasm.api_export_take(typeof take === 'string' ? take : JSON.stringify(take), format),
+  takes: () => listTakes(),
+  keepTake: (take) => putTake(typeof take === 'string' ? take : JSON.stringify(take)),
   __panicForTest: () => wasm.api_test_panic(),
 };
 window.physcam = { ready };
+const guard = (name, member) => (...args) => {
+  if (!isReady) throw new Error(`physcam is not ready yet: await physcam.ready before calling physcam.${name}()`);
+  return member(...args);
+};
 for (const [name, member] of Object.entries(api)) {
-  window.physcam[name] = (...args) => {
-    if (!isReady) throw new Error(`physcam is not ready yet: await physcam.ready before calling physcam.${name}()`);
-    return member(...args);
-  };
+  if (typeof member === 'function') {
+    window.physcam[name] = guard(name, member);
+  } else {
+    window.physcam[name] = Object.fromEntries(Object.entries(member).map(([k, f]) => [k, guard(`${name}.${k}`, f)]));
+  }
+}
+
+// `?take=URL`: fetched once the app is ready, opened ready to play.
+async function openTakeUrl(src) {
+  const url = new URL(src, location.href).href;
+  const name = decodeURIComponent(url.split('/').pop() || url);
+  try {
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`the server answered ${response.status} ${response.statusText}`);
+    wasm.api_open_take(await response.text(), false, 1, false);
+  } catch (e) {
+    const cors = new URL(url).origin !== location.origin && e instanceof TypeError;
+    wasm.api_take_error(cors
+      ? `${name}: the server at ${new URL(url).host} does not allow this page to read the take (CORS), or cannot be reached`
+      : `${name}: ${e.message}`);
+  }
 }
 
 // ---- a lost GPU ---------------------------------------------------------------------------
@@ -263,6 +421,9 @@ async function main() {
     window.physcamTimings.firstFrame = performance.now();
     $('loading').style.display = 'none';
     isReady = true;
+    publishTakes();
+    const takeUrl = new URLSearchParams(location.search).get('take');
+    if (takeUrl) openTakeUrl(takeUrl);
     resolveReady({ backend });
   };
   watchGpu($('physcam_canvas'));

@@ -12,7 +12,7 @@ use physcam_scene::Scene;
 
 use crate::bridge::{BridgeHandle, Command};
 use crate::overlay::{self, FrameInfo};
-use crate::panel::{Context, Panel, ViewOptions};
+use crate::panel::{Context, Panel, TakeLibrary, ViewOptions};
 use crate::platform::Platform;
 use crate::render;
 use crate::stats::{FrameTimes, now_ms};
@@ -32,6 +32,8 @@ pub struct ViewerApp {
     panel: Panel,
     view: ViewOptions,
     panel_visible: bool,
+    /// The browser's take list, as the page last sent it.
+    takes: TakeLibrary,
     pending_scene: Option<Pending>,
     gpu_ready: bool,
     backend: String,
@@ -60,6 +62,7 @@ impl ViewerApp {
             panel: Panel::default(),
             view: ViewOptions::default(),
             panel_visible: true,
+            takes: TakeLibrary::default(),
             pending_scene: None,
             gpu_ready: false,
             backend: "unknown".into(),
@@ -117,8 +120,56 @@ impl ViewerApp {
                 Command::HidDisconnected { id } => self.session.hid_disconnected(id),
                 Command::HidMessage(text) => self.session.post(Level::Error, text),
                 Command::ResetCamera => self.session.reset_camera(),
+                Command::OpenTake { take, play } => {
+                    self.session.open(*take, play.is_none());
+                    if let Some((speed, looping)) = play {
+                        self.session.play(speed, looping);
+                    }
+                }
+                Command::TakeError(text) => self.session.post(Level::Error, text),
+                Command::RecordStart => {
+                    if let Err(e) = self.session.start_recording() {
+                        self.session.post(Level::Error, e);
+                    }
+                }
+                Command::RecordStop => self.stop_recording(),
+                Command::Seek(t) => self.session.seek(t),
+                Command::Rerecord { take, channels } => {
+                    if let Some(take) = take {
+                        self.session.open(*take, true);
+                    }
+                    if let Err(e) = self.session.rerecord(channels) {
+                        self.session.post(Level::Error, e);
+                    }
+                }
+                Command::StopPlayback => self.session.stop_playback(),
+                Command::TakeList(list) => self.takes.entries = list,
                 Command::Panic => panic!("test panic requested through window.physcam.__panicForTest()"),
             }
+        }
+    }
+
+    /// Stops recording and keeps the take in the browser's list.
+    fn stop_recording(&mut self) {
+        if let Some(take) = self.session.stop_recording() {
+            self.platform.take_store("put", "", &take.to_json());
+        }
+    }
+
+    /// Ctrl+R records or stops; Esc takes a take off the timeline.
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::CTRL, egui::Key::R)) {
+            if self.session.is_recording() {
+                self.stop_recording();
+            } else if let Err(e) = self.session.start_recording() {
+                self.session.post(Level::Error, e);
+            }
+        }
+        if self.session.playback().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
+            self.session.stop_playback();
         }
     }
 
@@ -149,6 +200,11 @@ impl ViewerApp {
             self.messages_published = Some(self.session.messages().posted());
         }
         b.snapshot.frames = stats.frames;
+        b.snapshot.playback = to_json(&self.session.page_playback());
+        if b.snapshot.take_serial != self.session.take_serial() {
+            b.snapshot.take = self.session.take().map(|t| t.to_json()).unwrap_or_default();
+            b.snapshot.take_serial = self.session.take_serial();
+        }
         if self.gpu_ready && self.session.scene().is_some() && b.snapshot.backend.is_none() {
             b.snapshot.backend = Some(self.backend.clone());
             drop(b);
@@ -213,6 +269,7 @@ impl eframe::App for ViewerApp {
         let time = ctx.input(|i| i.time);
         self.session.set_clock(time);
         self.handle_commands(frame);
+        self.shortcuts(&ctx);
         let dt = self.last_time.map_or(0.0, |t| time - t);
         self.last_time = Some(time);
 
@@ -222,7 +279,7 @@ impl eframe::App for ViewerApp {
         // The first frame shows the scene alone: laying out the panel's text the first time takes a
         // few hundred milliseconds in wasm, and the scene should not wait for it.
         if self.panel_visible && self.frames > 0 {
-            let mut cx = Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view };
+            let mut cx = Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
             egui::Panel::left("panel").resizable(true).default_size(330.0).show(ui, |ui| self.panel.ui(ui, &mut cx));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time));

@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use physcam_core::live::HidInterface;
 use physcam_dynamics::Params;
+use physcam_dynamics::take::{Channels, Take};
 use physcam_scene::Scene;
 
 /// A request from the page.
@@ -31,6 +32,22 @@ pub enum Command {
     HidMessage(String),
     /// Reset the camera to the scene's home pose.
     ResetCamera,
+    /// Open a take (already validated), paused at its start; `play` starts it.
+    OpenTake { take: Box<Take>, play: Option<(f64, bool)> },
+    /// A take file that could not be read: show the message.
+    TakeError(String),
+    /// Start recording a take.
+    RecordStart,
+    /// Stop recording a take.
+    RecordStop,
+    /// Go to this many seconds on the timeline.
+    Seek(f64),
+    /// Re-record these channels of the current take (or of `take`, opened first).
+    Rerecord { take: Option<Box<Take>>, channels: Channels },
+    /// Take the take off the timeline (Esc).
+    StopPlayback,
+    /// The page's take list (IndexedDB) changed.
+    TakeList(Vec<TakeEntry>),
     /// Test hook: panic inside the app, to check the panic overlay.
     Panic,
 }
@@ -53,6 +70,25 @@ pub struct Snapshot {
     pub backend: Option<String>,
     /// Frames rendered.
     pub frames: u64,
+    /// `playback()`: a `PagePlayback`.
+    pub playback: String,
+    /// The current take's document, refreshed when it changes.
+    pub take: String,
+    /// Which take `take` holds (the session's serial).
+    pub take_serial: u64,
+}
+
+/// A take kept in the browser (IndexedDB), as the page lists it.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+pub struct TakeEntry {
+    /// The store's key.
+    pub id: String,
+    /// Its name.
+    pub name: String,
+    /// Its length, s.
+    pub duration: f64,
+    /// First pass plus re-recordings.
+    pub layers: u32,
 }
 
 /// The shared mailbox.

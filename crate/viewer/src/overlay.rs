@@ -30,6 +30,7 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     );
     let pos = egui::pos2(rect.right() - 8.0, rect.top() + 8.0);
     ui.painter().text(pos, egui::Align2::RIGHT_TOP, text, egui::FontId::monospace(12.0), Color32::from_rgba_unmultiplied(20, 20, 20, 230));
+    take_badge(ui, rect, session);
     let weight = session.field_weight(camera.id);
     if weight > 0.0 {
         let pos = egui::pos2(rect.right() - 8.0, rect.top() + 80.0);
@@ -50,6 +51,28 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
             Color32::from_gray(40),
         );
     }
+}
+
+/// Recording or the timeline, top centre: what is happening and for how long.
+fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
+    let text = if let Some(secs) = session.recording_seconds() {
+        format!("● REC {secs:.1} s   Ctrl+R stops")
+    } else if let Some(p) = session.playback() {
+        let what = match p.overdub_channels() {
+            Some(ch) => format!("● re-recording {}", ch.names().join(" ")),
+            None if p.paused => "⏸ take".to_owned(),
+            None => "▶ take".to_owned(),
+        };
+        format!("{what}  {:.1} / {:.1} s  ×{:.2}{}   Esc stops", p.time, p.duration(), p.speed, if p.looping { " loop" } else { "" })
+    } else {
+        return;
+    };
+    let red = session.recording_seconds().is_some() || session.playback().is_some_and(|p| p.overdub_channels().is_some());
+    let color = if red { Color32::from_rgb(170, 20, 20) } else { Color32::from_rgb(30, 60, 120) };
+    let galley = ui.painter().layout_no_wrap(text, egui::FontId::proportional(15.0), Color32::WHITE);
+    let r = egui::Rect::from_center_size(egui::pos2(rect.center().x, rect.top() + 20.0), galley.size() + egui::vec2(20.0, 10.0));
+    ui.painter().rect_filled(r, 6.0, color.gamma_multiply(0.92));
+    ui.painter().galley(r.min + egui::vec2(10.0, 5.0), galley, Color32::WHITE);
 }
 
 /// The messages still shown at `now`, over the bottom of the view, newest lowest.

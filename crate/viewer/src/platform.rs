@@ -13,7 +13,13 @@ pub trait Platform {
     fn copy_text(&self, text: &str);
     /// Offers a file for download: `name` with its extension, `mime` its media type.
     fn download(&self, name: &str, mime: &str, text: &str);
-    /// Opens a file picker: `"scene"` (glTF) or `"params"` (JSON).
+    /// Offers binary data for download (a `.glb`).
+    fn download_bytes(&self, name: &str, mime: &str, bytes: &[u8]);
+    /// The browser's take list (IndexedDB): `"put"` (`arg`: the take document), `"delete"`,
+    /// `"rename"` (`arg`: the new name), `"open"` (the page hands it back to the app), `"download"`.
+    /// The new list arrives as a bridge command.
+    fn take_store(&self, op: &str, id: &str, arg: &str);
+    /// Opens a file picker: `"scene"` (glTF), `"params"` (JSON) or `"take"` (JSON).
     fn pick_file(&self, kind: &str);
     /// Fetches and loads a scene from a URL (the result arrives as a bridge command).
     fn load_scene_url(&self, url: &str);
@@ -41,6 +47,8 @@ impl Platform for NoPlatform {
     }
     fn copy_text(&self, _text: &str) {}
     fn download(&self, _name: &str, _mime: &str, _text: &str) {}
+    fn download_bytes(&self, _name: &str, _mime: &str, _bytes: &[u8]) {}
+    fn take_store(&self, _op: &str, _id: &str, _arg: &str) {}
     fn pick_file(&self, _kind: &str) {}
     fn load_scene_url(&self, _url: &str) {}
     fn hid_available(&self) -> Result<(), String> {

@@ -13,12 +13,14 @@ mod presets;
 mod scene;
 mod sharing;
 mod spacemouse;
+mod takes;
 mod widgets;
 
 use egui::{RichText, Ui};
 use physcam_core::Session;
 
 use crate::platform::Platform;
+pub use takes::TakeLibrary;
 
 /// View settings the panel changes and the renderer reads.
 #[derive(Clone, Copy, Debug)]
@@ -41,6 +43,8 @@ pub struct Context<'a> {
     pub platform: &'a dyn Platform,
     /// The view settings.
     pub view: &'a mut ViewOptions,
+    /// The takes kept in the browser.
+    pub takes: &'a mut TakeLibrary,
 }
 
 /// One collapsible section of the panel.
@@ -75,6 +79,7 @@ impl Default for Panel {
                 Box::new(field::Field),
                 Box::new(gains::Gains),
                 Box::new(spacemouse::SpaceMouse),
+                Box::new(takes::Takes::default()),
                 Box::new(sharing::Sharing::default()),
                 Box::new(plots::Plots),
             ],
@@ -95,7 +100,7 @@ impl Panel {
             ui.separator();
             ui.label(
                 RichText::new(
-                    "Shift+Tab hides this panel. Keys: W/S A/D R/F move, arrows yaw/pitch, Q/E roll, Space brake. Mouse: left-drag look, right-drag move, wheel forward.",
+                    "Shift+Tab hides this panel. Keys: W/S A/D R/F move, arrows yaw/pitch, Q/E roll, Space brake, Ctrl+R record a take, Esc stop a take. Mouse: left-drag look, right-drag move, wheel forward.",
                 )
                 .small(),
             );

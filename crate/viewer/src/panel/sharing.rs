@@ -1,5 +1,4 @@
-//! Sharing and keeping parameter sets: the share link, named sets in the browser, the JSON file,
-//! and recording the input stream for camsim.
+//! Sharing and keeping parameter sets: the share link, named sets in the browser, the JSON file.
 
 use egui::Ui;
 use physcam_core::Level;
@@ -11,7 +10,6 @@ use super::{Context, Section};
 pub struct Sharing {
     set_name: String,
     share_text: String,
-    replay_command: String,
 }
 
 impl Section for Sharing {
@@ -58,25 +56,6 @@ impl Section for Sharing {
             session.delete_set(&name);
         }
         ui.separator();
-        if session.is_recording() {
-            if ui.button("■ stop recording and save the input CSV").clicked()
-                && let Some(done) = session.stop_recording()
-            {
-                cx.platform.download("physcam-input.csv", "text/csv", &physcam_dynamics::replay::to_csv(&done.recording.rows));
-                self.replay_command = done.command;
-            }
-        } else if ui
-            .button("● record input")
-            .on_hover_text("Records the summed force and torque at each physics step, for camsim to replay the same path (in rig units).")
-            .clicked()
-        {
-            session.start_recording();
-            self.replay_command.clear();
-        }
-        if !self.replay_command.is_empty() {
-            ui.label("replay it headless (export the parameters as physcam-params.json too):");
-            ui.add(egui::TextEdit::multiline(&mut self.replay_command.as_str()).desired_rows(2).desired_width(f32::INFINITY));
-        }
         ui.horizontal(|ui| {
             if ui.button("export JSON").clicked() {
                 cx.platform.download("physcam-params.json", "application/json", &session.params().to_json());

@@ -23,6 +23,10 @@ extern "C" {
     fn js_copy_text(text: &str);
     #[wasm_bindgen(js_namespace = physcamPage, js_name = download)]
     fn js_download(name: &str, mime: &str, text: &str);
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = downloadBytes)]
+    fn js_download_bytes(name: &str, mime: &str, bytes: &[u8]);
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = takeStore)]
+    fn js_take_store(op: &str, id: &str, arg: &str);
     #[wasm_bindgen(js_namespace = physcamPage, js_name = firstFrame)]
     fn js_first_frame(backend: &str);
 }
@@ -59,6 +63,12 @@ impl Platform for Browser {
     }
     fn download(&self, name: &str, mime: &str, text: &str) {
         js_download(name, mime, text);
+    }
+    fn download_bytes(&self, name: &str, mime: &str, bytes: &[u8]) {
+        js_download_bytes(name, mime, bytes);
+    }
+    fn take_store(&self, op: &str, id: &str, arg: &str) {
+        js_take_store(op, id, arg);
     }
     fn pick_file(&self, kind: &str) {
         js_pick_file(kind);

@@ -242,3 +242,116 @@ pub fn hid_disconnected(id: u32) {
 pub fn hid_message(text: String) {
     push(Command::HidMessage(text));
 }
+
+// ---- takes ----------------------------------------------------------------------------------
+
+fn take_of(json: &str) -> Result<physcam_dynamics::take::Take, JsError> {
+    physcam_dynamics::take::Take::from_json(json).map_err(|e| JsError::new(&format!("This take cannot be opened: {e}.")))
+}
+
+/// `physcam.record.start()`.
+#[wasm_bindgen]
+pub fn api_record_start() {
+    push(Command::RecordStart);
+}
+
+/// `physcam.record.stop()`: the take arrives in [`api_take`] once its serial changes.
+#[wasm_bindgen]
+pub fn api_record_stop() {
+    push(Command::RecordStop);
+}
+
+/// The current take's document (empty when there is none).
+#[wasm_bindgen]
+#[must_use]
+pub fn api_take() -> String {
+    bridge().borrow().snapshot.take.clone()
+}
+
+/// `physcam.playback()` as JSON.
+#[wasm_bindgen]
+#[must_use]
+pub fn api_playback() -> String {
+    bridge().borrow().snapshot.playback.clone()
+}
+
+/// Opens a take (validated now: throws with the message and changes nothing), paused at its
+/// start, or playing when `play` (at `speed`, looping when `looping`).
+///
+/// # Errors
+/// The document's first problem, named by key.
+#[wasm_bindgen]
+pub fn api_open_take(json: &str, play: bool, speed: f64, looping: bool) -> Result<(), JsError> {
+    match take_of(json) {
+        Ok(take) => {
+            push(Command::OpenTake { take: Box::new(take), play: play.then_some((speed, looping)) });
+            Ok(())
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// A take file dropped or picked that could not be read: shown over the view, nothing changes.
+#[wasm_bindgen]
+pub fn api_take_error(message: String) {
+    push(Command::TakeError(message));
+}
+
+/// `physcam.seek(t)`.
+#[wasm_bindgen]
+pub fn api_seek(t: f64) {
+    push(Command::Seek(t));
+}
+
+/// Takes the take off the timeline (as Esc).
+#[wasm_bindgen]
+pub fn api_stop_playback() {
+    push(Command::StopPlayback);
+}
+
+/// `physcam.rerecord(take, {channels})`: `json` may be empty (the current take); `channels`
+/// comma-separated names.
+///
+/// # Errors
+/// A bad take or unknown channels.
+#[wasm_bindgen]
+pub fn api_rerecord(json: &str, channels: &str) -> Result<(), JsError> {
+    let take = if json.is_empty() { None } else { Some(Box::new(take_of(json)?)) };
+    let channels = physcam_dynamics::take::Channels::parse(channels.split(',').map(str::trim).filter(|c| !c.is_empty()))
+        .map_err(|m| JsError::new(&format!("The channels cannot be re-recorded: the list {m}.")))?;
+    push(Command::Rerecord { take, channels });
+    Ok(())
+}
+
+/// `physcam.exportTake(take, format)`: `json`, `csv` (text) or `glb` (bytes).
+///
+/// # Errors
+/// A bad take or an unknown format.
+#[wasm_bindgen]
+pub fn api_export_take(json: &str, format: &str) -> Result<JsValue, JsError> {
+    let take = take_of(json)?;
+    match format {
+        "json" => Ok(JsValue::from_str(&take.to_json())),
+        "csv" => Ok(JsValue::from_str(&take.path_csv())),
+        "glb" => Ok(js_sys::Uint8Array::from(physcam_core::export::take_glb(&take).as_slice()).into()),
+        other => Err(JsError::new(&format!("exportTake cannot write {other:?}: the formats are \"json\", \"glb\" and \"csv\""))),
+    }
+}
+
+/// A summary of a take document for the page's list: `{name, duration, layers}`, or throws.
+///
+/// # Errors
+/// A bad take.
+#[wasm_bindgen]
+pub fn api_take_summary(json: &str) -> Result<String, JsError> {
+    let t = take_of(json)?;
+    Ok(serde_json::json!({ "name": t.name, "duration": t.duration(), "layers": t.layers.len() }).to_string())
+}
+
+/// The page's take list changed: `[{id, name, duration, layers}]`.
+#[wasm_bindgen]
+pub fn api_take_list(json: &str) {
+    if let Ok(list) = serde_json::from_str(json) {
+        push(Command::TakeList(list));
+    }
+}
