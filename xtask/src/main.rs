@@ -190,7 +190,7 @@ fn browser_prerequisites() -> Result {
         run(Command::new("apt-get").arg("update"))?;
         run(Command::new("apt-get").args(["install", "-y", "chromium", "chromium-driver"]))?;
     }
-    if !root.join("web/node_modules/playwright-core").exists() {
+    if !root.join("web/node_modules/playwright-core").exists() || !root.join("web/node_modules/gltf-validator").exists() {
         step("installing the npm test packages (web/)");
         run(Command::new("npm").current_dir(root.join("web")).args(["ci", "--no-audit", "--no-fund"]))?;
     }
@@ -211,7 +211,7 @@ fn test() -> Result {
     run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
     let dist = dist()?;
     browser_prerequisites()?;
-    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs"])
+    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs"])
 }
 
 fn measure() -> Result {
