@@ -113,3 +113,54 @@ fn viewer_files_stay_short_or_say_why() {
     }
     assert!(long.is_empty(), "viewer files over 400 lines without a reason in the module doc: {long:?}");
 }
+
+/// The physics' transcendental calls in `text` outside its tests: `std`'s, which differ between
+/// the native C library and wasm in the last bit (takes must replay to the bit on both).
+fn std_transcendentals(text: &str) -> Vec<String> {
+    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let calls = [
+        ".exp()",
+        ".exp_m1()",
+        ".sin()",
+        ".cos()",
+        ".sin_cos()",
+        ".tan()",
+        ".atan2(",
+        ".atan()",
+        ".asin()",
+        ".acos()",
+        ".ln()",
+        ".ln_1p()",
+        ".powf(",
+        ".log10()",
+        ".hypot(",
+    ];
+    code.lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .filter(|l| calls.iter().any(|c| l.contains(c)))
+        .map(|l| l.trim().to_owned())
+        .collect()
+}
+
+#[test]
+fn the_physics_uses_one_maths_library_on_every_target() {
+    let src = root().join("crate/dynamics/src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut found = Vec::new();
+    for f in files {
+        // schema.rs formats numbers for the README; math.rs wraps libm.
+        if f.ends_with("schema.rs") || f.ends_with("math.rs") {
+            continue;
+        }
+        for line in std_transcendentals(&std::fs::read_to_string(&f).unwrap()) {
+            found.push(format!("{}: {line}", f.display()));
+        }
+    }
+    assert!(found.is_empty(), "use crate::math (libm) instead of std's:\n{}", found.join("\n"));
+    assert_eq!(
+        std_transcendentals("let a = x.exp();\n#[cfg(test)]\nlet b = y.sin();"),
+        vec!["let a = x.exp();"],
+        "the checker finds a call"
+    );
+}

@@ -224,7 +224,19 @@ fn measure() -> Result {
     };
     println!("wasm raw: {:.2} MB, gzip -9: {:.2} MB", wasm.len() as f64 / 1e6, gz as f64 / 1e6);
     browser_tests(&dist, "tests/measure.mjs", &[])?;
-    step_cost()
+    step_cost()?;
+    step("takes: size per minute, seeking in a 10-minute take (native)");
+    run(Command::new(env!("CARGO")).current_dir(root()).args([
+        "run",
+        "--quiet",
+        "--release",
+        "-p",
+        "physcam-dynamics",
+        "--features",
+        "serde",
+        "--example",
+        "take_figures",
+    ]))
 }
 
 /// ns per prepared physics step, native (release) and as wasm (the shipped `wasm-release` profile,

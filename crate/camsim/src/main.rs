@@ -16,8 +16,8 @@
 use std::io::{self, Write};
 use std::process::ExitCode;
 
-use physcam_dynamics::text::{quote, shown};
 use physcam_dynamics::take::{Player, Take};
+use physcam_dynamics::text::{quote, shown};
 use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, EmptyScene, PRESETS, Params, ScaledField, preset, replay};
 
 const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start P,Q[,V,W]]
@@ -170,7 +170,8 @@ fn take_command(args: &[String], verify: bool, out: &mut impl Write) -> Result<(
     if verify {
         return match take.verify(&scene) {
             Ok(()) => {
-                let written = writeln!(out, "ok: {} samples over {} s equal the recomputation to the bit", take.path.len(), take.duration());
+                let written =
+                    writeln!(out, "ok: {} samples over {} s equal the recomputation to the bit", take.path.len(), take.duration());
                 Ok(written.and_then(|()| out.flush()).map_err(|e| format!("writing the output: {e}"))?)
             }
             Err(m) => Err(Failure::Differs(format!("{}: {m}", shown(path)))),

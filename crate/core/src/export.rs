@@ -77,10 +77,10 @@ pub fn take_glb(take: &Take) -> Vec<u8> {
         }],
     });
     let mut json_chunk = doc.to_string().into_bytes();
-    while json_chunk.len() % 4 != 0 {
+    while !json_chunk.len().is_multiple_of(4) {
         json_chunk.push(b' ');
     }
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json_chunk.len() + 8 + bin.len();

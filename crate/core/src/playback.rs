@@ -136,7 +136,7 @@ impl Playback {
 
     /// Advances the timeline one displayed frame of `frame_dt` s; `live` drives a re-recording.
     pub fn advance(&mut self, frame_dt: f64, live: &Drive, scene: &dyn DistanceField) -> Tick {
-        if self.paused || !(frame_dt > 0.0) {
+        if self.paused || frame_dt.is_nan() || frame_dt <= 0.0 {
             return Tick::Running;
         }
         let end = self.duration();

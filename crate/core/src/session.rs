@@ -633,7 +633,10 @@ impl Session {
         if take.needs_scene() && self.scene_name != take.scene.name {
             self.post(
                 Level::Error,
-                format!("This take uses the viscosity field in the scene “{}”, but “{}” is shown; its replay may differ.", take.scene.name, self.scene_name),
+                format!(
+                    "This take uses the viscosity field in the scene “{}”, but “{}” is shown; its replay may differ.",
+                    take.scene.name, self.scene_name
+                ),
             );
         }
         if let Err(m) = take.verify(&ScaledField { scene: self.world_scene(), scale }) {
@@ -755,7 +758,10 @@ impl Session {
                 }
             }
             Tick::Recorded(take) => {
-                self.post(Level::Info, format!("re-recorded {}", take.layers.last().map(|l| l.channels.names().join(", ")).unwrap_or_default()));
+                self.post(
+                    Level::Info,
+                    format!("re-recorded {}", take.layers.last().map(|l| l.channels.names().join(", ")).unwrap_or_default()),
+                );
                 self.set_take(*take);
             }
         }

@@ -4,7 +4,7 @@
 use glam::DVec3;
 use physcam_core::share::Shared;
 use physcam_core::{History, REFERENCE_SCENE_SIZE_M, Rig, Sample};
-use physcam_dynamics::{Drive, EmptyScene, Params, presets, replay};
+use physcam_dynamics::{Drive, EmptyScene, Params, presets};
 use physcam_input::Gains;
 
 #[test]
@@ -85,7 +85,8 @@ fn a_take_recorded_on_the_rig_replays_to_the_bit() {
     let recorder = rig.stop_take().unwrap();
     // Moving when the take started: the start carries the velocities too.
     assert!(recorder.start().speed() > 0.0);
-    let take = recorder.finish("t".into(), Default::default(), SceneRef { name: String::new(), url: None, scale: rig.scale() }, &EmptyScene);
+    let take =
+        recorder.finish("t".into(), Default::default(), SceneRef { name: String::new(), url: None, scale: rig.scale() }, &EmptyScene);
     let end = take.path.last().unwrap();
     assert_eq!(end.position, rig.state_world().position, "the replay ends where the live camera is, to the bit");
     assert_eq!(end.orientation, rig.state_world().orientation);

@@ -74,7 +74,12 @@ fn playback_follows_the_path_ignores_live_input_and_stops_on_esc() {
         s.advance(&[], true, 1.0 / 30.0);
         let sample = take.path[i]; // sample i is step 4i
         let here = s.page_state();
-        assert!(here.position.iter().zip(sample.position.to_array()).all(|(a, b)| same(*a, b)), "frame {i}: {:?} vs {:?}", here.position, sample.position);
+        assert!(
+            here.position.iter().zip(sample.position.to_array()).all(|(a, b)| same(*a, b)),
+            "frame {i}: {:?} vs {:?}",
+            here.position,
+            sample.position
+        );
     }
     s.live.keyboard.set(Key::Back, false);
     // Scrub back and forth: the same states.

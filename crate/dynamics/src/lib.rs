@@ -28,19 +28,19 @@
 //! and gives the same results to the bit.
 
 mod axis;
-pub mod math;
 #[cfg(feature = "serde")]
 pub mod document;
+pub mod math;
 mod params;
 pub mod presets;
 pub mod replay;
 mod rotation;
 pub mod schema;
-#[cfg(feature = "serde")]
-pub mod take;
 mod state;
 mod step;
 mod stepper;
+#[cfg(feature = "serde")]
+pub mod take;
 pub mod text;
 
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};

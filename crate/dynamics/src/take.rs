@@ -109,11 +109,21 @@ impl Channels {
                 "all" => Self::ALL.0,
                 other => match Self::NAMES.iter().position(|n| *n == other) {
                     Some(i) => 1 << i,
-                    None => return Err(format!("has an unknown channel {}; known: position, orientation, {}", crate::text::quote(other), Self::NAMES.join(", "))),
+                    None => {
+                        return Err(format!(
+                            "has an unknown channel {}; known: position, orientation, {}",
+                            crate::text::quote(other),
+                            Self::NAMES.join(", ")
+                        ));
+                    }
                 },
             };
         }
-        if bits == 0 { Err("names no channel; choose position, orientation or some of x, y, z, yaw, pitch, roll".into()) } else { Ok(Self(bits)) }
+        if bits == 0 {
+            Err("names no channel; choose position, orientation or some of x, y, z, yaw, pitch, roll".into())
+        } else {
+            Ok(Self(bits))
+        }
     }
 }
 
@@ -481,7 +491,7 @@ impl Player {
             self.states[i] = if i == 0 { own } else { compose(&self.states[i - 1], &own, layer.channels) };
         }
         self.step = k + 1;
-        if self.step % CHECKPOINT == 0 && self.checkpoints.len() as u64 == self.step / CHECKPOINT {
+        if self.step.is_multiple_of(CHECKPOINT) && self.checkpoints.len() as u64 == self.step / CHECKPOINT {
             self.checkpoints.push(self.states.clone());
         }
     }
@@ -523,7 +533,7 @@ impl Take {
     /// Whether step `k` carries a path sample.
     #[must_use]
     pub fn is_sample_step(&self, k: u64) -> bool {
-        k % self.every.max(1) == 0 || k == self.steps.count()
+        k.is_multiple_of(self.every.max(1)) || k == self.steps.count()
     }
 
     /// The path from the start state and the drives (in `scene`, rig units, for the viscosity
@@ -551,7 +561,7 @@ impl Take {
     ///
     /// # Errors
     /// The first differing sample.
-    pub fn verify(&self, scene: &dyn DistanceField) -> Result<(), Mismatch> {
+    pub fn verify(&self, scene: &dyn DistanceField) -> Result<(), Box<Mismatch>> {
         let computed = self.recompute(scene);
         let n = computed.len().max(self.path.len());
         match (0..n).find(|&i| match (self.path.get(i), computed.get(i)) {
@@ -559,7 +569,7 @@ impl Take {
             _ => true,
         }) {
             None => Ok(()),
-            Some(index) => Err(Mismatch { index, stored: self.path.get(index).copied(), computed: computed.get(index).copied() }),
+            Some(index) => Err(Box::new(Mismatch { index, stored: self.path.get(index).copied(), computed: computed.get(index).copied() })),
         }
     }
 
@@ -813,7 +823,9 @@ impl Take {
         let version = top.get("take").ok_or_else(|| err("", "This is not a take: it has no `take` version key."))?;
         match version.as_u64() {
             Some(VERSION) => {}
-            Some(v) if v > VERSION => return Err(err("take", format!("is version {v}, newer than this physcam reads ({VERSION}); update physcam"))),
+            Some(v) if v > VERSION => {
+                return Err(err("take", format!("is version {v}, newer than this physcam reads ({VERSION}); update physcam")));
+            }
             _ => return Err(err("take", format!("must be the version number {VERSION}, got {version}"))),
         }
         known(top, "", &["take", "name", "params", "gains", "scene", "start", "steps", "drives", "layers", "path"])?;
@@ -847,29 +859,45 @@ impl Take {
                 let at = format!("layers[{i}]");
                 let obj = l.as_object().ok_or_else(|| err(&at, "must be an object"))?;
                 known(obj, &at, &["channels", "params", "drives"])?;
-                let names = field(obj, &at, "channels")?.as_array().ok_or_else(|| err(format!("{at}.channels"), "must be an array of names"))?;
-                let names: Vec<&str> = names.iter().map(|n| n.as_str().ok_or_else(|| err(format!("{at}.channels"), "must hold names (strings)"))).collect::<Result<_, _>>()?;
+                let names =
+                    field(obj, &at, "channels")?.as_array().ok_or_else(|| err(format!("{at}.channels"), "must be an array of names"))?;
+                let names: Vec<&str> = names
+                    .iter()
+                    .map(|n| n.as_str().ok_or_else(|| err(format!("{at}.channels"), "must hold names (strings)")))
+                    .collect::<Result<_, _>>()?;
                 let channels = Channels::parse(names).map_err(|m| err(format!("{at}.channels"), m))?;
-                let params = Params::from_value(field(obj, &at, "params")?).map_err(|e| err(key(&format!("{at}.params"), &e.path), e.message))?;
+                let params =
+                    Params::from_value(field(obj, &at, "params")?).map_err(|e| err(key(&format!("{at}.params"), &e.path), e.message))?;
                 let drives = read_drives(field(obj, &at, "drives")?, &format!("{at}.drives"), count)?;
                 layers.push(Layer { channels, params, drives });
             }
         }
         let path = field(top, "", "path")?.as_object().ok_or_else(|| err("path", "must be an object"))?;
         known(path, "path", &["every", "samples"])?;
-        let every = field(path, "path", "every")?.as_u64().filter(|&e| e >= 1).ok_or_else(|| err("path.every", "must be a whole number of steps, at least 1"))?;
+        let every = field(path, "path", "every")?
+            .as_u64()
+            .filter(|&e| e >= 1)
+            .ok_or_else(|| err("path.every", "must be a whole number of steps, at least 1"))?;
         let samples = field(path, "path", "samples")?.as_array().ok_or_else(|| err("path.samples", "must be an array"))?;
         // Steps 0, every, 2·every, … and the last.
         let expected = count / every + 1 + u64::from(count % every != 0);
         if samples.len() as u64 != expected {
-            return Err(err("path.samples", format!("holds {} samples, but {count} steps sampled every {every} make {expected}", samples.len())));
+            return Err(err(
+                "path.samples",
+                format!("holds {} samples, but {count} steps sampled every {every} make {expected}", samples.len()),
+            ));
         }
         let mut list = Vec::with_capacity(samples.len());
         for (i, s) in samples.iter().enumerate() {
             let at = format!("path.samples[{i}]");
             let v = s.as_array().filter(|a| a.len() == 8).ok_or_else(|| err(&at, "must be [t, px, py, pz, qw, qx, qy, qz]"))?;
-            let x: Vec<f64> = v.iter().enumerate().map(|(j, n)| number(n, &format!("{at}[{j}]"), -f64::MAX, f64::MAX)).collect::<Result<_, _>>()?;
-            list.push(PathSample { t: x[0], position: DVec3::new(x[1], x[2], x[3]), orientation: DQuat::from_xyzw(x[5], x[6], x[7], x[4]) });
+            let x: Vec<f64> =
+                v.iter().enumerate().map(|(j, n)| number(n, &format!("{at}[{j}]"), -f64::MAX, f64::MAX)).collect::<Result<_, _>>()?;
+            list.push(PathSample {
+                t: x[0],
+                position: DVec3::new(x[1], x[2], x[3]),
+                orientation: DQuat::from_xyzw(x[5], x[6], x[7], x[4]),
+            });
         }
         Ok(Self { name, gains, scene, start, steps, layers, every, path: list })
     }
@@ -951,8 +979,17 @@ fn read_scene(v: &Value) -> Result<SceneRef, TakeError> {
 fn read_state(v: &Value) -> Result<CameraState, TakeError> {
     let obj = v.as_object().ok_or_else(|| err("start", "must be an object"))?;
     let keys = [
-        "time", "position", "orientation", "velocity", "angular_velocity", "linear_deflection", "angular_deflection", "static_mask", "linear_rest",
-        "angular_rest", "rest_mask",
+        "time",
+        "position",
+        "orientation",
+        "velocity",
+        "angular_velocity",
+        "linear_deflection",
+        "angular_deflection",
+        "static_mask",
+        "linear_rest",
+        "angular_rest",
+        "rest_mask",
     ];
     known(obj, "start", &keys)?;
     let at = |k: &str| format!("start.{k}");
@@ -960,7 +997,9 @@ fn read_state(v: &Value) -> Result<CameraState, TakeError> {
     let mask = |k: &str| -> Result<u8, TakeError> {
         get(k)?.as_u64().filter(|&m| m < 64).map(|m| m as u8).ok_or_else(|| err(at(k), "must be a whole number 0…63 (six axis bits)"))
     };
-    let rests = |k: &str| -> Result<&Vec<Value>, TakeError> { get(k)?.as_array().filter(|a| a.len() == 3).ok_or_else(|| err(at(k), "must be an array of 3")) };
+    let rests = |k: &str| -> Result<&Vec<Value>, TakeError> {
+        get(k)?.as_array().filter(|a| a.len() == 3).ok_or_else(|| err(at(k), "must be an array of 3"))
+    };
     let lr = rests("linear_rest")?;
     let ar = rests("angular_rest")?;
     Ok(CameraState {

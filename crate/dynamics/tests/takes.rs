@@ -216,8 +216,16 @@ fn bad_documents_name_the_key_and_say_what_is_wrong() {
     assert!(refused(&|v| v["steps"]["dt"] = (-1.0).into()).starts_with("`steps.dt` must be within"));
     assert!(refused(&|v| v["params"]["mass"] = (-1.0).into()).starts_with("`params.mass`"));
     assert!(refused(&|v| v["start"]["orientation"] = serde_json::json!([2, 0, 0, 0])).contains("unit quaternion"));
-    assert!(refused(&|v| v["layers"] = serde_json::json!([{"channels": ["up"], "params": {"version": 1}, "drives": []}])).contains("unknown channel"));
-    assert!(refused(&|v| { v.as_object_mut().unwrap().remove("start"); }).starts_with("`start` is missing"));
+    assert!(
+        refused(&|v| v["layers"] = serde_json::json!([{"channels": ["up"], "params": {"version": 1}, "drives": []}]))
+            .contains("unknown channel")
+    );
+    assert!(
+        refused(&|v| {
+            v.as_object_mut().unwrap().remove("start");
+        })
+        .starts_with("`start` is missing")
+    );
     assert!(Take::from_json("{").unwrap_err().to_string().starts_with("This is not a take: it is not valid JSON"));
     assert!(Take::from_json("{\"version\": 1}").unwrap_err().to_string().starts_with("This is not a take"));
     // Non-finite numbers cannot be written as JSON; a huge literal parses as infinity and is refused.

@@ -279,7 +279,8 @@ impl eframe::App for ViewerApp {
         // The first frame shows the scene alone: laying out the panel's text the first time takes a
         // few hundred milliseconds in wasm, and the scene should not wait for it.
         if self.panel_visible && self.frames > 0 {
-            let mut cx = Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
+            let mut cx =
+                Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
             egui::Panel::left("panel").resizable(true).default_size(330.0).show(ui, |ui| self.panel.ui(ui, &mut cx));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time));

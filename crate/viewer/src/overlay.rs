@@ -60,7 +60,7 @@ fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
     } else if let Some(p) = session.playback() {
         let what = match p.overdub_channels() {
             Some(ch) => format!("● re-recording {}", ch.names().join(" ")),
-            None if p.paused => "⏸ take".to_owned(),
+            None if p.paused => "paused: take".to_owned(),
             None => "▶ take".to_owned(),
         };
         format!("{what}  {:.1} / {:.1} s  ×{:.2}{}   Esc stops", p.time, p.duration(), p.speed, if p.looping { " loop" } else { "" })

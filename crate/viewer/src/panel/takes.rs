@@ -47,10 +47,10 @@ impl Section for Takes {
         if let Some(secs) = session.recording_seconds() {
             ui.horizontal(|ui| {
                 ui.label(RichText::new(format!("● recording {secs:.1} s")).color(egui::Color32::from_rgb(200, 30, 30)).strong());
-                if ui.button("■ stop (Ctrl+R)").clicked() {
-                    if let Some(take) = session.stop_recording() {
-                        cx.platform.take_store("put", "", &take.to_json());
-                    }
+                if ui.button("■ stop (Ctrl+R)").clicked()
+                    && let Some(take) = session.stop_recording()
+                {
+                    cx.platform.take_store("put", "", &take.to_json());
                 }
             });
         } else if ui
@@ -77,31 +77,30 @@ impl Takes {
     fn timeline(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let session = &mut *cx.session;
         let overdub = session.playback().and_then(|p| p.overdub_channels());
-        ui.horizontal(|ui| {
-            match session.playback().map(|p| p.paused) {
-                None => {
-                    if ui.button("▶ play").clicked() {
-                        session.play(1.0, false);
-                    }
+        ui.horizontal(|ui| match session.playback().map(|p| p.paused) {
+            None => {
+                if ui.button("▶ play").clicked() {
+                    session.play(1.0, false);
                 }
-                Some(paused) => {
-                    if ui.button("⏮").on_hover_text("to the start").clicked() {
-                        session.seek(0.0);
+            }
+            Some(paused) => {
+                if ui.button("|◀ start").on_hover_text("to the start").clicked() {
+                    session.seek(0.0);
+                }
+                if overdub.is_none()
+                    && ui.button(if paused { "▶ play" } else { "pause" }).on_hover_text("play / pause").clicked()
+                    && let Some(p) = session.playback_mut()
+                {
+                    if paused && p.time >= p.duration() {
+                        p.time = 0.0;
                     }
-                    if overdub.is_none() && ui.button(if paused { "▶" } else { "⏸" }).on_hover_text("play / pause").clicked()
-                        && let Some(p) = session.playback_mut()
-                    {
-                        if paused && p.time >= p.duration() {
-                            p.time = 0.0;
-                        }
-                        p.paused = !paused;
-                    }
-                    if ui.button("⏭").on_hover_text("to the end").clicked() {
-                        session.seek(f64::INFINITY.min(1e12));
-                    }
-                    if ui.button("■ stop (Esc)").clicked() {
-                        session.stop_playback();
-                    }
+                    p.paused = !paused;
+                }
+                if ui.button("end ▶|").on_hover_text("to the end").clicked() {
+                    session.seek(f64::INFINITY.min(1e12));
+                }
+                if ui.button("■ stop (Esc)").clicked() {
+                    session.stop_playback();
                 }
             }
         });
@@ -127,7 +126,10 @@ impl Takes {
         ui.separator();
         // Re-recording some channels.
         if let Some(ch) = overdub {
-            ui.label(RichText::new(format!("● re-recording {} — the take gives the rest", ch.names().join(", "))).color(egui::Color32::from_rgb(200, 30, 30)));
+            ui.label(
+                RichText::new(format!("● re-recording {} — the take gives the rest", ch.names().join(", ")))
+                    .color(egui::Color32::from_rgb(200, 30, 30)),
+            );
         } else {
             ui.label("Re-record, with the live input and this camera's parameters:");
             ui.horizontal(|ui| {
@@ -166,7 +168,11 @@ impl Takes {
         // Exports.
         if let Some(take) = session.take() {
             ui.horizontal(|ui| {
-                if ui.button("take .json").on_hover_text("The take itself: replays to the bit here and in camsim (camsim verify).").clicked() {
+                if ui
+                    .button("take .json")
+                    .on_hover_text("The take itself: replays to the bit here and in camsim (camsim verify).")
+                    .clicked()
+                {
                     cx.platform.download(&file_name(&take.name, "json"), "application/json", &take.to_json());
                 }
                 if ui.button("path .glb").on_hover_text("glTF 2.0: an animated camera for Blender, three.js and other tools.").clicked() {
@@ -192,28 +198,31 @@ impl Takes {
         });
         let mut finished_rename = None;
         for e in &cx.takes.entries {
-            ui.horizontal(|ui| {
-                match &mut cx.takes.renaming {
-                    Some((id, text)) if *id == e.id => {
-                        let r = ui.add(egui::TextEdit::singleline(text).desired_width(110.0));
-                        if r.lost_focus() || ui.small_button("ok").clicked() {
-                            finished_rename = Some((id.clone(), text.clone()));
-                        }
+            ui.horizontal(|ui| match &mut cx.takes.renaming {
+                Some((id, text)) if *id == e.id => {
+                    let r = ui.add(egui::TextEdit::singleline(text).desired_width(110.0));
+                    if r.lost_focus() || ui.small_button("ok").clicked() {
+                        finished_rename = Some((id.clone(), text.clone()));
                     }
-                    _ => {
-                        ui.label(format!("{} · {:.1} s{}", e.name, e.duration, if e.layers > 1 { format!(" · {} passes", e.layers) } else { String::new() }));
-                        if ui.small_button("open").clicked() {
-                            cx.platform.take_store("open", &e.id, "");
-                        }
-                        if ui.small_button("rename").clicked() {
-                            cx.takes.renaming = Some((e.id.clone(), e.name.clone()));
-                        }
-                        if ui.small_button("⬇").on_hover_text("download the take").clicked() {
-                            cx.platform.take_store("download", &e.id, "");
-                        }
-                        if ui.small_button("delete").clicked() {
-                            cx.platform.take_store("delete", &e.id, "");
-                        }
+                }
+                _ => {
+                    ui.label(format!(
+                        "{} · {:.1} s{}",
+                        e.name,
+                        e.duration,
+                        if e.layers > 1 { format!(" · {} passes", e.layers) } else { String::new() }
+                    ));
+                    if ui.small_button("open").clicked() {
+                        cx.platform.take_store("open", &e.id, "");
+                    }
+                    if ui.small_button("rename").clicked() {
+                        cx.takes.renaming = Some((e.id.clone(), e.name.clone()));
+                    }
+                    if ui.small_button("⬇").on_hover_text("download the take").clicked() {
+                        cx.platform.take_store("download", &e.id, "");
+                    }
+                    if ui.small_button("delete").clicked() {
+                        cx.platform.take_store("delete", &e.id, "");
                     }
                 }
             });
