@@ -345,6 +345,29 @@ mod takes {
     }
 
     #[test]
+    fn a_viscosity_field_take_verifies_against_its_scene() {
+        // Recorded as the viewer does: the scene's distances seen in rig units (÷ the scale).
+        let bytes = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/assets/default.glb")).unwrap();
+        let scene = physcam_scene::load(&bytes).unwrap();
+        let mut params = presets::velocity_control();
+        params.field.enabled = true;
+        let scale = 2.5;
+        let field = physcam_dynamics::ScaledField { scene: &scene, scale };
+        let mut recorder = Recorder::new(&CameraState::at_rest(DVec3::new(0.0, 1.0, 4.0), glam::DQuat::IDENTITY), &params);
+        let mut live = FixedStepper::new(*recorder.start(), 1.0 / 120.0);
+        for _ in 0..90 {
+            let d = Drive::new(DVec3::new(0.0, 0.0, -3.0), DVec3::ZERO);
+            live.advance(&params, &d, 1.0 / 60.0, &field, |h, _| recorder.step(h, &d));
+        }
+        let t = recorder.finish("field".into(), Default::default(), SceneRef { name: "default".into(), url: None, scale }, &field);
+        assert_ne!(t.recompute(&EmptyScene), t.path, "the field changed the path");
+        let path = temp("take-field-scene.json", &t.to_json());
+        let glb = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/assets/default.glb");
+        let out = camsim(&["verify", path.to_str().unwrap(), "--scene", glb]);
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+
+    #[test]
     fn bad_takes_exit_2_with_one_line() {
         let t = take(false);
         fails_with(&["verify"], "verify needs a take file");

@@ -31,6 +31,7 @@ use std::fmt;
 use glam::{DQuat, DVec3};
 use serde_json::{Map, Value, json};
 
+use crate::document::kind;
 use crate::params::Params;
 use crate::state::{CameraState, Drive, MAX_DRIVE};
 use crate::step::{DistanceField, PreparedStep};
@@ -931,17 +932,6 @@ fn number(v: &Value, at: &str, min: f64, max: f64) -> Result<f64, TakeError> {
         return Err(err(at, format!("must be within {min}…{max}, got {x}")));
     }
     Ok(x)
-}
-
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
 }
 
 fn numbers(v: &Value, at: &str, n: usize) -> Result<Vec<f64>, TakeError> {
