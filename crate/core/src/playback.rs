@@ -34,8 +34,6 @@ pub struct Playback {
     /// Stopped on the current time.
     pub paused: bool,
     mode: Mode,
-    /// Every step's time from the start.
-    times: Vec<f64>,
 }
 
 /// How a frame of the timeline ended.
@@ -56,8 +54,7 @@ impl Playback {
     pub fn play(take: Take, camera: CameraId, speed: f64, looping: bool, scene: &dyn DistanceField) -> Self {
         let mut player = Player::new(&take);
         player.prepare(&take, scene);
-        let times = (0..=take.steps.count()).map(|k| player.time_at(k)).collect();
-        Self { take, camera, time: 0.0, speed: clamp_speed(speed), looping, paused: false, mode: Mode::Play(Box::new(player)), times }
+        Self { take, camera, time: 0.0, speed: clamp_speed(speed), looping, paused: false, mode: Mode::Play(Box::new(player)) }
     }
 
     /// Re-records `channels` of `take` on `camera` with `params`, from its start.
@@ -80,25 +77,26 @@ impl Playback {
     /// The take's length, s.
     #[must_use]
     pub fn duration(&self) -> f64 {
-        self.times.last().copied().unwrap_or(0.0)
+        self.player().time_at(self.take.steps.count())
+    }
+
+    fn player(&self) -> &Player {
+        match &self.mode {
+            Mode::Play(p) => p,
+            Mode::Overdub(o) => &o.player,
+        }
     }
 
     /// The step shown.
     #[must_use]
     pub fn step(&self) -> u64 {
-        match &self.mode {
-            Mode::Play(p) => p.step(),
-            Mode::Overdub(o) => o.player.step(),
-        }
+        self.player().step()
     }
 
     /// The camera's state now (rig units at the take's scale).
     #[must_use]
     pub fn state(&self) -> &CameraState {
-        match &self.mode {
-            Mode::Play(p) => p.state(),
-            Mode::Overdub(o) => o.player.state(),
-        }
+        self.player().state()
     }
 
     /// The drive the top layer applies at the step shown (what the plots show).
@@ -114,7 +112,7 @@ impl Playback {
     /// The last step at or before `t` (a step within a nanosecond of it counts: frame times and
     /// step times are sums of different numbers).
     fn step_at(&self, t: f64) -> u64 {
-        (self.times.partition_point(|&x| x <= t + 1e-9).max(1) - 1) as u64
+        self.player().step_at(t + 1e-9)
     }
 
     /// Goes to `t` seconds (clamped to the take); a re-recording cannot seek.

@@ -260,10 +260,7 @@ impl Session {
     /// `drive` for its channels) and no camera receives the live input.
     pub fn step_cameras(&mut self, drive: &Drive, frame_dt: f64) {
         let playing = self.playback.as_ref().map(|p| p.camera);
-        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
-            Some(s) => s.as_ref(),
-            None => &EmptyScene,
-        };
+        let scene = world(&self.scene);
         let mut lost = Vec::new();
         let mut ended = Vec::new();
         for c in &mut self.cameras {
@@ -584,10 +581,7 @@ impl Session {
     }
 
     fn world_scene(&self) -> &dyn physcam_dynamics::DistanceField {
-        match &self.scene {
-            Some(s) => s.as_ref(),
-            None => &EmptyScene,
-        }
+        world(&self.scene)
     }
 
     fn gains_map(&self) -> BTreeMap<String, f64> {
@@ -711,10 +705,7 @@ impl Session {
     pub fn seek(&mut self, t: f64) {
         let Some(p) = self.playback.as_mut() else { return };
         let scale = p.take.scene.scale;
-        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
-            Some(s) => s.as_ref(),
-            None => &EmptyScene,
-        };
+        let scene = world(&self.scene);
         p.seek(t, &ScaledField { scene, scale });
         self.show_playback();
     }
@@ -724,10 +715,7 @@ impl Session {
     pub fn stop_playback(&mut self) {
         let Some(mut p) = self.playback.take() else { return };
         let scale = p.take.scene.scale;
-        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
-            Some(s) => s.as_ref(),
-            None => &EmptyScene,
-        };
+        let scene = world(&self.scene);
         if let Some(t) = p.finish_overdub(&ScaledField { scene, scale }) {
             self.post(Level::Info, format!("re-recording stopped at {:.1} s; the rest of the pass is idle", p.time));
             self.set_take(t);
@@ -744,10 +732,7 @@ impl Session {
     fn tick_playback(&mut self, live: &Drive, frame_dt: f64) {
         let Some(p) = self.playback.as_mut() else { return };
         let scale = p.take.scene.scale;
-        let scene: &dyn physcam_dynamics::DistanceField = match &self.scene {
-            Some(s) => s.as_ref(),
-            None => &EmptyScene,
-        };
+        let scene = world(&self.scene);
         let tick = p.advance(frame_dt, live, &ScaledField { scene, scale });
         self.show_playback();
         match tick {
@@ -852,5 +837,14 @@ impl Session {
     #[must_use]
     pub fn page_messages(&self) -> Vec<PageMessage> {
         self.messages.all().map(|m| PageMessage { text: m.text.clone(), level: m.level.name() }).collect()
+    }
+}
+
+/// The scene's distance query in world metres (none: no scene yet). A free function so that it
+/// borrows only the scene while the timeline is borrowed mutably.
+fn world(scene: &Option<Arc<Scene>>) -> &dyn physcam_dynamics::DistanceField {
+    match scene {
+        Some(s) => s.as_ref(),
+        None => &EmptyScene,
     }
 }
