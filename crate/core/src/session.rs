@@ -628,7 +628,7 @@ impl Session {
             self.post(
                 Level::Error,
                 format!(
-                    "This take uses the viscosity field in the scene “{}”, but “{}” is shown; its replay may differ.",
+                    "This take uses the scene “{}” (its viscosity field or floor), but “{}” is shown; its replay may differ.",
                     take.scene.name, self.scene_name
                 ),
             );

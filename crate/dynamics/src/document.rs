@@ -197,7 +197,7 @@ impl Params {
         let top = Obj::new(
             String::new(),
             value,
-            &["version", "integrator", "mass", "size", "inertia", "linear", "angular", "locks", "brake", "field"],
+            &["version", "integrator", "mass", "size", "inertia", "linear", "angular", "locks", "brake", "field", "floor"],
         )?;
         match top.get("version") {
             None => return Err(err("version", format!("missing; a parameter document starts with \"version\": {VERSION}"))),
@@ -265,7 +265,8 @@ impl Params {
                 field
             }
         };
-        Ok(Params { integrator, mass, size, inertia, linear, angular, locks, brake, field })
+        let floor = top.boolean("floor", d.floor)?;
+        Ok(Params { integrator, mass, size, inertia, linear, angular, locks, brake, field, floor })
     }
 
     /// The full document (every key written) as a JSON value.
@@ -292,6 +293,7 @@ impl Params {
             "brake": self.brake,
             "field": { "enabled": self.field.enabled, "near": self.field.near, "far": self.field.far,
                        "linear": self.field.linear, "angular": self.field.angular },
+            "floor": self.floor,
         });
         if let (Some(i), Some(map)) = (self.inertia, doc.as_object_mut()) {
             map.insert("inertia".into(), v(i));

@@ -166,6 +166,10 @@ pub struct Params {
     pub brake: f64,
     /// The viscosity field (§4).
     pub field: ViscosityField,
+    /// Ground contact (not in the paper): the camera's box cannot pass below the scene's ground, so
+    /// its centre stays at least half its height (`size` y) above it. Default off: the paper's
+    /// dynamics as written; on in the walkthrough-like presets.
+    pub floor: bool,
 }
 
 impl Params {

@@ -83,6 +83,7 @@ fn base() -> Params {
         locks: Locks::default(),
         brake: 10.0,
         field: ViscosityField::default(),
+        floor: false,
     }
 }
 
@@ -149,6 +150,7 @@ pub fn walkthrough() -> Params {
         linear: AxisFriction::viscous(6.0),
         angular: AxisFriction::viscous(0.12),
         locks: Locks { linear: [false, true, false], angular: [false, false, true], horizon: true },
+        floor: true,
         ..base()
     }
 }
@@ -180,6 +182,7 @@ pub fn dolly() -> Params {
         linear: AxisFriction::viscous(5.0),
         angular: AxisFriction::viscous(0.6),
         locks: Locks { linear: [false, true, false], angular: [false, false, true], horizon: true },
+        floor: true,
         ..base()
     }
 }
@@ -220,6 +223,7 @@ pub fn hand_held() -> Params {
             spring: DVec3::splat(k_rot),
             damping: (inertia * k_rot).map(f64::sqrt) * (2.0 * ratio),
         },
+        floor: true,
         ..p
     }
 }
@@ -286,5 +290,6 @@ pub fn blend(a: &Params, b: &Params, s: f64) -> Params {
             angular: blend_positive(a.field.angular, b.field.angular, s),
         }
         .ordered(),
+        floor: near.floor,
     }
 }

@@ -264,8 +264,21 @@ pub const FIELD_ANGULAR: Key = Key {
     default_text: "",
 };
 
+/// `floor`.
+pub const FLOOR: Key = Key {
+    path: "floor",
+    kind: Kind::Flag,
+    unit: "",
+    min: 0.0,
+    max: 0.0,
+    log: false,
+    label: "stay above the ground",
+    meaning: "not in the paper: the camera's box cannot go below the scene's ground (its lowest point); its centre stays half its height above it, and a downward speed there stops. Off: the paper's dynamics as written",
+    default_text: "",
+};
+
 /// Every key, in the order of the document and of the README's table.
-pub const KEYS: [&Key; 23] = [
+pub const KEYS: [&Key; 24] = [
     &INTEGRATOR,
     &MASS,
     &SIZE,
@@ -289,6 +302,7 @@ pub const KEYS: [&Key; 23] = [
     &FIELD_FAR,
     &FIELD_LINEAR,
     &FIELD_ANGULAR,
+    &FLOOR,
 ];
 
 /// The key at `path`, if the document has one.

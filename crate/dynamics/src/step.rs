@@ -51,6 +51,12 @@ use crate::state::{CameraState, Drive};
 pub trait DistanceField {
     /// Distance in metres from `point` (world) to the nearest scene surface; `f64::INFINITY` if none.
     fn distance(&self, point: DVec3) -> f64;
+
+    /// The height (world y, m) of the scene's ground, where it has one: the floor of
+    /// [`Params::floor`]. `None`: no ground, no floor.
+    fn ground(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// A scene with nothing in it.
@@ -81,6 +87,10 @@ pub struct ScaledField<'a> {
 impl DistanceField for ScaledField<'_> {
     fn distance(&self, point: DVec3) -> f64 {
         self.scene.distance(point * self.scale) / self.scale
+    }
+
+    fn ground(&self) -> Option<f64> {
+        self.scene.ground().map(|g| g / self.scale)
     }
 }
 
@@ -434,6 +444,22 @@ fn advance(next: &mut CameraState, params: &Params, drive: &Drive, dt: f64, scen
         angular_rest: turned.rest,
         rest_mask: kinds.held | turned.held << 3,
     };
+    if params.floor
+        && let Some(ground) = scene.ground()
+    {
+        stay_above(next, ground + params.size.y * 0.5);
+    }
+}
+
+/// Ground contact: a camera whose centre ended the step below `lowest` is put back on it and
+/// loses its downward speed (an inelastic contact: no bounce, no friction along the ground, which
+/// the rails' own friction already gives).
+#[inline(always)]
+fn stay_above(state: &mut CameraState, lowest: f64) {
+    if state.position.y < lowest {
+        state.position.y = lowest;
+        state.linear_velocity.y = state.linear_velocity.y.max(0.0);
+    }
 }
 
 /// For the `held` rails: each one's stretch along its rail now (`rails`' columns) from its rest

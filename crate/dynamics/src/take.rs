@@ -574,10 +574,11 @@ impl Take {
         }
     }
 
-    /// Whether any layer needs the scene (the viscosity field reads distances to it).
+    /// Whether any layer needs the scene (the viscosity field reads distances to it, the floor its
+    /// ground).
     #[must_use]
     pub fn needs_scene(&self) -> bool {
-        self.layers.iter().any(|l| l.params.field.enabled)
+        self.layers.iter().any(|l| l.params.field.enabled || l.params.floor)
     }
 }
 

@@ -45,9 +45,9 @@ fn params() -> impl Strategy<Value = Params> {
         friction(),
         friction(),
         (proptest::array::uniform3(any::<bool>()), proptest::array::uniform3(any::<bool>()), any::<bool>()),
-        decades(1.0, 1e3),
+        (decades(1.0, 1e3), any::<bool>()),
     )
-        .prop_map(|(integrator, mass, size, inertia, linear, angular, (l, a, horizon), brake)| Params {
+        .prop_map(|(integrator, mass, size, inertia, linear, angular, (l, a, horizon), (brake, floor))| Params {
             integrator,
             mass,
             size,
@@ -57,6 +57,7 @@ fn params() -> impl Strategy<Value = Params> {
             locks: Locks { linear: l, angular: a, horizon },
             brake,
             field: ViscosityField::default(),
+            floor,
         })
 }
 

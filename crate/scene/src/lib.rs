@@ -191,6 +191,11 @@ impl physcam_dynamics::DistanceField for Scene {
     fn distance(&self, point: DVec3) -> f64 {
         f64::from(self.bvh.distance(point.as_vec3()))
     }
+
+    /// The lowest point of the scene, where the renderer draws the ground grid.
+    fn ground(&self) -> Option<f64> {
+        (!self.bounds.is_empty()).then(|| f64::from(self.bounds.min.y))
+    }
 }
 
 /// Why a scene could not be loaded.
