@@ -170,6 +170,7 @@ impl LiveInput {
     /// (device input is dropped otherwise, unless [`LiveInput::ignore_unfocused`] is off).
     pub fn drive(&mut self, pads: &[PadInput], active: bool, dt: f64) -> Drive {
         let gains = self.gains;
+        self.keyboard.advance(dt);
         let mut wrench = self.keyboard.wrench(&gains).plus(self.pointer.take_wrench(&gains, dt));
         let mut brake = self.keyboard.brake() || self.brake_from_device;
         let active = active || !self.ignore_unfocused;

@@ -80,17 +80,26 @@ impl Key {
     }
 }
 
-/// Which driving keys are held.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Which driving keys are held, and for how long.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Keyboard {
     held: u16,
+    /// Seconds each key has been held (by [`Keyboard::advance`]).
+    held_for: [f64; 13],
 }
 
 impl Keyboard {
     /// Records a key going down or up.
     pub fn set(&mut self, key: Key, down: bool) {
         let bit = 1 << key.index();
-        if down { self.held |= bit } else { self.held &= !bit }
+        if down {
+            if self.held & bit == 0 {
+                self.held_for[key.index()] = 0.0;
+            }
+            self.held |= bit;
+        } else {
+            self.held &= !bit;
+        }
     }
 
     /// Whether `key` is held.
@@ -110,10 +119,36 @@ impl Keyboard {
         self.is_held(Key::Brake)
     }
 
-    /// The wrench of the held keys: each adds `gains.key_force` N or `gains.key_torque` N·m.
+    /// Lets `dt` seconds pass for the held keys (call once a frame, before [`Keyboard::wrench`]).
+    pub fn advance(&mut self, dt: f64) {
+        let dt = if dt.is_finite() { dt.max(0.0) } else { 0.0 };
+        for k in Self::KEYS {
+            if self.is_held(k) {
+                self.held_for[k.index()] += dt;
+            }
+        }
+    }
+
+    const KEYS: [Key; 13] = Key::ALL;
+
+    /// How much of its full force `key` pushes now, 0..=1: it ramps up linearly over
+    /// `gains.key_ramp` seconds of holding (at once when that is 0).
+    #[must_use]
+    pub fn ramp(&self, key: Key, gains: &Gains) -> f64 {
+        if !self.is_held(key) {
+            0.0
+        } else if gains.key_ramp > 0.0 {
+            (self.held_for[key.index()] / gains.key_ramp).min(1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// The wrench of the held keys: each adds up to `gains.key_force` N or `gains.key_torque` N·m,
+    /// ramped over `gains.key_ramp` seconds.
     #[must_use]
     pub fn wrench(&self, gains: &Gains) -> Wrench {
-        let axis = |plus: Key, minus: Key| f64::from(i8::from(self.is_held(plus)) - i8::from(self.is_held(minus)));
+        let axis = |plus: Key, minus: Key| self.ramp(plus, gains) - self.ramp(minus, gains);
         let force = DVec3::new(axis(Key::Right, Key::Left), axis(Key::Up, Key::Down), axis(Key::Back, Key::Forward));
         let torque = DVec3::new(axis(Key::PitchUp, Key::PitchDown), axis(Key::YawLeft, Key::YawRight), axis(Key::RollLeft, Key::RollRight));
         Wrench { force: force * gains.key_force, torque: torque * gains.key_torque }

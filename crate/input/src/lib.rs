@@ -38,11 +38,15 @@ pub struct Gains {
     pub pad_force: f64,
     /// Gamepad torque at full stick, N·m. Default 0.06 N·m.
     pub pad_torque: f64,
+    /// Seconds a held key takes to reach its full force or torque (linearly), so that a tap
+    /// pushes less than a press: 0.1 s of a 4 N key is 1 N, below `hand-held`'s 2 N threshold.
+    /// 0: at once. Default 0.4 s.
+    pub key_ramp: f64,
 }
 
 impl Default for Gains {
     fn default() -> Self {
-        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06 }
+        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06, key_ramp: 0.4 }
     }
 }
 
@@ -62,7 +66,7 @@ pub struct GainRange {
 
 impl Gains {
     /// Every gain, in the order of the struct's fields.
-    pub const RANGES: [GainRange; 7] = [
+    pub const RANGES: [GainRange; 8] = [
         GainRange { key: "key_force", label: "keyboard force", unit: "N", max: 1e3 },
         GainRange { key: "key_torque", label: "keyboard torque", unit: "N·m", max: 10.0 },
         GainRange { key: "drag_torque", label: "mouse look", unit: "N·m·s/px", max: 0.1 },
@@ -70,10 +74,11 @@ impl Gains {
         GainRange { key: "wheel_force", label: "wheel push", unit: "N", max: 1e3 },
         GainRange { key: "pad_force", label: "gamepad force", unit: "N", max: 1e3 },
         GainRange { key: "pad_torque", label: "gamepad torque", unit: "N·m", max: 10.0 },
+        GainRange { key: "key_ramp", label: "key force ramp", unit: "s", max: 5.0 },
     ];
 
     /// The gains as a mutable array, in [`Gains::RANGES`]' order.
-    pub fn values_mut(&mut self) -> [&mut f64; 7] {
+    pub fn values_mut(&mut self) -> [&mut f64; 8] {
         [
             &mut self.key_force,
             &mut self.key_torque,
@@ -82,6 +87,7 @@ impl Gains {
             &mut self.wheel_force,
             &mut self.pad_force,
             &mut self.pad_torque,
+            &mut self.key_ramp,
         ]
     }
 
@@ -110,6 +116,7 @@ impl Gains {
             wheel_force: self.wheel_force * force,
             pad_force: self.pad_force * force,
             pad_torque: self.pad_torque * torque,
+            key_ramp: self.key_ramp,
         }
     }
 }

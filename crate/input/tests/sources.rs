@@ -160,7 +160,7 @@ fn buttons_map_to_actions() {
 
 #[test]
 fn keyboard_signs_and_release_on_blur() {
-    let g = Gains::default();
+    let g = Gains { key_ramp: 0.0, ..Gains::default() };
     let mut k = Keyboard::default();
     k.set(Key::from_code("KeyW").unwrap(), true);
     k.set(Key::from_code("ArrowLeft").unwrap(), true);
@@ -258,4 +258,31 @@ fn only_the_multi_axis_interface_of_a_receiver_feeds_the_camera() {
     assert_eq!(Interface::of(&[c(0xff00, 1, &[5]), c(1, 8, &[3, 1, 1])]), Interface::MultiAxis(vec![1, 3]));
     // No collections listed: taken as the 3D mouse, any report id.
     assert_eq!(Interface::of(&[]), Interface::MultiAxis(vec![]));
+}
+
+/// A held key's force rises linearly to the full gain over `key_ramp` seconds: after `t` it is
+/// `F t / ramp` (then `F`), so a 0.1 s tap of a 4 N key pushes 1 N, a 0.5 s press the full 4 N.
+/// Releasing and pressing again starts the ramp over.
+#[test]
+fn keys_ramp_their_force_over_the_ramp_time() {
+    let g = Gains { key_force: 4.0, key_ramp: 0.4, ..Gains::default() };
+    let mut k = Keyboard::default();
+    k.set(Key::Forward, true);
+    assert_eq!(k.wrench(&g).force.z, 0.0, "no time held yet");
+    k.advance(0.1);
+    assert!((k.wrench(&g).force.z + 1.0).abs() < 1e-12);
+    k.advance(0.1);
+    assert!((k.wrench(&g).force.z + 2.0).abs() < 1e-12);
+    k.advance(1.0);
+    assert_eq!(k.wrench(&g).force.z, -4.0, "capped at the gain");
+    k.set(Key::Forward, true); // a repeat while held changes nothing
+    assert_eq!(k.wrench(&g).force.z, -4.0);
+    k.set(Key::Forward, false);
+    k.set(Key::Forward, true);
+    k.advance(0.05);
+    assert!((k.wrench(&g).force.z + 0.5).abs() < 1e-12, "starts over");
+    // Torque keys ramp the same way.
+    k.set(Key::YawLeft, true);
+    k.advance(0.2);
+    assert!((k.wrench(&g).torque.y - g.key_torque * 0.5).abs() < 1e-12);
 }

@@ -181,6 +181,7 @@ pub struct GlbBuilder {
     materials: Vec<Value>,
     images: Vec<Value>,
     nodes: Vec<Value>,
+    cameras: Vec<Value>,
 }
 
 impl GlbBuilder {
@@ -264,6 +265,18 @@ impl GlbBuilder {
         self.nodes.len() - 1
     }
 
+    /// Adds a camera node named `name` at `eye` looking at `target` (+y up); returns the node.
+    pub fn camera(&mut self, name: &str, eye: Vec3, target: Vec3) -> usize {
+        self.cameras.push(json!({ "name": name, "type": "perspective", "perspective": { "yfov": 1.0, "znear": 0.05 } }));
+        let forward = (target - eye).normalize();
+        let right = forward.cross(Vec3::Y).normalize();
+        let up = right.cross(forward);
+        let rotation = Quat::from_mat3(&glam::Mat3::from_cols(right, up, -forward)).normalize();
+        let index = self.node(name, None, Place { at: eye, rotation, scale: Vec3::ONE }, &[]);
+        self.nodes[index]["camera"] = json!(self.cameras.len() - 1);
+        index
+    }
+
     /// The glTF JSON (without the binary chunk).
     #[must_use]
     pub fn json(&self, roots: &[usize]) -> Value {
@@ -275,6 +288,9 @@ impl GlbBuilder {
             "accessors": self.accessors, "bufferViews": self.views,
             "buffers": [{ "byteLength": self.bin.len() }],
         });
+        if !self.cameras.is_empty() {
+            doc["cameras"] = json!(self.cameras);
+        }
         if !self.images.is_empty() {
             doc["images"] = json!(self.images);
             doc["textures"] = json!((0..self.images.len()).map(|i| json!({ "source": i })).collect::<Vec<_>>());
@@ -340,7 +356,14 @@ pub fn default_scene_glb() -> Vec<u8> {
     let tower_m: Vec<usize> = tower_colors.iter().enumerate().map(|(i, c)| b.material(&format!("tower {i}"), *c, None)).collect();
     let marker = b.material("marker", [0.9, 0.9, 0.2, 1.0], None);
 
-    let mut roots = Vec::new();
+    // Viewpoints at eye height (1.6 m), the first where the view starts: the gallery's doorway
+    // with the sculpture inside and the colonnade around, at the scale a visitor sees it.
+    let mut roots = vec![
+        b.camera("gallery doorway", Vec3::new(0.0, 1.6, 13.0), Vec3::new(0.0, 1.3, 0.0)),
+        b.camera("inside the gallery", Vec3::new(3.5, 1.6, 4.0), Vec3::new(0.0, 1.1, 0.0)),
+        b.camera("colonnade", Vec3::new(15.0, 1.6, 15.0), Vec3::new(0.0, 2.0, 0.0)),
+        b.camera("overview", Vec3::new(0.0, 30.0, 62.0), Vec3::new(0.0, 0.0, 0.0)),
+    ];
     let g = b.mesh("ground", &Shape::ground(120.0, 30.0), ground_m);
     roots.push(b.node("ground", Some(g), Place::at(Vec3::ZERO), &[]));
 

@@ -143,9 +143,22 @@ pub struct Mesh {
     pub material: usize,
 }
 
+/// A named place to look from: a glTF camera node (the file's author chose it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Viewpoint {
+    /// The node's or camera's name (`viewpoint N` when it has none).
+    pub name: String,
+    /// Where it is, world m.
+    pub position: Vec3,
+    /// Its orientation (body → world; it looks along body −z, as glTF cameras do).
+    pub rotation: glam::Quat,
+}
+
 /// A loaded scene.
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
+    /// The file's camera nodes, in document order: the first is where the view starts.
+    pub viewpoints: Vec<Viewpoint>,
     /// Meshes in world space.
     pub meshes: Vec<Mesh>,
     /// Materials; index 0 always exists (the default material).

@@ -223,11 +223,19 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
     };
     let mut stack: Vec<(gltf::Node<'_>, Mat4, usize)> = roots.into_iter().map(|n| (n, Mat4::IDENTITY, 0)).collect();
     let mut triangles = 0usize;
+    let mut viewpoints = Vec::new();
     while let Some((node, parent, depth)) = stack.pop() {
         if depth > 256 {
             return Err(fail("the node hierarchy is deeper than 256 levels (a cycle?)"));
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(camera) = node.camera() {
+            let (_, rotation, position) = world.to_scale_rotation_translation();
+            if position.is_finite() && rotation.is_finite() && rotation.length() > 0.5 {
+                let name = node.name().or_else(|| camera.name()).map_or_else(|| format!("viewpoint {}", node.index()), str::to_owned);
+                viewpoints.push((node.index(), crate::Viewpoint { name, position, rotation: rotation.normalize() }));
+            }
+        }
         if let Some(mesh) = node.mesh() {
             for primitive in mesh.primitives() {
                 if primitive.mode() != gltf::mesh::Mode::Triangles {
@@ -250,6 +258,8 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
         }
         stack.extend(node.children().map(|c| (c, world, depth + 1)));
     }
+    viewpoints.sort_by_key(|(index, _)| *index);
+    scene.viewpoints = viewpoints.into_iter().map(|(_, v)| v).collect();
     if scene.meshes.iter().all(|m| m.indices.is_empty()) {
         return Err(fail("the file has no triangle meshes to show"));
     }

@@ -266,3 +266,27 @@ fn refusals_say_the_reason_first() {
     assert!(e.starts_with("malformed glTF JSON: "), "{e}");
     assert!(e.len() < 300 && !e.contains('\n'), "{} bytes: {e}", e.len());
 }
+
+/// Camera nodes become the scene's viewpoints, in document order, at their world pose: the
+/// default scene starts at eye height at the gallery's doorway, looking at the sculpture.
+#[test]
+fn camera_nodes_are_the_scenes_viewpoints() {
+    let scene = load(&default_scene_glb()).unwrap();
+    let names: Vec<&str> = scene.viewpoints.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["gallery doorway", "inside the gallery", "colonnade", "overview"]);
+    let first = &scene.viewpoints[0];
+    assert!((first.position - glam::Vec3::new(0.0, 1.6, 13.0)).length() < 1e-5);
+    // Body −z toward the sculpture (0, 1.3, 0), +x to the right (the horizon level).
+    let forward = first.rotation * glam::Vec3::NEG_Z;
+    let toward = (glam::Vec3::new(0.0, 1.3, 0.0) - first.position).normalize();
+    assert!(forward.dot(toward) > 0.9999, "{forward}");
+    assert!((first.rotation * glam::Vec3::X).y.abs() < 1e-6);
+    // A parent's transform applies: a camera under a moved node is moved with it.
+    let mut b = GlbBuilder::new();
+    let m = b.material("m", [1.0; 4], None);
+    let mesh = b.mesh("box", &Shape::cuboid(glam::Vec3::ONE), m);
+    let cam = b.camera("cam", glam::Vec3::new(0.0, 0.0, 5.0), glam::Vec3::ZERO);
+    let parent = b.node("parent", Some(mesh), Place::at(glam::Vec3::new(10.0, 0.0, 0.0)), &[cam]);
+    let scene = load(&b.finish(&[parent])).unwrap();
+    assert!((scene.viewpoints[0].position - glam::Vec3::new(10.0, 0.0, 5.0)).length() < 1e-5);
+}

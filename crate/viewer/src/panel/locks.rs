@@ -1,4 +1,4 @@
-//! Locked rails and gimbals, and the level horizon (§2.1: tripod, dolly, rail).
+//! Locked rails and gimbals, the level horizon (§2.1: tripod, dolly, rail) and the floor.
 
 use egui::Ui;
 use physcam_dynamics::schema;
@@ -21,6 +21,7 @@ impl Section for Locks {
         let mut changed = flags(ui, &schema::LOCKS_LINEAR, &mut l.linear, ["right", "up", "back"]);
         changed |= flags(ui, &schema::LOCKS_ANGULAR, &mut l.angular, ["pitch", "yaw", "roll"]);
         changed |= flag(ui, &schema::LOCKS_HORIZON, &mut l.horizon);
+        changed |= flag(ui, &schema::FLOOR, &mut cx.session.selected_mut().rig.params.floor);
         if changed {
             cx.session.params_edited();
         }
