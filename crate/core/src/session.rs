@@ -33,7 +33,8 @@ pub struct BlendState {
     pub a: usize,
     /// Preset index at 1.
     pub b: usize,
-    /// Position 0..=1.
+    /// The slider's position 0..=1, even in felt behaviour: the forward time constant moves
+    /// evenly in its logarithm ([`physcam_dynamics::felt_fraction`]).
     pub s: f64,
 }
 
@@ -351,7 +352,8 @@ impl Session {
     pub fn apply_blend(&mut self) {
         let (a, b) = (PRESETS.get(self.blend.a), PRESETS.get(self.blend.b));
         if let (Some(a), Some(b)) = (a, b) {
-            let params = blend(&(a.build)(), &(b.build)(), self.blend.s);
+            let (a, b) = ((a.build)(), (b.build)());
+            let params = blend(&a, &b, physcam_dynamics::felt_fraction(&a, &b, self.blend.s));
             let preset = matching_preset(&params);
             self.selected_mut().set_params(params, preset);
             self.blend.active = true;

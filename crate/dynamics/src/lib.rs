@@ -44,7 +44,7 @@ pub mod take;
 pub mod text;
 
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};
-pub use presets::{PRESETS, Preset, blend, preset};
+pub use presets::{FELT_TIME_CONSTANT_MAX, PRESETS, Preset, blend, felt_fraction, preset};
 pub use state::{CameraState, Drive, MAX_DRIVE, Wrench};
 pub use step::{DistanceField, EmptyScene, PreparedStep, ScaledField, step, step_in};
 pub use stepper::{DEFAULT_STEP, FixedStepper, MAX_FRAME};

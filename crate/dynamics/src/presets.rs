@@ -293,3 +293,39 @@ pub fn blend(a: &Params, b: &Params, s: f64) -> Params {
         floor: near.floor,
     }
 }
+
+/// The longest forward time constant `m / k_vd` the felt blend tells apart, s: a camera that
+/// coasts for longer than this feels like acceleration control (no friction, τ = ∞) to a person.
+pub const FELT_TIME_CONSTANT_MAX: f64 = 100.0;
+
+/// The forward rail's time constant `m / k_vd` (s; how long a push's speed lasts), capped at
+/// [`FELT_TIME_CONSTANT_MAX`].
+fn time_constant(mass: f64, viscous: f64) -> f64 {
+    if viscous * FELT_TIME_CONSTANT_MAX <= mass { FELT_TIME_CONSTANT_MAX } else { mass / viscous }
+}
+
+/// The blend fraction `s` (for [`blend`]) at which the forward time constant is a fraction `u`
+/// of the way from `a`'s to `b`'s *in its logarithm*: a slider over `u` feels even, the middle of
+/// acceleration → velocity control coasting for the geometric mean of the two (capped) time
+/// constants. The raw `s` is geometric in the coefficients, so most of its range still coasts.
+/// Where the two time constants are equal, `s = u`.
+#[must_use]
+pub fn felt_fraction(a: &Params, b: &Params, u: f64) -> f64 {
+    let u = if u.is_finite() { u.clamp(0.0, 1.0) } else { 0.0 };
+    let tau = |s: f64| {
+        let mass = crate::math::powf(a.mass, 1.0 - s) * crate::math::powf(b.mass, s);
+        crate::math::ln(time_constant(mass, blend_positive(a.linear.viscous.z, b.linear.viscous.z, s)))
+    };
+    let (t0, t1) = (tau(0.0), tau(1.0));
+    if (t1 - t0).abs() < 1e-9 || u == 0.0 || u == 1.0 {
+        return u;
+    }
+    let target = t0 + (t1 - t0) * u;
+    // ln τ(s) is monotone in s (mass and friction each move one way), so bisection finds it.
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (tau(mid) - target) * (t1 - t0) < 0.0 { lo = mid } else { hi = mid }
+    }
+    0.5 * (lo + hi)
+}

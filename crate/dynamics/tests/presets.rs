@@ -205,3 +205,25 @@ fn below_its_thresholds_every_preset_stays_put_and_returns_to_rest() {
     }
     assert!(checked >= 3 * 14, "hand-held (both sides) and tripod were checked: {checked}");
 }
+
+/// The felt blend: at a slider position `u` the forward time constant `τ = m/k_vd` (capped at
+/// `FELT_TIME_CONSTANT_MAX` for a frictionless camera) is `τ_a^(1−u) τ_b^u`, so the middle of
+/// acceleration → velocity control coasts for √(100 s × 0.25 s) = 5 s, not for the ≈ 7 s of the
+/// raw s = 0.5 — and every quarter of the slider divides τ by the same factor.
+#[test]
+fn the_felt_blend_is_even_in_the_log_of_the_time_constant() {
+    use physcam_dynamics::{FELT_TIME_CONSTANT_MAX, blend, felt_fraction, presets};
+    let (a, b) = (presets::acceleration_control(), presets::velocity_control());
+    let tau = |p: &physcam_dynamics::Params| (p.mass / p.linear.viscous.z).min(FELT_TIME_CONSTANT_MAX);
+    let (ta, tb) = (FELT_TIME_CONSTANT_MAX, b.mass / b.linear.viscous.z);
+    for u in [0.25, 0.5, 0.75] {
+        let p = blend(&a, &b, felt_fraction(&a, &b, u));
+        let want = ta.powf(1.0 - u) * tb.powf(u);
+        assert!((tau(&p) / want - 1.0).abs() < 1e-6, "u {u}: τ {} want {want}", tau(&p));
+    }
+    assert_eq!(felt_fraction(&a, &b, 0.0), 0.0);
+    assert_eq!(felt_fraction(&a, &b, 1.0), 1.0);
+    // Equal time constants (same friction and mass): the slider is the raw fraction.
+    let c = presets::velocity_control();
+    assert_eq!(felt_fraction(&b, &c, 0.3), 0.3);
+}

@@ -41,12 +41,24 @@ impl Section for Presets {
                     }
                 });
             }
+            // Wide enough to drag in front of a class: the whole panel's width.
+            ui.spacing_mut().slider_width = (ui.available_width() - 50.0).max(120.0);
             changed |= ui
                 .add(egui::Slider::new(&mut blend.s, 0.0..=1.0).text("blend"))
-                .on_hover_text("§4: \"a continuously variable set of behaviors\": positive values blend geometrically.")
+                .on_hover_text("§4: \"a continuously variable set of behaviors\". The slider moves evenly in how long a push coasts (the forward time constant m/k_vd, in its logarithm); positive values blend geometrically.")
                 .changed();
             if changed {
                 session.apply_blend();
+            }
+            if session.blend.active {
+                let p = session.params();
+                let tau = p.mass / p.linear.viscous.z;
+                let text = if tau >= physcam_dynamics::FELT_TIME_CONSTANT_MAX {
+                    "a push coasts on (acceleration control)".to_owned()
+                } else {
+                    format!("a push's speed lasts about {tau:.2} s (time constant m/k)")
+                };
+                ui.label(egui::RichText::new(text).small());
             }
         });
     }
