@@ -11,26 +11,37 @@ pub struct Sample {
     pub force: [f64; 3],
     /// Input torque, N·m, body frame.
     pub torque: [f64; 3],
-    /// Velocity in the body frame, rig m/s.
+    /// Velocity in the body frame, world m/s.
     pub velocity: [f64; 3],
+    /// Speed, world m/s.
+    pub speed: f64,
+    /// The springs' force on each static rail, `−(k x + c v)` (eq. 2), N (felt at the reference
+    /// scene size); 0 on a dynamic rail.
+    pub spring: [f64; 3],
+    /// Viscous friction on each dynamic rail, `−k_vd v` (eq. 3; × the brake while braking), N; 0
+    /// on a static rail.
+    pub friction: [f64; 3],
+    /// The springs' deflection on each static rail (how far from the rest point X₀), world m.
+    pub deflection: [f64; 3],
     /// Angular velocity, body frame, rad/s.
     pub angular_velocity: [f64; 3],
     /// Static axes mask (bits 0–2 linear, 3–5 angular).
     pub static_mask: u8,
 }
 
-/// The last `window_s` seconds of samples.
+/// The last `window_s` seconds of samples, and the moments the parameters changed.
 #[derive(Clone, Debug)]
 pub struct History {
     window_s: f64,
     samples: VecDeque<Sample>,
+    markers: VecDeque<(f64, String)>,
 }
 
 impl History {
     /// An empty history keeping `window_s` seconds.
     #[must_use]
     pub fn new(window_s: f64) -> Self {
-        Self { window_s, samples: VecDeque::new() }
+        Self { window_s, samples: VecDeque::new(), markers: VecDeque::new() }
     }
 
     /// Adds a sample; drops the ones older than the window; a time going backwards (a reset)
@@ -43,6 +54,19 @@ impl History {
         while self.samples.front().is_some_and(|f| f.t < s.t - self.window_s) {
             self.samples.pop_front();
         }
+        while self.markers.front().is_some_and(|(t, _)| *t < s.t - self.window_s) {
+            self.markers.pop_front();
+        }
+    }
+
+    /// Marks session time `t` with `label` (the parameters changed to it).
+    pub fn mark(&mut self, t: f64, label: impl Into<String>) {
+        self.markers.push_back((t, label.into()));
+    }
+
+    /// The marks still in the window, oldest first.
+    pub fn markers(&self) -> impl Iterator<Item = &(f64, String)> {
+        self.markers.iter()
     }
 
     /// The samples, oldest first.
@@ -65,5 +89,6 @@ impl History {
     /// Forgets everything.
     pub fn clear(&mut self) {
         self.samples.clear();
+        self.markers.clear();
     }
 }

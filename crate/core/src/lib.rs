@@ -19,10 +19,12 @@ pub mod rig;
 pub mod session;
 pub mod share;
 pub mod storage;
+pub mod views;
 
 pub use camera::{Camera, CameraId, FOV_Y};
 pub use history::{History, Sample};
 pub use messages::{Level, Message};
 pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
 pub use session::{BlendState, MAX_CAMERAS, Routing, Session};
-pub use share::{ShareError, Shared};
+pub use share::{ShareError, Shared, SharedView};
+pub use views::{Overview, Pane, Trail, Viewpoint, grid};

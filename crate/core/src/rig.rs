@@ -45,13 +45,21 @@ impl Rig {
         self.scale
     }
 
-    /// Fits the rig to a scene of `diagonal_m` and moves home to `eye` looking at `target` (world
-    /// metres), then resets the camera there.
-    pub fn fit_scene(&mut self, diagonal_m: f64, eye: DVec3, target: DVec3) {
+    /// Fits the rig to a scene of `diagonal_m` and moves home to `eye` (world metres) with
+    /// orientation `look`, then resets the camera there.
+    pub fn fit_scene(&mut self, diagonal_m: f64, eye: DVec3, look: DQuat) {
         self.scale = if diagonal_m.is_finite() && diagonal_m > 0.0 { (diagonal_m / REFERENCE_SCENE_SIZE_M).clamp(1e-4, 1e4) } else { 1.0 };
-        let look = look_at(eye, target);
-        self.home = CameraState::at_rest(eye / self.scale, look);
+        self.home = CameraState::at_rest(eye / self.scale, look.normalize());
         self.reset();
+    }
+
+    /// Puts the camera at `position` (world m) with `orientation`, at rest (a jump to a
+    /// viewpoint; a take being recorded ends). Home stays where the scene started it.
+    pub fn place(&mut self, position: DVec3, orientation: DQuat) {
+        self.end_take();
+        let mut s = CameraState::at_rest(position / self.scale, orientation.normalize());
+        s.time = self.stepper.state().time;
+        self.stepper.reset(s);
     }
 
     /// Puts the camera back home, at rest (a take being recorded ends there).

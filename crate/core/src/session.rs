@@ -13,6 +13,8 @@ use physcam_scene::Scene;
 use serde_json::Value;
 
 use crate::camera::{Camera, CameraId, FOV_Y, matching_preset};
+use crate::views::{Overview, Viewpoint};
+use crate::share::SharedView;
 use crate::live::{HidInterface, LiveInput, PadInput};
 use crate::messages::{Level, Messages};
 use crate::page::{PageDevice, PageInterface, PageMessage, PagePlayback, PageState};
@@ -70,6 +72,14 @@ pub struct Session {
     take_serial: u64,
     playback: Option<Playback>,
     takes_recorded: u32,
+    /// The overview shown with the camera views.
+    pub overview: Overview,
+    /// The scene's viewpoints (its glTF cameras), then the user's bookmarks for this scene.
+    viewpoints: Vec<Viewpoint>,
+    /// The viewpoint the cameras last jumped to (a share link carries it).
+    viewpoint: Option<Viewpoint>,
+    /// Seconds of frames since the session began: the plots' and trails' clock.
+    elapsed: f64,
 }
 
 impl Session {
@@ -96,6 +106,10 @@ impl Session {
             take_serial: 0,
             playback: None,
             takes_recorded: 0,
+            overview: Overview::Off,
+            viewpoints: Vec::new(),
+            viewpoint: None,
+            elapsed: 0.0,
         }
     }
 
@@ -123,8 +137,21 @@ impl Session {
         };
         let mut scene = None;
         if let Some(s) = shared {
-            let preset = matching_preset(&s.params);
-            self.selected_mut().set_params(s.params, preset);
+            if s.views.len() > 1 {
+                let views = s.views.iter().map(|w| (w.name.clone(), w.params.clone())).collect();
+                if let Err(e) = self.compare(views) {
+                    self.post(Level::Error, format!("The link's comparison could not be set up: {e}"));
+                }
+                if let Some(id) = self.cameras.get(s.selected).map(|c| c.id) {
+                    self.selected = id;
+                }
+            } else {
+                let preset = matching_preset(&s.params);
+                let now = self.elapsed;
+                self.selected_mut().set_params(s.params, preset, now);
+            }
+            self.overview = s.overview;
+            self.viewpoint = s.viewpoint;
             self.live.gains = s.gains;
             scene = s.scene;
         }
@@ -226,6 +253,43 @@ impl Session {
         Ok(())
     }
 
+    /// Replaces the cameras with one per `(name, params)` (1..=[`MAX_CAMERAS`]), all following
+    /// the live input, each starting where the selected camera is now, at rest: a comparison
+    /// under the same input. The first is selected. A bad list changes nothing.
+    ///
+    /// # Errors
+    /// No views, too many, or a blank name.
+    pub fn compare(&mut self, views: Vec<(String, Params)>) -> Result<(), String> {
+        if views.is_empty() || views.len() > MAX_CAMERAS {
+            return Err(format!("a comparison has 1 to {MAX_CAMERAS} views, not {}", views.len()));
+        }
+        if let Some(i) = views.iter().position(|(n, _)| n.trim().is_empty()) {
+            return Err(format!("view {} needs a name", i + 1));
+        }
+        self.stop_playback();
+        if self.is_recording() {
+            let _ = self.stop_recording();
+        }
+        let template = self.selected().rig.clone();
+        let world = template.state_world();
+        let now = self.elapsed;
+        let mut cameras = Vec::with_capacity(views.len());
+        for (name, params) in views {
+            let id = CameraId(self.next_id);
+            self.next_id += 1;
+            let mut rig = template.clone();
+            let _ = rig.stop_take();
+            rig.params = params;
+            rig.place(world.position, world.orientation);
+            let mut c = Camera::new(id, name.trim().to_owned(), rig);
+            c.history.mark(now, c.preset.unwrap_or("custom"));
+            cameras.push(c);
+        }
+        self.selected = cameras[0].id;
+        self.cameras = cameras;
+        Ok(())
+    }
+
     /// Routes the live input to one camera or to all.
     pub fn route(&mut self, routing: Routing) {
         for c in &mut self.cameras {
@@ -260,6 +324,10 @@ impl Session {
     /// force (the others). While a take plays, its camera follows the take (a re-recording takes
     /// `drive` for its channels) and no camera receives the live input.
     pub fn step_cameras(&mut self, drive: &Drive, frame_dt: f64) {
+        if frame_dt.is_finite() && frame_dt > 0.0 {
+            self.elapsed += frame_dt;
+        }
+        let now = self.elapsed;
         let playing = self.playback.as_ref().map(|p| p.camera);
         let scene = world(&self.scene);
         let mut lost = Vec::new();
@@ -269,11 +337,12 @@ impl Session {
                 continue;
             }
             let d = if c.live && playing.is_none() { *drive } else { Drive::IDLE };
-            c.advance(&d, frame_dt, scene);
+            c.advance(&d, frame_dt, scene, now);
             // Never show a camera that is not a place: put it back home and say so.
             if !c.rig.state().is_finite() {
                 c.rig.reset();
                 c.history.clear();
+                c.trail.clear();
                 lost.push(c.name.clone());
             }
             if let Some(r) = c.rig.take_ended() {
@@ -321,21 +390,29 @@ impl Session {
     /// labelled with the preset they equal, if any.
     pub fn set_params(&mut self, params: Params) {
         let preset = matching_preset(&params);
-        self.selected_mut().set_params(params, preset);
+        let now = self.elapsed;
+        self.selected_mut().set_params(params, preset, now);
     }
 
     /// The selected camera's parameters were edited in place (the panel): it is now custom unless
     /// the edit landed on a preset; the blend lets go.
     pub fn params_edited(&mut self) {
         let preset = matching_preset(self.params());
-        self.selected_mut().preset = preset;
+        let now = self.elapsed;
+        let camera = self.selected_mut();
+        camera.preset = preset;
+        // A slider drag edits every frame: one mark per second at most.
+        if camera.history.markers().last().is_none_or(|(t, _)| now - t >= 1.0) {
+            camera.history.mark(now, preset.unwrap_or("custom"));
+        }
         self.blend.active = false;
     }
 
     /// Applies preset `index` to the selected camera.
     pub fn apply_preset(&mut self, index: usize) {
         if let Some(p) = PRESETS.get(index) {
-            self.selected_mut().set_params((p.build)(), Some(p.name));
+            let now = self.elapsed;
+            self.selected_mut().set_params((p.build)(), Some(p.name), now);
             self.blend.active = false;
         }
     }
@@ -355,7 +432,15 @@ impl Session {
             let (a, b) = ((a.build)(), (b.build)());
             let params = blend(&a, &b, physcam_dynamics::felt_fraction(&a, &b, self.blend.s));
             let preset = matching_preset(&params);
-            self.selected_mut().set_params(params, preset);
+            let now = self.elapsed;
+            let camera = self.selected_mut();
+            // A drag sets the parameters every frame: one mark for it, not one per frame.
+            let recent = camera.history.markers().last().is_some_and(|(t, l)| now - t < 1.0 && l == "blend");
+            camera.rig.params = params;
+            camera.preset = preset;
+            if !recent {
+                camera.history.mark(now, "blend");
+            }
             self.blend.active = true;
         }
     }
@@ -470,16 +555,110 @@ impl Session {
 
     /// Shows `scene` (already uploaded by the renderer): every camera is fitted to it and starts
     /// from its overview. `url`: where it came from, for share links.
+    /// The cameras start from the scene's first viewpoint (a glTF camera) if it has one, else
+    /// from an overview that fits it; a link's viewpoint then moves them there.
     pub fn show_scene(&mut self, scene: Arc<Scene>, name: String, url: Option<String>) {
-        let (eye, target) = scene.overview(FOV_Y);
+        let (eye, look) = match scene.viewpoints.first() {
+            Some(v) => (v.position.as_dvec3(), v.rotation.as_dquat()),
+            None => {
+                let (eye, target) = scene.overview(FOV_Y);
+                (eye.as_dvec3(), crate::rig::look_at(eye.as_dvec3(), target.as_dvec3()))
+            }
+        };
         let diagonal = f64::from(scene.bounds.diagonal());
         for c in &mut self.cameras {
-            c.rig.fit_scene(diagonal, eye.as_dvec3(), target.as_dvec3());
-            c.history.clear();
+            c.rig.fit_scene(diagonal, eye, look);
+            c.trail.clear();
         }
+        self.viewpoints =
+            scene.viewpoints.iter().map(|v| Viewpoint::new(v.name.clone(), v.position.as_dvec3(), v.rotation.as_dquat(), true)).collect();
         self.scene = Some(scene);
         self.scene_name = name;
         self.scene_url = url;
+        self.viewpoints.extend(self.stored_viewpoints());
+        if let Some(v) = self.viewpoint.clone() {
+            self.place_all(&v);
+        }
+    }
+
+    // ---- viewpoints ------------------------------------------------------------------------
+
+    /// The scene's viewpoints, then the user's bookmarks for it.
+    #[must_use]
+    pub fn viewpoints(&self) -> &[Viewpoint] {
+        &self.viewpoints
+    }
+
+    /// The viewpoint the cameras last jumped to (the share link carries it).
+    #[must_use]
+    pub fn current_viewpoint(&self) -> Option<&Viewpoint> {
+        self.viewpoint.as_ref()
+    }
+
+    fn stored_viewpoints(&self) -> Vec<Viewpoint> {
+        let all: BTreeMap<String, Vec<Viewpoint>> =
+            self.storage.get(keys::VIEWPOINTS).and_then(|t| serde_json::from_str(&t).ok()).unwrap_or_default();
+        all.get(&self.scene_name).cloned().unwrap_or_default().into_iter().filter(|v| v.check().is_ok()).collect()
+    }
+
+    fn store_viewpoints(&self) {
+        let mut all: BTreeMap<String, Vec<Viewpoint>> =
+            self.storage.get(keys::VIEWPOINTS).and_then(|t| serde_json::from_str(&t).ok()).unwrap_or_default();
+        all.insert(self.scene_name.clone(), self.viewpoints.iter().filter(|v| !v.from_scene).cloned().collect());
+        if let Ok(text) = serde_json::to_string(&all) {
+            self.storage.set(keys::VIEWPOINTS, &text);
+        }
+    }
+
+    /// Bookmarks the selected camera's pose as `name` (replacing the user's bookmark of that
+    /// name), kept for this scene across visits.
+    ///
+    /// # Errors
+    /// A blank name, or the name of one of the scene's own viewpoints.
+    pub fn save_viewpoint(&mut self, name: &str) -> Result<(), String> {
+        let name = name.trim();
+        if name.is_empty() {
+            return Err("a viewpoint needs a name".into());
+        }
+        if self.viewpoints.iter().any(|v| v.from_scene && v.name == name) {
+            return Err(format!("“{name}” is one of the scene's own viewpoints; choose another name"));
+        }
+        let s = self.selected().rig.state_world();
+        let v = Viewpoint::new(name, s.position, s.orientation, false);
+        self.viewpoints.retain(|w| w.name != name);
+        self.viewpoints.push(v);
+        self.store_viewpoints();
+        self.post(Level::Info, format!("viewpoint “{name}” saved"));
+        Ok(())
+    }
+
+    /// Removes the user's bookmark `name` (the scene's own viewpoints stay).
+    pub fn delete_viewpoint(&mut self, name: &str) {
+        self.viewpoints.retain(|v| v.from_scene || v.name != name);
+        self.store_viewpoints();
+    }
+
+    /// Puts every camera at viewpoint `name`, at rest (they are compared from one place).
+    ///
+    /// # Errors
+    /// No viewpoint of that name.
+    pub fn go_to_viewpoint(&mut self, name: &str) -> Result<(), String> {
+        let v = self.viewpoints.iter().find(|v| v.name == name).cloned().ok_or_else(|| {
+            let names: Vec<&str> = self.viewpoints.iter().map(|v| v.name.as_str()).collect();
+            format!("there is no viewpoint “{name}” (there are: {})", names.join(", "))
+        })?;
+        self.place_all(&v);
+        self.viewpoint = Some(v);
+        Ok(())
+    }
+
+    fn place_all(&mut self, v: &Viewpoint) {
+        self.stop_playback();
+        let (p, q) = (v.position(), v.orientation());
+        for c in &mut self.cameras {
+            c.rig.place(p, q);
+            c.trail.clear();
+        }
     }
 
     /// The scene shown, if any.
@@ -502,10 +681,24 @@ impl Session {
 
     // ---- sharing ---------------------------------------------------------------------------
 
-    /// What a share link carries: the selected camera's parameters, the gains and the scene URL.
+    /// What a share link carries: the selected camera's parameters (every camera's, in a
+    /// comparison), the overview, the viewpoint jumped to, the gains and the scene URL.
     #[must_use]
     pub fn shared(&self) -> Shared {
-        Shared { params: self.params().clone(), gains: self.live.gains, scene: self.scene_url.clone() }
+        let views = if self.cameras.len() > 1 {
+            self.cameras.iter().map(|c| SharedView { name: c.name.clone(), params: c.rig.params.clone() }).collect()
+        } else {
+            Vec::new()
+        };
+        Shared {
+            params: self.params().clone(),
+            gains: self.live.gains,
+            scene: self.scene_url.clone(),
+            views,
+            selected: self.cameras.iter().position(|c| c.id == self.selected).unwrap_or(0),
+            overview: self.overview,
+            viewpoint: self.viewpoint.clone(),
+        }
     }
 
     /// The share link for the page at `page_url` (without fragment).
@@ -756,12 +949,13 @@ impl Session {
 
     /// Puts the timeline's state on its camera, with a plot sample.
     fn show_playback(&mut self) {
+        let now = self.elapsed;
         let Some(p) = &self.playback else { return };
         let (state, scale, drive, id) = (*p.state(), p.take.scene.scale, p.drive(), p.camera);
         if let Some(c) = self.camera_mut(id) {
             c.rig.show(&state, scale);
             c.last_drive = drive;
-            c.record_sample(&drive);
+            c.record_sample(&drive, now);
         }
     }
 

@@ -1,8 +1,11 @@
 //! Share links: the parameter document, input gains and scene URL in the URL fragment.
 //!
 //! `#p=<base64url of JSON>`, where the JSON is `{"v": 1, "params": {...}, "gains": {...}, "scene":
-//! "url"}`. Only keys that differ from the defaults are written, so links stay short; reading fills
-//! the rest with defaults, exactly as a parameter document does.
+//! "url"}` for one camera, and `{"v": 2, "views": [{"name": ..., "params": {...}}, ...],
+//! "selected": i, "overview": "top-down", "viewpoint": {...}, "gains", "scene"}` for a comparison
+//! (or a link that carries a viewpoint). Only keys that differ from the defaults are written, so
+//! links stay short; reading fills the rest with defaults, exactly as a parameter document does.
+//! Version 1 links are still read.
 
 use std::fmt;
 
@@ -12,18 +15,38 @@ use physcam_dynamics::Params;
 use physcam_input::Gains;
 use serde_json::{Map, Value, json};
 
-/// The fragment format this build reads and writes.
-pub const FRAGMENT_VERSION: u64 = 1;
+use crate::MAX_CAMERAS;
+use crate::views::{Overview, Viewpoint};
+
+/// The newest fragment format this build reads and writes (it also reads version 1).
+pub const FRAGMENT_VERSION: u64 = 2;
+
+/// One view of a shared comparison.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SharedView {
+    /// Its label.
+    pub name: String,
+    /// Its camera's parameters.
+    pub params: Params,
+}
 
 /// What a share link carries.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Shared {
-    /// The camera's parameters.
+    /// The (selected) camera's parameters.
     pub params: Params,
     /// The input gains.
     pub gains: Gains,
     /// The scene's URL, when it was loaded from one.
     pub scene: Option<String>,
+    /// Every view of a comparison (2–4); empty for one camera.
+    pub views: Vec<SharedView>,
+    /// Which of `views` the panel edits.
+    pub selected: usize,
+    /// The overview shown.
+    pub overview: Overview,
+    /// Where the cameras start.
+    pub viewpoint: Option<Viewpoint>,
 }
 
 /// Why a fragment could not be read.
@@ -66,12 +89,35 @@ fn gains_value(g: &Gains) -> Value {
 }
 
 impl Shared {
-    /// The JSON carried by the fragment.
+    /// The JSON carried by the fragment: version 1 for one camera and nothing else to say,
+    /// version 2 otherwise.
     #[must_use]
     pub fn to_value(&self) -> Value {
-        let mut params = diff(&self.params.to_value(), &Params::default().to_value()).unwrap_or_else(|| json!({}));
-        params["version"] = json!(physcam_dynamics::document::VERSION);
-        let mut v = json!({ "v": FRAGMENT_VERSION, "params": params });
+        let short = |p: &Params| {
+            let mut params = diff(&p.to_value(), &Params::default().to_value()).unwrap_or_else(|| json!({}));
+            params["version"] = json!(physcam_dynamics::document::VERSION);
+            params
+        };
+        let mut v = if self.views.len() <= 1 && self.overview == Overview::Off && self.viewpoint.is_none() {
+            json!({ "v": 1, "params": short(&self.params) })
+        } else {
+            let views: Vec<Value> = if self.views.is_empty() {
+                vec![json!({ "name": "camera 1", "params": short(&self.params) })]
+            } else {
+                self.views.iter().map(|w| json!({ "name": w.name, "params": short(&w.params) })).collect()
+            };
+            let mut v = json!({ "v": FRAGMENT_VERSION, "views": views });
+            if self.selected > 0 {
+                v["selected"] = json!(self.selected);
+            }
+            if self.overview != Overview::Off {
+                v["overview"] = json!(self.overview);
+            }
+            if let Some(p) = &self.viewpoint {
+                v["viewpoint"] = json!(p);
+            }
+            v
+        };
         if let Some(g) = diff(&gains_value(&self.gains), &gains_value(&Gains::default())) {
             v["gains"] = g;
         }
@@ -108,11 +154,17 @@ impl Shared {
     /// As [`Shared::from_fragment`].
     pub fn from_value(value: &Value) -> Result<Self, ShareError> {
         let obj = value.as_object().ok_or_else(|| ShareError("the link's parameters are not a JSON object".into()))?;
-        if let Some(k) = obj.keys().find(|k| !["v", "params", "gains", "scene"].contains(&k.as_str())) {
+        let version = obj.get("v").and_then(Value::as_u64);
+        let allowed: &[&str] = if version == Some(2) {
+            &["v", "views", "selected", "overview", "viewpoint", "gains", "scene"]
+        } else {
+            &["v", "params", "gains", "scene"]
+        };
+        if let Some(k) = obj.keys().find(|k| !allowed.contains(&k.as_str())) {
             return Err(ShareError(format!("the link has an unknown key `{k}`")));
         }
-        match obj.get("v").and_then(Value::as_u64) {
-            Some(FRAGMENT_VERSION) => {}
+        match version {
+            Some(1 | 2) => {}
             Some(n) if n > FRAGMENT_VERSION => {
                 return Err(ShareError(format!(
                     "this link is version {n}, made by a newer physcam; this one reads version {FRAGMENT_VERSION}"
@@ -120,9 +172,56 @@ impl Shared {
             }
             _ => return Err(ShareError(format!("the link has no valid version (`v`: {FRAGMENT_VERSION})"))),
         }
-        let params = match obj.get("params") {
-            None => Params::default(),
-            Some(p) => Params::from_value(p).map_err(|e| ShareError(format!("the link's parameters are invalid: {e}")))?,
+        let read_params = |p: Option<&Value>, what: &str| match p {
+            None => Ok(Params::default()),
+            Some(p) => Params::from_value(p).map_err(|e| ShareError(format!("{what} parameters are invalid: {e}"))),
+        };
+        let mut views = Vec::new();
+        let mut selected = 0;
+        let mut overview = Overview::Off;
+        let mut viewpoint = None;
+        let params = if version == Some(2) {
+            let list = obj.get("views").and_then(Value::as_array).ok_or_else(|| ShareError("the link's `views` must be a list of views".into()))?;
+            if list.is_empty() || list.len() > MAX_CAMERAS {
+                return Err(ShareError(format!("the link has {} views; a comparison has 1 to {MAX_CAMERAS}", list.len())));
+            }
+            for (i, w) in list.iter().enumerate() {
+                let o = w.as_object().ok_or_else(|| ShareError(format!("the link's view {} is not an object", i + 1)))?;
+                if let Some(k) = o.keys().find(|k| !["name", "params"].contains(&k.as_str())) {
+                    return Err(ShareError(format!("the link's view {} has an unknown key `{k}`", i + 1)));
+                }
+                let name = match o.get("name") {
+                    Some(Value::String(s)) if !s.trim().is_empty() => s.trim().to_owned(),
+                    None => format!("camera {}", i + 1),
+                    _ => return Err(ShareError(format!("the link's view {} needs a name (a string)", i + 1))),
+                };
+                views.push(SharedView { params: read_params(o.get("params"), &format!("the link's view {}'s", i + 1))?, name });
+            }
+            selected = match obj.get("selected") {
+                None => 0,
+                Some(v) => v
+                    .as_u64()
+                    .map(|n| n as usize)
+                    .filter(|n| *n < views.len())
+                    .ok_or_else(|| ShareError(format!("the link's `selected` must be a view's index, 0 to {}", views.len() - 1)))?,
+            };
+            if let Some(o) = obj.get("overview") {
+                overview = serde_json::from_value(o.clone())
+                    .map_err(|_| ShareError("the link's `overview` must be \"off\", \"top-down\" or \"chase\"".into()))?;
+            }
+            if let Some(p) = obj.get("viewpoint") {
+                let p: Viewpoint =
+                    serde_json::from_value(p.clone()).map_err(|e| ShareError(format!("the link's viewpoint is not a viewpoint: {e}")))?;
+                p.check().map_err(|e| ShareError(format!("the link's viewpoint is invalid: {e}")))?;
+                viewpoint = Some(p);
+            }
+            let params = views[selected].params.clone();
+            if views.len() == 1 {
+                views.clear();
+            }
+            params
+        } else {
+            read_params(obj.get("params"), "the link's")?
         };
         let gains: Gains = match obj.get("gains") {
             None => Gains::default(),
@@ -134,6 +233,6 @@ impl Shared {
             Some(Value::String(s)) => Some(s.clone()),
             Some(_) => return Err(ShareError("the link's scene must be a URL string".into())),
         };
-        Ok(Self { params, gains, scene })
+        Ok(Self { params, gains, scene, views, selected, overview, viewpoint })
     }
 }

@@ -18,6 +18,7 @@ fn share_fragments_round_trip_and_stay_short() {
             params: (p.build)(),
             gains: Gains { key_force: 7.5, ..Gains::default() },
             scene: Some("https://example.org/a b.glb".into()),
+            ..Shared::default()
         };
         let back = Shared::from_fragment(&s.to_fragment()).unwrap().unwrap();
         assert_eq!(back, s, "{}", p.name);
@@ -33,7 +34,7 @@ fn bad_fragments_say_what_is_wrong() {
     let err = |f: &str| Shared::from_fragment(f).unwrap_err().to_string();
     assert!(err("p=%%%").contains("not base64url"));
     assert!(err(&enc("{nope")).contains("not JSON"));
-    assert!(err(&enc(r#"{"v": 2}"#)).contains("made by a newer physcam"));
+    assert!(err(&enc(r#"{"v": 3}"#)).contains("made by a newer physcam"));
     assert!(err(&enc(r#"{"params": {}}"#)).contains("no valid version"));
     assert!(err(&enc(r#"{"v": 1, "params": {"version": 1, "mass": -1}}"#)).contains("mass: must be a number from 0.01"));
     assert!(err(&enc(r#"{"v": 1, "gains": {"key_force": "x"}}"#)).contains("input gains are invalid"));
@@ -49,7 +50,7 @@ fn the_rig_scales_to_the_scene() {
     let mut moved = Vec::new();
     for diagonal in [0.02, REFERENCE_SCENE_SIZE_M, 1000.0] {
         let mut rig = Rig::new(presets::velocity_control());
-        rig.fit_scene(diagonal, DVec3::new(0.0, 0.0, diagonal), DVec3::ZERO);
+        rig.fit_scene(diagonal, DVec3::new(0.0, 0.0, diagonal), physcam_core::rig::look_at(DVec3::new(0.0, 0.0, diagonal), DVec3::ZERO));
         let start = rig.state_world().position;
         assert!((start.z - diagonal).abs() < 1e-9 * diagonal.max(1.0));
         for _ in 0..60 {
@@ -67,7 +68,7 @@ fn the_rig_scales_to_the_scene() {
 fn a_take_recorded_on_the_rig_replays_to_the_bit() {
     use physcam_dynamics::take::SceneRef;
     let mut rig = Rig::new(presets::hand_held());
-    rig.fit_scene(35.0, DVec3::new(3.0, 2.0, 9.0), DVec3::ZERO); // a scale of 1.75
+    rig.fit_scene(35.0, DVec3::new(3.0, 2.0, 9.0), physcam_core::rig::look_at(DVec3::new(3.0, 2.0, 9.0), DVec3::ZERO)); // a scale of 1.75
     for _ in 0..17 {
         rig.advance(&Drive::new(DVec3::X, DVec3::new(0.0, 0.01, 0.0)), 1.0 / 60.0, &EmptyScene); // not at rest when recording starts
     }

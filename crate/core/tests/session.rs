@@ -178,7 +178,7 @@ fn saved_sets_persist_and_refuse_bad_input() {
 #[test]
 fn restore_prefers_the_link_then_the_autosave_and_fetches_one_scene() {
     let (mut s, store) = session();
-    let link = Shared { params: presets::rail(), gains: Gains { key_force: 9.0, ..Gains::default() }, scene: Some("/a.glb".into()) };
+    let link = Shared { params: presets::rail(), gains: Gains { key_force: 9.0, ..Gains::default() }, scene: Some("/a.glb".into()), ..Shared::default() };
     assert_eq!(s.restore(&link.to_fragment(), None), Some("/a.glb".into()));
     assert_eq!(s.selected().preset, Some("rail"), "an exact preset arrives labelled, not custom");
     assert_eq!(s.live.gains.key_force, 9.0);
