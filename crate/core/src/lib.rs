@@ -11,6 +11,7 @@
 pub mod camera;
 pub mod export;
 pub mod history;
+pub mod lesson;
 pub mod live;
 pub mod messages;
 pub mod page;

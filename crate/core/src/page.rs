@@ -122,3 +122,31 @@ pub struct PagePlayback {
     /// The current take's name, if any.
     pub take: Option<String>,
 }
+
+/// One of `cameras()`: a view's camera, its state in world metres and its parameter document.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PageCamera {
+    /// Its label.
+    pub name: String,
+    /// The preset its parameters are, if any.
+    pub preset: Option<&'static str>,
+    /// Whether the live input drives it.
+    pub live: bool,
+    /// Whether the panel edits it.
+    pub selected: bool,
+    /// Position, m.
+    pub position: [f64; 3],
+    /// Orientation `[w, x, y, z]`.
+    pub orientation: [f64; 4],
+    /// World velocity, m/s.
+    pub velocity: [f64; 3],
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Static axes: bits 0–2 rails, 3–5 gimbals.
+    pub static_mask: u8,
+    /// Points in its trail.
+    pub trail: usize,
+    /// Its parameter document.
+    pub params: serde_json::Value,
+}

@@ -13,6 +13,7 @@ use physcam_scene::Scene;
 use serde_json::Value;
 
 use crate::camera::{Camera, CameraId, FOV_Y, matching_preset};
+use crate::lesson::{Lesson, PageLesson, Script, Step};
 use crate::views::{Overview, Viewpoint};
 use crate::share::SharedView;
 use crate::live::{HidInterface, LiveInput, PadInput};
@@ -80,6 +81,22 @@ pub struct Session {
     viewpoint: Option<Viewpoint>,
     /// Seconds of frames since the session began: the plots' and trails' clock.
     elapsed: f64,
+    /// The lesson open and the step shown.
+    lesson: Option<(Lesson, usize)>,
+    /// The steps added with "add the current setup as a step".
+    authoring: Lesson,
+    /// A scripted input driving every camera instead of the live input.
+    script: Option<ScriptRun>,
+    /// Parameter keys the panel highlights (the lesson step's).
+    pub highlight: Vec<String>,
+}
+
+/// A scripted input playing: where it is, and where each camera started (it starts over there).
+#[derive(Clone, Debug)]
+struct ScriptRun {
+    script: Script,
+    t: f64,
+    starts: Vec<(CameraId, glam::DVec3, glam::DQuat)>,
 }
 
 impl Session {
@@ -110,6 +127,10 @@ impl Session {
             viewpoints: Vec::new(),
             viewpoint: None,
             elapsed: 0.0,
+            lesson: None,
+            authoring: Lesson { title: "my lesson".into(), steps: Vec::new() },
+            script: None,
+            highlight: Vec::new(),
         }
     }
 
@@ -312,12 +333,220 @@ impl Session {
     /// live input under its drive and the others under none. Returns the live drive.
     pub fn advance(&mut self, pads: &[PadInput], active: bool, frame_dt: f64) -> Drive {
         let was_clamped = self.live.clamped();
-        let drive = self.live.drive(pads, active, frame_dt);
+        let mut drive = self.live.drive(pads, active, frame_dt);
         if self.live.clamped() && !was_clamped {
             self.post(Level::Error, format!("The input is beyond the ±{MAX_DRIVE:e} N / N·m physcam applies; it is clamped to that."));
         }
+        if let Some(scripted) = self.script_drive(frame_dt) {
+            drive = scripted;
+        }
         self.step_cameras(&drive, frame_dt);
         drive
+    }
+
+    /// The scripted input's drive for this frame, advancing it; at its end it starts over, with
+    /// every camera back where it started.
+    fn script_drive(&mut self, frame_dt: f64) -> Option<Drive> {
+        let run = self.script.as_mut()?;
+        let duration = run.script.duration();
+        if run.t >= duration {
+            run.t = 0.0;
+            let starts = run.starts.clone();
+            for (id, p, q) in starts {
+                if let Some(c) = self.camera_mut(id) {
+                    c.rig.place(p, q);
+                    c.trail.clear();
+                }
+            }
+        }
+        let run = self.script.as_mut()?;
+        let drive = run.script.drive_at(run.t);
+        if frame_dt.is_finite() && frame_dt > 0.0 {
+            run.t += frame_dt;
+        }
+        Some(drive)
+    }
+
+    /// Starts `script` driving every camera from where each is now (it loops from there).
+    pub fn play_script(&mut self, script: Script) {
+        self.stop_playback();
+        let starts = self
+            .cameras
+            .iter()
+            .map(|c| {
+                let w = c.rig.state_world();
+                (c.id, w.position, w.orientation)
+            })
+            .collect();
+        self.route(Routing::All);
+        self.script = Some(ScriptRun { script, t: 0.0, starts });
+    }
+
+    /// Stops the scripted input (Esc): the live input drives again.
+    pub fn stop_script(&mut self) {
+        self.script = None;
+    }
+
+    /// Whether a scripted input drives the cameras, and how far into it (s) and how long it is.
+    #[must_use]
+    pub fn script_time(&self) -> Option<(f64, f64)> {
+        self.script.as_ref().map(|r| (r.t, r.script.duration()))
+    }
+
+    // ---- lessons ---------------------------------------------------------------------------
+
+    /// Opens a lesson document at its first step. A bad document changes nothing.
+    ///
+    /// # Errors
+    /// The document's first problem, with its place.
+    pub fn open_lesson(&mut self, text: &str) -> Result<(), String> {
+        let lesson = Lesson::from_json(text).map_err(|e| format!("This lesson cannot be opened: {e}."))?;
+        self.start_lesson(lesson);
+        Ok(())
+    }
+
+    /// Shows `lesson` from its first step.
+    pub fn start_lesson(&mut self, lesson: Lesson) {
+        self.lesson = Some((lesson, 0));
+        self.apply_step(0);
+    }
+
+    /// The lesson open, and the step shown.
+    #[must_use]
+    pub fn lesson(&self) -> Option<(&Lesson, usize)> {
+        self.lesson.as_ref().map(|(l, i)| (l, *i))
+    }
+
+    /// Closes the lesson (the views stay as they are; the scripted input stops).
+    pub fn close_lesson(&mut self) {
+        self.lesson = None;
+        self.script = None;
+        self.highlight.clear();
+    }
+
+    /// Shows step `i` of the lesson: its views, overview, viewpoint, input and highlights.
+    ///
+    /// # Errors
+    /// No lesson, or no such step.
+    pub fn lesson_step(&mut self, i: usize) -> Result<(), String> {
+        let Some((lesson, _)) = &self.lesson else { return Err("no lesson is open".into()) };
+        if i >= lesson.steps.len() {
+            return Err(format!("the lesson has steps 1 to {}, not {}", lesson.steps.len(), i + 1));
+        }
+        self.apply_step(i);
+        Ok(())
+    }
+
+    /// The next step (PageDown); at the last step nothing changes.
+    pub fn next_step(&mut self) {
+        if let Some((l, i)) = &self.lesson
+            && i + 1 < l.steps.len()
+        {
+            let next = i + 1;
+            self.apply_step(next);
+        }
+    }
+
+    /// The previous step (PageUp); at the first nothing changes.
+    pub fn previous_step(&mut self) {
+        if let Some((_, i)) = &self.lesson
+            && *i > 0
+        {
+            let prev = i - 1;
+            self.apply_step(prev);
+        }
+    }
+
+    fn apply_step(&mut self, i: usize) {
+        let Some(step) = self.lesson.as_mut().and_then(|(l, at)| {
+            *at = i;
+            l.steps.get(i).cloned()
+        }) else {
+            return;
+        };
+        self.stop_playback();
+        self.script = None;
+        if !step.views.is_empty() {
+            let views = step.views.iter().map(|w| (w.name.clone(), w.params.clone())).collect();
+            if let Err(e) = self.compare(views) {
+                self.post(Level::Error, format!("step {}: {e}", i + 1));
+            }
+        }
+        self.overview = step.overview;
+        match &step.viewpoint {
+            Some(name) => {
+                if let Err(e) = self.go_to_viewpoint(name) {
+                    self.post(Level::Error, format!("Step {} starts from a viewpoint this scene lacks: {e}. The cameras start where the scene starts them.", i + 1));
+                    self.reset_all();
+                }
+            }
+            None => self.reset_all(),
+        }
+        self.route(Routing::All);
+        if let Some(script) = step.script() {
+            self.play_script(script);
+        }
+        self.highlight = step.highlight.clone();
+    }
+
+    fn reset_all(&mut self) {
+        for c in &mut self.cameras {
+            c.rig.reset();
+            c.trail.clear();
+        }
+    }
+
+    /// Adds the current setup — the cameras and their parameters, the overview, the viewpoint
+    /// last jumped to, the scripted input — as a step of the lesson being built.
+    pub fn add_step(&mut self, title: &str, text: &str) {
+        let title = if title.trim().is_empty() { format!("step {}", self.authoring.steps.len() + 1) } else { title.trim().to_owned() };
+        let views = self
+            .cameras
+            .iter()
+            .map(|c| crate::lesson::LessonView {
+                name: c.name.clone(),
+                params: c.rig.params.clone(),
+                preset: c.preset.map(str::to_owned),
+            })
+            .collect();
+        self.authoring.steps.push(Step {
+            title,
+            text: text.trim().to_owned(),
+            views,
+            overview: self.overview,
+            viewpoint: self.viewpoint.as_ref().map(|v| v.name.clone()),
+            input: self.script.as_ref().map(|r| r.script.clone()),
+            take: None,
+            highlight: self.highlight.clone(),
+        });
+        self.post(Level::Info, format!("step {} added to the lesson being built", self.authoring.steps.len()));
+    }
+
+    /// The lesson being built.
+    #[must_use]
+    pub fn authoring(&self) -> &Lesson {
+        &self.authoring
+    }
+
+    /// Starts the lesson being built over.
+    pub fn clear_authoring(&mut self) {
+        self.authoring.steps.clear();
+    }
+
+    /// `window.physcam.lessonState()`.
+    #[must_use]
+    pub fn page_lesson(&self) -> Option<PageLesson> {
+        let (l, i) = self.lesson()?;
+        let step = &l.steps[i];
+        Some(PageLesson {
+            title: l.title.clone(),
+            step: i,
+            steps: l.steps.len(),
+            step_title: step.title.clone(),
+            input_t: self.script.as_ref().map(|r| r.t),
+            input_duration: self.script.as_ref().map(|r| r.script.duration()),
+            highlight: self.highlight.clone(),
+        })
     }
 
     /// Steps every camera one frame under `drive` (the cameras that follow the live input) and no
@@ -849,6 +1078,7 @@ impl Session {
         }
         let scale = take.scene.scale;
         let camera = self.selected;
+        self.script = None;
         let p = Playback::play(take, camera, speed, looping, &ScaledField { scene: self.world_scene(), scale });
         self.playback = Some(p);
         self.show_playback();
@@ -1009,6 +1239,31 @@ impl Session {
                 .map(|(_, name, reason)| PageInterface { name: name.clone(), reason: reason.clone() })
                 .collect(),
         }
+    }
+
+    /// `window.physcam.cameras()`: every camera, in view order.
+    #[must_use]
+    pub fn page_cameras(&self) -> Vec<crate::page::PageCamera> {
+        self.cameras
+            .iter()
+            .map(|c| {
+                let s = c.rig.state_world();
+                let q = s.orientation;
+                crate::page::PageCamera {
+                    name: c.name.clone(),
+                    preset: c.preset,
+                    live: c.live,
+                    selected: c.id == self.selected,
+                    position: s.position.to_array(),
+                    orientation: [q.w, q.x, q.y, q.z],
+                    velocity: s.linear_velocity.to_array(),
+                    speed: s.speed(),
+                    static_mask: s.static_mask,
+                    trail: c.trail.len(),
+                    params: c.rig.params.to_value(),
+                }
+            })
+            .collect()
     }
 
     /// `window.physcam.playback()`.
