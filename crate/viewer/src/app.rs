@@ -7,15 +7,19 @@ use std::sync::Arc;
 
 use physcam_core::page::PageStats;
 use physcam_core::storage::Storage;
-use physcam_core::{FOV_Y, Level, Session};
+use physcam_core::{Level, Session};
 use physcam_scene::Scene;
 
 use crate::bridge::{BridgeHandle, Command};
+use crate::dock::Dock;
 use crate::overlay::{self, FrameInfo};
 use crate::panel::{Context, Panel, TakeLibrary, ViewOptions};
 use crate::platform::Platform;
 use crate::render;
 use crate::stats::{FrameTimes, now_ms};
+
+/// The UI scales presenter mode and Ctrl +/− allow.
+const UI_SCALES: std::ops::RangeInclusive<f32> = 1.0..=2.5;
 
 /// A scene parsed but not yet on the GPU (the first frame, before the renderer exists).
 struct Pending {
@@ -41,6 +45,7 @@ pub struct ViewerApp {
     last_time: Option<f64>,
     frames: u64,
     messages_published: Option<u64>,
+    dock: Dock,
 }
 
 impl ViewerApp {
@@ -70,6 +75,7 @@ impl ViewerApp {
             last_time: None,
             frames: 0,
             messages_published: None,
+            dock: Dock::default(),
         };
         install_fonts(&cc.egui_ctx);
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
@@ -144,6 +150,32 @@ impl ViewerApp {
                 }
                 Command::StopPlayback => self.session.stop_playback(),
                 Command::TakeList(list) => self.takes.entries = list,
+                Command::Compare(views) => {
+                    if let Err(e) = self.session.compare(views) {
+                        self.session.post(Level::Error, format!("comparison not set up: {e}"));
+                    }
+                }
+                Command::OpenLesson { lesson, step } => {
+                    self.session.start_lesson(*lesson);
+                    if step > 0
+                        && let Err(e) = self.session.lesson_step(step)
+                    {
+                        self.session.post(Level::Error, e);
+                    }
+                }
+                Command::LessonError(text) => self.session.post(Level::Error, text),
+                Command::LessonStep(i) => {
+                    if let Err(e) = self.session.lesson_step(i) {
+                        self.session.post(Level::Error, e);
+                    }
+                }
+                Command::SetUiScale(x) => self.view.ui_scale = x.clamp(*UI_SCALES.start(), *UI_SCALES.end()),
+                Command::GoToViewpoint(name) => {
+                    if let Err(e) = self.session.go_to_viewpoint(&name) {
+                        self.session.post(Level::Error, e);
+                    }
+                }
+                Command::SetOverview(kind) => self.session.overview = kind,
                 Command::Panic => panic!("test panic requested through window.physcam.__panicForTest()"),
             }
         }
@@ -170,6 +202,26 @@ impl ViewerApp {
         }
         if self.session.playback().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
             self.session.stop_playback();
+        }
+        if self.session.script_time().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
+            self.session.stop_script();
+            self.session.post(Level::Info, "the lesson's input stopped: the keys and devices drive the cameras");
+        }
+        // PageDown/PageUp step through a lesson (the arrows fly the camera).
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::PageDown)) {
+            self.session.next_step();
+        }
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::PageUp)) {
+            self.session.previous_step();
+        }
+        // Ctrl +/−: the UI scale (the page keeps the browser's own zoom out of it).
+        let (plus, minus) = ctx.input_mut(|i| {
+            let plus = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Plus) || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Equals);
+            (plus, i.consume_key(egui::Modifiers::COMMAND, egui::Key::Minus))
+        });
+        if plus || minus {
+            let step = if plus { 0.25 } else { -0.25 };
+            self.view.ui_scale = (self.view.ui_scale + step).clamp(*UI_SCALES.start(), *UI_SCALES.end());
         }
     }
 
@@ -200,6 +252,10 @@ impl ViewerApp {
             self.messages_published = Some(self.session.messages().posted());
         }
         b.snapshot.frames = stats.frames;
+        b.snapshot.cameras = to_json(&self.session.page_cameras());
+        b.snapshot.viewpoints = to_json(&self.session.viewpoints());
+        b.snapshot.lesson = to_json(&self.session.page_lesson());
+        b.snapshot.ui_scale = self.view.ui_scale;
         b.snapshot.playback = to_json(&self.session.page_playback());
         if b.snapshot.take_serial != self.session.take_serial() {
             b.snapshot.take = self.session.take().map(|t| t.to_json()).unwrap_or_default();
@@ -212,35 +268,64 @@ impl ViewerApp {
         }
     }
 
-    /// The 3D view of the selected camera, with the HUD and the messages over it.
+    /// The camera views side by side (and the overview), with the HUD and the messages over
+    /// them. A click on a view selects its camera.
     fn view(&mut self, ui: &mut egui::Ui, dt: f64, time: f64) {
         let rect = ui.max_rect();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         crate::input::read(ui.ctx(), &response, &mut self.session.live);
         let pads = self.platform.gamepads();
         self.session.advance(&pads, self.platform.page_active(), dt);
-        let camera = self.session.selected();
-        let world = camera.rig.display_world();
-        let scale = camera.rig.scale();
-        let field = &camera.rig.params.field;
-        let (floor, size) = self.session.scene().map_or((0.0, 20.0), |sc| (sc.bounds.min.y, sc.bounds.diagonal().max(1e-4)));
-        let view = render::View {
-            eye: world.position.as_vec3(),
-            orientation: world.orientation.as_quat(),
-            fov_y: FOV_Y,
-            aspect: rect.width() / rect.height().max(1.0),
-            scene_size: size,
-            floor: floor - size * 2e-3, // below the scene: the ground mesh must win the depth test
-            field: [(field.near * scale) as f32, (field.far * scale) as f32, if field.enabled && self.view.field_tint { 1.0 } else { 0.0 }],
-        };
-        if self.gpu_ready {
-            ui.painter().add(render::paint_callback(rect, view));
-        } else {
-            ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(40, 44, 52));
+        let (clicked, pane) = crate::views::show(ui, rect, &response, &self.session, &self.view, self.gpu_ready);
+        if let Some(id) = clicked {
+            self.session.select(id);
         }
         let info = FrameInfo { frame_ms: self.times.median_ms(), backend: &self.backend, panel_visible: self.panel_visible };
-        overlay::hud(ui, rect, &self.session, &info);
+        overlay::hud(ui, pane, &self.session, &info);
+        overlay::take_badge(ui, rect, &self.session);
         overlay::messages(ui, rect, &self.session, time);
+    }
+
+    /// The lesson's step over the views: where we are, what to look at, previous and next.
+    fn lesson_bar(&mut self, ui: &mut egui::Ui) {
+        let Some((lesson, at)) = self.session.lesson() else { return };
+        let step = &lesson.steps[at];
+        let (count, title, text) = (lesson.steps.len(), step.title.clone(), step.text.clone());
+        let highlight: Vec<&'static str> =
+            step.highlight.iter().filter_map(|k| physcam_dynamics::schema::key(k)).map(|k| k.label).collect();
+        let mut go: Option<isize> = None;
+        let mut close = false;
+        ui.horizontal(|ui| {
+            if ui.add_enabled(at > 0, egui::Button::new("◀ previous")).on_hover_text("PageUp").clicked() {
+                go = Some(-1);
+            }
+            ui.label(egui::RichText::new(format!("step {} of {count}", at + 1)).size(15.0));
+            if ui.add_enabled(at + 1 < count, egui::Button::new("next ▶")).on_hover_text("PageDown").clicked() {
+                go = Some(1);
+            }
+            ui.separator();
+            ui.label(egui::RichText::new(title).size(20.0).strong());
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if ui.button("✖ close").on_hover_text("close the lesson; the views stay").clicked() {
+                    close = true;
+                }
+                if let Some((t, d)) = self.session.script_time() {
+                    ui.label(format!("input {t:.1} / {d:.1} s (Esc: use your own)"));
+                }
+            });
+        });
+        ui.label(egui::RichText::new(text).size(16.0));
+        if !highlight.is_empty() {
+            ui.label(egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)));
+        }
+        match go {
+            Some(1) => self.session.next_step(),
+            Some(_) => self.session.previous_step(),
+            None => {}
+        }
+        if close {
+            self.session.close_lesson();
+        }
     }
 }
 
@@ -276,12 +361,31 @@ impl eframe::App for ViewerApp {
         if ctx.input(|i| i.key_pressed(egui::Key::Tab) && i.modifiers.shift) {
             self.panel_visible = !self.panel_visible;
         }
+        if self.view.presenter {
+            self.view.presenter = false;
+            self.view.ui_scale = self.view.ui_scale.max(1.75);
+            self.panel_visible = false;
+            self.platform.fullscreen();
+        }
+        if (ctx.zoom_factor() - self.view.ui_scale).abs() > 1e-3 {
+            ctx.set_zoom_factor(self.view.ui_scale);
+        }
+        crate::panel::set_highlight(&ctx, &self.session.highlight);
         // The first frame shows the scene alone: laying out the panel's text the first time takes a
         // few hundred milliseconds in wasm, and the scene should not wait for it.
         if self.panel_visible && self.frames > 0 {
             let mut cx =
                 Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
-            egui::Panel::left("panel").resizable(true).default_size(330.0).show(ui, |ui| self.panel.ui(ui, &mut cx));
+            // A fixed range, so opening a section never moves the click targets.
+            egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| self.panel.ui(ui, &mut cx));
+        }
+        if self.session.lesson().is_some() {
+            egui::Panel::top("lesson").show(ui, |ui| self.lesson_bar(ui));
+        }
+        if self.view.dock && self.frames > 0 {
+            let session = &self.session;
+            let dock = &mut self.dock;
+            egui::Panel::bottom("plots").resizable(true).default_size(190.0).size_range(110.0..=700.0).show(ui, |ui| dock.ui(ui, session));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time));
         self.publish();

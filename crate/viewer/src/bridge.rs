@@ -48,6 +48,20 @@ pub enum Command {
     StopPlayback,
     /// The page's take list (IndexedDB) changed.
     TakeList(Vec<TakeEntry>),
+    /// Replace the cameras with these views (a comparison under one input).
+    Compare(Vec<(String, Params)>),
+    /// Open a lesson (already validated) at its first step, or at `step`.
+    OpenLesson { lesson: Box<physcam_core::lesson::Lesson>, step: usize },
+    /// A lesson that could not be read: show the message.
+    LessonError(String),
+    /// Go to a step of the open lesson.
+    LessonStep(usize),
+    /// Set the UI scale (1..=2.5).
+    SetUiScale(f32),
+    /// Put every camera at a viewpoint.
+    GoToViewpoint(String),
+    /// Show this overview.
+    SetOverview(physcam_core::Overview),
     /// Test hook: panic inside the app, to check the panic overlay.
     Panic,
 }
@@ -76,6 +90,14 @@ pub struct Snapshot {
     pub take: String,
     /// Which take `take` holds (the session's serial).
     pub take_serial: u64,
+    /// `cameras()`: `PageCamera`s.
+    pub cameras: String,
+    /// `viewpoints()`: the session's viewpoints.
+    pub viewpoints: String,
+    /// `lessonState()`: a `PageLesson`, or `null`.
+    pub lesson: String,
+    /// The UI scale in use.
+    pub ui_scale: f32,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.

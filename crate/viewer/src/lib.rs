@@ -9,11 +9,14 @@
 
 pub mod app;
 pub mod bridge;
+mod dock;
 mod input;
 mod overlay;
 pub mod panel;
 pub mod platform;
 pub mod render;
 mod stats;
+mod style;
+mod views;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

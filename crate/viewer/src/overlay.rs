@@ -13,48 +13,52 @@ pub struct FrameInfo<'a> {
     pub panel_visible: bool,
 }
 
-/// The heads-up display: speed, mode, static axes, frame time, the field's strength.
+/// The heads-up display of the selected camera, top right of its pane: speed and turn rate in
+/// world units, the preset, the input's force and torque (the keys ramp up), the brake, frame
+/// time, the field's strength.
 pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     let camera = session.selected();
     let s = camera.rig.state_world();
     let mode = camera.preset.unwrap_or(if session.blend.active { "blend" } else { "custom" });
-    let statics: String = (0..6).map(|b| if s.static_mask & (1 << b) != 0 { 'S' } else { '·' }).collect();
-    let cameras = if session.cameras().len() > 1 { format!("{} · ", camera.name) } else { String::new() };
+    let drive = camera.last_drive;
     let text = format!(
-        "{:.2} m/s · {:.0}°/s\n{cameras}{mode}{}\nstatic {statics}\n{:.2} ms/frame · {}",
+        "{:.2} m/s · {:.0}°/s\n{mode}{}\nforce {:.2} N · torque {:.3} N·m\n{:.2} ms/frame · {}",
         s.speed(),
         s.angular_velocity.length().to_degrees(),
-        if camera.last_drive.brake { " · BRAKE" } else { "" },
+        if drive.brake { " · BRAKE" } else { "" },
+        drive.wrench.force.length(),
+        drive.wrench.torque.length(),
         info.frame_ms,
         info.backend,
     );
-    let pos = egui::pos2(rect.right() - 8.0, rect.top() + 8.0);
-    ui.painter().text(pos, egui::Align2::RIGHT_TOP, text, egui::FontId::monospace(12.0), Color32::from_rgba_unmultiplied(20, 20, 20, 230));
-    take_badge(ui, rect, session);
+    let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(14.0), Color32::from_gray(15));
+    let plate = egui::Rect::from_min_size(egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0), galley.size() + egui::vec2(12.0, 8.0));
+    ui.painter().rect_filled(plate, 4.0, Color32::from_white_alpha(200));
+    ui.painter().galley(plate.min + egui::vec2(6.0, 4.0), galley, Color32::from_gray(15));
     let weight = session.field_weight(camera.id);
     if weight > 0.0 {
-        let pos = egui::pos2(rect.right() - 8.0, rect.top() + 80.0);
+        let pos = egui::pos2(rect.right() - 8.0, plate.bottom() + 6.0);
         ui.painter().text(
             pos,
             egui::Align2::RIGHT_TOP,
             format!("field {:.0} %", weight * 100.0),
-            egui::FontId::monospace(12.0),
+            egui::FontId::monospace(14.0),
             Color32::from_rgb(40, 90, 200),
         );
     }
     if !info.panel_visible {
         ui.painter().text(
-            rect.left_top() + egui::vec2(8.0, 8.0),
-            egui::Align2::LEFT_TOP,
+            rect.center_top() + egui::vec2(0.0, 44.0),
+            egui::Align2::CENTER_TOP,
             "Shift+Tab: panel",
-            egui::FontId::proportional(12.0),
+            egui::FontId::proportional(14.0),
             Color32::from_gray(40),
         );
     }
 }
 
 /// Recording or the timeline, top centre: what is happening and for how long.
-fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
+pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
     let text = if let Some(secs) = session.recording_seconds() {
         format!("● REC {secs:.1} s   Ctrl+R stops")
     } else if let Some(p) = session.playback() {

@@ -19,8 +19,10 @@ pub trait Platform {
     /// `"rename"` (`arg`: the new name), `"open"` (the page hands it back to the app), `"download"`.
     /// The new list arrives as a bridge command.
     fn take_store(&self, op: &str, id: &str, arg: &str);
-    /// Opens a file picker: `"scene"` (glTF), `"params"` (JSON) or `"take"` (JSON).
+    /// Opens a file picker: `"scene"` (glTF), `"params"`, `"take"` or `"lesson"` (JSON).
     fn pick_file(&self, kind: &str);
+    /// Asks for full screen (must follow a user gesture).
+    fn fullscreen(&self);
     /// Fetches and loads a scene from a URL (the result arrives as a bridge command).
     fn load_scene_url(&self, url: &str);
     /// Why WebHID cannot be used here, or `Ok` when it can.
@@ -50,6 +52,7 @@ impl Platform for NoPlatform {
     fn download_bytes(&self, _name: &str, _mime: &str, _bytes: &[u8]) {}
     fn take_store(&self, _op: &str, _id: &str, _arg: &str) {}
     fn pick_file(&self, _kind: &str) {}
+    fn fullscreen(&self) {}
     fn load_scene_url(&self, _url: &str) {}
     fn hid_available(&self) -> Result<(), String> {
         Err("WebHID is only available in the browser".into())

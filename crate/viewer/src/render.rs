@@ -42,14 +42,24 @@ pub struct View {
     pub field: [f32; 3],
 }
 
+/// How many views one frame draws at most: four cameras and the overview, and one to spare.
+pub const MAX_VIEWS: usize = 6;
+
 impl View {
-    fn globals(&self, srgb_target: bool) -> Globals {
+    /// World → clip space for this view (the overlays project through it too).
+    #[must_use]
+    pub fn view_proj(&self) -> Mat4 {
         let size = self.scene_size.max(1e-4);
         let near = (size * 2e-4).max(1e-5);
         let far = size * 50.0;
         let proj = Mat4::perspective_rh(self.fov_y, self.aspect.max(1e-3), near, far);
         let view = Mat4::from_rotation_translation(self.orientation, self.eye).inverse();
-        let vp = proj * view;
+        proj * view
+    }
+
+    fn globals(&self, srgb_target: bool) -> Globals {
+        let size = self.scene_size.max(1e-4);
+        let vp = self.view_proj();
         let spacing = 10f32.powf((size / 20.0).log10().round()); // 1 m grid at the reference size
         Globals {
             view_proj: vp.to_cols_array_2d(),
@@ -73,8 +83,9 @@ struct GpuMesh {
 pub struct Gpu {
     sky: wgpu::RenderPipeline,
     mesh: wgpu::RenderPipeline,
-    globals: wgpu::Buffer,
-    globals_group: wgpu::BindGroup,
+    /// One uniform buffer per view slot: each view's callback writes its own in `prepare`, so
+    /// side-by-side views do not overwrite each other before the pass draws them.
+    slots: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
     material_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     white: wgpu::TextureView,
@@ -121,17 +132,22 @@ pub fn init(rs: &RenderState) -> Option<()> {
             },
         ],
     });
-    let globals = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("globals"),
-        size: std::mem::size_of::<Globals>() as u64,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("globals"),
-        layout: &globals_layout,
-        entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
-    });
+    let slots = (0..MAX_VIEWS)
+        .map(|_| {
+            let globals = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("globals"),
+                size: std::mem::size_of::<Globals>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("globals"),
+                layout: &globals_layout,
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+            });
+            (globals, group)
+        })
+        .collect();
     let target = rs.target_format;
     let color = [Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })];
     let sky_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -222,7 +238,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
         ..Default::default()
     });
     let white = texture(device, &rs.queue, 1, 1, 1, &[255; 4]);
-    let gpu = Gpu { sky, mesh, globals, globals_group, material_layout, sampler, white, meshes: Vec::new(), srgb_target: target.is_srgb() };
+    let gpu = Gpu { sky, mesh, slots, material_layout, sampler, white, meshes: Vec::new(), srgb_target: target.is_srgb() };
     rs.renderer.write().callback_resources.insert(gpu);
     Some(())
 }
@@ -326,6 +342,8 @@ pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
 pub struct ViewCallback {
     /// What to show.
     pub view: View,
+    /// Which uniform slot it uses (0..[`MAX_VIEWS`]), unique among the frame's views.
+    pub slot: usize,
 }
 
 impl CallbackTrait for ViewCallback {
@@ -337,15 +355,18 @@ impl CallbackTrait for ViewCallback {
         _encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
-        if let Some(gpu) = resources.get::<Gpu>() {
-            queue.write_buffer(&gpu.globals, 0, bytemuck::bytes_of(&self.view.globals(gpu.srgb_target)));
+        if let Some(gpu) = resources.get::<Gpu>()
+            && let Some((buffer, _)) = gpu.slots.get(self.slot)
+        {
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&self.view.globals(gpu.srgb_target)));
         }
         Vec::new()
     }
 
     fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &CallbackResources) {
         let Some(gpu) = resources.get::<Gpu>() else { return };
-        pass.set_bind_group(0, &gpu.globals_group, &[]);
+        let Some((_, group)) = gpu.slots.get(self.slot) else { return };
+        pass.set_bind_group(0, group, &[]);
         pass.set_pipeline(&gpu.sky);
         pass.draw(0..3, 0..1);
         pass.set_pipeline(&gpu.mesh);
@@ -358,7 +379,7 @@ impl CallbackTrait for ViewCallback {
     }
 }
 
-/// The egui shape that paints the view into `rect`.
-pub fn paint_callback(rect: egui::Rect, view: View) -> egui::Shape {
-    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, ViewCallback { view }))
+/// The egui shape that paints the view into `rect` with uniform slot `slot`.
+pub fn paint_callback(rect: egui::Rect, view: View, slot: usize) -> egui::Shape {
+    egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, ViewCallback { view, slot: slot.min(MAX_VIEWS - 1) }))
 }

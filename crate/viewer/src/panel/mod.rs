@@ -7,6 +7,7 @@ mod field;
 mod friction;
 mod gains;
 mod integrator;
+mod lessons;
 mod locks;
 mod plots;
 mod presets;
@@ -14,6 +15,8 @@ mod scene;
 mod sharing;
 mod spacemouse;
 mod takes;
+mod viewpoints;
+mod views;
 mod widgets;
 
 use egui::{RichText, Ui};
@@ -21,17 +24,26 @@ use physcam_core::Session;
 
 use crate::platform::Platform;
 pub use takes::TakeLibrary;
+pub use widgets::set_highlight;
 
 /// View settings the panel changes and the renderer reads.
 #[derive(Clone, Copy, Debug)]
 pub struct ViewOptions {
     /// Tint surfaces within reach of the viscosity field.
     pub field_tint: bool,
+    /// Draw the selected camera's mount diagram and input bars over its view.
+    pub physics: bool,
+    /// Show the plot dock below the views.
+    pub dock: bool,
+    /// The UI's zoom, 1..=2.5.
+    pub ui_scale: f32,
+    /// Presenter mode was asked for (the app applies it and clears this).
+    pub presenter: bool,
 }
 
 impl Default for ViewOptions {
     fn default() -> Self {
-        Self { field_tint: true }
+        Self { field_tint: true, physics: true, dock: true, ui_scale: 1.0, presenter: false }
     }
 }
 
@@ -70,6 +82,9 @@ impl Default for Panel {
             sections: vec![
                 Box::new(presets::Presets),
                 Box::new(cameras::Cameras::default()),
+                Box::new(lessons::Lessons::default()),
+                Box::new(views::Views),
+                Box::new(viewpoints::Viewpoints::default()),
                 Box::new(scene::SceneSection),
                 Box::new(body::Body),
                 Box::new(friction::Friction::RAILS),
@@ -90,7 +105,7 @@ impl Default for Panel {
 impl Panel {
     /// Draws the panel.
     pub fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
-        egui::ScrollArea::vertical().show(ui, |ui| {
+        egui::ScrollArea::vertical().auto_shrink([false; 2]).show(ui, |ui| {
             ui.heading("physcam");
             ui.label(RichText::new("The camera is a rigid body on a mount with friction and springs (Turner et al. 1991).").small());
             ui.separator();
@@ -99,10 +114,7 @@ impl Panel {
             }
             ui.separator();
             ui.label(
-                RichText::new(
-                    "Shift+Tab hides this panel. Keys: W/S A/D R/F move, arrows yaw/pitch, Q/E roll, Space brake, Ctrl+R record a take, Esc stop a take. Mouse: left-drag look, right-drag move, wheel forward.",
-                )
-                .small(),
+                "Shift+Tab hides this panel. Keys: W/S A/D R/F move, arrows turn (yaw, pitch), Q/E roll, Space brake; a key's push grows over its ramp time, so a tap is small. Ctrl+R records a take, Esc stops a take or a lesson's input, PageDown/PageUp step through a lesson, Ctrl +/− scale the UI. Mouse: left-drag look, right-drag move, wheel forward.",
             );
         });
     }

@@ -8,6 +8,22 @@ use physcam_dynamics::schema::Key;
 /// Smallest positive value a logarithmic slider that reaches 0 shows before 0.
 const SMALLEST_POSITIVE: f64 = 1e-3;
 
+const HIGHLIGHT: &str = "physcam highlighted keys";
+
+/// Marks the parameter keys a lesson step points at, for this frame's controls.
+pub fn set_highlight(ctx: &egui::Context, keys: &[String]) {
+    ctx.data_mut(|d| d.insert_temp(egui::Id::unique(HIGHLIGHT), std::sync::Arc::new(keys.to_vec())));
+}
+
+/// `key`'s label, marked when the lesson step highlights it.
+fn key_label(ui: &Ui, key: &Key, text: &str) -> egui::RichText {
+    let marked = ui
+        .data(|d| d.get_temp::<std::sync::Arc<Vec<String>>>(egui::Id::unique(HIGHLIGHT)))
+        .is_some_and(|keys| keys.iter().any(|k| k == key.path));
+    let t = egui::RichText::new(text);
+    if marked { t.background_color(egui::Color32::from_rgb(255, 225, 110)).color(egui::Color32::BLACK).strong() } else { t }
+}
+
 /// A slider for one number of the document: `key`'s range, scale, unit and meaning.
 pub fn slider(ui: &mut Ui, key: &Key, value: &mut f64, text: &str) -> bool {
     let mut s = egui::Slider::new(value, key.min..=key.max).logarithmic(key.log).max_decimals(4);
@@ -18,7 +34,7 @@ pub fn slider(ui: &mut Ui, key: &Key, value: &mut f64, text: &str) -> bool {
         s = s.suffix(format!(" {}", key.unit));
     }
     if !text.is_empty() {
-        s = s.text(text);
+        s = s.text(key_label(ui, key, text));
     }
     ui.add(s).on_hover_text(key.hover()).changed()
 }
@@ -26,7 +42,7 @@ pub fn slider(ui: &mut Ui, key: &Key, value: &mut f64, text: &str) -> bool {
 /// One labelled row per axis for a `[x, y, z]` key, in a two-column grid.
 pub fn triple(ui: &mut Ui, key: &Key, v: &mut DVec3, axes: [&str; 3]) -> bool {
     let mut changed = false;
-    ui.label(key.label).on_hover_text(key.hover());
+    ui.label(key_label(ui, key, key.label)).on_hover_text(key.hover());
     ui.end_row();
     for (i, axis) in axes.iter().enumerate() {
         ui.label(format!("  {axis}"));
@@ -38,14 +54,15 @@ pub fn triple(ui: &mut Ui, key: &Key, v: &mut DVec3, axes: [&str; 3]) -> bool {
 
 /// A checkbox for a flag of the document.
 pub fn flag(ui: &mut Ui, key: &Key, value: &mut bool) -> bool {
-    ui.checkbox(value, key.label).on_hover_text(key.hover()).changed()
+    let label = key_label(ui, key, key.label);
+    ui.checkbox(value, label).on_hover_text(key.hover()).changed()
 }
 
 /// Checkboxes for a `[bool; 3]` key, named `names`.
 pub fn flags(ui: &mut Ui, key: &Key, value: &mut [bool; 3], names: [&str; 3]) -> bool {
     let mut changed = false;
     ui.horizontal(|ui| {
-        ui.label(key.label).on_hover_text(key.hover());
+        ui.label(key_label(ui, key, key.label)).on_hover_text(key.hover());
         for (i, n) in names.iter().enumerate() {
             changed |= ui.checkbox(&mut value[i], *n).changed();
         }

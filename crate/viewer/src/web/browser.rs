@@ -13,6 +13,8 @@ use crate::platform::Platform;
 extern "C" {
     #[wasm_bindgen(js_namespace = physcamPage, js_name = pickFile)]
     fn js_pick_file(kind: &str);
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = fullscreen)]
+    fn js_fullscreen();
     #[wasm_bindgen(js_namespace = physcamPage, js_name = loadSceneUrl)]
     fn js_load_scene_url(url: &str);
     #[wasm_bindgen(js_namespace = physcamPage, js_name = hidStatus)]
@@ -72,6 +74,9 @@ impl Platform for Browser {
     }
     fn pick_file(&self, kind: &str) {
         js_pick_file(kind);
+    }
+    fn fullscreen(&self) {
+        js_fullscreen();
     }
     fn load_scene_url(&self, url: &str) {
         js_load_scene_url(url);

@@ -1,0 +1,197 @@
+//! The lecture plots: a dock below the views, as tall as the user drags it, that stays when the
+//! panel hides. One trace per camera (so the metaphors overlay), one quantity at a time, a 10, 30
+//! or 60 s window, pause, a marker where a camera's parameters changed, a minimum scale (so noise
+//! stays noise) and the legend above the data, in world units.
+
+use egui::{Color32, RichText, Ui};
+use egui_plot::{Line, Plot, PlotPoint, PlotPoints, Text, VLine};
+use physcam_core::{Sample, Session};
+
+use crate::style::{AXIS_NAMES, camera_color};
+
+/// What the dock plots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// Speed, m/s.
+    Speed,
+    /// Velocity along a rail, m/s.
+    Velocity,
+    /// The input force on a rail, N.
+    Force,
+    /// The spring's force on a static rail, N.
+    Spring,
+    /// Viscous friction on a dynamic rail, N.
+    Friction,
+    /// The spring's deflection from X₀ on a static rail, m.
+    Deflection,
+    /// Turn rate, °/s.
+    TurnRate,
+}
+
+impl Quantity {
+    const ALL: [Quantity; 7] =
+        [Quantity::Speed, Quantity::Velocity, Quantity::Force, Quantity::Spring, Quantity::Friction, Quantity::Deflection, Quantity::TurnRate];
+
+    fn label(self) -> &'static str {
+        match self {
+            Quantity::Speed => "speed (m/s)",
+            Quantity::Velocity => "velocity (m/s)",
+            Quantity::Force => "input force (N)",
+            Quantity::Spring => "spring force (N)",
+            Quantity::Friction => "friction force (N)",
+            Quantity::Deflection => "spring deflection (m)",
+            Quantity::TurnRate => "turn rate (°/s)",
+        }
+    }
+
+    fn hover(self) -> &'static str {
+        match self {
+            Quantity::Speed => "How fast each camera moves, world metres per second.",
+            Quantity::Velocity => "Velocity along one rail of the camera (right, up or back), world m/s.",
+            Quantity::Force => "The push of the input on one rail, in newtons as the physics feels it (at the reference scene size).",
+            Quantity::Spring => "−(k x + c v) on a static rail (eq. 2): the spring pulling the camera back to where it came to rest. 0 while the rail is free.",
+            Quantity::Friction => "−k_vd v on a free rail (eq. 3; × the brake factor while braking). 0 while the rail is static.",
+            Quantity::Deflection => "How far a static rail is from its rest point X₀, world metres. 0 while the rail is free.",
+            Quantity::TurnRate => "How fast each camera turns, degrees per second.",
+        }
+    }
+
+    fn per_axis(self) -> bool {
+        !matches!(self, Quantity::Speed | Quantity::TurnRate)
+    }
+
+    /// The smallest half-height the plot shows: below it, values are noise around zero.
+    fn min_scale(self) -> f64 {
+        match self {
+            Quantity::Speed | Quantity::Velocity | Quantity::Deflection => 0.1,
+            Quantity::Force | Quantity::Spring | Quantity::Friction => 0.5,
+            Quantity::TurnRate => 5.0,
+        }
+    }
+
+    fn value(self, s: &Sample, axis: usize) -> f64 {
+        match self {
+            Quantity::Speed => s.speed,
+            Quantity::Velocity => s.velocity[axis],
+            Quantity::Force => s.force[axis],
+            Quantity::Spring => s.spring[axis],
+            Quantity::Friction => s.friction[axis],
+            Quantity::Deflection => s.deflection[axis],
+            Quantity::TurnRate => glam::DVec3::from_array(s.angular_velocity).length().to_degrees(),
+        }
+    }
+}
+
+/// One camera's trace, kept while paused.
+#[derive(Clone)]
+struct Trace {
+    name: String,
+    color: Color32,
+    samples: Vec<Sample>,
+    marks: Vec<(f64, String)>,
+}
+
+/// The dock's settings and, while paused, what it froze.
+pub struct Dock {
+    quantity: Quantity,
+    axis: usize,
+    window: f64,
+    paused: Option<(f64, Vec<Trace>)>,
+}
+
+impl Default for Dock {
+    fn default() -> Self {
+        Self { quantity: Quantity::Speed, axis: 2, window: 10.0, paused: None }
+    }
+}
+
+impl Dock {
+    /// Draws the dock's controls and plot.
+    pub fn ui(&mut self, ui: &mut Ui, session: &Session) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(RichText::new("Plots").strong());
+            egui::ComboBox::from_id_salt("dock quantity").selected_text(self.quantity.label()).show_ui(ui, |ui| {
+                for q in Quantity::ALL {
+                    ui.selectable_value(&mut self.quantity, q, q.label()).on_hover_text(q.hover());
+                }
+            });
+            if self.quantity.per_axis() {
+                for (i, name) in AXIS_NAMES[..3].iter().enumerate() {
+                    ui.selectable_value(&mut self.axis, i, *name);
+                }
+            }
+            ui.separator();
+            for w in [10.0, 30.0, 60.0] {
+                ui.selectable_value(&mut self.window, w, format!("{w:.0} s"));
+            }
+            ui.separator();
+            let label = if self.paused.is_some() { "▶ resume" } else { "pause" };
+            if ui.button(label).on_hover_text("Freeze the plot to talk about it; the cameras go on.").clicked() {
+                self.paused = match self.paused {
+                    Some(_) => None,
+                    None => Some(Self::capture(session)),
+                };
+            }
+            // The legend, outside the data: one swatch per camera.
+            ui.separator();
+            for (i, c) in session.cameras().iter().enumerate() {
+                let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 4.0), egui::Sense::hover());
+                ui.painter().rect_filled(rect, 1.0, camera_color(i));
+                ui.label(&c.name);
+            }
+        });
+        let (now, traces) = match &self.paused {
+            Some((t, traces)) => (*t, traces.clone()),
+            None => Self::capture(session),
+        };
+        let (q, axis, window) = (self.quantity, self.axis, self.window);
+        let min = q.min_scale();
+        let mut plot = Plot::new("lecture plot")
+            .allow_scroll(false)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_boxed_zoom(false)
+            .default_x_bounds(-window, 0.0)
+            .auto_bounds([false, true])
+            .include_y(min)
+            .x_axis_label("seconds ago")
+            .y_axis_label(q.label())
+            .height((ui.available_height() - 4.0).max(60.0));
+        if q.per_axis() {
+            plot = plot.include_y(-min);
+        } else {
+            plot = plot.include_y(0.0);
+        }
+        plot.show(ui, |p| {
+            for tr in &traces {
+                let pts: PlotPoints<'static> =
+                    tr.samples.iter().filter(|s| s.t >= now - window).map(|s| [s.t - now, q.value(s, axis)]).collect();
+                p.line(Line::new(tr.name.clone(), pts).color(tr.color).width(2.5));
+                for (t, label) in tr.marks.iter().filter(|(t, _)| *t >= now - window) {
+                    p.vline(VLine::new(format!("{}: {label}", tr.name), t - now).color(tr.color.gamma_multiply(0.7)).width(1.5));
+                    p.text(
+                        Text::new(format!("{} mark", tr.name), PlotPoint::new(t - now, min), RichText::new(label.clone()).size(13.0))
+                            .color(tr.color)
+                            .anchor(egui::Align2::LEFT_TOP),
+                    );
+                }
+            }
+        });
+    }
+
+    fn capture(session: &Session) -> (f64, Vec<Trace>) {
+        let traces: Vec<Trace> = session
+            .cameras()
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Trace {
+                name: c.name.clone(),
+                color: camera_color(i),
+                samples: c.history.iter().copied().collect(),
+                marks: c.history.markers().cloned().collect(),
+            })
+            .collect();
+        let now = traces.iter().filter_map(|t| t.samples.last().map(|s| s.t)).fold(0.0, f64::max);
+        (now, traces)
+    }
+}
