@@ -86,12 +86,22 @@ function pickFile(kind) {
 
 async function openFile(file, kind) {
   const lower = file.name.toLowerCase();
-  if (kind === 'take' || kind === 'params' || lower.endsWith('.json')) {
+  if (kind === 'take' || kind === 'params' || kind === 'lesson' || lower.endsWith('.json')) {
     const text = await file.text();
-    // A take names its version under "take"; anything else JSON is a parameter document.
+    // A take names its version under "take", a lesson under "lesson"; anything else JSON is a
+    // parameter document.
     let isTake = kind === 'take';
-    if (!isTake) { try { isTake = Object.hasOwn(JSON.parse(text), 'take'); } catch (_) { /* the importer says why */ } }
-    if (isTake) {
+    let isLesson = kind === 'lesson';
+    if (!isTake && !isLesson) {
+      try {
+        const doc = JSON.parse(text);
+        isTake = Object.hasOwn(doc, 'take');
+        isLesson = Object.hasOwn(doc, 'lesson');
+      } catch (_) { /* the importer says why */ }
+    }
+    if (isLesson) {
+      try { wasm.api_lesson(text, 0, undefined); } catch (e) { wasm.api_lesson_error(`${file.name}: ${e.message}`); }
+    } else if (isTake) {
       try { wasm.api_open_take(text, false, 1, false); } catch (e) { wasm.api_take_error(`${file.name}: ${e.message}`); }
     } else {
       wasm.api_import_params(text);
@@ -110,10 +120,18 @@ window.addEventListener('drop', (e) => {
   if (file) openFile(file, 'scene');
 }, { capture: true });
 
-// Ctrl+R records a take: keep the browser from reloading (the app still sees the key).
+// Ctrl+R records a take: keep the browser from reloading (the app still sees the key). Ctrl +/−
+// scale physcam's UI, not the browser's page; PageUp/PageDown step a lesson, not scroll.
 window.addEventListener('keydown', (e) => {
   if (e.ctrlKey && !e.shiftKey && !e.altKey && (e.key === 'r' || e.key === 'R')) e.preventDefault();
+  if ((e.ctrlKey || e.metaKey) && ['+', '=', '-', '_'].includes(e.key)) e.preventDefault();
+  if (e.key === 'PageUp' || e.key === 'PageDown') e.preventDefault();
 }, { capture: true });
+
+function fullscreen() {
+  const el = document.documentElement;
+  if (el.requestFullscreen && !document.fullscreenElement) el.requestFullscreen().catch(() => {});
+}
 
 function copyText(text) {
   if (navigator.clipboard) navigator.clipboard.writeText(text).catch(() => {});
@@ -281,7 +299,7 @@ function firstFrame(backend) { queueMicrotask(() => onFirstFrame(backend)); }
 
 window.physcamPage = {
   showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest,
-  copyText, download, downloadBytes, takeStore,
+  copyText, download, downloadBytes, takeStore, fullscreen,
 };
 
 // ---- window.physcam -----------------------------------------------------------------------
@@ -345,6 +363,27 @@ const api = {
   },
   exportTake: (take, format = 'json') => wasm.api_export_take(typeof take === 'string' ? take : JSON.stringify(take), format),
   takes: () => listTakes(),
+  // The classroom: every camera, a comparison, lessons, viewpoints, the overview, the UI scale.
+  cameras: () => JSON.parse(wasm.api_cameras()),
+  panes: () => JSON.parse(wasm.api_panes()),
+  compare: async (docs) => {
+    wasm.api_compare(JSON.stringify(docs)); // throws for a bad list; nothing changes
+    await frames(2);
+    return JSON.parse(wasm.api_cameras());
+  },
+  lesson: async (doc = 'builtin', { step = 0, source } = {}) => {
+    wasm.api_lesson(typeof doc === 'string' ? doc : JSON.stringify(doc), step, source);
+    await frames(2);
+    return JSON.parse(wasm.api_lesson_state());
+  },
+  lessonStep: async (i) => { wasm.api_lesson_step(i); await frames(2); return JSON.parse(wasm.api_lesson_state()); },
+  lessonState: () => JSON.parse(wasm.api_lesson_state()),
+  builtinLesson: () => JSON.parse(wasm.api_builtin_lesson()),
+  viewpoints: () => JSON.parse(wasm.api_viewpoints()),
+  goToViewpoint: async (name) => { wasm.api_go_to_viewpoint(name); await frames(2); },
+  setOverview: async (kind) => { wasm.api_set_overview(kind); await frames(2); },
+  setUiScale: async (x) => { wasm.api_set_ui_scale(x); await frames(3); return wasm.api_ui_scale(); },
+  uiScale: () => wasm.api_ui_scale(),
   keepTake: (take) => putTake(typeof take === 'string' ? take : JSON.stringify(take)),
   __panicForTest: () => wasm.api_test_panic(),
 };
@@ -374,6 +413,28 @@ async function openTakeUrl(src) {
     wasm.api_take_error(cors
       ? `${name}: the server at ${new URL(url).host} does not allow this page to read the take (CORS), or cannot be reached`
       : `${name}: ${e.message}`);
+  }
+}
+
+// `?lesson=URL` (or a share link's `#…&lesson=URL&step=N`): fetched once the app is ready and
+// opened at that step; `builtin` is the built-in lesson.
+async function openLessonUrl(src, step) {
+  if (src === 'builtin') {
+    try { wasm.api_lesson('builtin', step, 'builtin'); } catch (e) { console.warn(e.message); }
+    return;
+  }
+  const url = new URL(src, location.href).href;
+  const name = decodeURIComponent(url.split('/').pop() || url);
+  try {
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`the server answered ${response.status} ${response.statusText}`);
+    const text = await response.text();
+    try { wasm.api_lesson(text, step, src); } catch (e) { wasm.api_lesson_error(`${name}: ${e.message}`); }
+  } catch (e) {
+    const cors = new URL(url).origin !== location.origin && e instanceof TypeError;
+    wasm.api_lesson_error(cors
+      ? `${name}: the server at ${new URL(url).host} does not allow this page to read the lesson (CORS), or cannot be reached`
+      : `${name}: the lesson could not be fetched: ${e.message}`);
   }
 }
 
@@ -408,6 +469,8 @@ window.addEventListener('pagehide', () => { unloading = true; });
 
 async function main() {
   const query = new URLSearchParams(location.search);
+  // Read before the app replaces the fragment with its own (which carries no lesson).
+  const startHash = new URLSearchParams(location.hash.replace(/^#/, ''));
   const forceWebgl2 = query.get('backend') === 'webgl2';
   window.physcamTimings = {};
   const hasWebgpu = !!navigator.gpu && !forceWebgl2;
@@ -424,6 +487,10 @@ async function main() {
     publishTakes();
     const takeUrl = new URLSearchParams(location.search).get('take');
     if (takeUrl) openTakeUrl(takeUrl);
+    const hash = startHash;
+    const lessonUrl = new URLSearchParams(location.search).get('lesson') || hash.get('lesson');
+    const step = Math.max(0, (parseInt(hash.get('step') || new URLSearchParams(location.search).get('step') || '1', 10) || 1) - 1);
+    if (lessonUrl) openLessonUrl(lessonUrl, step);
     resolveReady({ backend });
   };
   watchGpu($('physcam_canvas'));

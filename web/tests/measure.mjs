@@ -25,10 +25,23 @@ for (const backend of ['webgl2', 'webgpu']) {
         return d[d.length >> 1];
       });
     }
+    if (run === RUNS - 1) {
+      // CPU per frame with 1 and with 4 views side by side (and the overview) on the default scene.
+      const median = async () => {
+        await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
+        return (await page.evaluate(() => window.physcam.stats())).frameMs;
+      };
+      frame.views1 = await median();
+      await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control', 'walkthrough', 'hand-held']));
+      frame.views4 = await median();
+      await page.evaluate(() => window.physcam.setOverview('top-down'));
+      frame.views4overview = await median();
+    }
     await page.close();
   }
   const nav = firsts.map((f) => f.nav).sort((a, b) => a - b);
   console.log(`${backend}: navigation → first frame ${nav.map((v) => v.toFixed(0)).join(', ')} ms (median ${nav[nav.length >> 1].toFixed(0)} ms); `
-    + `median CPU per frame ${frame.frameMs.toFixed(3)} ms over ${frame.frameSamples} frames; frame interval ${frame.intervalMs.toFixed(1)} ms; ${frame.triangles} triangles`);
+    + `median CPU per frame ${frame.frameMs.toFixed(3)} ms over ${frame.frameSamples} frames; frame interval ${frame.intervalMs.toFixed(1)} ms; ${frame.triangles} triangles; `
+    + `CPU per frame, 1 view ${frame.views1.toFixed(3)} ms, 4 views ${frame.views4.toFixed(3)} ms (×${(frame.views4 / frame.views1).toFixed(2)}), 4 views + overview ${frame.views4overview.toFixed(3)} ms`);
   await browser.close();
 }

@@ -218,35 +218,10 @@ fn step(v: &Value, at: &str) -> Result<Step, LessonError> {
     if title.trim().is_empty() {
         return Err(fail(&format!("{at}.title"), "must not be blank"));
     }
-    let mut views = Vec::new();
-    if let Some(list) = o.get("views") {
-        let list = list.as_array().ok_or_else(|| fail(&format!("{at}.views"), "must be a list of views"))?;
-        if list.len() > MAX_CAMERAS {
-            return Err(fail(&format!("{at}.views"), format!("has {} views; a step shows 1 to {MAX_CAMERAS}", list.len())));
-        }
-        for (i, w) in list.iter().enumerate() {
-            let wat = format!("{at}.views[{i}]");
-            let wo = object(w, &wat, &["name", "preset", "params"])?;
-            let name = text(wo, "name", &wat, true)?;
-            if name.trim().is_empty() {
-                return Err(fail(&format!("{wat}.name"), "must not be blank"));
-            }
-            let (params, preset) = match (wo.get("preset"), wo.get("params")) {
-                (Some(_), Some(_)) => return Err(fail(&wat, "has both `preset` and `params`; give one")),
-                (Some(Value::String(p)), None) => {
-                    let found = presets::preset(p).ok_or_else(|| {
-                        let names: Vec<&str> = physcam_dynamics::PRESETS.iter().map(|p| p.name).collect();
-                        fail(&format!("{wat}.preset"), format!("there is no preset “{p}” (there are: {})", names.join(", ")))
-                    })?;
-                    ((found.build)(), Some(p.clone()))
-                }
-                (Some(_), None) => return Err(fail(&format!("{wat}.preset"), "must be a preset's name")),
-                (None, Some(p)) => (Params::from_value(p).map_err(|e| fail(&format!("{wat}.params"), e))?, None),
-                (None, None) => return Err(fail(&wat, "needs a `preset` or `params`")),
-            };
-            views.push(LessonView { name: name.trim().to_owned(), params, preset });
-        }
-    }
+    let views = match o.get("views") {
+        Some(list) => parse_views(list, &format!("{at}.views"))?,
+        None => Vec::new(),
+    };
     let overview = match o.get("overview") {
         None => Overview::Off,
         Some(v) => serde_json::from_value(v.clone())
@@ -305,6 +280,56 @@ fn step(v: &Value, at: &str) -> Result<Step, LessonError> {
         }
     };
     Ok(Step { title, text: text(o, "text", at, false)?, views, overview, viewpoint, input, take, highlight })
+}
+
+/// A list of views as a lesson step (or `compare()`) gives them: each `{name, preset}` or
+/// `{name, params}`, or — for `compare()` — just a preset's name or a parameter document (named
+/// after its preset, or `camera N`).
+///
+/// # Errors
+/// Not a list, more than [`MAX_CAMERAS`], an unknown preset, invalid parameters; with the place.
+pub fn parse_views(list: &Value, at: &str) -> Result<Vec<LessonView>, LessonError> {
+    let list = list.as_array().ok_or_else(|| fail(at, "must be a list of views"))?;
+    if list.len() > MAX_CAMERAS {
+        return Err(fail(at, format!("has {} views; a step shows 1 to {MAX_CAMERAS}", list.len())));
+    }
+    let preset_named = |p: &str, place: &str| {
+        presets::preset(p).ok_or_else(|| {
+            let names: Vec<&str> = physcam_dynamics::PRESETS.iter().map(|p| p.name).collect();
+            fail(place, format!("there is no preset “{p}” (there are: {})", names.join(", ")))
+        })
+    };
+    let mut views = Vec::new();
+    for (i, w) in list.iter().enumerate() {
+        let wat = format!("{at}[{i}]");
+        // The shorthands: a preset's name, or a parameter document.
+        if let Value::String(p) = w {
+            let found = preset_named(p, &wat)?;
+            views.push(LessonView { name: p.clone(), params: (found.build)(), preset: Some(p.clone()) });
+            continue;
+        }
+        if w.get("version").is_some() {
+            let params = Params::from_value(w).map_err(|e| fail(&wat, e))?;
+            let preset = crate::camera::matching_preset(&params);
+            let name = preset.map_or_else(|| format!("camera {}", i + 1), str::to_owned);
+            views.push(LessonView { name, params, preset: preset.map(str::to_owned) });
+            continue;
+        }
+        let wo = object(w, &wat, &["name", "preset", "params"])?;
+        let name = text(wo, "name", &wat, true)?;
+        if name.trim().is_empty() {
+            return Err(fail(&format!("{wat}.name"), "must not be blank"));
+        }
+        let (params, preset) = match (wo.get("preset"), wo.get("params")) {
+            (Some(_), Some(_)) => return Err(fail(&wat, "has both `preset` and `params`; give one")),
+            (Some(Value::String(p)), None) => ((preset_named(p, &format!("{wat}.preset"))?.build)(), Some(p.clone())),
+            (Some(_), None) => return Err(fail(&format!("{wat}.preset"), "must be a preset's name")),
+            (None, Some(p)) => (Params::from_value(p).map_err(|e| fail(&format!("{wat}.params"), e))?, None),
+            (None, None) => return Err(fail(&wat, "needs a `preset` or `params`")),
+        };
+        views.push(LessonView { name: name.trim().to_owned(), params, preset });
+    }
+    Ok(views)
 }
 
 impl Step {
@@ -476,8 +501,8 @@ pub fn builtin() -> Lesson {
             "Static friction and a soft spring: a small push (first) stays below the threshold, so the camera wobbles and returns, like a steady hand. A large push (second) breaks away and moves it. (§3.3)",
             vec![view("hand-held", p::hand_held, "hand-held"), view("velocity control", p::velocity_control, "velocity-control")],
             Overview::TopDown,
-            "inside the gallery",
-            vec![push(1.5, [below, 0.0, 0.0]), rest(2.5), push(1.5, [above, 0.0, 0.0]), rest(2.5)],
+            "gallery doorway",
+            vec![push(1.5, [below, 0.0, 0.0]), rest(2.5), push(0.8, [above, 0.0, 0.0]), rest(2.5)],
             &["linear.static_force", "linear.static_speed", "linear.spring"],
         ),
         lesson_step(

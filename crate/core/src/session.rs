@@ -89,6 +89,8 @@ pub struct Session {
     script: Option<ScriptRun>,
     /// Parameter keys the panel highlights (the lesson step's).
     pub highlight: Vec<String>,
+    /// Where the open lesson came from (a URL, or `builtin`), for share links.
+    lesson_source: Option<String>,
 }
 
 /// A scripted input playing: where it is, and where each camera started (it starts over there).
@@ -131,6 +133,7 @@ impl Session {
             authoring: Lesson { title: "my lesson".into(), steps: Vec::new() },
             script: None,
             highlight: Vec::new(),
+            lesson_source: None,
         }
     }
 
@@ -408,7 +411,14 @@ impl Session {
     /// Shows `lesson` from its first step.
     pub fn start_lesson(&mut self, lesson: Lesson) {
         self.lesson = Some((lesson, 0));
+        self.lesson_source = None;
         self.apply_step(0);
+    }
+
+    /// Says where the open lesson came from (a URL, or `builtin`): share links then open it at
+    /// the step shown.
+    pub fn set_lesson_source(&mut self, source: Option<String>) {
+        self.lesson_source = source;
     }
 
     /// The lesson open, and the step shown.
@@ -420,6 +430,7 @@ impl Session {
     /// Closes the lesson (the views stay as they are; the scripted input stops).
     pub fn close_lesson(&mut self) {
         self.lesson = None;
+        self.lesson_source = None;
         self.script = None;
         self.highlight.clear();
     }
@@ -968,10 +979,15 @@ impl Session {
         }
     }
 
-    /// The share link for the page at `page_url` (without fragment).
+    /// The share link for the page at `page_url` (without fragment); with an open lesson that
+    /// came from a URL (or is the built-in one), it opens that lesson at the step shown.
     #[must_use]
     pub fn share_url(&self, page_url: &str) -> String {
-        format!("{page_url}#{}", self.shared().to_fragment())
+        let mut link = format!("{page_url}#{}", self.shared().to_fragment());
+        if let (Some(source), Some((_, step))) = (&self.lesson_source, self.lesson()) {
+            link.push_str(&format!("&lesson={}&step={}", crate::share::escape(source), step + 1));
+        }
+        link
     }
 
     /// The share fragment when it changed since the last call (and autosaves it then), else `None`:

@@ -236,3 +236,18 @@ impl Shared {
         Ok(Self { params, gains, scene, views, selected, overview, viewpoint })
     }
 }
+
+/// `text` made safe inside a URL fragment's `key=value` (RFC 3986 unreserved characters, `/` and
+/// `:` kept; everything else percent-encoded), as `decodeURIComponent` reads it back.
+#[must_use]
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for b in text.bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/:".contains(&b) {
+            out.push(char::from(b));
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}

@@ -155,8 +155,9 @@ impl ViewerApp {
                         self.session.post(Level::Error, format!("comparison not set up: {e}"));
                     }
                 }
-                Command::OpenLesson { lesson, step } => {
+                Command::OpenLesson { lesson, step, source } => {
                     self.session.start_lesson(*lesson);
+                    self.session.set_lesson_source(source);
                     if step > 0
                         && let Err(e) = self.session.lesson_step(step)
                     {
@@ -208,10 +209,11 @@ impl ViewerApp {
             self.session.post(Level::Info, "the lesson's input stopped: the keys and devices drive the cameras");
         }
         // PageDown/PageUp step through a lesson (the arrows fly the camera).
-        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::PageDown)) {
+        // Every press counts, also two in one frame.
+        for _ in 0..ctx.input_mut(|i| i.count_and_consume_key(egui::Modifiers::NONE, egui::Key::PageDown)) {
             self.session.next_step();
         }
-        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::PageUp)) {
+        for _ in 0..ctx.input_mut(|i| i.count_and_consume_key(egui::Modifiers::NONE, egui::Key::PageUp)) {
             self.session.previous_step();
         }
         // Ctrl +/−: the UI scale (the page keeps the browser's own zoom out of it).
@@ -276,12 +278,13 @@ impl ViewerApp {
         crate::input::read(ui.ctx(), &response, &mut self.session.live);
         let pads = self.platform.gamepads();
         self.session.advance(&pads, self.platform.page_active(), dt);
-        let (clicked, pane) = crate::views::show(ui, rect, &response, &self.session, &self.view, self.gpu_ready);
-        if let Some(id) = clicked {
+        let shown = crate::views::show(ui, rect, &response, &self.session, &self.view, self.gpu_ready);
+        if let Some(id) = shown.clicked {
             self.session.select(id);
         }
+        self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
         let info = FrameInfo { frame_ms: self.times.median_ms(), backend: &self.backend, panel_visible: self.panel_visible };
-        overlay::hud(ui, pane, &self.session, &info);
+        overlay::hud(ui, shown.selected, &self.session, &info);
         overlay::take_badge(ui, rect, &self.session);
         overlay::messages(ui, rect, &self.session, time);
     }

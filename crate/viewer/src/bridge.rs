@@ -50,8 +50,8 @@ pub enum Command {
     TakeList(Vec<TakeEntry>),
     /// Replace the cameras with these views (a comparison under one input).
     Compare(Vec<(String, Params)>),
-    /// Open a lesson (already validated) at its first step, or at `step`.
-    OpenLesson { lesson: Box<physcam_core::lesson::Lesson>, step: usize },
+    /// Open a lesson (already validated) at `step`; `source` is its URL (or `builtin`), for links.
+    OpenLesson { lesson: Box<physcam_core::lesson::Lesson>, step: usize, source: Option<String> },
     /// A lesson that could not be read: show the message.
     LessonError(String),
     /// Go to a step of the open lesson.
@@ -98,6 +98,8 @@ pub struct Snapshot {
     pub lesson: String,
     /// The UI scale in use.
     pub ui_scale: f32,
+    /// `panes()`: where each view is, `PanePlace`s.
+    pub panes: String,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.

@@ -21,17 +21,18 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     let s = camera.rig.state_world();
     let mode = camera.preset.unwrap_or(if session.blend.active { "blend" } else { "custom" });
     let drive = camera.last_drive;
+    // The preset is in the pane's label, unless a blend or an edit made the parameters custom.
+    let mode = if camera.preset.is_some() { String::new() } else { format!("{mode}\n") };
     let text = format!(
-        "{:.2} m/s · {:.0}°/s\n{mode}{}\nforce {:.2} N · torque {:.3} N·m\n{:.2} ms/frame · {}",
+        "{:.2} m/s · {:.0}°/s{}\n{mode}force {:.2} N · torque {:.3} N·m",
         s.speed(),
         s.angular_velocity.length().to_degrees(),
         if drive.brake { " · BRAKE" } else { "" },
         drive.wrench.force.length(),
         drive.wrench.torque.length(),
-        info.frame_ms,
-        info.backend,
     );
-    let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(14.0), Color32::from_gray(15));
+    let size = if rect.width() < 600.0 { 12.5 } else { 14.0 };
+    let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(size), Color32::from_gray(15));
     let plate = egui::Rect::from_min_size(egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0), galley.size() + egui::vec2(12.0, 8.0));
     ui.painter().rect_filled(plate, 4.0, Color32::from_white_alpha(200));
     ui.painter().galley(plate.min + egui::vec2(6.0, 4.0), galley, Color32::from_gray(15));
@@ -46,6 +47,14 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
             Color32::from_rgb(40, 90, 200),
         );
     }
+    let frame = format!("{:.2} ms/frame · {}", info.frame_ms, info.backend);
+    ui.painter().text(
+        ui.max_rect().right_bottom() + egui::vec2(-8.0, -6.0),
+        egui::Align2::RIGHT_BOTTOM,
+        frame,
+        egui::FontId::monospace(12.0),
+        Color32::from_gray(30),
+    );
     if !info.panel_visible {
         ui.painter().text(
             rect.center_top() + egui::vec2(0.0, 44.0),

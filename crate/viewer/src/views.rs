@@ -61,9 +61,29 @@ fn view_of(session: &Session, eye: DVec3, orientation: DQuat, rect: Rect, option
     }
 }
 
-/// Draws every pane into `rect`; returns the camera whose pane was clicked, if any, and the
-/// selected camera's pane (where the HUD goes).
-pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, options: &ViewOptions, gpu_ready: bool) -> (Option<CameraId>, Rect) {
+/// Where each pane is this frame, in screen points: `[x, y, w, h]` with what it shows (a
+/// camera's name or `overview`), for the page API.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PanePlace {
+    /// The camera's name, or `overview`.
+    pub shows: String,
+    /// `[x, y, width, height]`, CSS pixels.
+    pub rect: [f32; 4],
+}
+
+/// What [`show`] reports: the camera whose pane was clicked, the selected camera's pane (where
+/// the HUD goes) and every pane's place.
+pub struct Shown {
+    /// The camera whose pane was clicked, if any.
+    pub clicked: Option<CameraId>,
+    /// The selected camera's pane.
+    pub selected: Rect,
+    /// Every pane, in view order (the overview last).
+    pub panes: Vec<PanePlace>,
+}
+
+/// Draws every pane into `rect`.
+pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, options: &ViewOptions, gpu_ready: bool) -> Shown {
     let cameras = session.cameras();
     let overview = session.overview_pose();
     let n = cameras.len() + usize::from(overview.is_some());
@@ -79,16 +99,25 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
     let selected = session.selected().id;
     let mut clicked = None;
     let mut selected_rect = rect;
+    let mut places = Vec::with_capacity(n);
+    let zoom = ui.ctx().zoom_factor();
+    let place = |shows: &str, r: Rect| PanePlace {
+        shows: shows.to_owned(),
+        rect: [r.left() * zoom, r.top() * zoom, r.width() * zoom, r.height() * zoom],
+    };
     let painter = ui.painter();
     for (i, c) in cameras.iter().enumerate() {
         let r = to_rect(i);
+        places.push(place(&c.name, r));
         let world = c.rig.display_world();
         let field = &c.rig.params.field;
         let scale = c.rig.scale();
         let f = [(field.near * scale) as f32, (field.far * scale) as f32, if field.enabled { 1.0 } else { 0.0 }];
         let view = view_of(session, world.position, world.orientation, r, options, f);
         paint_scene(painter, r, view, i, gpu_ready);
-        label(painter, r, &format!("{} · {}", c.name, c.preset.unwrap_or("custom")), camera_color(i), c.id == selected && n > 1);
+        let preset = c.preset.unwrap_or("custom");
+        let text = if c.name == preset { c.name.clone() } else { format!("{} · {preset}", c.name) };
+        label(painter, r, &text, camera_color(i), c.id == selected && n > 1);
         if c.id == selected {
             selected_rect = r;
             mount_diagram(painter, r, session, options);
@@ -108,6 +137,7 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
     if let Some((eye, orientation)) = overview {
         let i = cameras.len();
         let r = to_rect(i);
+        places.push(place("overview", r));
         let view = view_of(session, eye, orientation, r, options, [0.0, 1.0, 0.0]);
         paint_scene(painter, r, view, i, gpu_ready);
         let projector = Projector { view_proj: view.view_proj(), rect: r };
@@ -116,7 +146,7 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
         let kind = session.overview.label();
         label(painter, r, &format!("overview ({kind}): every camera and its trail"), Color32::from_gray(30), false);
     }
-    (clicked, selected_rect)
+    Shown { clicked, selected: selected_rect, panes: places }
 }
 
 fn paint_scene(painter: &egui::Painter, r: Rect, view: View, slot: usize, gpu_ready: bool) {
@@ -221,23 +251,26 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
     let c = session.selected();
     let s = c.rig.state();
     let states = axis_states(&c.rig.params, s.static_mask, c.last_drive.brake);
-    let (w, h) = (330.0, 196.0);
+    // At most about 40 % of the pane's height: a compact diagram in a small pane.
+    let k = (pane.height() * 0.4 / 196.0).clamp(0.62, 1.0);
+    let (w, h) = (330.0 * k, 196.0 * k);
     let r = Rect::from_min_size(Pos2::new(pane.left() + 8.0, pane.bottom() - h - 8.0), egui::vec2(w, h));
     if r.top() < pane.top() + 40.0 {
         return; // too small a pane for it
     }
-    painter.rect_filled(r, 6.0, Color32::from_white_alpha(225));
-    let font = egui::FontId::proportional(13.0);
+    painter.rect_filled(r, 6.0, Color32::from_white_alpha(215));
+    let font = egui::FontId::proportional(13.0 * k.max(0.85));
     let dark = Color32::from_gray(20);
-    painter.text(r.left_top() + egui::vec2(8.0, 5.0), egui::Align2::LEFT_TOP, "the mount", egui::FontId::proportional(14.0), dark);
+    painter.text(r.left_top() + egui::vec2(8.0, 5.0 * k), egui::Align2::LEFT_TOP, "the mount", font.clone(), dark);
     let drive = c.last_drive.wrench;
     let gains = &session.live.gains;
-    let row_h = 22.0;
+    let row_h = 22.0 * k;
+    let x = |at: f32| r.left() + at * k;
     for i in 0..6 {
-        let y = r.top() + 30.0 + row_h * i as f32;
+        let y = r.top() + 30.0 * k + row_h * i as f32;
         let color = AXIS_COLORS[i];
         painter.text(Pos2::new(r.left() + 8.0, y), egui::Align2::LEFT_CENTER, AXIS_NAMES[i], font.clone(), color);
-        let centre = Pos2::new(r.left() + 140.0, y);
+        let centre = Pos2::new(x(140.0), y);
         if i < 3 {
             // The track and the block, moved by the deflection (±0.5 rig m at the ends).
             painter.line_segment([centre - egui::vec2(30.0, 0.0), centre + egui::vec2(30.0, 0.0)], Stroke::new(2.0, color));
@@ -249,22 +282,22 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
             let tip = centre + egui::vec2(a.cos(), a.sin()) * 9.0;
             glyph(painter, Rect::from_center_size(tip, egui::vec2(9.0, 9.0)), states[i], color);
         }
-        painter.text(Pos2::new(r.left() + 180.0, y), egui::Align2::LEFT_CENTER, states[i].label(), font.clone(), dark);
+        painter.text(Pos2::new(x(180.0), y), egui::Align2::LEFT_CENTER, states[i].label(), font.clone(), dark);
         // The input on this axis, as a bar (full at the keyboard's gain).
         let (value, full) = if i < 3 { (drive.force[i], gains.key_force) } else { (drive.torque[i - 3], gains.key_torque) };
         let frac = (value / full.max(1e-9)).clamp(-1.0, 1.0) as f32;
-        let bar_c = Pos2::new(r.left() + 282.0, y);
+        let bar_c = Pos2::new(x(282.0), y);
         painter.line_segment([bar_c - egui::vec2(30.0, 0.0), bar_c + egui::vec2(30.0, 0.0)], Stroke::new(1.0, Color32::from_gray(160)));
         painter.rect_filled(Rect::from_two_pos(bar_c - egui::vec2(0.0, 5.0), bar_c + egui::vec2(frac * 30.0, 5.0)), 1.0, color);
     }
-    let legend_y = r.bottom() - 16.0;
-    let mut x = r.left() + 8.0;
+    let legend_y = r.bottom() - 16.0 * k;
+    let mut lx = r.left() + 8.0;
     for state in [AxisState::Free, AxisState::Static, AxisState::Locked, AxisState::Braked] {
-        glyph(painter, Rect::from_center_size(Pos2::new(x + 6.0, legend_y), egui::vec2(12.0, 10.0)), state, dark);
+        glyph(painter, Rect::from_center_size(Pos2::new(lx + 6.0, legend_y), egui::vec2(12.0, 10.0) * k), state, dark);
         let g = painter.layout_no_wrap(state.label().to_owned(), font.clone(), dark);
         let width = g.size().x;
-        painter.galley(Pos2::new(x + 16.0, legend_y - g.size().y / 2.0), g, dark);
-        x += 30.0 + width;
+        painter.galley(Pos2::new(lx + 16.0, legend_y - g.size().y / 2.0), g, dark);
+        lx += (30.0 * k) + width;
     }
     painter.text(Pos2::new(r.right() - 8.0, legend_y), egui::Align2::RIGHT_CENTER, "input →", font, dark);
 }

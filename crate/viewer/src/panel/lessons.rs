@@ -25,6 +25,7 @@ impl Section for Lessons {
         ui.horizontal(|ui| {
             if ui.button("the paper's metaphors").on_hover_text("The built-in lesson: eight steps, each with its own input, so it runs with no device.").clicked() {
                 session.start_lesson(builtin());
+                session.set_lesson_source(Some("builtin".into()));
             }
             if ui.button("open a lesson file…").clicked() {
                 cx.platform.pick_file("lesson");

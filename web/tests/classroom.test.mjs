@@ -1,0 +1,221 @@
+// The classroom in the browser, on WebGL2 and on WebGPU: two metaphors under one keyboard (one
+// drifts, one stops), four views that each render, the overview's trails, a comparison link that
+// round-trips, the built-in lesson stepped through with no device (PageDown/PageUp too), a
+// damaged lesson refused with nothing changed, the floor, and the UI scale.
+import { describe, test, before, after, afterEach } from 'node:test';
+import assert from 'node:assert/strict';
+import { launch, open, frames, holdSim, waitSim, decodePng, regionStats, saveArtifact } from './helpers.mjs';
+
+const cameras = (page) => page.evaluate(() => window.physcam.cameras());
+const panes = (page) => page.evaluate(() => window.physcam.panes());
+
+/** Pixels in `rect` ([x, y, w, h]) within `tol` of `rgb`. */
+function countColor(img, [x, y, w, h], rgb, tol = 40) {
+  let n = 0;
+  for (let j = Math.max(0, Math.floor(y)); j < Math.min(img.height, y + h); j++) {
+    for (let i = Math.max(0, Math.floor(x)); i < Math.min(img.width, x + w); i++) {
+      const k = (j * img.width + i) * 4;
+      if (Math.abs(img.rgba[k] - rgb[0]) + Math.abs(img.rgba[k + 1] - rgb[1]) + Math.abs(img.rgba[k + 2] - rgb[2]) < tol) n++;
+    }
+  }
+  return n;
+}
+
+/** The vertical extent (px) of dark text in a rectangle: how tall the letters are drawn. */
+function textHeight(img, [x0, y0, x1, y1]) {
+  let top = Infinity; let bottom = -Infinity;
+  for (let y = y0; y < y1; y++) {
+    for (let x = x0; x < x1; x++) {
+      const k = (y * img.width + x) * 4;
+      if (img.rgba[k] + img.rgba[k + 1] + img.rgba[k + 2] < 450) { top = Math.min(top, y); bottom = Math.max(bottom, y); }
+    }
+  }
+  return bottom - top;
+}
+
+for (const backend of ['webgl2', 'webgpu']) {
+  describe(`classroom on ${backend}`, () => {
+    let browser;
+    before(async () => { browser = await launch(backend); });
+    after(async () => { await browser?.close(); });
+    afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
+
+    test('two metaphors under one keyboard: acceleration control drifts, velocity control stops', async () => {
+      const page = await open(browser, backend);
+      const list = await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control']));
+      assert.deepEqual(list.map((c) => c.preset), ['acceleration-control', 'velocity-control']);
+      assert.deepEqual(list[0].position, list[1].position, 'both start from one place');
+      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await holdSim(page, 'KeyW', 0.8);
+      await waitSim(page, 2.0);
+      const [accel, velocity] = await cameras(page);
+      // τ = m/k_vd = 0.25 s: 2 s after the push velocity control keeps e^−8 of its speed.
+      assert.ok(accel.speed > 0.5, `acceleration control coasts on at ${accel.speed} m/s`);
+      assert.ok(velocity.speed < accel.speed * 1e-3, `velocity control stopped: ${velocity.speed} m/s`);
+      const dist = (c) => Math.hypot(...c.position.map((v, i) => v - list[0].position[i]));
+      assert.ok(dist(accel) > 2 * dist(velocity), 'their paths diverged');
+      assert.deepEqual(page.errors, []);
+    });
+
+    test('four views render side by side, and the overview draws every trail', async () => {
+      const page = await open(browser, backend);
+      await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control', 'walkthrough', 'hand-held']));
+      await page.evaluate(() => window.physcam.goToViewpoint('colonnade'));
+      await frames(page, 6);
+      const placed = await panes(page);
+      assert.equal(placed.length, 4);
+      const img = decodePng(await page.screenshot());
+      saveArtifact(`classroom-four-views-${backend}.png`, await page.screenshot());
+      for (const p of placed) {
+        // The upper middle of each pane (clear of the label, the HUD and the mount diagram).
+        const [x, y, w, h] = p.rect.map(Math.round);
+        const s = regionStats(img, x + Math.round(w * 0.25), y + Math.round(h * 0.3), x + Math.round(w * 0.75), y + Math.round(h * 0.55));
+        assert.ok(s.colors > 15 && s.sd > 3, `${p.shows}: the scene is drawn (${s.colors} colours, sd ${s.sd.toFixed(1)})`);
+      }
+      // Flown apart by one push, each pane shows its own camera's view (one uniform slot each).
+      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await holdSim(page, 'KeyW', 1.0);
+      await holdSim(page, 'ArrowLeft', 0.6);
+      await waitSim(page, 0.5);
+      const apart = decodePng(await page.screenshot());
+      const means = placed.map((p) => {
+        const [x, y, w, h] = p.rect.map(Math.round);
+        return regionStats(apart, x + Math.round(w * 0.2), y + Math.round(h * 0.25), x + Math.round(w * 0.8), y + Math.round(h * 0.6)).mean;
+      });
+      const spread = Math.max(...means) - Math.min(...means);
+      assert.ok(spread > 2, `the four panes differ (${means.map((m) => m.toFixed(1))})`);
+      // The overview: two cameras flown apart under W, each trail drawn in its camera's colour.
+      await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control']));
+      await page.evaluate(() => window.physcam.setOverview('top-down'));
+      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await holdSim(page, 'KeyW', 0.6);
+      await holdSim(page, 'KeyD', 0.6);
+      await waitSim(page, 1.0);
+      const overview = (await panes(page)).find((p) => p.shows === 'overview');
+      assert.ok(overview, 'the overview has a pane');
+      const shot = await page.screenshot();
+      saveArtifact(`classroom-overview-${backend}.png`, shot);
+      const o = decodePng(shot);
+      const orange = countColor(o, overview.rect, [255, 120, 0]);
+      const blue = countColor(o, overview.rect, [0, 140, 255]);
+      assert.ok(orange > 40 && blue > 40, `both trails and frustums are drawn (orange ${orange} px, blue ${blue} px)`);
+      const cams = await cameras(page);
+      assert.ok(cams.every((c) => c.trail > 5), `trails kept: ${cams.map((c) => c.trail)}`);
+      assert.deepEqual(page.errors, []);
+    });
+
+    test('a comparison link round-trips, and a lesson link opens at its step', async () => {
+      const page = await open(browser, backend);
+      await page.evaluate(() => window.physcam.compare([
+        { name: 'on a rail', preset: 'rail' },
+        { name: 'heavy', params: { version: 1, mass: 5 } },
+      ]));
+      await page.evaluate(() => window.physcam.setOverview('chase'));
+      await frames(page, 3);
+      const link = await page.evaluate(() => window.physcam.shareUrl());
+      await page.evaluate(() => window.physcam.lesson('builtin', { step: 2 }));
+      const lessonLink = await page.evaluate(() => window.physcam.shareUrl());
+      assert.match(lessonLink, /&lesson=builtin&step=3$/);
+      await page.context().close(); // only the front page gets frames
+      const other = await open(browser, backend, { hash: new URL(link).hash });
+      const got = await cameras(other);
+      assert.deepEqual(got.map((c) => [c.name, c.preset]), [['on a rail', 'rail'], ['heavy', null]]);
+      assert.equal(got[1].params.mass, 5);
+      assert.equal(await other.evaluate(() => window.physcam.shareUrl()), link, 'the same link back');
+      assert.ok((await panes(other)).some((p) => p.shows === 'overview'), 'the overview came with it');
+      await other.context().close();
+      const third = await open(browser, backend, { hash: new URL(lessonLink).hash });
+      await third.waitForFunction(() => window.physcam.lessonState()?.step === 2, null, { timeout: 20000 });
+      assert.deepEqual([...third.errors, ...other.errors, ...page.errors], []);
+    });
+
+    test('the built-in lesson steps through with no input device; PageDown and PageUp step', async () => {
+      const page = await open(browser, backend);
+      const lesson = await page.evaluate(() => window.physcam.builtinLesson());
+      await page.evaluate(() => window.physcam.lesson('builtin'));
+      for (let i = 0; i < lesson.steps.length; i++) {
+        const step = lesson.steps[i];
+        const st = await page.evaluate((i) => window.physcam.lessonStep(i), i);
+        assert.equal(st.step, i);
+        assert.equal(st.stepTitle, step.title);
+        const before = await cameras(page);
+        assert.deepEqual(before.map((c) => c.name), step.views.map((v) => v.name), `step ${i + 1}: its views`);
+        for (const [k, v] of step.views.entries()) {
+          if (v.preset) assert.equal(before[k].preset, v.preset, `step ${i + 1}: ${v.name} is ${v.preset}`);
+        }
+        await page.waitForFunction(() => (window.physcam.lessonState()?.inputT ?? 0) > 1.2, null, { timeout: 30000 });
+        const after = await cameras(page);
+        const moved = after.some((c, k) => Math.hypot(...c.position.map((x, j) => x - before[k].position[j])) > 1e-3
+          || c.orientation.some((q, j) => Math.abs(q - before[k].orientation[j]) > 1e-4));
+        assert.ok(moved, `step ${i + 1} (${step.title}): its input moves a camera`);
+        if (backend === 'webgl2') saveArtifact(`lesson-step-${i + 1}.png`, await page.screenshot());
+      }
+      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await page.evaluate(() => window.physcam.lessonStep(3));
+      await page.keyboard.press('PageDown');
+      await frames(page, 3);
+      assert.equal((await page.evaluate(() => window.physcam.lessonState())).step, 4);
+      await page.keyboard.press('PageUp');
+      await page.keyboard.press('PageUp');
+      await frames(page, 3);
+      assert.equal((await page.evaluate(() => window.physcam.lessonState())).step, 2);
+      assert.deepEqual(page.errors, []);
+    });
+
+    test('a damaged lesson gives a message and changes nothing', async () => {
+      const page = await open(browser, backend);
+      await page.evaluate(() => window.physcam.compare(['dolly', 'tripod']));
+      const before = await page.evaluate(() => window.physcam.shareUrl());
+      const error = await page.evaluate(() => window.physcam.lesson({ lesson: 1, steps: [{ text: 'no title' }] }).then(() => null, (e) => e.message));
+      assert.match(error, /^This lesson cannot be opened: steps\[0\]: `title` is missing/);
+      await frames(page, 3);
+      const messages = await page.evaluate(() => window.physcam.messages());
+      assert.ok(messages.some((m) => m.level === 'error' && m.text.startsWith('This lesson cannot be opened')), JSON.stringify(messages));
+      assert.equal(await page.evaluate(() => window.physcam.lessonState()), null);
+      assert.equal(await page.evaluate(() => window.physcam.shareUrl()), before, 'the comparison is as it was');
+      // A lesson URL that is not there says so, too.
+      await page.context().close();
+      const missing = await open(browser, backend, { query: 'lesson=no-such-lesson.json' });
+      await missing.waitForFunction(() => window.physcam.messages().some((m) => m.text.includes('no-such-lesson.json')), null, { timeout: 20000 });
+      assert.deepEqual([...page.errors, ...missing.errors], []);
+    });
+
+    test('the walkthrough camera stays above the floor, and the UI scale changes text size', async () => {
+      const page = await open(browser, backend);
+      // Walkthrough with the vertical rail freed: only the floor stops it going down.
+      await page.evaluate(() => {
+        const p = window.physcam.presets().find((x) => x.name === 'walkthrough').params;
+        p.locks.linear = [false, false, false];
+        p.locks.horizon = false;
+        window.physcam.setParams(p);
+      });
+      await frames(page, 3);
+      const scale = (await page.evaluate(() => window.physcam.state())).scale;
+      const lowest = 0.1 * scale; // half the box's height (0.2 rig m) above the ground at y = 0
+      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await page.keyboard.down('KeyF');
+      await page.keyboard.down('KeyW');
+      let min = Infinity;
+      for (let i = 0; i < 20; i++) {
+        await waitSim(page, 0.15);
+        min = Math.min(min, (await page.evaluate(() => window.physcam.state())).position[1]);
+      }
+      await page.keyboard.up('KeyF');
+      await page.keyboard.up('KeyW');
+      assert.ok(min >= lowest - 1e-4, `lowest height ${min} m, the floor at ${lowest} m`);
+      assert.ok(min < lowest + 0.05, `it reached the floor (${min} m)`);
+
+      const heading = [0, 0, 330, 40];
+      const small = textHeight(decodePng(await page.screenshot()), heading);
+      const scaleNow = await page.evaluate(() => window.physcam.setUiScale(2));
+      assert.equal(scaleNow, 2);
+      await frames(page, 4);
+      const shot = await page.screenshot();
+      saveArtifact(`classroom-ui-scale-2-${backend}.png`, shot);
+      const big = textHeight(decodePng(shot), [0, 0, 600, 80]);
+      assert.ok(big > small * 1.6, `the heading grew from ${small} px to ${big} px`);
+      assert.match(await page.evaluate(() => window.physcam.setUiScale(9).then(() => '', (e) => e.message)), /from 1 to 2.5/);
+      assert.deepEqual(page.errors, []);
+    });
+  });
+}
