@@ -173,11 +173,33 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.ok(messages.some((m) => m.level === 'error' && m.text.startsWith('This lesson cannot be opened')), JSON.stringify(messages));
       assert.equal(await page.evaluate(() => window.physcam.lessonState()), null);
       assert.equal(await page.evaluate(() => window.physcam.shareUrl()), before, 'the comparison is as it was');
-      // A lesson URL that is not there says so, too.
+      // A damaged lesson file dropped on the page: the message names the file and the place.
+      await page.evaluate(() => {
+        const dt = new DataTransfer();
+        const bad = JSON.stringify({ lesson: 1, steps: [{ title: 'a', views: [{ name: 'x', preset: 'zoom' }] }] });
+        dt.items.add(new File([bad], 'damaged-lesson.json', { type: 'application/json' }));
+        window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      });
+      await page.waitForFunction(() => window.physcam.messages().some((m) => m.text.includes('damaged-lesson.json')), null, { timeout: 10000 });
+      const dropped = (await page.evaluate(() => window.physcam.messages())).find((m) => m.text.includes('damaged-lesson.json'));
+      assert.match(dropped.text, /steps\[0\]\.views\[0\]\.preset: there is no preset “zoom”/);
+      assert.equal(await page.evaluate(() => window.physcam.shareUrl()), before, 'still as it was');
       await page.context().close();
+      // ?lesson=URL opens a lesson file; one that is not there says so.
+      const context = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+      const lessonDoc = { lesson: 1, title: 'served', steps: [
+        { title: 'one', views: [{ name: 'left', preset: 'rail' }, { name: 'right', preset: 'dolly' }], input: [{ for: 2, force: [0, 0, -1] }] },
+        { title: 'two', views: [{ name: 'only', preset: 'tripod' }] },
+      ] };
+      await context.route('**/lecture/lesson.json', (route) => route.fulfill({ body: JSON.stringify(lessonDoc), contentType: 'application/json' }));
+      const served = await open(browser, backend, { context, query: 'lesson=/lecture/lesson.json' });
+      await served.waitForFunction(() => window.physcam.lessonState()?.title === 'served', null, { timeout: 20000 });
+      assert.deepEqual((await cameras(served)).map((c) => c.name), ['left', 'right']);
+      assert.match(await served.evaluate(() => window.physcam.shareUrl()), /&lesson=%2Flecture%2Flesson.json&step=1$|&lesson=\/lecture\/lesson.json&step=1$/);
+      await context.close();
       const missing = await open(browser, backend, { query: 'lesson=no-such-lesson.json' });
       await missing.waitForFunction(() => window.physcam.messages().some((m) => m.text.includes('no-such-lesson.json')), null, { timeout: 20000 });
-      assert.deepEqual([...page.errors, ...missing.errors], []);
+      assert.deepEqual([...page.errors, ...served.errors, ...missing.errors], []);
     });
 
     test('the walkthrough camera stays above the floor, and the UI scale changes text size', async () => {
@@ -214,6 +236,12 @@ for (const backend of ['webgl2', 'webgpu']) {
       saveArtifact(`classroom-ui-scale-2-${backend}.png`, shot);
       const big = textHeight(decodePng(shot), [0, 0, 600, 80]);
       assert.ok(big > small * 1.6, `the heading grew from ${small} px to ${big} px`);
+      // What a class sees on a 1280×720 projector in presenter scale, with a lesson open.
+      await page.setViewportSize({ width: 1280, height: 720 });
+      await page.evaluate(() => window.physcam.setUiScale(1.75));
+      await page.evaluate(() => window.physcam.lesson('builtin', { step: 4 }));
+      await page.waitForTimeout(1500);
+      saveArtifact(`classroom-projector-1280x720-${backend}.png`, await page.screenshot());
       assert.match(await page.evaluate(() => window.physcam.setUiScale(9).then(() => '', (e) => e.message)), /from 1 to 2.5/);
       assert.deepEqual(page.errors, []);
     });

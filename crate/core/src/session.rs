@@ -385,6 +385,18 @@ impl Session {
         self.script = Some(ScriptRun { script, t: 0.0, starts });
     }
 
+    /// Drives every camera, each with its own parameters, with the current take's input (its
+    /// first pass's drives, looping): a comparison under the same recorded input.
+    ///
+    /// # Errors
+    /// No current take.
+    pub fn drive_all_with_take(&mut self) -> Result<(), String> {
+        let take = self.take.as_ref().ok_or("There is no take: record one or open a take file.")?;
+        let script = Script::from_take(take);
+        self.play_script(script);
+        Ok(())
+    }
+
     /// Stops the scripted input (Esc): the live input drives again.
     pub fn stop_script(&mut self) {
         self.script = None;

@@ -309,3 +309,23 @@ fn plots_survive_a_reset_and_mark_parameter_changes() {
     let marks: Vec<_> = s.selected().history.markers().map(|(_, l)| l.clone()).collect();
     assert_eq!(marks, ["acceleration-control"]);
 }
+
+/// A take's input drives every camera, each under its own parameters: the velocity-control camera
+/// that recorded it and an acceleration-control one move differently under the same drives.
+#[test]
+fn a_take_drives_every_view() {
+    let mut s = with_scene();
+    s.start_recording().unwrap();
+    s.live.keyboard.set(Key::Forward, true);
+    frames(&mut s, 40);
+    s.live.keyboard.set(Key::Forward, false);
+    frames(&mut s, 20);
+    s.stop_recording().unwrap();
+    s.compare(vec![("v".into(), presets::velocity_control()), ("a".into(), presets::acceleration_control())]).unwrap();
+    let start = s.cameras()[0].rig.state_world().position;
+    s.drive_all_with_take().unwrap();
+    frames(&mut s, 55);
+    let d: Vec<f64> = s.cameras().iter().map(|c| (c.rig.state_world().position - start).length()).collect();
+    assert!(d[0] > 0.1 && d[1] > 2.0 * d[0], "both moved, acceleration control further: {d:?}");
+    assert!(s.script_time().is_some());
+}

@@ -162,19 +162,35 @@ impl Dock {
         } else {
             plot = plot.include_y(0.0);
         }
+        // Marks at one moment (a comparison sets every camera at once) share one line and label.
+        let mut marks: Vec<(f64, Vec<String>, Color32)> = Vec::new();
+        for tr in &traces {
+            for (t, label) in tr.marks.iter().filter(|(t, _)| *t >= now - window) {
+                match marks.iter_mut().find(|(u, _, _)| (u - t).abs() < 0.05) {
+                    Some((_, labels, color)) => {
+                        if !labels.contains(label) {
+                            labels.push(label.clone());
+                        }
+                        *color = Color32::from_gray(90);
+                    }
+                    None => marks.push((*t, vec![label.clone()], tr.color)),
+                }
+            }
+        }
         plot.show(ui, |p| {
             for tr in &traces {
                 let pts: PlotPoints<'static> =
                     tr.samples.iter().filter(|s| s.t >= now - window).map(|s| [s.t - now, q.value(s, axis)]).collect();
                 p.line(Line::new(tr.name.clone(), pts).color(tr.color).width(2.5));
-                for (t, label) in tr.marks.iter().filter(|(t, _)| *t >= now - window) {
-                    p.vline(VLine::new(format!("{}: {label}", tr.name), t - now).color(tr.color.gamma_multiply(0.7)).width(1.5));
-                    p.text(
-                        Text::new(format!("{} mark", tr.name), PlotPoint::new(t - now, min), RichText::new(label.clone()).size(13.0))
-                            .color(tr.color)
-                            .anchor(egui::Align2::LEFT_TOP),
-                    );
-                }
+            }
+            for (i, (t, labels, color)) in marks.iter().enumerate() {
+                let text = labels.join(" / ");
+                p.vline(VLine::new(format!("mark {i}"), t - now).color(color.gamma_multiply(0.8)).width(1.5));
+                p.text(
+                    Text::new(format!("mark {i} label"), PlotPoint::new(t - now, min), RichText::new(format!(" {text}")).size(13.0))
+                        .color(*color)
+                        .anchor(egui::Align2::LEFT_TOP),
+                );
             }
         });
     }

@@ -251,55 +251,61 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
     let c = session.selected();
     let s = c.rig.state();
     let states = axis_states(&c.rig.params, s.static_mask, c.last_drive.brake);
-    // At most about 40 % of the pane's height: a compact diagram in a small pane.
-    let k = (pane.height() * 0.4 / 196.0).clamp(0.62, 1.0);
-    let (w, h) = (330.0 * k, 196.0 * k);
+    // Full size where the pane has room for it in 40 % of its height, else compact (smaller
+    // rows, same 12 px text): legible on a projector either way.
+    let compact = pane.height() * 0.4 < 196.0;
+    let (font_px, row_h, name_w) = if compact { (12.0, 15.0, 84.0) } else { (13.5, 22.0, 100.0) };
+    let glyph_x = 8.0 + name_w + 30.0;
+    let state_x = glyph_x + 42.0;
+    let bar_x = state_x + 92.0;
+    let (w, h) = (bar_x + 40.0, 30.0 + row_h * 6.0 + 26.0);
     let r = Rect::from_min_size(Pos2::new(pane.left() + 8.0, pane.bottom() - h - 8.0), egui::vec2(w, h));
-    if r.top() < pane.top() + 40.0 {
+    if r.top() < pane.top() + 40.0 || r.right() > pane.right() - 8.0 {
         return; // too small a pane for it
     }
     painter.rect_filled(r, 6.0, Color32::from_white_alpha(215));
-    let font = egui::FontId::proportional(13.0 * k.max(0.85));
+    let font = egui::FontId::proportional(font_px);
     let dark = Color32::from_gray(20);
-    painter.text(r.left_top() + egui::vec2(8.0, 5.0 * k), egui::Align2::LEFT_TOP, "the mount", font.clone(), dark);
+    let title_y = r.top() + 14.0;
+    painter.text(Pos2::new(r.left() + 8.0, title_y), egui::Align2::LEFT_CENTER, "the mount", font.clone(), dark);
+    painter.text(Pos2::new(r.left() + bar_x, title_y), egui::Align2::CENTER_CENTER, "input", font.clone(), dark);
     let drive = c.last_drive.wrench;
     let gains = &session.live.gains;
-    let row_h = 22.0 * k;
-    let x = |at: f32| r.left() + at * k;
+    let scale = if compact { 0.75 } else { 1.0 };
     for i in 0..6 {
-        let y = r.top() + 30.0 * k + row_h * i as f32;
+        let y = r.top() + 30.0 + row_h * (i as f32 + 0.5);
         let color = AXIS_COLORS[i];
         painter.text(Pos2::new(r.left() + 8.0, y), egui::Align2::LEFT_CENTER, AXIS_NAMES[i], font.clone(), color);
-        let centre = Pos2::new(x(140.0), y);
+        let centre = Pos2::new(r.left() + glyph_x, y);
         if i < 3 {
             // The track and the block, moved by the deflection (±0.5 rig m at the ends).
-            painter.line_segment([centre - egui::vec2(30.0, 0.0), centre + egui::vec2(30.0, 0.0)], Stroke::new(2.0, color));
-            let dx = (s.linear_deflection[i] / 0.5).clamp(-1.0, 1.0) as f32 * 26.0;
-            glyph(painter, Rect::from_center_size(centre + egui::vec2(dx, 0.0), egui::vec2(14.0, 12.0)), states[i], color);
+            painter.line_segment([centre - egui::vec2(24.0, 0.0), centre + egui::vec2(24.0, 0.0)], Stroke::new(2.0, color));
+            let dx = (s.linear_deflection[i] / 0.5).clamp(-1.0, 1.0) as f32 * 20.0;
+            glyph(painter, Rect::from_center_size(centre + egui::vec2(dx, 0.0), egui::vec2(14.0, 11.0) * scale), states[i], color);
         } else {
             let a = (s.angular_deflection[i - 3].clamp(-1.5, 1.5) as f32) - std::f32::consts::FRAC_PI_2;
-            painter.circle_stroke(centre, 9.0, Stroke::new(2.0, color));
-            let tip = centre + egui::vec2(a.cos(), a.sin()) * 9.0;
-            glyph(painter, Rect::from_center_size(tip, egui::vec2(9.0, 9.0)), states[i], color);
+            let radius = 9.0 * scale;
+            painter.circle_stroke(centre, radius, Stroke::new(2.0, color));
+            let tip = centre + egui::vec2(a.cos(), a.sin()) * radius;
+            glyph(painter, Rect::from_center_size(tip, egui::vec2(9.0, 9.0) * scale), states[i], color);
         }
-        painter.text(Pos2::new(x(180.0), y), egui::Align2::LEFT_CENTER, states[i].label(), font.clone(), dark);
+        painter.text(Pos2::new(r.left() + state_x, y), egui::Align2::LEFT_CENTER, states[i].label(), font.clone(), dark);
         // The input on this axis, as a bar (full at the keyboard's gain).
         let (value, full) = if i < 3 { (drive.force[i], gains.key_force) } else { (drive.torque[i - 3], gains.key_torque) };
         let frac = (value / full.max(1e-9)).clamp(-1.0, 1.0) as f32;
-        let bar_c = Pos2::new(x(282.0), y);
-        painter.line_segment([bar_c - egui::vec2(30.0, 0.0), bar_c + egui::vec2(30.0, 0.0)], Stroke::new(1.0, Color32::from_gray(160)));
-        painter.rect_filled(Rect::from_two_pos(bar_c - egui::vec2(0.0, 5.0), bar_c + egui::vec2(frac * 30.0, 5.0)), 1.0, color);
+        let bar_c = Pos2::new(r.left() + bar_x, y);
+        painter.line_segment([bar_c - egui::vec2(28.0, 0.0), bar_c + egui::vec2(28.0, 0.0)], Stroke::new(1.0, Color32::from_gray(160)));
+        painter.rect_filled(Rect::from_two_pos(bar_c - egui::vec2(0.0, 4.0), bar_c + egui::vec2(frac * 28.0, 4.0)), 1.0, color);
     }
-    let legend_y = r.bottom() - 16.0 * k;
+    let legend_y = r.bottom() - 13.0;
     let mut lx = r.left() + 8.0;
     for state in [AxisState::Free, AxisState::Static, AxisState::Locked, AxisState::Braked] {
-        glyph(painter, Rect::from_center_size(Pos2::new(lx + 6.0, legend_y), egui::vec2(12.0, 10.0) * k), state, dark);
+        glyph(painter, Rect::from_center_size(Pos2::new(lx + 6.0, legend_y), egui::vec2(12.0, 10.0)), state, dark);
         let g = painter.layout_no_wrap(state.label().to_owned(), font.clone(), dark);
         let width = g.size().x;
         painter.galley(Pos2::new(lx + 16.0, legend_y - g.size().y / 2.0), g, dark);
-        lx += (30.0 * k) + width;
+        lx += 26.0 + width;
     }
-    painter.text(Pos2::new(r.right() - 8.0, legend_y), egui::Align2::RIGHT_CENTER, "input →", font, dark);
 }
 
 /// A state's glyph: free hollow, static filled, locked crossed, braked doubled.

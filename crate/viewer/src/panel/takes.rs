@@ -82,6 +82,14 @@ impl Takes {
                 if ui.button("▶ play").clicked() {
                     session.play(1.0, false);
                 }
+                if ui
+                    .button("▶ as every view's input")
+                    .on_hover_text("The take's input drives every camera, each with its own parameters, in a loop (Esc stops).")
+                    .clicked()
+                    && let Err(e) = session.drive_all_with_take()
+                {
+                    session.post(physcam_core::Level::Error, e);
+                }
             }
             Some(paused) => {
                 if ui.button("|◀ start").on_hover_text("to the start").clicked() {
