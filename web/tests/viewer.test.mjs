@@ -138,7 +138,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       })();
       for (const [hash, pattern] of [
         ['#p=%%%not-base64', /damaged/],
-        [`#p=${Buffer.from('{"v":2,"params":{"version":2}}').toString('base64url')}`, /newer physcam/],
+        [`#p=${Buffer.from('{"v":3,"params":{"version":2}}').toString('base64url')}`, /newer physcam/],
         [`#p=${Buffer.from('{"v":1,"params":{"version":1,"mass":0}}').toString('base64url')}`, /mass: must be a number/],
       ]) {
         const page = await open(browser, backend, { hash });

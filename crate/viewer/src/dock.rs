@@ -91,6 +91,14 @@ struct Trace {
     marks: Vec<(f64, String)>,
 }
 
+/// A line to draw: points `[s before now, value]` and the marks in the window.
+struct Series {
+    name: String,
+    color: Color32,
+    points: Vec<[f64; 2]>,
+    marks: Vec<(f64, String)>,
+}
+
 /// The dock's settings and, while paused, what it froze.
 pub struct Dock {
     quantity: Quantity,
@@ -140,11 +148,24 @@ impl Dock {
                 ui.label(&c.name);
             }
         });
-        let (now, traces) = match &self.paused {
-            Some((t, traces)) => (*t, traces.clone()),
-            None => Self::capture(session),
-        };
         let (q, axis, window) = (self.quantity, self.axis, self.window);
+        // Only the window's samples are read each frame (a paused dock holds its copy).
+        let (now, traces) = match &self.paused {
+            Some((t, traces)) => (*t, traces.iter().map(|tr| Self::points(tr.name.clone(), tr.color, tr.samples.iter(), &tr.marks, *t, q, axis, window)).collect::<Vec<_>>()),
+            None => {
+                let now = session.cameras().iter().filter_map(|c| c.history.iter().last().map(|s| s.t)).fold(0.0, f64::max);
+                let traces = session
+                    .cameras()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| {
+                        let marks: Vec<(f64, String)> = c.history.markers().cloned().collect();
+                        Self::points(c.name.clone(), camera_color(i), c.history.iter(), &marks, now, q, axis, window)
+                    })
+                    .collect();
+                (now, traces)
+            }
+        };
         let min = q.min_scale();
         let mut plot = Plot::new("lecture plot")
             .allow_scroll(false)
@@ -165,7 +186,7 @@ impl Dock {
         // Marks at one moment (a comparison sets every camera at once) share one line and label.
         let mut marks: Vec<(f64, Vec<String>, Color32)> = Vec::new();
         for tr in &traces {
-            for (t, label) in tr.marks.iter().filter(|(t, _)| *t >= now - window) {
+            for (t, label) in &tr.marks {
                 match marks.iter_mut().find(|(u, _, _)| (u - t).abs() < 0.05) {
                     Some((_, labels, color)) => {
                         if !labels.contains(label) {
@@ -178,10 +199,8 @@ impl Dock {
             }
         }
         plot.show(ui, |p| {
-            for tr in &traces {
-                let pts: PlotPoints<'static> =
-                    tr.samples.iter().filter(|s| s.t >= now - window).map(|s| [s.t - now, q.value(s, axis)]).collect();
-                p.line(Line::new(tr.name.clone(), pts).color(tr.color).width(2.5));
+            for tr in traces {
+                p.line(Line::new(tr.name, PlotPoints::from(tr.points)).color(tr.color).width(2.5));
             }
             for (i, (t, labels, color)) in marks.iter().enumerate() {
                 let text = labels.join(" / ");
@@ -193,6 +212,26 @@ impl Dock {
                 );
             }
         });
+    }
+
+    /// One camera's line over the window ending at `now` (x: seconds before it) and its marks there.
+    #[allow(clippy::too_many_arguments)]
+    fn points<'a>(
+        name: String,
+        color: Color32,
+        samples: impl Iterator<Item = &'a Sample>,
+        marks: &[(f64, String)],
+        now: f64,
+        q: Quantity,
+        axis: usize,
+        window: f64,
+    ) -> Series {
+        Series {
+            name,
+            color,
+            points: samples.filter(|s| s.t >= now - window && s.t <= now).map(|s| [s.t - now, q.value(s, axis)]).collect(),
+            marks: marks.iter().filter(|(t, _)| *t >= now - window && *t <= now).cloned().collect(),
+        }
     }
 
     fn capture(session: &Session) -> (f64, Vec<Trace>) {

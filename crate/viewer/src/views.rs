@@ -197,11 +197,11 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
         pr.arrow(painter, s.position, s.position + f / gain * size * 2.5, Stroke::new(3.0, Color32::from_rgb(200, 30, 30)));
         pr.arrow(painter, s.position, s.position + s.linear_velocity * 0.5, Stroke::new(3.0, Color32::from_rgb(20, 20, 20)));
         let state = c.rig.state();
-        for rail in 0..3 {
+        for (rail, (rest, color)) in state.linear_rest.iter().zip(AXIS_COLORS).enumerate() {
             if state.rest_mask & (1 << rail) != 0 && !c.rig.params.locks.linear[rail] {
-                let rest = state.linear_rest[rail] * scale;
-                cross(painter, pr, rest, size * 0.3, Stroke::new(2.0, AXIS_COLORS[rail]));
-                pr.line(painter, rest, s.position, Stroke::new(2.0, AXIS_COLORS[rail]));
+                let rest = *rest * scale;
+                cross(painter, pr, rest, size * 0.3, Stroke::new(2.0, color));
+                pr.line(painter, rest, s.position, Stroke::new(2.0, color));
             }
         }
         for gimbal in 0..3 {
