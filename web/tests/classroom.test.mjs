@@ -240,6 +240,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.setViewportSize({ width: 1280, height: 720 });
       await page.evaluate(() => window.physcam.setUiScale(1.75));
       await page.evaluate(() => window.physcam.lesson('builtin', { step: 4 }));
+      await page.keyboard.press('Shift+Tab'); // the panel hides, as in presenter mode
       await page.waitForTimeout(1500);
       saveArtifact(`classroom-projector-1280x720-${backend}.png`, await page.screenshot());
       assert.match(await page.evaluate(() => window.physcam.setUiScale(9).then(() => '', (e) => e.message)), /from 1 to 2.5/);

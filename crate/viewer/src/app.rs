@@ -298,7 +298,7 @@ impl ViewerApp {
             step.highlight.iter().filter_map(|k| physcam_dynamics::schema::key(k)).map(|k| k.label).collect();
         let mut go: Option<isize> = None;
         let mut close = false;
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui.add_enabled(at > 0, egui::Button::new("◀ previous")).on_hover_text("PageUp").clicked() {
                 go = Some(-1);
             }
@@ -306,21 +306,21 @@ impl ViewerApp {
             if ui.add_enabled(at + 1 < count, egui::Button::new("next ▶")).on_hover_text("PageDown").clicked() {
                 go = Some(1);
             }
+            if ui.button("✖ close").on_hover_text("close the lesson; the views stay").clicked() {
+                close = true;
+            }
             ui.separator();
             ui.label(egui::RichText::new(title).size(20.0).strong());
-            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                if ui.button("✖ close").on_hover_text("close the lesson; the views stay").clicked() {
-                    close = true;
-                }
-                if let Some((t, d)) = self.session.script_time() {
-                    ui.label(format!("input {t:.1} / {d:.1} s (Esc: use your own)"));
-                }
-            });
         });
         ui.label(egui::RichText::new(text).size(16.0));
-        if !highlight.is_empty() {
-            ui.label(egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)));
-        }
+        ui.horizontal_wrapped(|ui| {
+            if !highlight.is_empty() {
+                ui.label(egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)));
+            }
+            if let Some((t, d)) = self.session.script_time() {
+                ui.label(egui::RichText::new(format!("· the step's input: {t:.1} of {d:.1} s (Esc: use your own)")).size(14.0));
+            }
+        });
         match go {
             Some(1) => self.session.next_step(),
             Some(_) => self.session.previous_step(),

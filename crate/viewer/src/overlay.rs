@@ -33,9 +33,13 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     );
     let size = if rect.width() < 600.0 { 12.5 } else { 14.0 };
     let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(size), Color32::from_gray(15));
-    let plate = egui::Rect::from_min_size(egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0), galley.size() + egui::vec2(12.0, 8.0));
-    ui.painter().rect_filled(plate, 4.0, Color32::from_white_alpha(200));
-    ui.painter().galley(plate.min + egui::vec2(6.0, 4.0), galley, Color32::from_gray(15));
+    // Top right; in a narrow pane, under the pane's label instead of over it.
+    let narrow = rect.width() < galley.size().x + 300.0;
+    let at = if narrow { egui::pos2(rect.left() + 8.0, rect.top() + 44.0) } else { egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0) };
+    let plate = egui::Rect::from_min_size(at, galley.size() + egui::vec2(12.0, 8.0));
+    let painter = ui.painter().with_clip_rect(rect);
+    painter.rect_filled(plate, 4.0, Color32::from_white_alpha(200));
+    painter.galley(plate.min + egui::vec2(6.0, 4.0), galley, Color32::from_gray(15));
     let weight = session.field_weight(camera.id);
     if weight > 0.0 {
         let pos = egui::pos2(rect.right() - 8.0, plate.bottom() + 6.0);
@@ -57,8 +61,8 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     );
     if !info.panel_visible {
         ui.painter().text(
-            rect.center_top() + egui::vec2(0.0, 44.0),
-            egui::Align2::CENTER_TOP,
+            ui.max_rect().right_bottom() + egui::vec2(-8.0, -24.0),
+            egui::Align2::RIGHT_BOTTOM,
             "Shift+Tab: panel",
             egui::FontId::proportional(14.0),
             Color32::from_gray(40),

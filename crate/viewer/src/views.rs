@@ -116,7 +116,8 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
         let view = view_of(session, world.position, world.orientation, r, options, f);
         paint_scene(painter, r, view, i, gpu_ready);
         let preset = c.preset.unwrap_or("custom");
-        let text = if c.name == preset { c.name.clone() } else { format!("{} · {preset}", c.name) };
+        let same = c.name.replace(' ', "-") == preset;
+        let text = if same { c.name.clone() } else { format!("{} · {preset}", c.name) };
         label(painter, r, &text, camera_color(i), c.id == selected && n > 1);
         if c.id == selected {
             selected_rect = r;
@@ -144,7 +145,7 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
         let clipped = painter.with_clip_rect(r);
         overview_overlay(&clipped, &projector, session, eye);
         let kind = session.overview.label();
-        label(painter, r, &format!("overview ({kind}): every camera and its trail"), Color32::from_gray(30), false);
+        label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false);
     }
     Shown { clicked, selected: selected_rect, panes: places }
 }
@@ -211,14 +212,11 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
             }
         }
     }
-    let legend = "red arrow: input force · black arrow: velocity (0.5 s) · cross: spring rest point X₀";
-    painter.text(
-        pr.rect.left_bottom() + egui::vec2(8.0, -8.0),
-        egui::Align2::LEFT_BOTTOM,
-        legend,
-        egui::FontId::proportional(13.0),
-        Color32::from_gray(20),
-    );
+    let legend = "red: input force · black: velocity · cross: spring rest point X₀";
+    let galley = painter.layout(legend.to_owned(), egui::FontId::proportional(13.0), Color32::from_gray(20), pr.rect.width() - 24.0);
+    let plate = Rect::from_min_size(pr.rect.left_top() + egui::vec2(8.0, 40.0), galley.size() + egui::vec2(10.0, 6.0));
+    painter.rect_filled(plate, 3.0, Color32::from_white_alpha(190));
+    painter.galley(plate.min + egui::vec2(5.0, 3.0), galley, Color32::from_gray(20));
 }
 
 /// A camera as a small pyramid: apex at the eye, the image rectangle `size` ahead.
@@ -258,7 +256,10 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
     let glyph_x = 8.0 + name_w + 30.0;
     let state_x = glyph_x + 42.0;
     let bar_x = state_x + 92.0;
-    let (w, h) = (bar_x + 40.0, 30.0 + row_h * 6.0 + 26.0);
+    // Without the input bars where the pane is too narrow for them.
+    let bars = pane.width() - 16.0 >= bar_x + 40.0;
+    let legend_rows = if bars { 1.0 } else { 2.0 };
+    let (w, h) = (if bars { bar_x + 40.0 } else { state_x + 60.0 }, 30.0 + row_h * 6.0 + 8.0 + 18.0 * legend_rows);
     let r = Rect::from_min_size(Pos2::new(pane.left() + 8.0, pane.bottom() - h - 8.0), egui::vec2(w, h));
     if r.top() < pane.top() + 40.0 || r.right() > pane.right() - 8.0 {
         return; // too small a pane for it
@@ -268,7 +269,9 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
     let dark = Color32::from_gray(20);
     let title_y = r.top() + 14.0;
     painter.text(Pos2::new(r.left() + 8.0, title_y), egui::Align2::LEFT_CENTER, "the mount", font.clone(), dark);
-    painter.text(Pos2::new(r.left() + bar_x, title_y), egui::Align2::CENTER_CENTER, "input", font.clone(), dark);
+    if bars {
+        painter.text(Pos2::new(r.left() + bar_x, title_y), egui::Align2::CENTER_CENTER, "input", font.clone(), dark);
+    }
     let drive = c.last_drive.wrench;
     let gains = &session.live.gains;
     let scale = if compact { 0.75 } else { 1.0 };
@@ -290,6 +293,9 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
             glyph(painter, Rect::from_center_size(tip, egui::vec2(9.0, 9.0) * scale), states[i], color);
         }
         painter.text(Pos2::new(r.left() + state_x, y), egui::Align2::LEFT_CENTER, states[i].label(), font.clone(), dark);
+        if !bars {
+            continue;
+        }
         // The input on this axis, as a bar (full at the keyboard's gain).
         let (value, full) = if i < 3 { (drive.force[i], gains.key_force) } else { (drive.torque[i - 3], gains.key_torque) };
         let frac = (value / full.max(1e-9)).clamp(-1.0, 1.0) as f32;
@@ -297,12 +303,16 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
         painter.line_segment([bar_c - egui::vec2(28.0, 0.0), bar_c + egui::vec2(28.0, 0.0)], Stroke::new(1.0, Color32::from_gray(160)));
         painter.rect_filled(Rect::from_two_pos(bar_c - egui::vec2(0.0, 4.0), bar_c + egui::vec2(frac * 28.0, 4.0)), 1.0, color);
     }
-    let legend_y = r.bottom() - 13.0;
+    let mut legend_y = r.bottom() - 13.0 - 18.0 * (legend_rows - 1.0);
     let mut lx = r.left() + 8.0;
     for state in [AxisState::Free, AxisState::Static, AxisState::Locked, AxisState::Braked] {
-        glyph(painter, Rect::from_center_size(Pos2::new(lx + 6.0, legend_y), egui::vec2(12.0, 10.0)), state, dark);
         let g = painter.layout_no_wrap(state.label().to_owned(), font.clone(), dark);
         let width = g.size().x;
+        if lx + 16.0 + width > r.right() {
+            lx = r.left() + 8.0;
+            legend_y += 18.0;
+        }
+        glyph(painter, Rect::from_center_size(Pos2::new(lx + 6.0, legend_y), egui::vec2(12.0, 10.0)), state, dark);
         painter.galley(Pos2::new(lx + 16.0, legend_y - g.size().y / 2.0), g, dark);
         lx += 26.0 + width;
     }
