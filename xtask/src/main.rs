@@ -211,7 +211,7 @@ fn test() -> Result {
     run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
     let dist = dist()?;
     browser_prerequisites()?;
-    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs"])
+    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs"])
 }
 
 fn measure() -> Result {
