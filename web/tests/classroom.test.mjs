@@ -244,6 +244,14 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.waitForTimeout(1500);
       saveArtifact(`classroom-projector-1280x720-${backend}.png`, await page.screenshot());
       assert.match(await page.evaluate(() => window.physcam.setUiScale(9).then(() => '', (e) => e.message)), /from 1 to 2.5/);
+      // Ctrl − and Ctrl + step the scale by a quarter (not the browser's page zoom).
+      await page.click('#physcam_canvas', { position: { x: 900, y: 300 } });
+      await page.keyboard.press('Control+Minus');
+      await frames(page, 3);
+      assert.equal(await page.evaluate(() => window.physcam.uiScale()), 1.75);
+      await page.keyboard.press('Control+Equal');
+      await frames(page, 3);
+      assert.equal(await page.evaluate(() => window.physcam.uiScale()), 2);
       assert.deepEqual(page.errors, []);
     });
   });

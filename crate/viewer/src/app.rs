@@ -78,6 +78,8 @@ impl ViewerApp {
             dock: Dock::default(),
         };
         install_fonts(&cc.egui_ctx);
+        // Ctrl +/− are physcam's UI scale (clamped to 1–2.5×, kept in the view options).
+        cc.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             app.gpu_ready = render::init(rs).is_some();
             app.backend = match rs.adapter.get_info().backend {
@@ -288,48 +290,6 @@ impl ViewerApp {
         overlay::take_badge(ui, rect, &self.session);
         overlay::messages(ui, rect, &self.session, time);
     }
-
-    /// The lesson's step over the views: where we are, what to look at, previous and next.
-    fn lesson_bar(&mut self, ui: &mut egui::Ui) {
-        let Some((lesson, at)) = self.session.lesson() else { return };
-        let step = &lesson.steps[at];
-        let (count, title, text) = (lesson.steps.len(), step.title.clone(), step.text.clone());
-        let highlight: Vec<&'static str> =
-            step.highlight.iter().filter_map(|k| physcam_dynamics::schema::key(k)).map(|k| k.label).collect();
-        let mut go: Option<isize> = None;
-        let mut close = false;
-        ui.horizontal_wrapped(|ui| {
-            if ui.add_enabled(at > 0, egui::Button::new("◀ previous")).on_hover_text("PageUp").clicked() {
-                go = Some(-1);
-            }
-            ui.label(egui::RichText::new(format!("step {} of {count}", at + 1)).size(15.0));
-            if ui.add_enabled(at + 1 < count, egui::Button::new("next ▶")).on_hover_text("PageDown").clicked() {
-                go = Some(1);
-            }
-            if ui.button("✖ close").on_hover_text("close the lesson; the views stay").clicked() {
-                close = true;
-            }
-            ui.separator();
-            ui.label(egui::RichText::new(title).size(20.0).strong());
-        });
-        ui.label(egui::RichText::new(text).size(16.0));
-        ui.horizontal_wrapped(|ui| {
-            if !highlight.is_empty() {
-                ui.label(egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)));
-            }
-            if let Some((t, d)) = self.session.script_time() {
-                ui.label(egui::RichText::new(format!("· the step's input: {t:.1} of {d:.1} s (Esc: use your own)")).size(14.0));
-            }
-        });
-        match go {
-            Some(1) => self.session.next_step(),
-            Some(_) => self.session.previous_step(),
-            None => {}
-        }
-        if close {
-            self.session.close_lesson();
-        }
-    }
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> String {
@@ -383,7 +343,7 @@ impl eframe::App for ViewerApp {
             egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| self.panel.ui(ui, &mut cx));
         }
         if self.session.lesson().is_some() {
-            egui::Panel::top("lesson").show(ui, |ui| self.lesson_bar(ui));
+            egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session));
         }
         if self.view.dock && self.frames > 0 {
             let session = &self.session;

@@ -11,6 +11,7 @@ pub mod app;
 pub mod bridge;
 mod dock;
 mod input;
+mod lesson_bar;
 mod overlay;
 pub mod panel;
 pub mod platform;

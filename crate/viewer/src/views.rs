@@ -197,6 +197,10 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
         let gain = session.live.gains.key_force.max(1e-3);
         pr.arrow(painter, s.position, s.position + f / gain * size * 2.5, Stroke::new(3.0, Color32::from_rgb(200, 30, 30)));
         pr.arrow(painter, s.position, s.position + s.linear_velocity * 0.5, Stroke::new(3.0, Color32::from_rgb(20, 20, 20)));
+        // The input torque as an arrow along its axis (right-hand rule), full at the key's torque.
+        let t = s.orientation * c.last_drive.wrench.torque;
+        let t_gain = session.live.gains.key_torque.max(1e-6);
+        pr.arrow(painter, s.position, s.position + t / t_gain * size * 2.0, Stroke::new(3.0, Color32::from_rgb(150, 0, 120)));
         let state = c.rig.state();
         for (rail, (rest, color)) in state.linear_rest.iter().zip(AXIS_COLORS).enumerate() {
             if state.rest_mask & (1 << rail) != 0 && !c.rig.params.locks.linear[rail] {
@@ -212,7 +216,7 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
             }
         }
     }
-    let legend = "red: input force · black: velocity · cross: spring rest point X₀";
+    let legend = "red: input force · purple: input torque (its axis) · black: velocity · cross: spring rest point X₀; a thin line: where a static gimbal rests (θ₀)";
     let galley = painter.layout(legend.to_owned(), egui::FontId::proportional(13.0), Color32::from_gray(20), pr.rect.width() - 24.0);
     let plate = Rect::from_min_size(pr.rect.left_top() + egui::vec2(8.0, 40.0), galley.size() + egui::vec2(10.0, 6.0));
     painter.rect_filled(plate, 3.0, Color32::from_white_alpha(190));

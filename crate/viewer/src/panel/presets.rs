@@ -31,7 +31,8 @@ impl Section for Presets {
                 session.reset_camera();
             }
         });
-        egui::CollapsingHeader::new("Blend two presets (§4)").show(ui, |ui| {
+        egui::CollapsingHeader::new("Blend two presets").show(ui, |ui| {
+            ui.label(egui::RichText::new("One slider between two behaviours (§4).").small());
             let mut changed = false;
             let blend = &mut session.blend;
             for (label, idx) in [("from", &mut blend.a), ("to", &mut blend.b)] {
