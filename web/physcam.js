@@ -23,6 +23,16 @@ const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
 async function frames(n) { for (let i = 0; i < n; i++) await nextFrame(); }
 
 // ---- scenes -------------------------------------------------------------------------------
+// `?scene=` is fetched at once, in parallel with the wasm; the app's request for it (after start)
+// takes that response instead of fetching again.
+const prefetched = new Map();
+function prefetchScene(src) {
+  const url = new URL(src, location.href).href;
+  const response = fetch(url);
+  response.catch(() => {}); // reported when the app asks for it
+  prefetched.set(url, response);
+}
+
 async function loadScene(src, name) {
   let bytes;
   let url = null;
@@ -31,7 +41,9 @@ async function loadScene(src, name) {
     name = name || decodeURIComponent(url.split('/').pop() || url);
     let response;
     try {
-      response = await fetch(url);
+      const early = prefetched.get(url);
+      prefetched.delete(url);
+      response = await (early || fetch(url));
     } catch (e) {
       // fetch says only "Failed to fetch"; from another origin the usual reason is CORS.
       const host = new URL(url).host;
@@ -471,6 +483,7 @@ async function main() {
   const query = new URLSearchParams(location.search);
   // Read before the app replaces the fragment with its own (which carries no lesson).
   const startHash = new URLSearchParams(location.hash.replace(/^#/, ''));
+  if (query.get('scene')) prefetchScene(query.get('scene'));
   const forceWebgl2 = query.get('backend') === 'webgl2';
   window.physcamTimings = {};
   const hasWebgpu = !!navigator.gpu && !forceWebgl2;

@@ -8,9 +8,9 @@
 //! - `cargo xtask measure` — wasm size, time to first frame and CPU time per frame, for both backends;
 //!   ns per physics step native and as wasm.
 
-use std::io::{BufRead, BufReader, Write};
-use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
+
+mod server;
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
@@ -84,98 +84,54 @@ fn dist() -> Result<PathBuf> {
         std::fs::copy(root.join(from), dist.join(to)).map_err(|e| format!("copying {from}: {e}"))?;
     }
     let size = std::fs::metadata(pkg.join("physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
-    step(&format!("dist/ written: wasm {:.2} MB", size as f64 / 1e6));
+    let t = Instant::now();
+    let (br, gz) = precompress(&dist)?;
+    step(&format!(
+        "dist/ written: wasm {:.2} MB ({:.2} MB as .br, {:.2} MB as .gz; precompressed in {:.0} s)",
+        size as f64 / 1e6,
+        br as f64 / 1e6,
+        gz as f64 / 1e6,
+        t.elapsed().as_secs_f64()
+    ));
     Ok(dist)
 }
 
-fn content_type(path: &Path) -> &'static str {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("html") => "text/html; charset=utf-8",
-        Some("js" | "mjs") => "text/javascript; charset=utf-8",
-        Some("wasm") => "application/wasm",
-        Some("json") => "application/json",
-        Some("glb") => "model/gltf-binary",
-        Some("gltf") => "model/gltf+json",
-        Some("bin") => "application/octet-stream",
-        Some("png") => "image/png",
-        Some("css") => "text/css",
-        _ => "application/octet-stream",
-    }
-}
-
-/// Serves `roots` (URL prefix → folder) until the process ends.
-fn handle(mut stream: TcpStream, roots: &[(String, PathBuf)]) {
-    let mut reader = BufReader::new(match stream.try_clone() {
-        Ok(s) => s,
-        Err(_) => return,
-    });
-    let mut line = String::new();
-    if reader.read_line(&mut line).is_err() {
-        return;
-    }
-    let mut header = String::new();
-    while reader.read_line(&mut header).is_ok_and(|n| n > 2) {
-        header.clear();
-    }
-    let path = line.split_whitespace().nth(1).unwrap_or("/").split(['?', '#']).next().unwrap_or("/").to_owned();
-    let path = percent_decode(&path);
-    let found = roots.iter().find_map(|(prefix, dir)| {
-        let rest = path.strip_prefix(prefix.as_str())?;
-        let rest = if rest.is_empty() || rest.ends_with('/') { format!("{rest}index.html") } else { rest.to_owned() };
-        if rest.split('/').any(|p| p == "..") {
-            return None;
+/// Writes `.br` and `.gz` beside each of `dist/`'s files over 1 KB that a browser fetches, as a
+/// real host serves them; returns the wasm's compressed sizes.
+fn precompress(dist: &Path) -> Result<(usize, usize)> {
+    use std::io::Write as _;
+    let mut files = vec![dist.join("index.html"), dist.join("physcam.js")];
+    for entry in std::fs::read_dir(dist.join("pkg")).map_err(|e| e.to_string())?.flatten() {
+        let p = entry.path();
+        if p.extension().is_some_and(|e| e == "wasm" || e == "js") {
+            files.push(p);
         }
-        let file = dir.join(rest.trim_start_matches('/'));
-        std::fs::read(&file).ok().map(|bytes| (file, bytes))
-    });
-    let _ = match found {
-        Some((file, bytes)) => stream
-            .write_all(
-                format!(
-                    "HTTP/1.1 200 OK\r\nContent-Type: {}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n",
-                    content_type(&file),
-                    bytes.len()
-                )
-                .as_bytes(),
-            )
-            .and_then(|()| stream.write_all(&bytes)),
-        None => stream.write_all(b"HTTP/1.1 404 Not Found\r\nContent-Length: 9\r\nConnection: close\r\n\r\nnot found"),
-    };
-}
-
-fn percent_decode(s: &str) -> String {
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%'
-            && let Some(v) = s.get(i + 1..i + 3).and_then(|h| u8::from_str_radix(h, 16).ok())
-        {
-            out.push(v);
-            i += 3;
+    }
+    let mut wasm = (0, 0);
+    for file in files {
+        let bytes = std::fs::read(&file).map_err(|e| format!("reading {}: {e}", file.display()))?;
+        if bytes.len() < 1024 {
             continue;
         }
-        out.push(bytes[i]);
-        i += 1;
-    }
-    String::from_utf8_lossy(&out).into_owned()
-}
-
-fn start_server(roots: Vec<(String, PathBuf)>, port: u16) -> Result<u16> {
-    let listener = TcpListener::bind(("127.0.0.1", port)).map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
-    let port = listener.local_addr().map_err(|e| e.to_string())?.port();
-    std::thread::spawn(move || {
-        let roots = std::sync::Arc::new(roots);
-        for stream in listener.incoming().flatten() {
-            let roots = std::sync::Arc::clone(&roots);
-            std::thread::spawn(move || handle(stream, &roots));
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        gz.write_all(&bytes).map_err(|e| e.to_string())?;
+        let gz = gz.finish().map_err(|e| e.to_string())?;
+        let mut br = Vec::new();
+        // Quality 9 of 11: a few per cent larger than 11 in a small fraction of its time (each dist).
+        let params = brotli::enc::BrotliEncoderParams { quality: 9, lgwin: 24, ..Default::default() };
+        brotli::BrotliCompress(&mut bytes.as_slice(), &mut br, &params).map_err(|e| e.to_string())?;
+        let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        std::fs::write(file.with_file_name(format!("{name}.gz")), &gz).map_err(|e| e.to_string())?;
+        std::fs::write(file.with_file_name(format!("{name}.br")), &br).map_err(|e| e.to_string())?;
+        if name.ends_with(".wasm") {
+            wasm = (br.len(), gz.len());
         }
-    });
-    Ok(port)
+    }
+    Ok(wasm)
 }
 
 fn serve(dist: &Path, port: u16) -> Result {
-    let port = start_server(vec![("/".into(), dist.to_path_buf())], port)?;
+    let port = server::start(vec![("/".into(), dist.to_path_buf())], port)?;
     step(&format!("serving dist/ at http://127.0.0.1:{port}/  (Ctrl+C to stop)"));
     loop {
         std::thread::park();
@@ -199,7 +155,7 @@ fn browser_prerequisites() -> Result {
 
 fn browser_tests(dist: &Path, script: &str, extra: &[&str]) -> Result {
     let root = root();
-    let port = start_server(vec![("/fixtures/".into(), root.join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())], 0)?;
+    let port = server::start(vec![("/fixtures/".into(), root.join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())], 0)?;
     let url = format!("http://127.0.0.1:{port}/");
     step(&format!("browser tests against {url}"));
     run(Command::new("node").current_dir(root.join("web")).args(extra).arg(script).env("PHYSCAM_URL", &url))
