@@ -7,6 +7,7 @@ for (const backend of ['webgl2', 'webgpu']) {
   const browser = await launch(backend);
   const firsts = [];
   let frame = null;
+  let download = null;
   const RUNS = 5;
   for (let run = 0; run < RUNS; run++) {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -16,7 +17,7 @@ for (const backend of ['webgl2', 'webgpu']) {
     firsts.push({ wall: Date.now() - t0, nav: ready });
     if (run === RUNS - 1) {
       // What went over the wire (the server sends the precompressed .br where the browser takes it).
-      frame.download = await page.evaluate(() => performance.getEntriesByType('resource').concat(performance.getEntriesByType('navigation'))
+      download = await page.evaluate(() => performance.getEntriesByType('resource').concat(performance.getEntriesByType('navigation'))
         .reduce((acc, e) => ({ transfer: acc.transfer + (e.transferSize || 0), body: acc.body + (e.decodedBodySize || 0),
           wasm: e.name.endsWith('.wasm') ? e.transferSize : acc.wasm }), { transfer: 0, body: 0, wasm: 0 }));
       await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
@@ -46,7 +47,7 @@ for (const backend of ['webgl2', 'webgpu']) {
   const nav = firsts.map((f) => f.nav).sort((a, b) => a - b);
   console.log(`${backend}: navigation → first frame ${nav.map((v) => v.toFixed(0)).join(', ')} ms (median ${nav[nav.length >> 1].toFixed(0)} ms); `
     + `median CPU per frame ${frame.frameMs.toFixed(3)} ms over ${frame.frameSamples} frames; frame interval ${frame.intervalMs.toFixed(1)} ms; ${frame.triangles} triangles; `
-    + `downloaded ${(frame.download.transfer / 1e6).toFixed(2)} MB (wasm ${(frame.download.wasm / 1e6).toFixed(2)} MB) for ${(frame.download.body / 1e6).toFixed(2)} MB of files; `
+    + `downloaded ${(download.transfer / 1e6).toFixed(2)} MB (wasm ${(download.wasm / 1e6).toFixed(2)} MB) for ${(download.body / 1e6).toFixed(2)} MB of files; `
     + `CPU per frame, 1 view ${frame.views1.toFixed(3)} ms, 4 views ${frame.views4.toFixed(3)} ms (×${(frame.views4 / frame.views1).toFixed(2)}), 4 views + overview ${frame.views4overview.toFixed(3)} ms`);
   await browser.close();
 }

@@ -146,7 +146,8 @@ fn browser_prerequisites() -> Result {
         run(Command::new("apt-get").arg("update"))?;
         run(Command::new("apt-get").args(["install", "-y", "chromium", "chromium-driver"]))?;
     }
-    if !root.join("web/node_modules/playwright-core").exists() || !root.join("web/node_modules/gltf-validator").exists() {
+    let packages = ["playwright-core", "gltf-validator", "three", "esbuild"];
+    if packages.iter().any(|p| !root.join("web/node_modules").join(p).exists()) {
         step("installing the npm test packages (web/)");
         run(Command::new("npm").current_dir(root.join("web")).args(["ci", "--no-audit", "--no-fund"]))?;
     }
@@ -170,6 +171,24 @@ fn test() -> Result {
     browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs"])
 }
 
+/// The three.js peer (`web/peer/`, bundled with esbuild) and the model both open, in `dist/`.
+fn peer(dist: &Path) -> Result {
+    let root = root();
+    step("building the three.js peer (esbuild) and the 120 k-triangle model both open");
+    let out = dist.join("peer");
+    std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+    std::fs::copy(root.join("web/peer/three-viewer.html"), out.join("three-viewer.html")).map_err(|e| e.to_string())?;
+    run(Command::new("node_modules/.bin/esbuild").current_dir(root.join("web")).args([
+        "peer/three-viewer.js",
+        "--bundle",
+        "--minify",
+        "--format=esm",
+        &format!("--outfile={}", out.join("three-viewer.js").display()),
+    ]))?;
+    let model = dist.join("measure/knot.glb");
+    run(Command::new(env!("CARGO")).current_dir(&root).args(["run", "--quiet", "-p", "physcam-scene", "--features", "writer", "--example", "write_measure_model", "--"]).arg(&model))
+}
+
 fn measure() -> Result {
     let dist = dist()?;
     browser_prerequisites()?;
@@ -180,6 +199,8 @@ fn measure() -> Result {
     };
     println!("wasm raw: {:.2} MB, gzip -9: {:.2} MB", wasm.len() as f64 / 1e6, gz as f64 / 1e6);
     browser_tests(&dist, "tests/measure.mjs", &[])?;
+    peer(&dist)?;
+    browser_tests(&dist, "tests/measure-peer.mjs", &[])?;
     step_cost()?;
     step("takes: size per minute, seeking in a 10-minute take (native)");
     run(Command::new(env!("CARGO")).current_dir(root()).args([

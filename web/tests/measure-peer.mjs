@@ -1,0 +1,53 @@
+// Prints physcam next to the three.js peer (web/peer/, built by `cargo xtask measure`) on the same
+// ~120 k-triangle model opened with `?scene=`, the same browser and flags, five interleaved loads
+// each: navigation → the first frame showing the model, and the median CPU time per frame.
+// Not a test: figures and their ratios for the notes.
+import { launch, url, BASE } from './helpers.mjs';
+
+const MODEL = '/measure/knot.glb';
+const RUNS = 5;
+const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.length >> 1]; };
+
+async function physcam(browser, backend) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(url(backend, { query: `scene=${MODEL}` }));
+  await page.evaluate(() => window.physcam.ready);
+  const triangles = 120000 + 12; // the knot (2000 × 30 × 2) and the plinth (12)
+  const shown = await page.evaluate(async (n) => {
+    for (;;) {
+      if (window.physcam.stats().triangles === n) return performance.now();
+      await new Promise((r) => requestAnimationFrame(r));
+    }
+  }, triangles);
+  await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
+  const frameMs = (await page.evaluate(() => window.physcam.stats())).frameMs;
+  await page.close();
+  return { shown, frameMs };
+}
+
+async function peer(browser) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(`${BASE}peer/three-viewer.html?scene=${MODEL}`);
+  await page.waitForFunction(() => window.peer && (window.peer.frameMs !== undefined || window.peer.error), null, { timeout: 120000 });
+  const p = await page.evaluate(() => window.peer);
+  await page.close();
+  if (p.error) throw new Error(`the three.js peer failed: ${p.error}`);
+  return { shown: p.firstFrame, frameMs: p.frameMs, triangles: p.triangles };
+}
+
+for (const backend of ['webgl2', 'webgpu']) {
+  const browser = await launch(backend);
+  const ours = [];
+  const theirs = [];
+  for (let i = 0; i < RUNS; i++) {
+    ours.push(await physcam(browser, backend));
+    theirs.push(await peer(browser));
+  }
+  await browser.close();
+  const a = { shown: median(ours.map((r) => r.shown)), frame: median(ours.map((r) => r.frameMs)) };
+  const b = { shown: median(theirs.map((r) => r.shown)), frame: median(theirs.map((r) => r.frameMs)) };
+  console.log(`${backend} (three.js on WebGL in both runs), ${theirs[0].triangles} triangles via ?scene=: `
+    + `navigation → model shown: physcam ${a.shown.toFixed(0)} ms, three.js ${b.shown.toFixed(0)} ms (physcam/three.js ×${(a.shown / b.shown).toFixed(2)}); `
+    + `CPU per frame: physcam ${a.frame.toFixed(3)} ms, three.js ${b.frame.toFixed(3)} ms (×${(a.frame / b.frame).toFixed(2)}); `
+    + `runs: physcam ${ours.map((r) => r.shown.toFixed(0)).join(', ')}; three.js ${theirs.map((r) => r.shown.toFixed(0)).join(', ')} ms`);
+}
