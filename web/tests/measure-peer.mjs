@@ -5,12 +5,12 @@
 import { launch, url, BASE } from './helpers.mjs';
 
 const MODEL = '/measure/knot.glb';
-const RUNS = 5;
+const RUNS = Number(process.env.PEER_RUNS || 5);
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.length >> 1]; };
 
 async function physcam(browser, backend) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await page.goto(url(backend, { query: `scene=${MODEL}` }));
+  await page.goto(url(backend, { query: `scene=${MODEL}` }), { timeout: 120000 });
   await page.evaluate(() => window.physcam.ready);
   const triangles = 120000 + 12; // the knot (2000 × 30 × 2) and the plinth (12)
   const shown = await page.evaluate(async (n) => {
@@ -27,7 +27,7 @@ async function physcam(browser, backend) {
 
 async function peer(browser) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await page.goto(`${BASE}peer/three-viewer.html?scene=${MODEL}`);
+  await page.goto(`${BASE}peer/three-viewer.html?scene=${MODEL}`, { timeout: 120000 });
   await page.waitForFunction(() => window.peer && (window.peer.frameMs !== undefined || window.peer.error), null, { timeout: 120000 });
   const p = await page.evaluate(() => window.peer);
   await page.close();
