@@ -136,7 +136,16 @@ window.addEventListener('drop', (e) => {
 // scale physcam's UI, not the browser's page; PageUp/PageDown step a lesson, not scroll.
 window.addEventListener('keydown', (e) => {
   if (e.ctrlKey && !e.shiftKey && !e.altKey && (e.key === 'r' || e.key === 'R')) e.preventDefault();
-  if ((e.ctrlKey || e.metaKey) && ['+', '=', '-', '_'].includes(e.key)) e.preventDefault();
+  if ((e.ctrlKey || e.metaKey) && ['+', '=', '-', '_'].includes(e.key)) {
+    // physcam's UI scale in quarter steps, 1–2.5× (not the browser's page zoom, not egui's).
+    e.preventDefault();
+    e.stopPropagation();
+    if (isReady) {
+      const up = e.key === '+' || e.key === '=';
+      const next = Math.min(2.5, Math.max(1, wasm.api_ui_scale() + (up ? 0.25 : -0.25)));
+      wasm.api_set_ui_scale(next);
+    }
+  }
   if (e.key === 'PageUp' || e.key === 'PageDown') e.preventDefault();
 }, { capture: true });
 

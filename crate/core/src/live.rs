@@ -173,6 +173,7 @@ impl LiveInput {
         self.keyboard.advance(dt);
         let mut wrench = self.keyboard.wrench(&gains).plus(self.pointer.take_wrench(&gains, dt));
         let mut brake = self.keyboard.brake() || self.brake_from_device;
+        self.keyboard.end_frame();
         let active = active || !self.ignore_unfocused;
         for pad in pads {
             match pad {

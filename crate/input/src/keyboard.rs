@@ -86,6 +86,11 @@ pub struct Keyboard {
     held: u16,
     /// Seconds each key has been held (by [`Keyboard::advance`]).
     held_for: [f64; 13],
+    /// Keys pressed since the last [`Keyboard::end_frame`].
+    pressed_now: u16,
+    /// Keys released in the frame they were pressed: they count as held for that frame, so a
+    /// tap shorter than a frame still pushes.
+    release_later: u16,
 }
 
 impl Keyboard {
@@ -95,8 +100,12 @@ impl Keyboard {
         if down {
             if self.held & bit == 0 {
                 self.held_for[key.index()] = 0.0;
+                self.pressed_now |= bit;
             }
+            self.release_later &= !bit;
             self.held |= bit;
+        } else if self.pressed_now & bit != 0 {
+            self.release_later |= bit;
         } else {
             self.held &= !bit;
         }
@@ -111,6 +120,15 @@ impl Keyboard {
     /// Releases every key (on blur: the browser will not tell us about key-ups it did not see).
     pub fn release_all(&mut self) {
         self.held = 0;
+        self.pressed_now = 0;
+        self.release_later = 0;
+    }
+
+    /// The frame's drive has been taken: keys tapped within it are released now.
+    pub fn end_frame(&mut self) {
+        self.held &= !self.release_later;
+        self.release_later = 0;
+        self.pressed_now = 0;
     }
 
     /// Whether the brake key is held.

@@ -277,6 +277,7 @@ fn keys_ramp_their_force_over_the_ramp_time() {
     assert_eq!(k.wrench(&g).force.z, -4.0, "capped at the gain");
     k.set(Key::Forward, true); // a repeat while held changes nothing
     assert_eq!(k.wrench(&g).force.z, -4.0);
+    k.end_frame();
     k.set(Key::Forward, false);
     k.set(Key::Forward, true);
     k.advance(0.05);
@@ -285,4 +286,23 @@ fn keys_ramp_their_force_over_the_ramp_time() {
     k.set(Key::YawLeft, true);
     k.advance(0.2);
     assert!((k.wrench(&g).torque.y - g.key_torque * 0.5).abs() < 1e-12);
+}
+
+/// A key pressed and released between two frames (a tap shorter than a frame, or a slow frame)
+/// still pushes for the frame that sees it, then is released.
+#[test]
+fn a_tap_within_one_frame_still_pushes_once() {
+    let g = Gains { key_ramp: 0.0, ..Gains::default() };
+    let mut k = Keyboard::default();
+    k.set(Key::Forward, true);
+    k.set(Key::Forward, false);
+    k.advance(1.0 / 60.0);
+    assert_eq!(k.wrench(&g).force.z, -g.key_force, "the tap counts this frame");
+    k.end_frame();
+    assert_eq!(k.wrench(&g).force.z, 0.0, "and is released after it");
+    // A key held across frames is released at once on its key-up.
+    k.set(Key::Back, true);
+    k.end_frame();
+    k.set(Key::Back, false);
+    assert_eq!(k.wrench(&g).force.z, 0.0);
 }

@@ -78,7 +78,7 @@ impl ViewerApp {
             dock: Dock::default(),
         };
         install_fonts(&cc.egui_ctx);
-        // Ctrl +/− are physcam's UI scale (clamped to 1–2.5×, kept in the view options).
+        // Ctrl +/− are physcam's UI scale: the page maps them to `setUiScale` (1–2.5×), not egui's zoom.
         cc.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
         if let Some(rs) = cc.wgpu_render_state.as_ref() {
             app.gpu_ready = render::init(rs).is_some();
@@ -193,7 +193,8 @@ impl ViewerApp {
 
     /// Ctrl+R records or stops; Esc takes a take off the timeline.
     fn shortcuts(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
+        // A discarded pass runs again with the same input: act on a key once.
+        if ctx.egui_wants_keyboard_input() || ctx.current_pass_index() > 0 {
             return;
         }
         if ctx.input_mut(|i| i.consume_key(egui::Modifiers::CTRL, egui::Key::R)) {
@@ -217,15 +218,6 @@ impl ViewerApp {
         }
         for _ in 0..ctx.input_mut(|i| i.count_and_consume_key(egui::Modifiers::NONE, egui::Key::PageUp)) {
             self.session.previous_step();
-        }
-        // Ctrl +/−: the UI scale (the page keeps the browser's own zoom out of it).
-        let (plus, minus) = ctx.input_mut(|i| {
-            let plus = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Plus) || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Equals);
-            (plus, i.consume_key(egui::Modifiers::COMMAND, egui::Key::Minus))
-        });
-        if plus || minus {
-            let step = if plus { 0.25 } else { -0.25 };
-            self.view.ui_scale = (self.view.ui_scale + step).clamp(*UI_SCALES.start(), *UI_SCALES.end());
         }
     }
 
