@@ -64,6 +64,14 @@ impl History {
         self.markers.push_back((t, label.into()));
     }
 
+    /// Marks `t` with `label` unless the last mark is the same label under a second old (a slider
+    /// drag edits every frame: one mark for it).
+    pub fn mark_once(&mut self, t: f64, label: &str) {
+        if self.markers.back().is_none_or(|(last, l)| t - last >= 1.0 || l != label) {
+            self.mark(t, label);
+        }
+    }
+
     /// The marks still in the window, oldest first.
     pub fn markers(&self) -> impl Iterator<Item = &(f64, String)> {
         self.markers.iter()

@@ -653,10 +653,7 @@ impl Session {
         let now = self.elapsed;
         let camera = self.selected_mut();
         camera.preset = preset;
-        // A slider drag edits every frame: one mark per second at most.
-        if camera.history.markers().last().is_none_or(|(t, _)| now - t >= 1.0) {
-            camera.history.mark(now, preset.unwrap_or("custom"));
-        }
+        camera.history.mark_once(now, preset.unwrap_or("custom"));
         self.blend.active = false;
     }
 
@@ -686,13 +683,9 @@ impl Session {
             let preset = matching_preset(&params);
             let now = self.elapsed;
             let camera = self.selected_mut();
-            // A drag sets the parameters every frame: one mark for it, not one per frame.
-            let recent = camera.history.markers().last().is_some_and(|(t, l)| now - t < 1.0 && l == "blend");
             camera.rig.params = params;
             camera.preset = preset;
-            if !recent {
-                camera.history.mark(now, "blend");
-            }
+            camera.history.mark_once(now, "blend");
             self.blend.active = true;
         }
     }

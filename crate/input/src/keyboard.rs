@@ -140,14 +140,12 @@ impl Keyboard {
     /// Lets `dt` seconds pass for the held keys (call once a frame, before [`Keyboard::wrench`]).
     pub fn advance(&mut self, dt: f64) {
         let dt = if dt.is_finite() { dt.max(0.0) } else { 0.0 };
-        for k in Self::KEYS {
+        for k in Key::ALL {
             if self.is_held(k) {
                 self.held_for[k.index()] += dt;
             }
         }
     }
-
-    const KEYS: [Key; 13] = Key::ALL;
 
     /// How much of its full force `key` pushes now, 0..=1: it ramps up linearly over
     /// `gains.key_ramp` seconds of holding (at once when that is 0).
