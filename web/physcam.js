@@ -79,9 +79,30 @@ async function loadScene(src, name) {
       } catch (_) { /* missing files are named by the loader */ }
     }
   }
-  const triangles = wasm.api_load_scene(bytes, name, url ?? undefined, names, files); // throws Error(message)
+  if (usesMeshCompression(bytes)) {
+    // Draco / meshopt: decoded into a plain .glb by a module (and decoders) fetched only now.
+    try {
+      const { decodeMeshes } = await import('./gltf-decode.js');
+      bytes = await decodeMeshes(bytes, new Map(names.map((n, i) => [n, files[i]])));
+    } catch (e) {
+      const msg = `${name}: ${e.message}`;
+      wasm.api_scene_error(msg);
+      throw new Error(msg);
+    }
+  }
+  const info = JSON.parse(wasm.api_load_scene(bytes, name, url ?? undefined, names, files)); // throws Error(message)
   await frames(2);
-  return { triangles };
+  return info;
+}
+
+// Whether a file names a mesh-compression extension in its JSON (the .glb's first chunk, or the
+// .gltf text): only such files load the decoders.
+function usesMeshCompression(bytes) {
+  let json = bytes;
+  if (bytes.length >= 20 && bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46) {
+    json = bytes.subarray(20, 20 + new DataView(bytes.buffer, bytes.byteOffset + 12, 4).getUint32(0, true));
+  }
+  return /"(KHR_draco_mesh_compression|EXT_meshopt_compression|KHR_meshopt_compression)"/.test(new TextDecoder().decode(json));
 }
 
 function pickFile(kind) {

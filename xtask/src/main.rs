@@ -80,7 +80,16 @@ fn dist() -> Result<PathBuf> {
     let mut b = wasm_bindgen_cli_support::Bindgen::new();
     b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(true).remove_producers_section(true).typescript(false);
     b.generate(&pkg).map_err(|e| format!("wasm-bindgen: {e}"))?;
-    for (from, to) in [("index.html", "index.html"), ("web/physcam.js", "physcam.js")] {
+    std::fs::create_dir_all(dist.join("decoders")).map_err(|e| format!("cannot create dist/decoders: {e}"))?;
+    // The mesh decoders and their glue load only for compressed files (web/decoders/README.md).
+    for (from, to) in [
+        ("index.html", "index.html"),
+        ("web/physcam.js", "physcam.js"),
+        ("web/gltf-decode.js", "gltf-decode.js"),
+        ("web/decoders/meshopt_decoder.module.js", "decoders/meshopt_decoder.module.js"),
+        ("web/decoders/draco_wasm_wrapper.js", "decoders/draco_wasm_wrapper.js"),
+        ("web/decoders/draco_decoder.wasm", "decoders/draco_decoder.wasm"),
+    ] {
         std::fs::copy(root.join(from), dist.join(to)).map_err(|e| format!("copying {from}: {e}"))?;
     }
     let size = std::fs::metadata(pkg.join("physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
@@ -100,11 +109,13 @@ fn dist() -> Result<PathBuf> {
 /// real host serves them; returns the wasm's compressed sizes.
 fn precompress(dist: &Path) -> Result<(usize, usize)> {
     use std::io::Write as _;
-    let mut files = vec![dist.join("index.html"), dist.join("physcam.js")];
-    for entry in std::fs::read_dir(dist.join("pkg")).map_err(|e| e.to_string())?.flatten() {
-        let p = entry.path();
-        if p.extension().is_some_and(|e| e == "wasm" || e == "js") {
-            files.push(p);
+    let mut files = vec![dist.join("index.html"), dist.join("physcam.js"), dist.join("gltf-decode.js")];
+    for dir in ["pkg", "decoders"] {
+        for entry in std::fs::read_dir(dist.join(dir)).map_err(|e| e.to_string())?.flatten() {
+            let p = entry.path();
+            if p.extension().is_some_and(|e| e == "wasm" || e == "js") {
+                files.push(p);
+            }
         }
     }
     let mut wasm = (0, 0);
@@ -123,7 +134,7 @@ fn precompress(dist: &Path) -> Result<(usize, usize)> {
         let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         std::fs::write(file.with_file_name(format!("{name}.gz")), &gz).map_err(|e| e.to_string())?;
         std::fs::write(file.with_file_name(format!("{name}.br")), &br).map_err(|e| e.to_string())?;
-        if name.ends_with(".wasm") {
+        if name == "physcam_viewer_bg.wasm" {
             wasm = (br.len(), gz.len());
         }
     }
@@ -146,7 +157,7 @@ fn browser_prerequisites() -> Result {
         run(Command::new("apt-get").arg("update"))?;
         run(Command::new("apt-get").args(["install", "-y", "chromium", "chromium-driver"]))?;
     }
-    let packages = ["playwright-core", "gltf-validator", "three", "esbuild"];
+    let packages = ["playwright-core", "gltf-validator", "three", "esbuild", "gltfpack", "@gltf-transform/cli"];
     if packages.iter().any(|p| !root.join("web/node_modules").join(p).exists()) {
         step("installing the npm test packages (web/)");
         run(Command::new("npm").current_dir(root.join("web")).args(["ci", "--no-audit", "--no-fund"]))?;
@@ -168,7 +179,7 @@ fn test() -> Result {
     run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
     let dist = dist()?;
     browser_prerequisites()?;
-    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs"])
+    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs", "tests/files.test.mjs"])
 }
 
 /// The three.js peer (`web/peer/`, bundled with esbuild) and the model both open, in `dist/`.

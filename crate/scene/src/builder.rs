@@ -72,7 +72,13 @@ impl Shape {
         for r in 0..rings {
             for k in 0..segments {
                 let (a, b) = (r * w + k, (r + 1) * w + k);
-                s.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+                // At the poles one triangle of each quad has no area (two corners at the pole): left out.
+                if r > 0 {
+                    s.indices.extend([a, b, a + 1]);
+                }
+                if r + 1 < rings {
+                    s.indices.extend([a + 1, b, b + 1]);
+                }
             }
         }
         s

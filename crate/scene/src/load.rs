@@ -7,6 +7,10 @@ use glam::{Mat3, Mat4, Vec3};
 
 use crate::{Bounds, Bvh, Material, Mesh, Scene, SceneError, Texture};
 
+/// Required extensions this reader handles: quantized attributes ([`read_f32`]) and the two
+/// material extensions the renderer shades.
+pub const READ_HERE: &[&str] = &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength"];
+
 /// Most triangles a scene may have (a browser tab has limited memory).
 const MAX_TRIANGLES: usize = 20_000_000;
 
@@ -15,6 +19,12 @@ fn fail(message: impl Into<String>) -> SceneError {
 }
 
 fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
+    parse_with(bytes, true)
+}
+
+/// `reading`: refuse required extensions this reader does not handle (off when only listing the
+/// files a compressed `.gltf` needs, which the page fetches before decoding it).
+fn parse_with(bytes: &[u8], reading: bool) -> Result<gltf::Gltf, SceneError> {
     let first = bytes.iter().copied().find(|b| !b.is_ascii_whitespace());
     let is_glb = bytes.starts_with(b"glTF");
     if !is_glb && first != Some(b'{') {
@@ -33,37 +43,42 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
                 return Err(fail(format!("malformed binary glTF (.glb): declared length {n} is shorter than its headers")));
             }
             Some(n) if n > bytes.len() => {
-                return Err(fail(format!(
-                    "malformed binary glTF (.glb): declared length {n} but only {} bytes arrived (truncated?)",
-                    bytes.len()
-                )));
+                return Err(fail(format!("malformed binary glTF (.glb): the file ends after {} of {n} bytes (truncated?)", bytes.len())));
             }
             Some(_) => {}
         }
     }
-    references_exist(bytes, is_glb)?;
-    gltf::Gltf::from_slice(bytes).map_err(|e| {
-        let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
-        match e {
-            // The first problem first; a damaged file can list hundreds.
-            gltf::Error::Validation(problems) if !problems.is_empty() => {
-                let (path, what) = &problems[0];
-                let more = match problems.len() - 1 {
-                    0 => String::new(),
-                    1 => " (and 1 more problem)".to_owned(),
-                    n => format!(" (and {n} more problems)"),
-                };
-                fail(format!("malformed {kind}: {path}: {what}{more}"))
-            }
-            e => fail(format!("malformed {kind}: {e}")),
+    references_exist(bytes, is_glb, reading)?;
+    let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
+    let parsed = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| fail(format!("malformed {kind}: {e}")))?;
+    // gltf validates `extensionsRequired` against its own list, which lacks KHR_mesh_quantization:
+    // the ones read here are taken off before it validates the rest.
+    let mut root = parsed.document.into_json();
+    if !reading {
+        // Listing files only: a compressed file's placeholders (accessors without data) are expected.
+        return Ok(gltf::Gltf { document: gltf::Document::from_json_without_validation(root), blob: parsed.blob });
+    }
+    root.extensions_required.retain(|e| !READ_HERE.contains(&e.as_str()));
+    let document = gltf::Document::from_json(root).map_err(|e| match e {
+        // The first problem first; a damaged file can list hundreds.
+        gltf::Error::Validation(problems) if !problems.is_empty() => {
+            let (path, what) = &problems[0];
+            let more = match problems.len() - 1 {
+                0 => String::new(),
+                1 => " (and 1 more problem)".to_owned(),
+                n => format!(" (and {n} more problems)"),
+            };
+            fail(format!("malformed {kind}: {path}: {what}{more}"))
         }
-    })
+        e => fail(format!("malformed {kind}: {e}")),
+    })?;
+    Ok(gltf::Gltf { document, blob: parsed.blob })
 }
 
 /// gltf 1.4 panics instead of reporting on a few malformed documents: its validation looks up each
 /// primitive's POSITION accessor without a bounds check, and an image's source unwraps its
 /// `mimeType` or `uri`. Those are checked first, in the JSON itself.
-fn references_exist(bytes: &[u8], is_glb: bool) -> Result<(), SceneError> {
+fn references_exist(bytes: &[u8], is_glb: bool, reading: bool) -> Result<(), SceneError> {
     let json = if is_glb {
         let len = bytes.get(12..16).map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
         match bytes.get(20..20usize.saturating_add(len)) {
@@ -78,10 +93,13 @@ fn references_exist(bytes: &[u8], is_glb: bool) -> Result<(), SceneError> {
     // A required extension changes what the data means (compressed or quantized meshes): said first,
     // not as the hundred missing-data problems it causes further on.
     let required = value.get("extensionsRequired").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
-    if let Some(name) = required.iter().filter_map(serde_json::Value::as_str).next() {
+    if let Some(name) = required.iter().filter_map(serde_json::Value::as_str).find(|e| reading && !READ_HERE.contains(e)) {
         let hint = match name {
-            "KHR_draco_mesh_compression" | "EXT_meshopt_compression" => "; export it without mesh compression",
-            "KHR_mesh_quantization" => "; export it without quantization",
+            // The page decodes these before the file reaches this reader (web/gltf-decode.js).
+            "KHR_draco_mesh_compression" | "EXT_meshopt_compression" | "KHR_meshopt_compression" => {
+                "; the web page decodes it, this build does not — export it without mesh compression"
+            }
+            "KHR_texture_basisu" => " (KTX2 / Basis Universal textures); export it with PNG or JPEG textures",
             _ => "",
         };
         return Err(fail(format!("the file uses {name}, which physcam does not read{hint}")));
@@ -119,7 +137,7 @@ fn references_exist(bytes: &[u8], is_glb: bool) -> Result<(), SceneError> {
 /// # Errors
 /// The bytes are not a glTF document.
 pub fn external_uris(bytes: &[u8]) -> Result<Vec<String>, SceneError> {
-    let gltf = parse(bytes)?;
+    let gltf = parse_with(bytes, false)?;
     let mut uris: Vec<String> = gltf
         .document
         .buffers()
@@ -222,6 +240,7 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
         None => doc.nodes().collect(), // no scene: every node is a root, as viewers commonly do
     };
     let mut stack: Vec<(gltf::Node<'_>, Mat4, usize)> = roots.into_iter().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    let quantized = doc.extensions_used().any(|e| e == "KHR_mesh_quantization");
     let mut triangles = 0usize;
     let mut viewpoints = Vec::new();
     while let Some((node, parent, depth)) = stack.pop() {
@@ -247,7 +266,7 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
                     ));
                     continue;
                 }
-                let m = read_primitive(&primitive, &buffers, world)
+                let m = read_primitive(&primitive, &buffers, world, quantized)
                     .map_err(|e| fail(format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())))?;
                 triangles += m.indices.len() / 3;
                 if triangles > MAX_TRIANGLES {
@@ -276,25 +295,34 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
     Ok(scene)
 }
 
-fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: Mat4) -> Result<Mesh, String> {
+/// An accessor's element shape and component type.
+type Layout = (gltf::accessor::Dimensions, gltf::accessor::DataType);
+
+fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: Mat4, quantized: bool) -> Result<Mesh, String> {
     use gltf::Semantic;
     use gltf::accessor::{DataType as T, Dimensions as D};
     for (semantic, accessor) in primitive.attributes() {
         check_accessor(&accessor, buffers).map_err(|e| format!("attribute {semantic:?}: {e}"))?;
-        // gltf's readers assume the layouts the specification allows (and panic on others).
-        let allowed: &[(D, T)] = match semantic {
-            Semantic::Positions | Semantic::Normals => &[(D::Vec3, T::F32)],
-            Semantic::TexCoords(_) => &[(D::Vec2, T::F32), (D::Vec2, T::U8), (D::Vec2, T::U16)],
-            _ => &[],
+        // The layouts glTF allows (gltf's readers panic on others), and KHR_mesh_quantization's
+        // integer ones where the file declares it.
+        let (core, quantization): (&[Layout], &[Layout]) = match semantic {
+            Semantic::Positions => (&[(D::Vec3, T::F32)], &[(D::Vec3, T::I8), (D::Vec3, T::U8), (D::Vec3, T::I16), (D::Vec3, T::U16)]),
+            Semantic::Normals => (&[(D::Vec3, T::F32)], &[(D::Vec3, T::I8), (D::Vec3, T::I16)]),
+            Semantic::Tangents => (&[(D::Vec4, T::F32)], &[(D::Vec4, T::I8), (D::Vec4, T::I16)]),
+            Semantic::TexCoords(_) => (&[(D::Vec2, T::F32), (D::Vec2, T::U8), (D::Vec2, T::U16)], &[(D::Vec2, T::I8), (D::Vec2, T::I16)]),
+            _ => (&[], &[]),
         };
-        check_layout(&accessor, allowed).map_err(|e| format!("attribute {semantic:?}: {e}"))?;
+        check_layout(&accessor, core, quantization, quantized).map_err(|e| format!("attribute {semantic:?}: {e}"))?;
     }
     if let Some(a) = primitive.indices() {
         check_accessor(&a, buffers).map_err(|e| format!("indices: {e}"))?;
-        check_layout(&a, &[(D::Scalar, T::U8), (D::Scalar, T::U16), (D::Scalar, T::U32)]).map_err(|e| format!("indices: {e}"))?;
+        check_layout(&a, &[(D::Scalar, T::U8), (D::Scalar, T::U16), (D::Scalar, T::U32)], &[], quantized)
+            .map_err(|e| format!("indices: {e}"))?;
     }
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-    let positions: Vec<[f32; 3]> = reader.read_positions().ok_or("has no POSITION attribute")?.collect();
+    let attribute = |s: Semantic| primitive.get(&s);
+    let positions: Vec<[f32; 3]> = read_f32(attribute(Semantic::Positions).ok_or("has no POSITION attribute")?, buffers)
+        .ok_or("its POSITION data cannot be read")?;
     let n = positions.len();
     let indices: Vec<u32> = match reader.read_indices() {
         Some(i) => i.into_u32().collect(),
@@ -317,15 +345,15 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
             crate::MAX_EXTENT_M
         ));
     }
-    let normals: Vec<[f32; 3]> = match reader.read_normals() {
-        Some(ns) if n > 0 => ns.map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero().to_array()).collect(),
+    let normals: Vec<[f32; 3]> = match attribute(Semantic::Normals).and_then(|a| read_f32::<3>(a, buffers)) {
+        Some(ns) if n > 0 => ns.into_iter().map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero().to_array()).collect(),
         _ => smooth_normals(&world_positions, &indices),
     };
     if normals.len() != n {
         return Err(format!("{} normals for {n} positions", normals.len()));
     }
-    let uvs: Vec<[f32; 2]> = match reader.read_tex_coords(0) {
-        Some(t) => t.into_f32().collect(),
+    let uvs: Vec<[f32; 2]> = match attribute(Semantic::TexCoords(0)) {
+        Some(a) => read_f32(a, buffers).ok_or("its TEXCOORD_0 data cannot be read")?,
         None => vec![[0.0, 0.0]; n],
     };
     if uvs.len() != n {
@@ -353,13 +381,53 @@ fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Result<(), Str
     Ok(())
 }
 
-/// Whether accessor `a` has one of the `allowed` layouts (any when `allowed` is empty).
-fn check_layout(a: &gltf::Accessor<'_>, allowed: &[(gltf::accessor::Dimensions, gltf::accessor::DataType)]) -> Result<(), String> {
-    if allowed.is_empty() || allowed.contains(&(a.dimensions(), a.data_type())) {
+/// Whether accessor `a` has one of the `core` layouts, or of the `quantization` ones in a file that
+/// declares KHR_mesh_quantization (any layout when both are empty).
+fn check_layout(
+    a: &gltf::Accessor<'_>,
+    core: &[Layout],
+    quantization: &[Layout],
+    quantized: bool,
+) -> Result<(), String> {
+    let layout = (a.dimensions(), a.data_type());
+    if (core.is_empty() && quantization.is_empty()) || core.contains(&layout) || (quantized && quantization.contains(&layout)) {
         Ok(())
+    } else if quantization.contains(&layout) {
+        Err(format!("accessor {} holds {:?} of {:?}, which glTF allows only with KHR_mesh_quantization (not declared)", a.index(), layout.0, layout.1))
     } else {
-        Err(format!("accessor {} holds {:?} of {:?}, which glTF does not allow here", a.index(), a.dimensions(), a.data_type()))
+        Err(format!("accessor {} holds {:?} of {:?}, which glTF does not allow here", a.index(), layout.0, layout.1))
     }
+}
+
+/// An accessor's elements as floats: `f32` as stored, integers as their value, normalized integers
+/// mapped to [0, 1] (unsigned) or [−1, 1] (signed) as glTF §3.11 says (`max(c / 127, −1)` for
+/// bytes). `None` when the data is missing or of another width than `N`.
+fn read_f32<const N: usize>(a: gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Option<Vec<[f32; N]>>
+where
+    [f32; N]: gltf::accessor::Item,
+    [i8; N]: gltf::accessor::Item,
+    [u8; N]: gltf::accessor::Item,
+    [i16; N]: gltf::accessor::Item,
+    [u16; N]: gltf::accessor::Item,
+    [u32; N]: gltf::accessor::Item,
+{
+    use gltf::accessor::{DataType as T, Iter};
+    if a.dimensions().multiplicity() != N {
+        return None;
+    }
+    let get = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
+    let norm = a.normalized();
+    fn each<E: Copy, const N: usize>(items: impl Iterator<Item = [E; N]>, f: impl Fn(E) -> f32) -> Vec<[f32; N]> {
+        items.map(|v| v.map(&f)).collect()
+    }
+    Some(match a.data_type() {
+        T::F32 => Iter::<[f32; N]>::new(a, get)?.collect(),
+        T::I8 => each(Iter::<[i8; N]>::new(a, get)?, |c| if norm { (f32::from(c) / 127.0).max(-1.0) } else { f32::from(c) }),
+        T::U8 => each(Iter::<[u8; N]>::new(a, get)?, |c| if norm { f32::from(c) / 255.0 } else { f32::from(c) }),
+        T::I16 => each(Iter::<[i16; N]>::new(a, get)?, |c| if norm { (f32::from(c) / 32767.0).max(-1.0) } else { f32::from(c) }),
+        T::U16 => each(Iter::<[u16; N]>::new(a, get)?, |c| if norm { f32::from(c) / 65535.0 } else { f32::from(c) }),
+        T::U32 => each(Iter::<[u32; N]>::new(a, get)?, |c| c as f32),
+    })
 }
 
 fn smooth_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {

@@ -252,7 +252,7 @@ fn refusals_say_the_reason_first() {
     for (ext, hint) in [
         ("KHR_draco_mesh_compression", "without mesh compression"),
         ("EXT_meshopt_compression", "without mesh compression"),
-        ("KHR_mesh_quantization", "without quantization"),
+        ("KHR_texture_basisu", "PNG or JPEG"),
         ("EXT_other", ""),
     ] {
         let text = gltf.replacen("\"asset\"", &format!("\"extensionsRequired\":[\"{ext}\"],\"extensionsUsed\":[\"{ext}\"],\"asset\""), 1);
@@ -289,4 +289,99 @@ fn camera_nodes_are_the_scenes_viewpoints() {
     let parent = b.node("parent", Some(mesh), Place::at(glam::Vec3::new(10.0, 0.0, 0.0)), &[cam]);
     let scene = load(&b.finish(&[parent])).unwrap();
     assert!((scene.viewpoints[0].position - glam::Vec3::new(10.0, 0.0, 5.0)).length() < 1e-5);
+}
+
+/// KHR_mesh_quantization: a box whose positions are normalized i16 (scaled back by the node, as
+/// gltfpack writes them), normals normalized i8 and texture coordinates normalized u16 loads as the
+/// float box. Normalized signed c maps to max(c/32767, −1) (glTF §3.11), so each coordinate is off
+/// by at most half a step, s/(2·32767) for a scale s; normals by 1/(2·127) per component.
+#[test]
+fn quantized_attributes_load_as_their_float_values() {
+    let (b, n) = one_box(Vec3::new(3.0, 0.0, 0.0));
+    let float = load(&as_gltf(&b, &[n], None)).unwrap();
+    let quantize = |declared: bool| {
+        let mut doc = b.json(&[n]);
+        let mut bin = b.bin().to_vec();
+        let prim = doc["meshes"][0]["primitives"][0].clone();
+        let read = |accessor: &serde_json::Value, comps: usize| -> Vec<f32> {
+            let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+            let start = view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
+            let count = accessor["count"].as_u64().unwrap() as usize;
+            (0..count * comps).map(|i| f32::from_le_bytes(bin[start + 4 * i..start + 4 * i + 4].try_into().unwrap())).collect()
+        };
+        let attribute = |name: &str| &doc["accessors"][prim["attributes"][name].as_u64().unwrap() as usize];
+        let (positions, normals, uvs) = (read(attribute("POSITION"), 3), read(attribute("NORMAL"), 3), read(attribute("TEXCOORD_0"), 2));
+        let scale = positions.iter().fold(0f32, |m, c| m.max(c.abs()));
+        let mut add = |bytes: Vec<u8>, stride: usize, component: u32, kind: &str, count: usize| {
+            while bin.len() % 4 != 0 {
+                bin.push(0);
+            }
+            let offset = bin.len();
+            bin.extend_from_slice(&bytes);
+            let views = doc["bufferViews"].as_array_mut().unwrap();
+            views.push(serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "byteStride": stride, "target": 34962}));
+            let view = views.len() - 1;
+            let accessors = doc["accessors"].as_array_mut().unwrap();
+            accessors.push(serde_json::json!({"bufferView": view, "componentType": component, "normalized": true, "type": kind, "count": count}));
+            accessors.len() - 1
+        };
+        let count = positions.len() / 3;
+        // i16 VEC3 padded to 8 bytes, i8 VEC3 padded to 4, u16 VEC2 (4): vertex elements are 4-byte aligned.
+        let p: Vec<u8> = positions
+            .chunks(3)
+            .flat_map(|v| v.iter().map(|c| ((c / scale) * 32767.0).round() as i16).chain([0]).flat_map(i16::to_le_bytes).collect::<Vec<_>>())
+            .collect();
+        let nrm: Vec<u8> = normals.chunks(3).flat_map(|v| v.iter().map(|c| (c * 127.0).round() as i8 as u8).chain([0]).collect::<Vec<_>>()).collect();
+        let uv: Vec<u8> = uvs.iter().flat_map(|c| ((c.clamp(0.0, 1.0) * 65535.0).round() as u16).to_le_bytes()).collect();
+        let (pa, na, ua) = (add(p, 8, 5122, "VEC3", count), add(nrm, 4, 5120, "VEC3", count), add(uv, 4, 5123, "VEC2", count));
+        // POSITION needs its bounds, in the stored (normalized) values.
+        doc["accessors"][pa]["min"] = serde_json::json!([-1.0, -1.0, -1.0]);
+        doc["accessors"][pa]["max"] = serde_json::json!([1.0, 1.0, 1.0]);
+        let attributes = &mut doc["meshes"][0]["primitives"][0]["attributes"];
+        attributes["POSITION"] = serde_json::json!(pa);
+        attributes["NORMAL"] = serde_json::json!(na);
+        attributes["TEXCOORD_0"] = serde_json::json!(ua);
+        doc["nodes"][n]["scale"] = serde_json::json!([scale, scale, scale]);
+        doc["buffers"][0]["byteLength"] = serde_json::json!(bin.len());
+        if declared {
+            doc["extensionsUsed"] = serde_json::json!(["KHR_mesh_quantization"]);
+            doc["extensionsRequired"] = serde_json::json!(["KHR_mesh_quantization"]);
+        }
+        let data = format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&bin));
+        doc["buffers"][0]["uri"] = serde_json::json!(data);
+        (doc.to_string().into_bytes(), scale, uvs)
+    };
+    let (bytes, scale, uvs) = quantize(true);
+    let q = load(&bytes).unwrap();
+    assert_eq!(q.triangle_count(), float.triangle_count());
+    let step = scale / 32767.0;
+    for (a, b) in q.meshes[0].positions.iter().zip(&float.meshes[0].positions) {
+        assert!((Vec3::from(*a) - Vec3::from(*b)).abs().max_element() <= step * 0.51 + 1e-6, "{a:?} vs {b:?}");
+    }
+    for (a, b) in q.meshes[0].normals.iter().zip(&float.meshes[0].normals) {
+        assert!(Vec3::from(*a).dot(Vec3::from(*b)) > 0.999, "{a:?} vs {b:?}");
+    }
+    for (a, b) in q.meshes[0].uvs.iter().flatten().zip(uvs.iter()) {
+        assert!((a - b.clamp(0.0, 1.0)).abs() <= 0.51 / 65535.0, "{a} vs {b}");
+    }
+    assert!((q.bounds.min - float.bounds.min).abs().max_element() <= step);
+    assert!((q.bounds.max - float.bounds.max).abs().max_element() <= step);
+    // The same integers in a file that does not declare the extension: refused, saying why.
+    let e = load(&quantize(false).0).unwrap_err().to_string();
+    assert!(e.contains("which glTF allows only with KHR_mesh_quantization"), "{e}");
+}
+
+/// A compressed `.gltf` (Draco placeholders: accessors without buffer views) still lists the files
+/// it needs, for the page to fetch before it decodes; reading it here is refused in one sentence.
+#[test]
+fn a_compressed_gltf_lists_its_files_and_is_refused_here() {
+    let (b, n) = one_box(Vec3::ZERO);
+    let mut doc: serde_json::Value = serde_json::from_slice(&as_gltf(&b, &[n], Some("mesh.bin"))).unwrap();
+    doc["accessors"][0].as_object_mut().unwrap().remove("bufferView");
+    doc["extensionsUsed"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+    doc["extensionsRequired"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+    let bytes = doc.to_string().into_bytes();
+    assert_eq!(external_uris(&bytes).unwrap(), vec!["mesh.bin".to_owned()]);
+    let e = load(&bytes).unwrap_err().to_string();
+    assert!(e.starts_with("the file uses KHR_draco_mesh_compression, which physcam does not read; the web page decodes it"), "{e}");
 }

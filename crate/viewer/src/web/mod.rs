@@ -167,7 +167,8 @@ pub fn api_external_uris(bytes: &[u8]) -> Result<Vec<String>, JsError> {
 }
 
 /// Parses a scene now (throws with the message; the old scene stays) and shows it next frame.
-/// `names` and `files` are the fetched external files, in the same order.
+/// `names` and `files` are the fetched external files, in the same order. Returns JSON
+/// `{triangles, bounds: {min, max}, warnings}` (bounds in the file's metres).
 ///
 /// # Errors
 /// A malformed or unsupported file.
@@ -178,13 +179,17 @@ pub fn api_load_scene(
     url: Option<String>,
     names: Vec<String>,
     files: Vec<js_sys::Uint8Array>,
-) -> Result<u32, JsError> {
+) -> Result<String, JsError> {
     let external: HashMap<String, Vec<u8>> = names.into_iter().zip(files.iter().map(js_sys::Uint8Array::to_vec)).collect();
     match physcam_scene::load_with(bytes, &external) {
         Ok(scene) => {
-            let tris = scene.triangle_count() as u32;
+            let info = serde_json::json!({
+                "triangles": scene.triangle_count(),
+                "bounds": { "min": scene.bounds.min.to_array(), "max": scene.bounds.max.to_array() },
+                "warnings": scene.warnings,
+            });
             push(Command::LoadScene { scene: Arc::new(scene), name, url });
-            Ok(tris)
+            Ok(info.to_string())
         }
         Err(e) => {
             let message = format!("{name}: {e}");
