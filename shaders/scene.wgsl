@@ -1,15 +1,38 @@
-// Scene meshes (after common.wgsl): base colour (factor × texture), ambient + one directional light, distance fog,
-// and a tint where the viscosity field acts (surfaces within the field's reach of the camera).
+// Scene meshes (after common.wgsl): glTF metallic-roughness PBR — base colour, metallic-roughness,
+// normal (tangent frame from screen derivatives, as three.js does without TANGENT), occlusion and
+// emissive maps with KHR_texture_transform; alpha mask and blend; one sun (GGX, Smith-correlated
+// visibility, Schlick Fresnel) and the sky/ground as image-based light (split-sum with Karis'
+// analytic environment BRDF and multiple-scattering compensation, as three.js's
+// MeshStandardMaterial); distance fog and the viscosity field's tint.
 
 struct Material {
     base_color: vec4<f32>,
-    // x: 1 when a base colour texture is bound.
-    flags: vec4<f32>,
+    // rgb: emitted colour (linear, × emissive strength).
+    emissive: vec4<f32>,
+    // metallic, roughness, normal scale, occlusion strength.
+    factors: vec4<f32>,
+    // x: 0 opaque, 1 mask, 2 blend; y: alpha cutoff; z: 1 when double-sided.
+    alpha: vec4<f32>,
+    // 1 where bound: base colour, metallic-roughness, normal, occlusion.
+    maps: vec4<f32>,
+    // x: 1 where the emissive map is bound.
+    maps2: vec4<f32>,
+    // KHR_texture_transform per map (same order, emissive last): two rows of uv' = M (u, v, 1).
+    transforms: array<vec4<f32>, 10>,
 };
 
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var base_texture: texture_2d<f32>;
-@group(1) @binding(2) var base_sampler: sampler;
+@group(1) @binding(2) var mr_texture: texture_2d<f32>;
+@group(1) @binding(3) var normal_texture: texture_2d<f32>;
+@group(1) @binding(4) var occlusion_texture: texture_2d<f32>;
+@group(1) @binding(5) var emissive_texture: texture_2d<f32>;
+@group(1) @binding(6) var map_sampler: sampler;
+
+const PI: f32 = 3.14159265;
+// Sun irradiance (W/m² in the renderer's units) and the sky's weight as light.
+const SUN: f32 = 2.5;
+const SKY: f32 = 0.6;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -34,36 +57,136 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
-fn finish(color: vec3<f32>) -> vec4<f32> {
-    return vec4<f32>(to_target(color), 1.0);
+fn map_uv(i: u32, uv: vec2<f32>) -> vec2<f32> {
+    let p = vec3<f32>(uv, 1.0);
+    return vec2<f32>(dot(material.transforms[2u * i].xyz, p), dot(material.transforms[2u * i + 1u].xyz, p));
 }
 
-fn shade(world: vec3<f32>, albedo: vec3<f32>, normal_in: vec3<f32>) -> vec3<f32> {
-    var n = normalize(normal_in);
+// The sky's cosine-weighted mean radiance about `n` (irradiance / π): the upper hemisphere's mean
+// colour blended into the ground's as `n` turns down.
+fn sky_irradiance(n: vec3<f32>) -> vec3<f32> {
+    let sky = vec3<f32>(0.55, 0.65, 0.80);
+    let ground = vec3<f32>(0.42, 0.44, 0.44);
+    return mix(ground, sky, clamp(0.5 + 0.5 * n.y, 0.0, 1.0));
+}
+
+// Radiance from direction `r` seen through a lobe of `roughness`: the sharp sky for a mirror,
+// tending to the irradiance mean as the lobe widens (what a prefiltered environment map holds).
+fn sky_radiance(r: vec3<f32>, roughness: f32) -> vec3<f32> {
+    return mix(sky_color(r), sky_irradiance(r), clamp(roughness * roughness * 1.6, 0.0, 1.0));
+}
+
+// Karis, "Physically Based Shading on Mobile" (2014): the split-sum DFG term, fitted, as the scale
+// and bias (A, B) of F0.
+fn env_brdf(roughness: f32, n_v: f32) -> vec2<f32> {
+    let c0 = vec4<f32>(-1.0, -0.0275, -0.572, 0.022);
+    let c1 = vec4<f32>(1.0, 0.0425, 1.04, -0.04);
+    let r = roughness * c0 + c1;
+    let a004 = min(r.x * r.x, exp2(-9.28 * n_v)) * r.x + r.y;
+    return vec2<f32>(-1.04, 1.04) * a004 + r.zw;
+}
+
+fn fog_and_field(color: vec3<f32>, world: vec3<f32>) -> vec3<f32> {
     let to_eye = globals.eye.xyz - world;
-    // Light both faces: thin walls and open meshes are common in glTF files.
-    if (dot(n, to_eye) < 0.0) {
-        n = -n;
-    }
-    let diffuse = max(dot(n, normalize(globals.light.xyz)), 0.0);
-    var color = albedo * (globals.light.w + (1.0 - globals.light.w) * diffuse);
     let d = length(to_eye);
+    var c = color;
     if (globals.field.z > 0.0) {
         let near = globals.field.x;
         let far = globals.field.y;
         let s = clamp((log(far) - log(max(d, 1e-6))) / (log(far) - log(near)), 0.0, 1.0);
         let w = s * s * (3.0 - 2.0 * s);
-        color = mix(color, vec3<f32>(0.25, 0.55, 1.0), w * globals.field.z * 0.5);
+        c = mix(c, vec3<f32>(0.25, 0.55, 1.0), w * globals.field.z * 0.5);
     }
     let fog = 1.0 - exp(-d / max(globals.field.w, 1e-6));
-    return mix(color, sky_color(normalize(-to_eye)), clamp(fog, 0.0, 0.85));
+    return mix(c, sky_color(normalize(-to_eye)), clamp(fog, 0.0, 0.85));
 }
 
 @fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    var albedo = material.base_color;
-    if (material.flags.x > 0.5) {
-        albedo = albedo * textureSample(base_texture, base_sampler, in.uv);
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    // Derivatives first, in uniform control flow. WGSL's dpdy points down the image; the tangent
+    // frame below is three.js's (GL's, y up), so y derivatives are negated.
+    let q0 = dpdx(in.world);
+    let q1 = -dpdy(in.world);
+    let normal_uv = map_uv(2u, in.uv);
+    let st0 = dpdx(normal_uv);
+    let st1 = -dpdy(normal_uv);
+    let base_sample = textureSample(base_texture, map_sampler, map_uv(0u, in.uv));
+    let mr_sample = textureSample(mr_texture, map_sampler, map_uv(1u, in.uv));
+    let normal_sample = textureSample(normal_texture, map_sampler, normal_uv);
+    let occlusion_sample = textureSample(occlusion_texture, map_sampler, map_uv(3u, in.uv));
+    let emissive_sample = textureSample(emissive_texture, map_sampler, map_uv(4u, in.uv));
+
+    var base = material.base_color;
+    if (material.maps.x > 0.5) {
+        base = base * base_sample;
     }
-    return finish(shade(in.world, albedo.rgb, in.normal));
+    if (material.alpha.x > 0.5 && material.alpha.x < 1.5 && base.a < material.alpha.y) {
+        discard;
+    }
+    var metallic = material.factors.x;
+    var roughness = material.factors.y;
+    if (material.maps.y > 0.5) {
+        roughness = roughness * mr_sample.g;
+        metallic = metallic * mr_sample.b;
+    }
+    roughness = clamp(roughness, 0.0525, 1.0);
+
+    let side = select(-1.0, 1.0, front || material.alpha.z < 0.5);
+    var n = normalize(in.normal) * side;
+    if (material.maps.z > 0.5) {
+        // Schüler's cotangent frame from screen derivatives (three.js `getTangentFrame`).
+        let q1perp = cross(q1, n);
+        let q0perp = cross(n, q0);
+        let t = q1perp * st0.x + q0perp * st1.x;
+        let b = q1perp * st0.y + q0perp * st1.y;
+        let det = max(dot(t, t), dot(b, b));
+        let s = select(inverseSqrt(det), 0.0, det == 0.0);
+        // glTF's green points along +v, which runs down the image: y flipped as GLTFLoader does.
+        var m = normal_sample.xyz * 2.0 - 1.0;
+        m = vec3<f32>(m.x * material.factors.z, -m.y * material.factors.z, m.z);
+        n = normalize(mat3x3<f32>(t * s * side, b * s * side, n) * m);
+    }
+    let v = normalize(globals.eye.xyz - in.world);
+    let n_v = clamp(abs(dot(n, v)), 1e-4, 1.0);
+    let diffuse_color = base.rgb * (1.0 - metallic);
+    let f0 = mix(vec3<f32>(0.04), base.rgb, metallic);
+    let alpha = roughness * roughness;
+
+    // The sun.
+    let l = normalize(globals.light.xyz);
+    let h = normalize(l + v);
+    let n_l = clamp(dot(n, l), 0.0, 1.0);
+    let n_h = clamp(dot(n, h), 0.0, 1.0);
+    let v_h = clamp(dot(v, h), 0.0, 1.0);
+    let fresnel = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);
+    let a2 = alpha * alpha;
+    let d = a2 / (PI * pow(n_h * n_h * (a2 - 1.0) + 1.0, 2.0));
+    let vis = 0.5 / max(n_l * sqrt(n_v * n_v * (1.0 - a2) + a2) + n_v * sqrt(n_l * n_l * (1.0 - a2) + a2), 1e-6);
+    var color = SUN * n_l * (diffuse_color / PI + fresnel * vis * d);
+
+    // The sky and ground as light, with the material's occlusion.
+    var occlusion = 1.0;
+    if (material.maps.w > 0.5) {
+        occlusion = 1.0 + material.factors.w * (occlusion_sample.r - 1.0);
+    }
+    // Fdez-Agüera's multiple-scattering compensation (as three.js does): rough metals keep their
+    // energy (and colour) instead of darkening.
+    let ab = env_brdf(roughness, n_v);
+    let single = f0 * ab.x + ab.y;
+    let ems = 1.0 - (ab.x + ab.y);
+    let f_avg = f0 + (1.0 - f0) / 21.0;
+    let multiple = single * f_avg / (1.0 - ems * f_avg) * ems;
+    let diffuse_part = diffuse_color * (1.0 - max(max(single.r + multiple.r, single.g + multiple.g), single.b + multiple.b));
+    let irradiance = sky_irradiance(n);
+    let r = reflect(-v, n);
+    let ambient = SKY * (diffuse_part * irradiance + single * sky_radiance(r, roughness) + multiple * irradiance);
+    color = color + ambient * occlusion;
+
+    var emitted = material.emissive.rgb;
+    if (material.maps2.x > 0.5) {
+        emitted = emitted * emissive_sample.rgb;
+    }
+    color = fog_and_field(color + emitted, in.world);
+    let out_alpha = select(1.0, base.a, material.alpha.x > 1.5);
+    return vec4<f32>(to_target(color), out_alpha);
 }

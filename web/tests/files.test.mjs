@@ -2,7 +2,7 @@
 // the default scene and a fixture, made in this run by npm gltfpack and glTF-Transform (the tools
 // people export with), load with the plain file's triangle count and bounds; the Khronos validator
 // finds no errors in them; the decoders are fetched only for files that need them; refusals say
-// the reason first and keep the old scene.
+// the reason first and keep the old scene; the materials scene looks as three.js draws it.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -11,7 +11,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
-import { launch, open, frames, saveArtifact } from './helpers.mjs';
+import { launch, open, frames, saveArtifact, decodePng, encodePng, sideBySide, rotate, BASE } from './helpers.mjs';
 
 const WEB = fileURLToPath(new URL('../', import.meta.url));
 const BIN = join(WEB, 'node_modules/.bin');
@@ -114,6 +114,68 @@ for (const backend of ['webgl2', 'webgpu']) {
       // Each decoder was fetched once however many files used it.
       assert.equal(page.requested.filter((p) => p.endsWith('draco_decoder.wasm')).length, 1);
       assert.equal(page.requested.filter((p) => p.endsWith('meshopt_decoder.module.js')).length, 1);
+      assert.deepEqual(page.errors, []);
+      await page.context().close();
+    });
+
+    test('PBR materials look as three.js draws them under the same light (side-by-side artifact)', async () => {
+      const page = await openWithFiles();
+      const fixture = readFileSync(join(WEB, 'tests/fixtures/materials.glb'));
+      generated.files.set('materials.glb', fixture);
+      const r = await loadScene(page, '/generated/materials.glb');
+      assert.ok(!r.error, r.error);
+      await page.evaluate(() => window.physcam.goToViewpoint('materials'));
+      await frames(page, 8);
+      await page.waitForTimeout(4500); // the "loaded" message fades
+      const s = await page.evaluate(() => window.physcam.state());
+      const [x, y, w, h] = (await page.evaluate(() => window.physcam.panes()))[0].rect;
+      const ours = decodePng(await page.screenshot({ clip: { x, y, width: w, height: h } }));
+      // three.js: GLTFLoader + MeshStandardMaterial, physcam's sky as environment and its sun.
+      const ctx = await browser.newContext({ viewport: { width: w, height: h } });
+      const peer = await ctx.newPage();
+      await peer.route('**/generated/*', (route) => route.fulfill({ body: fixture, contentType: 'model/gltf-binary' }));
+      const query = new URLSearchParams({ scene: '/generated/materials.glb', eye: s.position.join(','), q: s.orientation.join(','), fov: '1' });
+      await peer.goto(`${BASE}peer/three-look.html?${query}`);
+      await peer.waitForFunction(() => window.peer.ready || window.peer.error, null, { timeout: 60000 });
+      assert.equal(await peer.evaluate(() => window.peer.error), undefined);
+      const theirs = decodePng(await peer.screenshot());
+      await ctx.close();
+      saveArtifact(`materials-physcam-vs-threejs-${backend}.png`, encodePng(sideBySide([ours, theirs])));
+      // Compare mean colours where each object is (projected through the camera, as both draw it).
+      const f = h / 2 / Math.tan(0.5);
+      const conj = [s.orientation[0], -s.orientation[1], -s.orientation[2], -s.orientation[3]];
+      const pixel = (p) => {
+        const c = rotate(conj, p.map((v, i) => v - s.position[i]));
+        return [Math.round(w / 2 + f * c[0] / -c[2]), Math.round(h / 2 - f * c[1] / -c[2])];
+      };
+      const mean = (img, [px, py], half) => {
+        const sum = [0, 0, 0]; let n = 0;
+        for (let yy = py - half; yy <= py + half; yy++) for (let xx = px - half; xx <= px + half; xx++) {
+          const i = (yy * img.width + xx) * 4;
+          for (let k = 0; k < 3; k++) sum[k] += img.rgba[i + k];
+          n++;
+        }
+        return sum.map((v) => v / n);
+      };
+      const places = [];
+      for (const [row, yc] of [['gold', 2.3], ['red', 1.35]]) {
+        [0.05, 0.25, 0.5, 0.75, 1].forEach((rough, k) => places.push([`${row} roughness ${rough}`, [-2 + k, yc, 0], 6]));
+      }
+      places.push(['bumpy box', [-2.5, 0.35, 0.95], 10], ['glow panel', [-1.25, 0.45, 0.6], 10], ['glass box', [1.25, 0.35, 0.95], 8],
+        ['tiled panel', [2.5, 0.45, 0.6], 12], ['floor', [0, 0, 3], 8], ['sky', [0, 12, -20], 6]);
+      const report = [];
+      let worst = 0;
+      for (const [name, p, half] of places) {
+        const a = mean(ours, pixel(p), half);
+        const b = mean(theirs, pixel(p), half);
+        const d = Math.max(...a.map((v, i) => Math.abs(v - b[i])));
+        worst = Math.max(worst, d);
+        report.push(`${name}: physcam ${a.map(Math.round)} three.js ${b.map(Math.round)} (Δ ${d.toFixed(0)})`);
+      }
+      console.log(`materials, ${backend}, mean sRGB per object:\n  ${report.join('\n  ')}`);
+      // Same light, same maps: each object's mean colour within 8 % of three.js's (measured: 5 %, the
+      // roughest gold, where PMREM's blur and the analytic sky lobe differ most).
+      assert.ok(worst <= 0.08 * 255, report.join('\n'));
       assert.deepEqual(page.errors, []);
       await page.context().close();
     });

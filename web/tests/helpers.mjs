@@ -1,7 +1,7 @@
 // Shared helpers for the browser tests: launching Debian's Chromium for each backend, opening the
 // viewer, reading PNG screenshots, quaternion maths.
 import { chromium } from 'playwright-core';
-import { inflateSync } from 'node:zlib';
+import { inflateSync, deflateSync } from 'node:zlib';
 import { mkdirSync, writeFileSync } from 'node:fs';
 
 export const BASE = process.env.PHYSCAM_URL || 'http://127.0.0.1:8080/';
@@ -160,4 +160,40 @@ export function regionStats(img, x0, y0, x1, y1) {
 export function saveArtifact(name, buffer) {
   mkdirSync(ARTIFACTS, { recursive: true });
   writeFileSync(new URL(name, ARTIFACTS), buffer);
+}
+
+/** Encodes {width, height, rgba} as an 8-bit RGBA PNG (for composed artifacts). */
+export function encodePng({ width, height, rgba }) {
+  const crcTable = Array.from({ length: 256 }, (_, n) => {
+    let c = n;
+    for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
+    return c >>> 0;
+  });
+  const crc = (buf) => { let c = 0xffffffff; for (const b of buf) c = crcTable[(c ^ b) & 255] ^ (c >>> 8); return (c ^ 0xffffffff) >>> 0; };
+  const chunk = (type, data) => {
+    const out = Buffer.alloc(12 + data.length);
+    out.writeUInt32BE(data.length, 0);
+    out.write(type, 4, 'ascii');
+    data.copy(out, 8);
+    out.writeUInt32BE(crc(out.subarray(4, 8 + data.length)), 8 + data.length);
+    return out;
+  };
+  const ihdr = Buffer.alloc(13);
+  ihdr.writeUInt32BE(width, 0); ihdr.writeUInt32BE(height, 4); ihdr[8] = 8; ihdr[9] = 6;
+  const raw = Buffer.alloc((width * 4 + 1) * height);
+  for (let y = 0; y < height; y++) Buffer.from(rgba.buffer, rgba.byteOffset + y * width * 4, width * 4).copy(raw, y * (width * 4 + 1) + 1);
+  return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr), chunk('IDAT', deflateSync(raw)), chunk('IEND', Buffer.alloc(0))]);
+}
+
+/** Images side by side, top-aligned, on white. */
+export function sideBySide(images, gap = 8) {
+  const width = images.reduce((w, i) => w + i.width, 0) + gap * (images.length - 1);
+  const height = Math.max(...images.map((i) => i.height));
+  const rgba = Buffer.alloc(width * height * 4, 255);
+  let x0 = 0;
+  for (const img of images) {
+    for (let y = 0; y < img.height; y++) img.rgba.copy(rgba, (y * width + x0) * 4, y * img.width * 4, (y + 1) * img.width * 4);
+    x0 += img.width + gap;
+  }
+  return { width, height, rgba };
 }

@@ -179,6 +179,7 @@ fn test() -> Result {
     run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
     let dist = dist()?;
     browser_prerequisites()?;
+    peer(&dist)?;
     browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs", "tests/files.test.mjs"])
 }
 
@@ -188,14 +189,17 @@ fn peer(dist: &Path) -> Result {
     step("building the three.js peer (esbuild) and the 120 k-triangle model both open");
     let out = dist.join("peer");
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
-    std::fs::copy(root.join("web/peer/three-viewer.html"), out.join("three-viewer.html")).map_err(|e| e.to_string())?;
-    run(Command::new("node_modules/.bin/esbuild").current_dir(root.join("web")).args([
-        "peer/three-viewer.js",
-        "--bundle",
-        "--minify",
-        "--format=esm",
-        &format!("--outfile={}", out.join("three-viewer.js").display()),
-    ]))?;
+    // three-viewer: the load-time peer; three-look: the materials comparison (files.test.mjs).
+    for name in ["three-viewer", "three-look"] {
+        std::fs::copy(root.join(format!("web/peer/{name}.html")), out.join(format!("{name}.html"))).map_err(|e| e.to_string())?;
+        run(Command::new("node_modules/.bin/esbuild").current_dir(root.join("web")).args([
+            format!("peer/{name}.js"),
+            "--bundle".into(),
+            "--minify".into(),
+            "--format=esm".into(),
+            format!("--outfile={}", out.join(format!("{name}.js")).display()),
+        ]))?;
+    }
     let model = dist.join("measure/knot.glb");
     run(Command::new(env!("CARGO")).current_dir(&root).args(["run", "--quiet", "-p", "physcam-scene", "--features", "writer", "--example", "write_measure_model", "--"]).arg(&model))
 }

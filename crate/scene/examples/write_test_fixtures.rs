@@ -33,6 +33,8 @@ fn main() -> std::io::Result<()> {
     std::fs::write(dir.join("malformed.glb"), b"glTF\x02\x00\x00\x00garbage that is not a glb")?;
     let whole = physcam_scene::default_scene_glb();
     std::fs::write(dir.join("truncated.glb"), &whole[..whole.len() / 2])?;
+    // Every material feature physcam shades, for the comparison with three.js.
+    std::fs::write(dir.join("materials.glb"), physcam_scene::materials_glb())?;
     println!("wrote fixtures to {}", dir.display());
     Ok(())
 }

@@ -188,6 +188,7 @@ pub struct GlbBuilder {
     images: Vec<Value>,
     nodes: Vec<Value>,
     cameras: Vec<Value>,
+    used: Vec<(String, bool)>,
 }
 
 impl GlbBuilder {
@@ -240,6 +241,26 @@ impl GlbBuilder {
         }
         self.materials.push(json!({ "name": name, "pbrMetallicRoughness": pbr }));
         self.materials.len() - 1
+    }
+
+    /// Adds a PNG image and a texture showing it; returns the texture index (as materials name it).
+    pub fn texture(&mut self, png: &[u8]) -> usize {
+        let view = self.view(png, None);
+        self.images.push(json!({ "bufferView": view, "mimeType": "image/png" }));
+        self.images.len() - 1
+    }
+
+    /// Adds a material written out in full (any glTF material JSON); returns its index.
+    pub fn material_json(&mut self, material: Value) -> usize {
+        self.materials.push(material);
+        self.materials.len() - 1
+    }
+
+    /// Declares an extension the document uses (and, with `required`, needs).
+    pub fn use_extension(&mut self, name: &str, required: bool) {
+        if !self.used.iter().any(|(n, _)| n == name) {
+            self.used.push((name.to_owned(), required));
+        }
     }
 
     /// Adds a mesh of one shape with one material; returns the mesh index.
@@ -296,6 +317,13 @@ impl GlbBuilder {
         });
         if !self.cameras.is_empty() {
             doc["cameras"] = json!(self.cameras);
+        }
+        if !self.used.is_empty() {
+            doc["extensionsUsed"] = json!(self.used.iter().map(|(n, _)| n).collect::<Vec<_>>());
+            let required: Vec<&String> = self.used.iter().filter(|(_, r)| *r).map(|(n, _)| n).collect();
+            if !required.is_empty() {
+                doc["extensionsRequired"] = json!(required);
+            }
         }
         if !self.images.is_empty() {
             doc["images"] = json!(self.images);
@@ -357,7 +385,10 @@ pub fn default_scene_glb() -> Vec<u8> {
     let ground_m = b.material("ground", [1.0, 1.0, 1.0, 1.0], Some(&grass));
     let stone = b.material("stone", [0.72, 0.70, 0.66, 1.0], None);
     let wall = b.material("wall", [0.86, 0.82, 0.74, 1.0], None);
-    let bronze = b.material("bronze", [0.80, 0.48, 0.20, 1.0], None);
+    let bronze = b.material_json(serde_json::json!({
+        "name": "bronze",
+        "pbrMetallicRoughness": { "baseColorFactor": [0.80, 0.50, 0.24, 1.0], "metallicFactor": 1.0, "roughnessFactor": 0.35 },
+    }));
     let tower_colors = [[0.30, 0.42, 0.62, 1.0], [0.62, 0.30, 0.28, 1.0], [0.35, 0.55, 0.38, 1.0], [0.55, 0.50, 0.30, 1.0]];
     let tower_m: Vec<usize> = tower_colors.iter().enumerate().map(|(i, c)| b.material(&format!("tower {i}"), *c, None)).collect();
     let marker = b.material("marker", [0.9, 0.9, 0.2, 1.0], None);

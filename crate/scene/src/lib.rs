@@ -10,10 +10,17 @@
 mod builder;
 mod bvh;
 mod load;
+mod material;
+
+#[cfg(feature = "writer")]
+mod showcase;
 
 #[cfg(feature = "writer")]
 pub use builder::{GlbBuilder, Place, Shape, checker_png, default_scene_glb};
+#[cfg(feature = "writer")]
+pub use showcase::{materials_glb, rgba_png};
 pub use bvh::Bvh;
+pub use material::{AlphaMode, Material, TextureRef};
 pub use load::{external_uris, load, load_with};
 
 use glam::{DVec3, Vec3};
@@ -67,24 +74,7 @@ impl Bounds {
     }
 }
 
-/// A material: the base colour of glTF's metallic-roughness model.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Material {
-    /// Linear RGBA base colour factor.
-    pub base_color: [f32; 4],
-    /// Index into [`Scene::textures`] of the base colour texture.
-    pub base_color_texture: Option<usize>,
-    /// Material name from the file, if any.
-    pub name: Option<String>,
-}
-
-impl Default for Material {
-    fn default() -> Self {
-        Self { base_color: [0.8, 0.8, 0.8, 1.0], base_color_texture: None, name: None }
-    }
-}
-
-/// An RGBA8 image (sRGB), row-major from the top-left.
+/// An RGBA8 image as stored (sRGB for colour, linear for data maps), row-major from the top-left.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
     /// Width in pixels.

@@ -18,13 +18,15 @@ fn fail(message: impl Into<String>) -> SceneError {
     SceneError(message.into())
 }
 
-fn parse(bytes: &[u8]) -> Result<gltf::Gltf, SceneError> {
+fn parse(bytes: &[u8]) -> Result<(gltf::Gltf, serde_json::Value), SceneError> {
     parse_with(bytes, true)
 }
 
 /// `reading`: refuse required extensions this reader does not handle (off when only listing the
 /// files a compressed `.gltf` needs, which the page fetches before decoding it).
-fn parse_with(bytes: &[u8], reading: bool) -> Result<gltf::Gltf, SceneError> {
+/// Also returns the document as JSON (`Null` when unreadable as such: gltf's reader says why),
+/// for what gltf 1.4 does not expose (texture transforms on every texture).
+fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, serde_json::Value), SceneError> {
     let first = bytes.iter().copied().find(|b| !b.is_ascii_whitespace());
     let is_glb = bytes.starts_with(b"glTF");
     if !is_glb && first != Some(b'{') {
@@ -48,7 +50,7 @@ fn parse_with(bytes: &[u8], reading: bool) -> Result<gltf::Gltf, SceneError> {
             Some(_) => {}
         }
     }
-    references_exist(bytes, is_glb, reading)?;
+    let value = references_exist(bytes, is_glb, reading)?;
     let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
     let parsed = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| fail(format!("malformed {kind}: {e}")))?;
     // gltf validates `extensionsRequired` against its own list, which lacks KHR_mesh_quantization:
@@ -56,7 +58,7 @@ fn parse_with(bytes: &[u8], reading: bool) -> Result<gltf::Gltf, SceneError> {
     let mut root = parsed.document.into_json();
     if !reading {
         // Listing files only: a compressed file's placeholders (accessors without data) are expected.
-        return Ok(gltf::Gltf { document: gltf::Document::from_json_without_validation(root), blob: parsed.blob });
+        return Ok((gltf::Gltf { document: gltf::Document::from_json_without_validation(root), blob: parsed.blob }, value));
     }
     root.extensions_required.retain(|e| !READ_HERE.contains(&e.as_str()));
     let document = gltf::Document::from_json(root).map_err(|e| match e {
@@ -72,24 +74,24 @@ fn parse_with(bytes: &[u8], reading: bool) -> Result<gltf::Gltf, SceneError> {
         }
         e => fail(format!("malformed {kind}: {e}")),
     })?;
-    Ok(gltf::Gltf { document, blob: parsed.blob })
+    Ok((gltf::Gltf { document, blob: parsed.blob }, value))
 }
 
 /// gltf 1.4 panics instead of reporting on a few malformed documents: its validation looks up each
 /// primitive's POSITION accessor without a bounds check, and an image's source unwraps its
 /// `mimeType` or `uri`. Those are checked first, in the JSON itself.
-fn references_exist(bytes: &[u8], is_glb: bool, reading: bool) -> Result<(), SceneError> {
+fn references_exist(bytes: &[u8], is_glb: bool, reading: bool) -> Result<serde_json::Value, SceneError> {
     let json = if is_glb {
         let len = bytes.get(12..16).map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
         match bytes.get(20..20usize.saturating_add(len)) {
             Some(chunk) if bytes.get(16..20) == Some(b"JSON") => chunk,
-            _ => return Ok(()), // not a JSON chunk: gltf's reader says what is wrong
+            _ => return Ok(serde_json::Value::Null), // not a JSON chunk: gltf's reader says what is wrong
         }
     } else {
         bytes
     };
     // Lossy: gltf's reader accepts what serde_json reads from the bytes, bad UTF-8 included.
-    let Ok(value) = serde_json::from_str::<serde_json::Value>(&String::from_utf8_lossy(json)) else { return Ok(()) };
+    let Ok(value) = serde_json::from_str::<serde_json::Value>(&String::from_utf8_lossy(json)) else { return Ok(serde_json::Value::Null) };
     // A required extension changes what the data means (compressed or quantized meshes): said first,
     // not as the hundred missing-data problems it causes further on.
     let required = value.get("extensionsRequired").and_then(serde_json::Value::as_array).map(Vec::as_slice).unwrap_or_default();
@@ -128,7 +130,7 @@ fn references_exist(bytes: &[u8], is_glb: bool, reading: bool) -> Result<(), Sce
             return Err(fail(format!("image {i} has neither a `uri` nor a buffer view with a `mimeType`")));
         }
     }
-    Ok(())
+    Ok(value)
 }
 
 /// The external (non-data) URIs of buffers and images a `.gltf` refers to, for the caller to fetch
@@ -137,7 +139,7 @@ fn references_exist(bytes: &[u8], is_glb: bool, reading: bool) -> Result<(), Sce
 /// # Errors
 /// The bytes are not a glTF document.
 pub fn external_uris(bytes: &[u8]) -> Result<Vec<String>, SceneError> {
-    let gltf = parse_with(bytes, false)?;
+    let (gltf, _) = parse_with(bytes, false)?;
     let mut uris: Vec<String> = gltf
         .document
         .buffers()
@@ -186,7 +188,7 @@ fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result
 /// Not a glTF file, malformed JSON or binary chunks, a missing or short buffer, an unsupported
 /// data URI, accessors out of range, or no triangles at all.
 pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Scene, SceneError> {
-    let gltf = parse(bytes)?;
+    let (gltf, json) = parse(bytes)?;
     let doc = &gltf.document;
     let mut blob = gltf.blob.clone();
     let mut buffers: Vec<Vec<u8>> = Vec::new();
@@ -226,15 +228,7 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
         }
     }
     scene.materials.push(Material::default());
-    for m in doc.materials() {
-        let pbr = m.pbr_metallic_roughness();
-        let texture = pbr.base_color_texture().and_then(|t| image_slot.get(&t.texture().source().index()).copied());
-        scene.materials.push(Material {
-            base_color: pbr.base_color_factor(),
-            base_color_texture: texture,
-            name: m.name().map(str::to_owned),
-        });
-    }
+    scene.materials.extend(crate::material::read_all(&json, &image_slot, &mut scene.warnings));
     let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
         Some(s) => s.nodes().collect(),
         None => doc.nodes().collect(), // no scene: every node is a root, as viewers commonly do

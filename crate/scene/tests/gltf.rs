@@ -36,7 +36,7 @@ fn default_scene_loads_with_texture_and_sensible_bounds() {
     assert!(s.triangle_count() > 5_000, "{}", s.triangle_count());
     assert_eq!(s.textures.len(), 1);
     assert_eq!(s.textures[0].rgba.len(), 64 * 64 * 4);
-    assert!(s.materials.iter().any(|m| m.base_color_texture == Some(0)));
+    assert!(s.materials.iter().any(|m| m.base_color_texture.map(|t| t.texture) == Some(0)));
     let d = s.bounds.diagonal();
     assert!((100.0..250.0).contains(&d), "diagonal {d}");
     // The sculpture sits on a plinth at the origin: close to it, far from the towers.
@@ -384,4 +384,42 @@ fn a_compressed_gltf_lists_its_files_and_is_refused_here() {
     assert_eq!(external_uris(&bytes).unwrap(), vec!["mesh.bin".to_owned()]);
     let e = load(&bytes).unwrap_err().to_string();
     assert!(e.starts_with("the file uses KHR_draco_mesh_compression, which physcam does not read; the web page decodes it"), "{e}");
+}
+
+/// The materials scene's materials arrive as written: factors, maps, alpha modes, double-sidedness,
+/// emissive strength multiplied in, and KHR_texture_transform as M = T·R·S — for scale 3, rotation
+/// 0.4, offset (0.25, 0): rows [3cos, 3sin, 0.25] and [−3sin, 3cos, 0].
+#[test]
+fn materials_read_every_metallic_roughness_feature() {
+    use physcam_scene::AlphaMode;
+    let s = load(&physcam_scene::materials_glb()).unwrap();
+    let by_name = |n: &str| s.materials.iter().find(|m| m.name.as_deref() == Some(n)).unwrap_or_else(|| panic!("{n}"));
+    let gold = by_name("gold roughness 0.25");
+    assert_eq!((gold.metallic, gold.roughness), (1.0, 0.25));
+    let bumpy = by_name("bumpy");
+    assert!(bumpy.normal_texture.is_some() && bumpy.occlusion_texture.is_some());
+    assert_eq!((bumpy.normal_scale, bumpy.occlusion_strength), (1.0, 1.0));
+    let glow = by_name("glow");
+    assert_eq!(glow.emissive, [1.0f32, 0.45, 0.1].map(|c| c * 3.0));
+    assert!(glow.emissive_texture.is_some());
+    let grille = by_name("grille");
+    assert_eq!(grille.alpha, AlphaMode::Mask(0.5));
+    assert!(grille.double_sided);
+    assert_eq!(by_name("glass").alpha, AlphaMode::Blend);
+    let t = by_name("tiled").base_color_texture.unwrap().transform;
+    let (sin, cos) = 0.4f32.sin_cos();
+    let want = [[3.0 * cos, 3.0 * sin, 0.25], [-3.0 * sin, 3.0 * cos, 0.0]];
+    for (row, want) in t.iter().zip(want) {
+        for (a, b) in row.iter().zip(want) {
+            assert!((a - b).abs() < 1e-6, "{t:?}");
+        }
+    }
+    // Without a material: the grey default; a material without factors: glTF's defaults.
+    assert_eq!(s.materials[0].base_color, [0.8, 0.8, 0.8, 1.0]);
+    let (b, n) = one_box(Vec3::ZERO);
+    let mut doc: serde_json::Value = serde_json::from_slice(&as_gltf(&b, &[n], None)).unwrap();
+    doc["materials"][0] = serde_json::json!({});
+    let plain = load(doc.to_string().as_bytes()).unwrap();
+    let m = &plain.materials[1];
+    assert_eq!((m.base_color, m.metallic, m.roughness, m.alpha, m.double_sided), ([1.0; 4], 1.0, 1.0, AlphaMode::Opaque, false));
 }

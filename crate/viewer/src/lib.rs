@@ -13,6 +13,7 @@ mod dock;
 mod input;
 mod lesson_bar;
 mod overlay;
+mod materials;
 pub mod panel;
 pub mod platform;
 pub mod render;

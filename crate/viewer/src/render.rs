@@ -1,11 +1,13 @@
 //! The 3D view, drawn inside egui's render pass through a paint callback (eframe's
-//! `custom3d_wgpu` pattern): a sky and ground grid, then the scene's meshes with depth testing.
+//! `custom3d_wgpu` pattern): a sky and ground grid, then the scene's meshes with depth testing
+//! (their materials: `materials.rs`).
 
 use bytemuck::{Pod, Zeroable};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState, ScreenDescriptor};
 use glam::{Mat4, Vec3};
 use physcam_scene::Scene;
-use wgpu::util::DeviceExt as _;
+
+use crate::materials::{self, GpuMesh, MaterialShared};
 
 /// Depth buffer bits requested from eframe (Depth32Float).
 pub const DEPTH_BITS: u8 = 32;
@@ -72,23 +74,16 @@ impl View {
     }
 }
 
-struct GpuMesh {
-    vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    index_count: u32,
-    material: wgpu::BindGroup,
-}
-
 /// GPU resources, kept in egui's callback resources.
 pub struct Gpu {
     sky: wgpu::RenderPipeline,
-    mesh: wgpu::RenderPipeline,
+    /// Mesh pipelines by (blended, double-sided): back faces culled unless double-sided; blended
+    /// ones without depth writes.
+    mesh: [[wgpu::RenderPipeline; 2]; 2],
     /// One uniform buffer per view slot: each view's callback writes its own in `prepare`, so
     /// side-by-side views do not overwrite each other before the pass draws them.
     slots: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
-    material_layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
-    white: wgpu::TextureView,
+    materials: MaterialShared,
     meshes: Vec<GpuMesh>,
     srgb_target: bool,
 }
@@ -105,33 +100,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
             count: None,
         }],
     });
-    let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("material"),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 2,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                count: None,
-            },
-        ],
-    });
+    let materials = MaterialShared::new(device, &rs.queue);
     let slots = (0..MAX_VIEWS)
         .map(|_| {
             let globals = device.create_buffer(&wgpu::BufferDescriptor {
@@ -169,7 +138,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
     });
     let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("mesh"),
-        bind_group_layouts: &[Some(&globals_layout), Some(&material_layout)],
+        bind_group_layouts: &[Some(&globals_layout), Some(&materials.layout)],
         immediate_size: 0,
     });
     let depth = |write: bool, compare| {
@@ -207,133 +176,46 @@ pub fn init(rs: &RenderState) -> Option<()> {
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
     };
-    let mesh = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("mesh"),
-        layout: Some(&mesh_layout),
-        vertex: wgpu::VertexState {
-            module: &scene_module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[Some(vertex_layout)],
-        },
-        fragment: Some(wgpu::FragmentState {
-            module: &scene_module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &color,
-        }),
-        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-        depth_stencil: depth(true, wgpu::CompareFunction::Less),
-        multisample: wgpu::MultisampleState::default(),
-        multiview_mask: None,
-        cache: None,
-    });
-    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-        label: Some("base colour"),
-        address_mode_u: wgpu::AddressMode::Repeat,
-        address_mode_v: wgpu::AddressMode::Repeat,
-        mag_filter: wgpu::FilterMode::Linear,
-        min_filter: wgpu::FilterMode::Linear,
-        mipmap_filter: wgpu::MipmapFilterMode::Linear,
-        ..Default::default()
-    });
-    let white = texture(device, &rs.queue, 1, 1, 1, &[255; 4]);
-    let gpu = Gpu { sky, mesh, slots, material_layout, sampler, white, meshes: Vec::new(), srgb_target: target.is_srgb() };
+    let mesh_pipeline = |blend: bool, double_sided: bool| {
+        let targets = [Some(wgpu::ColorTargetState {
+            format: target,
+            blend: blend.then_some(wgpu::BlendState::ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&mesh_layout),
+            vertex: wgpu::VertexState {
+                module: &scene_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(vertex_layout.clone())],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &scene_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            primitive: wgpu::PrimitiveState { cull_mode: (!double_sided).then_some(wgpu::Face::Back), ..Default::default() },
+            depth_stencil: depth(!blend, wgpu::CompareFunction::Less),
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    let mesh = [[mesh_pipeline(false, false), mesh_pipeline(false, true)], [mesh_pipeline(true, false), mesh_pipeline(true, true)]];
+    let gpu = Gpu { sky, mesh, slots, materials, meshes: Vec::new(), srgb_target: target.is_srgb() };
     rs.renderer.write().callback_resources.insert(gpu);
     Some(())
 }
 
-/// A texture with `levels` mip levels whose data `rgba` holds all levels, largest first.
-fn texture(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32, levels: u32, rgba: &[u8]) -> wgpu::TextureView {
-    let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-    let tex = device.create_texture_with_data(
-        queue,
-        &wgpu::TextureDescriptor {
-            label: Some("base colour"),
-            size,
-            mip_level_count: levels,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8UnormSrgb,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        rgba,
-    );
-    tex.create_view(&wgpu::TextureViewDescriptor::default())
-}
-
 /// Uploads a scene's meshes, replacing the previous scene. Textures larger than the device allows
-/// are drawn untextured (with a warning returned).
+/// are drawn without (with a warning returned).
 pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
-    let device = &rs.device;
-    let mut warnings = Vec::new();
-    let max_side = device.limits().max_texture_dimension_2d;
     let mut renderer = rs.renderer.write();
     let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return vec!["renderer not initialised".into()] };
-    let textures: Vec<Option<wgpu::TextureView>> = scene
-        .textures
-        .iter()
-        .enumerate()
-        .map(|(i, t)| {
-            if t.width == 0 || t.height == 0 || t.width > max_side || t.height > max_side {
-                warnings
-                    .push(format!("texture {i} ({}×{}) exceeds this device's limit of {max_side}; drawn untextured", t.width, t.height));
-                None
-            } else {
-                let (levels, chain) = t.mip_chain();
-                Some(texture(device, &rs.queue, t.width, t.height, levels, &chain))
-            }
-        })
-        .collect();
-    let mut meshes = Vec::new();
-    for m in &scene.meshes {
-        if m.indices.is_empty() {
-            continue;
-        }
-        let mut verts: Vec<f32> = Vec::with_capacity(m.positions.len() * 8);
-        for i in 0..m.positions.len() {
-            verts.extend_from_slice(&m.positions[i]);
-            verts.extend_from_slice(&m.normals[i]);
-            verts.extend_from_slice(&m.uvs[i]);
-        }
-        let material = scene.materials.get(m.material).cloned().unwrap_or_default();
-        let tex = material.base_color_texture.and_then(|t| textures.get(t).cloned().flatten());
-        let uniform: [f32; 8] = {
-            let c = material.base_color;
-            [c[0], c[1], c[2], c[3], if tex.is_some() { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0]
-        };
-        let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("material"),
-            contents: bytemuck::cast_slice(&uniform),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let view = tex.unwrap_or_else(|| gpu.white.clone());
-        let material = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("material"),
-            layout: &gpu.material_layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: ubuf.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
-                wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::Sampler(&gpu.sampler) },
-            ],
-        });
-        meshes.push(GpuMesh {
-            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("vertices"),
-                contents: bytemuck::cast_slice(&verts),
-                usage: wgpu::BufferUsages::VERTEX,
-            }),
-            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("indices"),
-                contents: bytemuck::cast_slice(&m.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            }),
-            index_count: m.indices.len() as u32,
-            material,
-        });
-    }
+    let (meshes, warnings) = materials::upload(&rs.device, &rs.queue, &gpu.materials, scene);
     gpu.meshes = meshes;
     warnings
 }
@@ -369,8 +251,12 @@ impl CallbackTrait for ViewCallback {
         pass.set_bind_group(0, group, &[]);
         pass.set_pipeline(&gpu.sky);
         pass.draw(0..3, 0..1);
-        pass.set_pipeline(&gpu.mesh);
-        for m in &gpu.meshes {
+        // Opaque and masked meshes first, then blended ones far to near (each mesh as a whole).
+        let mut blended: Vec<(f32, &GpuMesh)> =
+            gpu.meshes.iter().filter(|m| m.blend).map(|m| (m.centre.distance_squared(self.view.eye), m)).collect();
+        blended.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for m in gpu.meshes.iter().filter(|m| !m.blend).chain(blended.into_iter().map(|(_, m)| m)) {
+            pass.set_pipeline(&gpu.mesh[usize::from(m.blend)][usize::from(m.double_sided)]);
             pass.set_bind_group(1, &m.material, &[]);
             pass.set_vertex_buffer(0, m.vertices.slice(..));
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
