@@ -1,7 +1,9 @@
 // The page around the wasm viewer: loading and error overlays, window.physcam (the automation
 // API), file pickers and drag-and-drop, and the WebHID shim for 3D mice. Parsing and physics are
 // all in Rust; this file only moves bytes and events.
-import init, * as wasm from './pkg/physcam_viewer.js';
+// The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
+// `pkg-webgl2/` (WebGL2 too). Chosen in `main`, before either is fetched.
+let wasm;
 
 const $ = (id) => document.getElementById(id);
 
@@ -538,11 +540,19 @@ async function main() {
   };
   watchGpu($('physcam_canvas'));
   try {
-    await init({ module_or_path: new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url) });
+    // The WebGPU build's bytes are requested while the adapter is asked for; a browser whose
+    // WebGPU has no adapter takes the WebGL2 build instead.
+    const early = hasWebgpu ? fetch(new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url)) : null;
+    early?.catch(() => {});
+    const adapter = hasWebgpu ? await navigator.gpu.requestAdapter().catch(() => null) : null;
+    const pkg = adapter ? 'pkg' : 'pkg-webgl2';
+    window.physcamTimings.build = pkg;
+    wasm = await import(`./${pkg}/physcam_viewer.js`);
+    await wasm.default({ module_or_path: adapter ? early : new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
-    await wasm.start('physcam_canvas', forceWebgl2 || !navigator.gpu, query.get('scene') || undefined);
+    await wasm.start('physcam_canvas', !adapter, query.get('scene') || undefined);
     window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);

@@ -60,26 +60,22 @@ fn dist() -> Result<PathBuf> {
     if have("rustup") {
         run(Command::new("rustup").args(["target", "add", "wasm32-unknown-unknown"]))?;
     }
-    step("building the viewer (release wasm; a clean build takes a few minutes)");
-    let t = Instant::now();
-    run(Command::new(env!("CARGO")).current_dir(&root).args([
-        "build",
-        "-p",
-        "physcam-viewer",
-        "--target",
-        "wasm32-unknown-unknown",
-        "--profile",
-        "wasm-release",
-    ]))?;
-    step(&format!("wasm built in {:.0} s", t.elapsed().as_secs_f64()));
-    let wasm = root.join("target/wasm32-unknown-unknown/wasm-release/physcam_viewer.wasm");
     let dist = root.join("dist");
-    let pkg = dist.join("pkg");
-    std::fs::create_dir_all(&pkg).map_err(|e| format!("cannot create {}: {e}", pkg.display()))?;
-    step("running wasm-bindgen");
-    let mut b = wasm_bindgen_cli_support::Bindgen::new();
-    b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(true).remove_producers_section(true).typescript(false);
-    b.generate(&pkg).map_err(|e| format!("wasm-bindgen: {e}"))?;
+    // Two builds: WebGPU only (what a WebGPU browser fetches), and with the WebGL2 backend too,
+    // fetched only where WebGPU is missing (#13: the first frame's download).
+    for (dir, features) in [("pkg", &["--no-default-features"][..]), ("pkg-webgl2", &[][..])] {
+        step(&format!("building the viewer for {dir}/ (release wasm; a clean build takes a few minutes)"));
+        let t = Instant::now();
+        run(Command::new(env!("CARGO")).current_dir(&root).args(["build", "-p", "physcam-viewer", "--target", "wasm32-unknown-unknown", "--profile", "wasm-release"]).args(features))?;
+        step(&format!("wasm built in {:.0} s", t.elapsed().as_secs_f64()));
+        let wasm = root.join("target/wasm32-unknown-unknown/wasm-release/physcam_viewer.wasm");
+        let pkg = dist.join(dir);
+        std::fs::create_dir_all(&pkg).map_err(|e| format!("cannot create {}: {e}", pkg.display()))?;
+        step("running wasm-bindgen");
+        let mut b = wasm_bindgen_cli_support::Bindgen::new();
+        b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(true).remove_producers_section(true).typescript(false);
+        b.generate(&pkg).map_err(|e| format!("wasm-bindgen: {e}"))?;
+    }
     std::fs::create_dir_all(dist.join("decoders")).map_err(|e| format!("cannot create dist/decoders: {e}"))?;
     // The mesh decoders and their glue load only for compressed files (web/decoders/README.md).
     for (from, to) in [
@@ -92,7 +88,7 @@ fn dist() -> Result<PathBuf> {
     ] {
         std::fs::copy(root.join(from), dist.join(to)).map_err(|e| format!("copying {from}: {e}"))?;
     }
-    let size = std::fs::metadata(pkg.join("physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
+    let size = std::fs::metadata(dist.join("pkg/physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
     let t = Instant::now();
     let (br, gz) = precompress(&dist)?;
     step(&format!(
@@ -110,7 +106,7 @@ fn dist() -> Result<PathBuf> {
 fn precompress(dist: &Path) -> Result<(usize, usize)> {
     use std::io::Write as _;
     let mut files = vec![dist.join("index.html"), dist.join("physcam.js"), dist.join("gltf-decode.js")];
-    for dir in ["pkg", "decoders"] {
+    for dir in ["pkg", "pkg-webgl2", "decoders"] {
         for entry in std::fs::read_dir(dist.join(dir)).map_err(|e| e.to_string())?.flatten() {
             let p = entry.path();
             if p.extension().is_some_and(|e| e == "wasm" || e == "js") {
@@ -134,7 +130,7 @@ fn precompress(dist: &Path) -> Result<(usize, usize)> {
         let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         std::fs::write(file.with_file_name(format!("{name}.gz")), &gz).map_err(|e| e.to_string())?;
         std::fs::write(file.with_file_name(format!("{name}.br")), &br).map_err(|e| e.to_string())?;
-        if name == "physcam_viewer_bg.wasm" {
+        if file.ends_with("pkg/physcam_viewer_bg.wasm") {
             wasm = (br.len(), gz.len());
         }
     }

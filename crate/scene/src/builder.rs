@@ -375,14 +375,17 @@ pub fn checker_png(cells: u32, cell: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
     out.into_inner()
 }
 
+/// The default scene's ground texture, `checker_png(8, 8, [118, 140, 96], [104, 126, 84])` as
+/// committed (a test checks), so the viewer builds the scene without linking a PNG encoder.
+pub const GRASS_PNG: &[u8] = include_bytes!("../assets/grass.png");
+
 /// The embedded default scene: a textured ground, an open-air gallery to walk through, a torus-knot
 /// sculpture on a plinth to inspect close up, a ring of columns, and towers far away. About 120 m
 /// across; the sculpture is at the origin.
 #[must_use]
 pub fn default_scene_glb() -> Vec<u8> {
     let mut b = GlbBuilder::new();
-    let grass = checker_png(8, 8, [118, 140, 96], [104, 126, 84]);
-    let ground_m = b.material("ground", [1.0, 1.0, 1.0, 1.0], Some(&grass));
+    let ground_m = b.material("ground", [1.0, 1.0, 1.0, 1.0], Some(GRASS_PNG));
     let stone = b.material("stone", [0.72, 0.70, 0.66, 1.0], None);
     let wall = b.material("wall", [0.86, 0.82, 0.74, 1.0], None);
     let bronze = b.material_json(serde_json::json!({

@@ -16,7 +16,7 @@ mod material;
 mod showcase;
 
 #[cfg(feature = "writer")]
-pub use builder::{GlbBuilder, Place, Shape, checker_png, default_scene_glb};
+pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, checker_png, default_scene_glb};
 #[cfg(feature = "writer")]
 pub use showcase::{materials_glb, rgba_png};
 pub use bvh::Bvh;

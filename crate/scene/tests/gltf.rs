@@ -423,3 +423,8 @@ fn materials_read_every_metallic_roughness_feature() {
     let m = &plain.materials[1];
     assert_eq!((m.base_color, m.metallic, m.roughness, m.alpha, m.double_sided), ([1.0; 4], 1.0, 1.0, AlphaMode::Opaque, false));
 }
+
+#[test]
+fn the_committed_grass_texture_is_current() {
+    assert!(physcam_scene::GRASS_PNG == physcam_scene::checker_png(8, 8, [118, 140, 96], [104, 126, 84]).as_slice());
+}

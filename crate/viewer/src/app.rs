@@ -89,7 +89,8 @@ impl ViewerApp {
             };
         }
         let scene_url = app.session.restore(fragment, query_scene);
-        match physcam_scene::load(include_bytes!("../../../web/assets/default.glb")) {
+        // Built here rather than embedded: the generator is a fraction of its 287 KB .glb (#13).
+        match physcam_scene::load(&physcam_scene::default_scene_glb()) {
             Ok(scene) => app.pending_scene = Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
             Err(e) => app.session.post(Level::Error, format!("the embedded scene failed to load: {e}")),
         }
@@ -288,10 +289,11 @@ fn to_json<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
-/// Ubuntu Light for both proportional and monospace text, plus egui's small icon font.
+/// Ubuntu Light (a subset: `assets/README.md`) for both proportional and monospace text, plus
+/// egui's small icon font.
 fn install_fonts(ctx: &egui::Context) {
     let mut fonts = egui::FontDefinitions::empty();
-    fonts.font_data.insert("ubuntu".into(), Arc::new(egui::FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)));
+    fonts.font_data.insert("ubuntu".into(), Arc::new(egui::FontData::from_static(include_bytes!("../assets/Ubuntu-Light-subset.ttf"))));
     fonts.font_data.insert("icons".into(), Arc::new(egui::FontData::from_static(epaint_default_fonts::EGUI_ICONS)));
     for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
         fonts.families.insert(family, vec!["ubuntu".into(), "icons".into()]);

@@ -1,0 +1,38 @@
+//! The viewer's text font is a subset of Ubuntu Light (`crate/viewer/assets/README.md`): every
+//! character physcam's own text uses that the full font has, the subset has too.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use std::path::Path;
+
+fn sources(dir: &Path, out: &mut String) {
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = entry.path();
+        if p.is_dir() {
+            sources(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push_str(&std::fs::read_to_string(&p).unwrap());
+        }
+    }
+}
+
+#[test]
+fn the_font_subset_covers_what_physcam_writes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut text = String::new();
+    for c in ["crate/viewer/src", "crate/core/src", "crate/dynamics/src", "crate/input/src", "crate/scene/src"] {
+        sources(&root.join(c), &mut text);
+    }
+    let subset_bytes = std::fs::read(root.join("crate/viewer/assets/Ubuntu-Light-subset.ttf")).unwrap();
+    let subset = ttf_parser::Face::parse(&subset_bytes, 0).unwrap();
+    let full = ttf_parser::Face::parse(epaint_default_fonts::UBUNTU_LIGHT, 0).unwrap();
+    let mut used: Vec<char> = text.chars().filter(|c| !c.is_control()).collect();
+    used.sort_unstable();
+    used.dedup();
+    assert!(used.len() > 95, "{} characters", used.len());
+    let lost: Vec<char> = used.iter().copied().filter(|&c| full.glyph_index(c).is_some() && subset.glyph_index(c).is_none()).collect();
+    assert!(lost.is_empty(), "characters the subset lost: {lost:?}");
+    // And the scripts a user's names and lessons commonly use.
+    for c in ['é', 'ß', 'ł', 'ő', 'Ж', 'λ', 'ệ', '€', '→', '≤'] {
+        assert_eq!(subset.glyph_index(c).is_some(), full.glyph_index(c).is_some(), "{c}");
+    }
+}
