@@ -247,6 +247,28 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a WebGPU page fetches only the WebGPU build; a WebGL2 page only the WebGL2 build', async () => {
+      const ctx = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+      const paths = [];
+      ctx.on('request', (r) => paths.push(new URL(r.url()).pathname));
+      const page = await open(browser, backend, { context: ctx });
+      const timings = await page.evaluate(() => window.physcamTimings);
+      const webgl2Files = paths.filter((p) => p.startsWith('/pkg-webgl2/'));
+      const webgpuFiles = paths.filter((p) => p.startsWith('/pkg/'));
+      if (backend === 'webgpu') {
+        assert.equal(timings.build, 'pkg');
+        assert.deepEqual(webgl2Files, [], 'no WebGL2-only file on the WebGPU path');
+        assert.deepEqual(webgpuFiles.sort(), ['/pkg/physcam_viewer.js', '/pkg/physcam_viewer_bg.wasm']);
+      } else {
+        assert.equal(timings.build, 'pkg-webgl2');
+        assert.deepEqual(webgpuFiles, [], 'the WebGPU build is not fetched for WebGL2');
+        assert.deepEqual(webgl2Files.sort(), ['/pkg-webgl2/physcam_viewer.js', '/pkg-webgl2/physcam_viewer_bg.wasm']);
+      }
+      assert.ok(!paths.some((p) => p.includes('decoders/') || p.endsWith('gltf-decode.js')), 'no mesh decoder for the default scene');
+      assert.equal((await page.evaluate(() => window.physcam.ready)).backend, backend);
+      await ctx.close();
+    });
+
     test('a lost GPU says so, and the reload brings the parameters back', async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => {
