@@ -27,7 +27,12 @@ struct Material {
 @group(1) @binding(3) var normal_texture: texture_2d<f32>;
 @group(1) @binding(4) var occlusion_texture: texture_2d<f32>;
 @group(1) @binding(5) var emissive_texture: texture_2d<f32>;
-@group(1) @binding(6) var map_sampler: sampler;
+// Each map's glTF sampler (wrapping, filtering), same order.
+@group(1) @binding(6) var base_sampler: sampler;
+@group(1) @binding(7) var mr_sampler: sampler;
+@group(1) @binding(8) var normal_sampler: sampler;
+@group(1) @binding(9) var occlusion_sampler: sampler;
+@group(1) @binding(10) var emissive_sampler: sampler;
 
 const PI: f32 = 3.14159265;
 // Sun irradiance (W/m² in the renderer's units) and the sky's weight as light.
@@ -110,11 +115,11 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let normal_uv = map_uv(2u, in.uv);
     let st0 = dpdx(normal_uv);
     let st1 = -dpdy(normal_uv);
-    let base_sample = textureSample(base_texture, map_sampler, map_uv(0u, in.uv));
-    let mr_sample = textureSample(mr_texture, map_sampler, map_uv(1u, in.uv));
-    let normal_sample = textureSample(normal_texture, map_sampler, normal_uv);
-    let occlusion_sample = textureSample(occlusion_texture, map_sampler, map_uv(3u, in.uv));
-    let emissive_sample = textureSample(emissive_texture, map_sampler, map_uv(4u, in.uv));
+    let base_sample = textureSample(base_texture, base_sampler, map_uv(0u, in.uv));
+    let mr_sample = textureSample(mr_texture, mr_sampler, map_uv(1u, in.uv));
+    let normal_sample = textureSample(normal_texture, normal_sampler, normal_uv);
+    let occlusion_sample = textureSample(occlusion_texture, occlusion_sampler, map_uv(3u, in.uv));
+    let emissive_sample = textureSample(emissive_texture, emissive_sampler, map_uv(4u, in.uv));
 
     var base = material.base_color;
     if (material.maps.x > 0.5) {

@@ -229,7 +229,16 @@ export async function decodeMeshes(bytes, external = new Map()) {
     try { d = await loadDraco(); } catch (e) {
       fail(`the file uses ${DRACO}, and its decoder could not be loaded (${e.message})`);
     }
-    for (const [p, where] of primitives) if (p.extensions?.[DRACO]) decodeDraco(d, json, data, where, p, added);
+    for (const [p, where] of primitives) {
+      if (!p.extensions?.[DRACO]) continue;
+      try {
+        decodeDraco(d, json, data, where, p, added);
+      } catch (e) {
+        if (e instanceof DecodeError) throw e;
+        draco = null; // a decoder that trapped is not reused
+        fail(`${where}: its Draco data does not decode (${e.message})`);
+      }
+    }
   }
   // One binary chunk holding every view (decoded or as stored) and the new ones, 16-byte aligned.
   const pieces = [];

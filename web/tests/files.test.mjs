@@ -187,6 +187,15 @@ for (const backend of ['webgl2', 'webgpu']) {
       const before = (await page.evaluate(() => window.physcam.stats())).triangles;
       let r = await loadScene(page, '/generated/default-gt-draco.glb');
       assert.match(r.error, /^default-gt-draco\.glb: the file uses KHR_draco_mesh_compression, and its decoder could not be loaded \(the server answered 404/);
+      // Damaged Draco data (the decoder now loads): the mesh that does not decode is named.
+      await page.unroute('**/decoders/draco_decoder.wasm');
+      const draco = Buffer.from(generated.files.get('default-gt-draco.glb'));
+      const binStart = 20 + draco.readUInt32LE(12) + 8;
+      for (let i = binStart + 64; i < Math.min(draco.length, binStart + 4096); i++) draco[i] ^= 0x5a;
+      r = await page.evaluate(async (bytes) => {
+        try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, 'damaged.glb'); } catch (e) { return { error: e.message }; }
+      }, Array.from(draco));
+      assert.match(r.error ?? 'loaded', /^damaged\.glb: mesh \d+ primitive \d+: /);
       // Cut short: how many bytes arrived, of how many.
       const meshopt = generated.files.get('default-gltfpack-meshopt.glb');
       r = await page.evaluate(async (bytes) => {

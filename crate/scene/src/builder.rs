@@ -189,6 +189,9 @@ pub struct GlbBuilder {
     nodes: Vec<Value>,
     cameras: Vec<Value>,
     used: Vec<(String, bool)>,
+    /// Per image (= texture): its sampler's index, if any.
+    texture_samplers: Vec<Option<usize>>,
+    samplers: Vec<Value>,
 }
 
 impl GlbBuilder {
@@ -248,6 +251,13 @@ impl GlbBuilder {
         let view = self.view(png, None);
         self.images.push(json!({ "bufferView": view, "mimeType": "image/png" }));
         self.images.len() - 1
+    }
+
+    /// Gives texture `texture` a glTF sampler (`wrapS`, `wrapT`, `magFilter`, `minFilter`).
+    pub fn sample_with(&mut self, texture: usize, sampler: Value) {
+        self.samplers.push(sampler);
+        self.texture_samplers.resize(self.images.len(), None);
+        self.texture_samplers[texture] = Some(self.samplers.len() - 1);
     }
 
     /// Adds a material written out in full (any glTF material JSON); returns its index.
@@ -327,7 +337,14 @@ impl GlbBuilder {
         }
         if !self.images.is_empty() {
             doc["images"] = json!(self.images);
-            doc["textures"] = json!((0..self.images.len()).map(|i| json!({ "source": i })).collect::<Vec<_>>());
+            let texture = |i: usize| match self.texture_samplers.get(i).copied().flatten() {
+                Some(s) => json!({ "source": i, "sampler": s }),
+                None => json!({ "source": i }),
+            };
+            doc["textures"] = json!((0..self.images.len()).map(texture).collect::<Vec<_>>());
+            if !self.samplers.is_empty() {
+                doc["samplers"] = json!(self.samplers);
+            }
         }
         doc
     }

@@ -20,7 +20,7 @@ pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, checker_png, default_scen
 #[cfg(feature = "writer")]
 pub use showcase::{materials_glb, rgba_png};
 pub use bvh::Bvh;
-pub use material::{AlphaMode, Material, TextureRef};
+pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
 pub use load::{external_uris, load, load_with};
 
 use glam::{DVec3, Vec3};

@@ -18,6 +18,40 @@ pub enum AlphaMode {
     Blend,
 }
 
+/// How texture coordinates outside [0, 1] wrap (glTF sampler `wrapS` / `wrapT`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Wrap {
+    /// The image repeats (glTF's default).
+    #[default]
+    Repeat,
+    /// The edge pixels continue.
+    Clamp,
+    /// The image repeats mirrored.
+    Mirror,
+}
+
+/// A glTF sampler: wrapping per axis and filtering.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Sampler {
+    /// Along u (glTF `wrapS`).
+    pub wrap_u: Wrap,
+    /// Along v (glTF `wrapT`).
+    pub wrap_v: Wrap,
+    /// Magnification filters linearly (else nearest).
+    pub mag_linear: bool,
+    /// Minification filters linearly within a level (else nearest).
+    pub min_linear: bool,
+    /// Mipmaps are used, blended linearly between levels (`None`: no mipmaps, base level only).
+    pub mipmaps: Option<bool>,
+}
+
+impl Default for Sampler {
+    /// What glTF leaves to the viewer when a texture names no sampler or filter: repeat, trilinear.
+    fn default() -> Self {
+        Self { wrap_u: Wrap::Repeat, wrap_v: Wrap::Repeat, mag_linear: true, min_linear: true, mipmaps: Some(true) }
+    }
+}
+
 /// A texture as a material uses it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TextureRef {
@@ -25,6 +59,28 @@ pub struct TextureRef {
     pub texture: usize,
     /// KHR_texture_transform as the rows of a 2×3 matrix: uv′ = M · (u, v, 1) (identity without it).
     pub transform: [[f32; 3]; 2],
+    /// How it is sampled.
+    pub sampler: Sampler,
+}
+
+/// glTF sampler JSON → [`Sampler`] (WebGL enums: 9728 nearest, 9729 linear, 9984–9987 the mipmap
+/// variants; 33071 clamp, 33648 mirrored repeat, 10497 repeat).
+fn sampler(v: Option<&Value>) -> Sampler {
+    let Some(v) = v else { return Sampler::default() };
+    let wrap = |k: &str| match v.get(k).and_then(Value::as_u64) {
+        Some(33071) => Wrap::Clamp,
+        Some(33648) => Wrap::Mirror,
+        _ => Wrap::Repeat,
+    };
+    let (min_linear, mipmaps) = match v.get("minFilter").and_then(Value::as_u64) {
+        Some(9728) => (false, None),
+        Some(9729) => (true, None),
+        Some(9984) => (false, Some(false)),
+        Some(9985) => (true, Some(false)),
+        Some(9986) => (false, Some(true)),
+        _ => (true, Some(true)), // 9987 or unset
+    };
+    Sampler { wrap_u: wrap("wrapS"), wrap_v: wrap("wrapT"), mag_linear: v.get("magFilter").and_then(Value::as_u64) != Some(9728), min_linear, mipmaps }
 }
 
 impl TextureRef {
@@ -105,6 +161,11 @@ fn numbers<const N: usize>(v: &Value, default: [f32; N]) -> [f32; N] {
 fn texture(info: &Value, doc: &Value, slots: &HashMap<usize, usize>, what: &str, warnings: &mut Vec<String>) -> Option<TextureRef> {
     let index = info.get("index")?.as_u64()? as usize;
     let source = doc.pointer(&format!("/textures/{index}/source")).and_then(Value::as_u64)? as usize;
+    let sampler = sampler(
+        doc.pointer(&format!("/textures/{index}/sampler"))
+            .and_then(Value::as_u64)
+            .and_then(|i| doc.pointer(&format!("/samplers/{i}"))),
+    );
     let texture = *slots.get(&source)?;
     let t = info.pointer("/extensions/KHR_texture_transform");
     let coord = t.and_then(|t| t.get("texCoord")).or_else(|| info.get("texCoord")).and_then(Value::as_u64).unwrap_or(0);
@@ -119,7 +180,7 @@ fn texture(info: &Value, doc: &Value, slots: &HashMap<usize, usize>, what: &str,
         let (s, c) = (r.sin(), r.cos());
         [[c * sx, s * sy, ox], [-s * sx, c * sy, oy]]
     });
-    Some(TextureRef { texture, transform })
+    Some(TextureRef { texture, transform, sampler })
 }
 
 /// Every material of the document, in order. `slots` maps image indices to decoded textures.

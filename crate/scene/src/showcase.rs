@@ -44,7 +44,7 @@ fn bumps() -> (Vec<u8>, Vec<u8>) {
 /// The materials scene: metal and dielectric spheres from smooth to rough; a normal- and
 /// occlusion-mapped box; an emissive panel (KHR_materials_emissive_strength); an alpha-masked,
 /// double-sided grille seen from behind; a blended glass box; a checker panel under
-/// KHR_texture_transform; a camera node "materials" framing it all.
+/// KHR_texture_transform and a clamped / mirrored sampler; a camera node "materials" framing it all.
 #[must_use]
 pub fn materials_glb() -> Vec<u8> {
     let mut b = GlbBuilder::new();
@@ -91,6 +91,8 @@ pub fn materials_glb() -> Vec<u8> {
         "pbrMetallicRoughness": { "baseColorFactor": [0.3, 0.55, 0.95, 0.35], "metallicFactor": 0.0, "roughnessFactor": 0.1 },
     }));
     let checker = b.texture(&crate::builder::checker_png(2, 16, [230, 230, 230], [30, 60, 160]));
+    // Clamped along u (the last column stretches), mirrored along v, nearest when magnified.
+    b.sample_with(checker, json!({ "wrapS": 33071, "wrapT": 33648, "magFilter": 9728, "minFilter": 9987 }));
     let tiled = b.material_json(json!({
         "name": "tiled",
         "pbrMetallicRoughness": { "baseColorTexture": { "index": checker, "extensions": {

@@ -406,7 +406,19 @@ fn materials_read_every_metallic_roughness_feature() {
     assert_eq!(grille.alpha, AlphaMode::Mask(0.5));
     assert!(grille.double_sided);
     assert_eq!(by_name("glass").alpha, AlphaMode::Blend);
-    let t = by_name("tiled").base_color_texture.unwrap().transform;
+    let tiled = by_name("tiled").base_color_texture.unwrap();
+    assert_eq!(
+        tiled.sampler,
+        physcam_scene::Sampler {
+            wrap_u: physcam_scene::Wrap::Clamp,
+            wrap_v: physcam_scene::Wrap::Mirror,
+            mag_linear: false,
+            min_linear: true,
+            mipmaps: Some(true)
+        }
+    );
+    assert_eq!(by_name("glow").emissive_texture.unwrap().sampler, physcam_scene::Sampler::default());
+    let t = tiled.transform;
     let (sin, cos) = 0.4f32.sin_cos();
     let want = [[3.0 * cos, 3.0 * sin, 0.25], [-3.0 * sin, 3.0 * cos, 0.0]];
     for (row, want) in t.iter().zip(want) {

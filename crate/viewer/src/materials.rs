@@ -1,12 +1,12 @@
 //! A scene's meshes and glTF materials on the GPU: vertex and index buffers, each material's
-//! uniform (layout of `Material` in `shaders/scene.wgsl`) and its five maps. Colour maps (base,
+//! uniform (layout of `Material` in `shaders/scene.wgsl`) and its five maps, each with its glTF sampler. Colour maps (base,
 //! emissive) are uploaded as sRGB textures so sampling decodes them; data maps (metallic-roughness,
 //! normal, occlusion) as linear ones. An image used both ways is uploaded twice.
 
 use std::collections::HashMap;
 
 use glam::Vec3;
-use physcam_scene::{AlphaMode, Material, Scene, TextureRef};
+use physcam_scene::{AlphaMode, Material, Sampler, Scene, TextureRef, Wrap};
 use wgpu::util::DeviceExt as _;
 
 /// One mesh ready to draw.
@@ -26,7 +26,6 @@ pub struct GpuMesh {
 /// What every material bind group shares.
 pub struct MaterialShared {
     pub layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
     /// 1×1 white, bound where a map is absent (the shader ignores it then).
     white: wgpu::TextureView,
 }
@@ -57,26 +56,46 @@ impl MaterialShared {
                 texture(3),
                 texture(4),
                 texture(5),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 6,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                sampler(6),
+                sampler(7),
+                sampler(8),
+                sampler(9),
+                sampler(10),
             ],
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("material maps"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
         let white = texture_view(device, queue, 1, 1, 1, &[255; 4], false);
-        Self { layout, sampler, white }
+        Self { layout, white }
     }
+}
+
+fn sampler(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    }
+}
+
+/// The wgpu sampler for a glTF one.
+fn gpu_sampler(device: &wgpu::Device, s: Sampler) -> wgpu::Sampler {
+    let wrap = |w| match w {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
+    };
+    let filter = |linear| if linear { wgpu::FilterMode::Linear } else { wgpu::FilterMode::Nearest };
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("material map"),
+        address_mode_u: wrap(s.wrap_u),
+        address_mode_v: wrap(s.wrap_v),
+        mag_filter: filter(s.mag_linear),
+        min_filter: filter(s.min_linear),
+        mipmap_filter: if s.mipmaps == Some(true) { wgpu::MipmapFilterMode::Linear } else { wgpu::MipmapFilterMode::Nearest },
+        // Without mipmaps: the base level only.
+        lod_max_clamp: if s.mipmaps.is_some() { 32.0 } else { 0.0 },
+        ..Default::default()
+    })
 }
 
 /// A texture with `levels` mip levels whose data `rgba` holds all levels, largest first.
@@ -147,6 +166,7 @@ pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShare
             })
             .clone()
     };
+    let mut samplers: HashMap<Sampler, wgpu::Sampler> = HashMap::new();
     let mut materials: HashMap<usize, (wgpu::BindGroup, bool, bool)> = HashMap::new();
     let mut meshes = Vec::new();
     for m in &scene.meshes {
@@ -157,13 +177,21 @@ pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShare
             .entry(m.material)
             .or_insert_with(|| {
                 let material = scene.materials.get(m.material).cloned().unwrap_or_default();
-                let maps = [
-                    view(material.base_color_texture, true),
-                    view(material.metallic_roughness_texture, false),
-                    view(material.normal_texture, false),
-                    view(material.occlusion_texture, false),
-                    view(material.emissive_texture, true),
+                let refs = [
+                    (material.base_color_texture, true),
+                    (material.metallic_roughness_texture, false),
+                    (material.normal_texture, false),
+                    (material.occlusion_texture, false),
+                    (material.emissive_texture, true),
                 ];
+                let maps = refs.map(|(t, srgb)| view(t, srgb));
+                let map_samplers: Vec<wgpu::Sampler> = refs
+                    .iter()
+                    .map(|(t, _)| {
+                        let s = t.map_or_else(Sampler::default, |t| t.sampler);
+                        samplers.entry(s).or_insert_with(|| gpu_sampler(device, s)).clone()
+                    })
+                    .collect();
                 let data = uniform(&material, maps.each_ref().map(Option::is_some));
                 let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("material"),
@@ -175,7 +203,9 @@ pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShare
                 entries.extend(
                     maps.iter().enumerate().map(|(i, v)| wgpu::BindGroupEntry { binding: 1 + i as u32, resource: wgpu::BindingResource::TextureView(v) }),
                 );
-                entries.push(wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::Sampler(&shared.sampler) });
+                entries.extend(
+                    map_samplers.iter().enumerate().map(|(i, s)| wgpu::BindGroupEntry { binding: 6 + i as u32, resource: wgpu::BindingResource::Sampler(s) }),
+                );
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("material"), layout: &shared.layout, entries: &entries });
                 (group, material.alpha == AlphaMode::Blend, material.double_sided)
             })
