@@ -78,8 +78,12 @@ impl View {
 pub struct Gpu {
     sky: wgpu::RenderPipeline,
     /// Mesh pipelines by (blended, double-sided): back faces culled unless double-sided; blended
-    /// ones without depth writes.
-    mesh: [[wgpu::RenderPipeline; 2]; 2],
+    /// ones without depth writes. Made when a scene first needs one (each costs a shader compile
+    /// before the first frame).
+    mesh: [[Option<wgpu::RenderPipeline>; 2]; 2],
+    mesh_layout: wgpu::PipelineLayout,
+    scene_module: wgpu::ShaderModule,
+    target: wgpu::TextureFormat,
     /// One uniform buffer per view slot: each view's callback writes its own in `prepare`, so
     /// side-by-side views do not overwrite each other before the pass draws them.
     slots: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
@@ -141,15 +145,6 @@ pub fn init(rs: &RenderState) -> Option<()> {
         bind_group_layouts: &[Some(&globals_layout), Some(&materials.layout)],
         immediate_size: 0,
     });
-    let depth = |write: bool, compare| {
-        Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(write),
-            depth_compare: Some(compare),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        })
-    };
     let sky = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("sky"),
         layout: Some(&sky_layout),
@@ -166,48 +161,68 @@ pub fn init(rs: &RenderState) -> Option<()> {
             targets: &color,
         }),
         primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: depth(true, wgpu::CompareFunction::Always),
+        depth_stencil: depth_state(true, wgpu::CompareFunction::Always),
         multisample: wgpu::MultisampleState::default(),
         multiview_mask: None,
         cache: None,
     });
+    let gpu = Gpu {
+        sky,
+        mesh: Default::default(),
+        mesh_layout,
+        scene_module,
+        target,
+        slots,
+        materials,
+        meshes: Vec::new(),
+        srgb_target: target.is_srgb(),
+    };
+    rs.renderer.write().callback_resources.insert(gpu);
+    Some(())
+}
+
+fn depth_state(write: bool, compare: wgpu::CompareFunction) -> Option<wgpu::DepthStencilState> {
+    Some(wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    })
+}
+
+fn mesh_pipeline(device: &wgpu::Device, gpu: &Gpu, blend: bool, double_sided: bool) -> wgpu::RenderPipeline {
+    let targets = [Some(wgpu::ColorTargetState {
+        format: gpu.target,
+        blend: blend.then_some(wgpu::BlendState::ALPHA_BLENDING),
+        write_mask: wgpu::ColorWrites::ALL,
+    })];
     let vertex_layout = wgpu::VertexBufferLayout {
         array_stride: 32,
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
     };
-    let mesh_pipeline = |blend: bool, double_sided: bool| {
-        let targets = [Some(wgpu::ColorTargetState {
-            format: target,
-            blend: blend.then_some(wgpu::BlendState::ALPHA_BLENDING),
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("mesh"),
-            layout: Some(&mesh_layout),
-            vertex: wgpu::VertexState {
-                module: &scene_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(vertex_layout.clone())],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &scene_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            primitive: wgpu::PrimitiveState { cull_mode: (!double_sided).then_some(wgpu::Face::Back), ..Default::default() },
-            depth_stencil: depth(!blend, wgpu::CompareFunction::Less),
-            multisample: wgpu::MultisampleState::default(),
-            multiview_mask: None,
-            cache: None,
-        })
-    };
-    let mesh = [[mesh_pipeline(false, false), mesh_pipeline(false, true)], [mesh_pipeline(true, false), mesh_pipeline(true, true)]];
-    let gpu = Gpu { sky, mesh, slots, materials, meshes: Vec::new(), srgb_target: target.is_srgb() };
-    rs.renderer.write().callback_resources.insert(gpu);
-    Some(())
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("mesh"),
+        layout: Some(&gpu.mesh_layout),
+        vertex: wgpu::VertexState {
+            module: &gpu.scene_module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(vertex_layout)],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &gpu.scene_module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        primitive: wgpu::PrimitiveState { cull_mode: (!double_sided).then_some(wgpu::Face::Back), ..Default::default() },
+        depth_stencil: depth_state(!blend, wgpu::CompareFunction::Less),
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// Uploads a scene's meshes, replacing the previous scene. Textures larger than the device allows
@@ -216,6 +231,12 @@ pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
     let mut renderer = rs.renderer.write();
     let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return vec!["renderer not initialised".into()] };
     let (meshes, warnings) = materials::upload(&rs.device, &rs.queue, &gpu.materials, scene);
+    for m in &meshes {
+        let (b, d) = (usize::from(m.blend), usize::from(m.double_sided));
+        if gpu.mesh[b][d].is_none() {
+            gpu.mesh[b][d] = Some(mesh_pipeline(&rs.device, gpu, m.blend, m.double_sided));
+        }
+    }
     gpu.meshes = meshes;
     warnings
 }
@@ -256,7 +277,8 @@ impl CallbackTrait for ViewCallback {
             gpu.meshes.iter().filter(|m| m.blend).map(|m| (m.centre.distance_squared(self.view.eye), m)).collect();
         blended.sort_by(|a, b| b.0.total_cmp(&a.0));
         for m in gpu.meshes.iter().filter(|m| !m.blend).chain(blended.into_iter().map(|(_, m)| m)) {
-            pass.set_pipeline(&gpu.mesh[usize::from(m.blend)][usize::from(m.double_sided)]);
+            let Some(pipeline) = &gpu.mesh[usize::from(m.blend)][usize::from(m.double_sided)] else { continue };
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(1, &m.material, &[]);
             pass.set_vertex_buffer(0, m.vertices.slice(..));
             pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
