@@ -108,31 +108,44 @@ fn fog_and_field(color: vec3<f32>, world: vec3<f32>) -> vec3<f32> {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    // Derivatives first, in uniform control flow. WGSL's dpdy points down the image; the tangent
-    // frame below is three.js's (GL's, y up), so y derivatives are negated.
-    let q0 = dpdx(in.world);
-    let q1 = -dpdy(in.world);
-    let normal_uv = map_uv(2u, in.uv);
-    let st0 = dpdx(normal_uv);
-    let st1 = -dpdy(normal_uv);
-    let base_sample = textureSample(base_texture, base_sampler, map_uv(0u, in.uv));
-    let mr_sample = textureSample(mr_texture, mr_sampler, map_uv(1u, in.uv));
-    let normal_sample = textureSample(normal_texture, normal_sampler, normal_uv);
-    let occlusion_sample = textureSample(occlusion_texture, occlusion_sampler, map_uv(3u, in.uv));
-    let emissive_sample = textureSample(emissive_texture, emissive_sampler, map_uv(4u, in.uv));
-
+    // Maps are sampled only where bound (a software rasteriser pays for every sample). The flags
+    // are uniform, so these branches keep the derivatives (and implicit-LOD samples) valid.
     var base = material.base_color;
     if (material.maps.x > 0.5) {
-        base = base * base_sample;
-    }
-    if (material.alpha.x > 0.5 && material.alpha.x < 1.5 && base.a < material.alpha.y) {
-        discard;
+        base = base * textureSample(base_texture, base_sampler, map_uv(0u, in.uv));
     }
     var metallic = material.factors.x;
     var roughness = material.factors.y;
     if (material.maps.y > 0.5) {
-        roughness = roughness * mr_sample.g;
-        metallic = metallic * mr_sample.b;
+        let mr = textureSample(mr_texture, mr_sampler, map_uv(1u, in.uv));
+        roughness = roughness * mr.g;
+        metallic = metallic * mr.b;
+    }
+    // WGSL's dpdy points down the image; the tangent frame below is three.js's (GL's, y up), so
+    // y derivatives are negated.
+    var q0 = vec3<f32>(0.0);
+    var q1 = vec3<f32>(0.0);
+    var st0 = vec2<f32>(0.0);
+    var st1 = vec2<f32>(0.0);
+    var normal_sample = vec4<f32>(0.5, 0.5, 1.0, 1.0);
+    if (material.maps.z > 0.5) {
+        let normal_uv = map_uv(2u, in.uv);
+        q0 = dpdx(in.world);
+        q1 = -dpdy(in.world);
+        st0 = dpdx(normal_uv);
+        st1 = -dpdy(normal_uv);
+        normal_sample = textureSample(normal_texture, normal_sampler, normal_uv);
+    }
+    var occlusion = 1.0;
+    if (material.maps.w > 0.5) {
+        occlusion = 1.0 + material.factors.w * (textureSample(occlusion_texture, occlusion_sampler, map_uv(3u, in.uv)).r - 1.0);
+    }
+    var emitted = material.emissive.rgb;
+    if (material.maps2.x > 0.5) {
+        emitted = emitted * textureSample(emissive_texture, emissive_sampler, map_uv(4u, in.uv)).rgb;
+    }
+    if (material.alpha.x > 0.5 && material.alpha.x < 1.5 && base.a < material.alpha.y) {
+        discard;
     }
     roughness = clamp(roughness, 0.0525, 1.0);
 
@@ -170,10 +183,6 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     var color = SUN * n_l * (diffuse_color / PI + fresnel * vis * d);
 
     // The sky and ground as light, with the material's occlusion.
-    var occlusion = 1.0;
-    if (material.maps.w > 0.5) {
-        occlusion = 1.0 + material.factors.w * (occlusion_sample.r - 1.0);
-    }
     // Fdez-Agüera's multiple-scattering compensation (as three.js does): rough metals keep their
     // energy (and colour) instead of darkening.
     let ab = env_brdf(roughness, n_v);
@@ -187,10 +196,6 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let ambient = SKY * (diffuse_part * irradiance + single * sky_radiance(r, roughness) + multiple * irradiance);
     color = color + ambient * occlusion;
 
-    var emitted = material.emissive.rgb;
-    if (material.maps2.x > 0.5) {
-        emitted = emitted * emissive_sample.rgb;
-    }
     color = fog_and_field(color + emitted, in.world);
     let out_alpha = select(1.0, base.a, material.alpha.x > 1.5);
     return vec4<f32>(to_target(color), out_alpha);

@@ -157,8 +157,9 @@ pub struct Scene {
     pub textures: Vec<Texture>,
     /// Bounds of all vertices.
     pub bounds: Bounds,
-    /// Triangles for distance queries.
-    pub bvh: Bvh,
+    /// Triangles for distance queries, built on the first query: most loads never need it (the
+    /// viscosity field is off in most presets), and it is a large part of a big file's load (#13).
+    bvh: std::sync::OnceLock<Bvh>,
     /// Problems that did not stop the load (an image that failed to decode, a skipped primitive).
     pub warnings: Vec<String>,
 }
@@ -173,7 +174,20 @@ impl Scene {
     /// Distance in metres from `point` to the nearest triangle (infinity for an empty scene).
     #[must_use]
     pub fn distance(&self, point: Vec3) -> f32 {
-        self.bvh.distance(point)
+        self.bvh().distance(point)
+    }
+
+    /// The triangles' BVH, built now if no query has built it yet.
+    pub fn bvh(&self) -> &Bvh {
+        self.bvh.get_or_init(|| {
+            let mut tris = Vec::with_capacity(self.triangle_count());
+            for m in &self.meshes {
+                for t in m.indices.chunks_exact(3) {
+                    tris.push([0, 1, 2].map(|k| Vec3::from(m.positions[t[k] as usize])));
+                }
+            }
+            Bvh::build(tris)
+        })
     }
 
     /// A viewpoint that sees the whole scene: position and the point to look at. From the front
@@ -192,7 +206,7 @@ impl Scene {
 
 impl physcam_dynamics::DistanceField for Scene {
     fn distance(&self, point: DVec3) -> f64 {
-        f64::from(self.bvh.distance(point.as_vec3()))
+        f64::from(self.bvh().distance(point.as_vec3()))
     }
 
     /// The lowest point of the scene, where the renderer draws the ground grid.

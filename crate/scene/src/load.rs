@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use base64::Engine as _;
 use glam::{Mat3, Mat4, Vec3};
 
-use crate::{Bounds, Bvh, Material, Mesh, Scene, SceneError, Texture};
+use crate::{Bounds, Material, Mesh, Scene, SceneError, Texture};
 
 /// Required extensions this reader handles: quantized attributes ([`read_f32`]) and the two
 /// material extensions the renderer shades.
@@ -277,15 +277,10 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
         return Err(fail("the file has no triangle meshes to show"));
     }
     let mut bounds = Bounds::EMPTY;
-    let mut tris = Vec::with_capacity(triangles);
     for m in &scene.meshes {
         m.positions.iter().for_each(|p| bounds.add(Vec3::from(*p)));
-        for t in m.indices.chunks_exact(3) {
-            tris.push([0, 1, 2].map(|k| Vec3::from(m.positions[t[k] as usize])));
-        }
     }
     scene.bounds = bounds;
-    scene.bvh = Bvh::build(tris);
     Ok(scene)
 }
 
