@@ -111,6 +111,14 @@ for (const backend of ['webgl2', 'webgpu']) {
         }
       }
       for (const e of ['KHR_draco_mesh_compression', 'EXT_meshopt_compression', 'KHR_mesh_quantization']) assert.ok(seen.has(e), `a file used ${e}`);
+      // KHR_meshopt_compression (the ratified name, same JSON): gltfpack's file renamed.
+      const ext = Buffer.from(generated.files.get('default-gltfpack-meshopt.glb'));
+      const jsonEnd = 20 + ext.readUInt32LE(12);
+      ext.write(ext.toString('latin1', 20, jsonEnd).replaceAll('EXT_meshopt_compression', 'KHR_meshopt_compression'), 20, 'latin1');
+      const khr = await page.evaluate(async (bytes) => {
+        try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, 'khr.glb'); } catch (e) { return { error: e.message }; }
+      }, Array.from(ext));
+      assert.equal(khr.triangles, plain.default.triangles, khr.error);
       // Each decoder was fetched once however many files used it.
       assert.equal(page.requested.filter((p) => p.endsWith('draco_decoder.wasm')).length, 1);
       assert.equal(page.requested.filter((p) => p.endsWith('meshopt_decoder.module.js')).length, 1);
@@ -122,6 +130,8 @@ for (const backend of ['webgl2', 'webgpu']) {
       const page = await openWithFiles();
       const fixture = readFileSync(join(WEB, 'tests/fixtures/materials.glb'));
       generated.files.set('materials.glb', fixture);
+      const report = await validator.validateBytes(new Uint8Array(fixture));
+      assert.equal(report.issues.numErrors, 0, JSON.stringify(report.issues.messages.slice(0, 3)));
       const r = await loadScene(page, '/generated/materials.glb');
       assert.ok(!r.error, r.error);
       await page.evaluate(() => window.physcam.goToViewpoint('materials'));
@@ -163,19 +173,19 @@ for (const backend of ['webgl2', 'webgpu']) {
       }
       places.push(['bumpy box', [-2.5, 0.35, 0.95], 10], ['glow panel', [-1.25, 0.45, 0.6], 10], ['glass box', [1.25, 0.35, 0.95], 8],
         ['tiled panel', [2.5, 0.45, 0.6], 12], ['floor', [0, 0, 3], 8], ['sky', [0, 12, -20], 6]);
-      const report = [];
+      const rows = [];
       let worst = 0;
       for (const [name, p, half] of places) {
         const a = mean(ours, pixel(p), half);
         const b = mean(theirs, pixel(p), half);
         const d = Math.max(...a.map((v, i) => Math.abs(v - b[i])));
         worst = Math.max(worst, d);
-        report.push(`${name}: physcam ${a.map(Math.round)} three.js ${b.map(Math.round)} (Δ ${d.toFixed(0)})`);
+        rows.push(`${name}: physcam ${a.map(Math.round)} three.js ${b.map(Math.round)} (Δ ${d.toFixed(0)})`);
       }
-      console.log(`materials, ${backend}, mean sRGB per object:\n  ${report.join('\n  ')}`);
+      console.log(`materials, ${backend}, mean sRGB per object:\n  ${rows.join('\n  ')}`);
       // Same light, same maps: each object's mean colour within 8 % of three.js's (measured: 5 %, the
       // roughest gold, where PMREM's blur and the analytic sky lobe differ most).
-      assert.ok(worst <= 0.08 * 255, report.join('\n'));
+      assert.ok(worst <= 0.08 * 255, rows.join('\n'));
       assert.deepEqual(page.errors, []);
       await page.context().close();
     });
