@@ -46,6 +46,10 @@ function extensionsUsed(bytes, name) {
 const loadScene = (page, u) => page.evaluate(async (u) => {
   try { return await window.physcam.loadScene(u); } catch (e) { return { error: e.message }; }
 }, u);
+/** Loads `bytes` as a file called `name` (as a dropped file arrives). */
+const loadBytes = (page, bytes, name) => page.evaluate(async ({ bytes, name }) => {
+  try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, name); } catch (e) { return { error: e.message }; }
+}, { bytes: Array.from(bytes), name });
 
 for (const backend of ['webgl2', 'webgpu']) {
   describe(`real-world files on ${backend}`, () => {
@@ -115,9 +119,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       const ext = Buffer.from(generated.files.get('default-gltfpack-meshopt.glb'));
       const jsonEnd = 20 + ext.readUInt32LE(12);
       ext.write(ext.toString('latin1', 20, jsonEnd).replaceAll('EXT_meshopt_compression', 'KHR_meshopt_compression'), 20, 'latin1');
-      const khr = await page.evaluate(async (bytes) => {
-        try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, 'khr.glb'); } catch (e) { return { error: e.message }; }
-      }, Array.from(ext));
+      const khr = await loadBytes(page, ext, 'khr.glb');
       assert.equal(khr.triangles, plain.default.triangles, khr.error);
       // Each decoder was fetched once however many files used it.
       assert.equal(page.requested.filter((p) => p.endsWith('draco_decoder.wasm')).length, 1);
@@ -202,15 +204,11 @@ for (const backend of ['webgl2', 'webgpu']) {
       const draco = Buffer.from(generated.files.get('default-gt-draco.glb'));
       const binStart = 20 + draco.readUInt32LE(12) + 8;
       for (let i = binStart + 64; i < Math.min(draco.length, binStart + 4096); i++) draco[i] ^= 0x5a;
-      r = await page.evaluate(async (bytes) => {
-        try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, 'damaged.glb'); } catch (e) { return { error: e.message }; }
-      }, Array.from(draco));
+      r = await loadBytes(page, draco, 'damaged.glb');
       assert.match(r.error ?? 'loaded', /^damaged\.glb: mesh \d+ primitive \d+: /);
       // Cut short: how many bytes arrived, of how many.
       const meshopt = generated.files.get('default-gltfpack-meshopt.glb');
-      r = await page.evaluate(async (bytes) => {
-        try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, 'cut.glb'); } catch (e) { return { error: e.message }; }
-      }, Array.from(meshopt.subarray(0, 20000)));
+      r = await loadBytes(page, meshopt.subarray(0, 20000), 'cut.glb');
       assert.match(r.error, /^cut\.glb: malformed binary glTF \(\.glb\): the file ends after 20000 of \d+ bytes/);
       // KTX2 textures: declined in one sentence.
       const plain = readFileSync(SOURCES.default);
@@ -223,9 +221,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       const head = Buffer.alloc(20);
       head.write('glTF', 0); head.writeUInt32LE(2, 4); head.writeUInt32LE(20 + text.length + bin.length, 8);
       head.writeUInt32LE(text.length, 12); head.write('JSON', 16);
-      r = await page.evaluate(async (bytes) => {
-        try { return await window.physcam.loadScene(new Uint8Array(bytes).buffer, 'ktx2.glb'); } catch (e) { return { error: e.message }; }
-      }, Array.from(Buffer.concat([head, text, bin])));
+      r = await loadBytes(page, Buffer.concat([head, text, bin]), 'ktx2.glb');
       assert.match(r.error, /^ktx2\.glb: the file uses KHR_texture_basisu, which physcam does not read \(KTX2/);
       await frames(page, 3);
       assert.equal((await page.evaluate(() => window.physcam.stats())).triangles, before, 'the old scene stays');

@@ -238,12 +238,9 @@ impl GlbBuilder {
     pub fn material(&mut self, name: &str, rgba: [f32; 4], texture_png: Option<&[u8]>) -> usize {
         let mut pbr = json!({ "baseColorFactor": rgba, "metallicFactor": 0.0, "roughnessFactor": 0.8 });
         if let Some(png) = texture_png {
-            let view = self.view(png, None);
-            self.images.push(json!({ "bufferView": view, "mimeType": "image/png" }));
-            pbr["baseColorTexture"] = json!({ "index": self.images.len() - 1 });
+            pbr["baseColorTexture"] = json!({ "index": self.texture(png) });
         }
-        self.materials.push(json!({ "name": name, "pbrMetallicRoughness": pbr }));
-        self.materials.len() - 1
+        self.material_json(json!({ "name": name, "pbrMetallicRoughness": pbr }))
     }
 
     /// Adds a PNG image and a texture showing it; returns the texture index (as materials name it).
@@ -385,7 +382,11 @@ impl GlbBuilder {
 #[must_use]
 pub fn checker_png(cells: u32, cell: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
     let size = cells * cell;
-    let img = image::RgbImage::from_fn(size, size, |x, y| image::Rgb(if (x / cell + y / cell).is_multiple_of(2) { a } else { b }));
+    png(image::RgbImage::from_fn(size, size, |x, y| image::Rgb(if (x / cell + y / cell).is_multiple_of(2) { a } else { b })).into())
+}
+
+/// An image as PNG bytes.
+pub(crate) fn png(img: image::DynamicImage) -> Vec<u8> {
     let mut out = std::io::Cursor::new(Vec::new());
     // Writing a PNG to memory cannot fail for a valid image; an empty result would only drop the texture.
     let _ = img.write_to(&mut out, image::ImageFormat::Png);

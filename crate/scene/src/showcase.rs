@@ -12,11 +12,7 @@ use crate::builder::{GlbBuilder, Place, Shape};
 /// An RGBA PNG of `size × size` pixels from `pixel(x, y)`.
 #[must_use]
 pub fn rgba_png(size: u32, pixel: impl Fn(u32, u32) -> [u8; 4]) -> Vec<u8> {
-    let img = image::RgbaImage::from_fn(size, size, |x, y| image::Rgba(pixel(x, y)));
-    let mut out = std::io::Cursor::new(Vec::new());
-    // Writing a PNG to memory cannot fail for a valid image; an empty result would only drop the texture.
-    let _ = img.write_to(&mut out, image::ImageFormat::Png);
-    out.into_inner()
+    crate::builder::png(image::RgbaImage::from_fn(size, size, |x, y| image::Rgba(pixel(x, y))).into())
 }
 
 /// A tangent-space normal map of 4 × 4 round bumps (hemispheres), and its occlusion (darker in
