@@ -27,12 +27,15 @@ async function frames(n) { for (let i = 0; i < n; i++) await nextFrame(); }
 // ---- scenes -------------------------------------------------------------------------------
 // `?scene=` is fetched at once, in parallel with the wasm; the app's request for it (after start)
 // takes that response instead of fetching again.
+// The bytes are read here too: the app's first frame waits for them (`main`), so the scene is
+// parsed and drawn in that frame rather than after it.
 const prefetched = new Map();
 function prefetchScene(src) {
   const url = new URL(src, location.href).href;
-  const response = fetch(url);
+  const response = fetch(url).then(async (r) => ({ response: r, bytes: r.ok ? new Uint8Array(await r.arrayBuffer()) : null }));
   response.catch(() => {}); // reported when the app asks for it
   prefetched.set(url, response);
+  return response;
 }
 
 async function loadScene(src, name) {
@@ -45,7 +48,8 @@ async function loadScene(src, name) {
     try {
       const early = prefetched.get(url);
       prefetched.delete(url);
-      response = await (early || fetch(url));
+      if (early) ({ response, bytes } = await early);
+      else response = await fetch(url);
     } catch (e) {
       // fetch says only "Failed to fetch"; from another origin the usual reason is CORS.
       const host = new URL(url).host;
@@ -60,7 +64,7 @@ async function loadScene(src, name) {
       wasm.api_scene_error(msg);
       throw new Error(msg);
     }
-    bytes = new Uint8Array(await response.arrayBuffer());
+    bytes = bytes || new Uint8Array(await response.arrayBuffer());
   } else if (src instanceof ArrayBuffer) {
     bytes = new Uint8Array(src);
   } else if (ArrayBuffer.isView(src)) {
@@ -92,7 +96,10 @@ async function loadScene(src, name) {
       throw new Error(msg);
     }
   }
+  const t = window.physcamTimings;
+  t.sceneFetched = performance.now();
   const info = JSON.parse(wasm.api_load_scene(bytes, name, url ?? undefined, names, files)); // throws Error(message)
+  t.sceneParsed = performance.now();
   await frames(2);
   return info;
 }
@@ -515,7 +522,7 @@ async function main() {
   const query = new URLSearchParams(location.search);
   // Read before the app replaces the fragment with its own (which carries no lesson).
   const startHash = new URLSearchParams(location.hash.replace(/^#/, ''));
-  if (query.get('scene')) prefetchScene(query.get('scene'));
+  const sceneBytes = query.get('scene') ? prefetchScene(query.get('scene')) : null;
   const forceWebgl2 = query.get('backend') === 'webgl2';
   window.physcamTimings = {};
   const hasWebgpu = !!navigator.gpu && !forceWebgl2;
@@ -527,6 +534,7 @@ async function main() {
   }
   onFirstFrame = (backend) => {
     window.physcamTimings.firstFrame = performance.now();
+    window.physcamTimings.firstFrameTriangles = JSON.parse(wasm.api_stats()).triangles;
     $('loading').style.display = 'none';
     isReady = true;
     publishTakes();
@@ -551,6 +559,10 @@ async function main() {
     await wasm.default({ module_or_path: adapter ? early : new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
+    // The app asks for `?scene=` as it starts; with the bytes here it parses them at once and its
+    // first frame shows the scene (else the parse waits behind a first frame of empty sky).
+    // Waited for only briefly: a slow download is shown behind the loading screen's progress.
+    if (sceneBytes) await Promise.race([sceneBytes.catch(() => {}), new Promise((r) => setTimeout(r, 1500))]);
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
     await wasm.start('physcam_canvas', !adapter, query.get('scene') || undefined);
     window.physcamTimings.started = performance.now();

@@ -13,11 +13,13 @@ async function physcam(browser, backend) {
   await page.goto(url(backend, { query: `scene=${MODEL}` }), { timeout: 120000 });
   await page.evaluate(() => window.physcam.ready);
   const triangles = 120000 + 12; // the knot (2000 × 30 × 2) and the plinth (12)
+  // The time the first frame with a scene was submitted (as the peer's: after its first render()),
+  // once that scene is the model: the model is what the first frame shows.
   const shown = await page.evaluate(async (n) => {
-    for (;;) {
-      if (window.physcam.stats().triangles === n) return performance.now();
-      await new Promise((r) => requestAnimationFrame(r));
-    }
+    while (window.physcam.stats().triangles !== n) await new Promise((r) => requestAnimationFrame(r));
+    const t = window.physcamTimings;
+    if (t.firstFrameTriangles !== n) throw new Error(`the first frame showed ${t.firstFrameTriangles} triangles, not the model`);
+    return t.firstFrame;
   }, triangles);
   await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
   const frameMs = (await page.evaluate(() => window.physcam.stats())).frameMs;

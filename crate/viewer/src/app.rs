@@ -21,6 +21,11 @@ use crate::stats::{FrameTimes, now_ms};
 /// The UI scales presenter mode and Ctrl +/− allow.
 const UI_SCALES: std::ops::RangeInclusive<f32> = 1.0..=2.5;
 
+/// How long the viewer waits for a requested scene (`?scene=` or the link's) before it shows the
+/// default scene instead, ms. Until then the page's loading screen stays: showing the default scene
+/// first would cost the requested one two or three frames (a quarter second each on a software GPU).
+const REQUESTED_SCENE_WAIT_MS: f64 = 4000.0;
+
 /// A scene parsed but not yet on the GPU (the first frame, before the renderer exists).
 struct Pending {
     scene: Arc<Scene>,
@@ -39,6 +44,8 @@ pub struct ViewerApp {
     /// The browser's take list, as the page last sent it.
     takes: TakeLibrary,
     pending_scene: Option<Pending>,
+    /// When a requested scene is awaited: the time (`now_ms`) the default scene is shown anyway.
+    default_scene_due: Option<f64>,
     gpu_ready: bool,
     backend: String,
     times: FrameTimes,
@@ -69,6 +76,7 @@ impl ViewerApp {
             panel_visible: true,
             takes: TakeLibrary::default(),
             pending_scene: None,
+            default_scene_due: None,
             gpu_ready: false,
             backend: "unknown".into(),
             times: FrameTimes::default(),
@@ -88,16 +96,27 @@ impl ViewerApp {
                 other => format!("{other:?}").to_lowercase(),
             };
         }
-        let scene_url = app.session.restore(fragment, query_scene);
-        // Built here rather than embedded: the generator is a fraction of its 287 KB .glb (#13).
-        match physcam_scene::load(&physcam_scene::default_scene_glb()) {
-            Ok(scene) => app.pending_scene = Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
-            Err(e) => app.session.post(Level::Error, format!("the embedded scene failed to load: {e}")),
-        }
-        if let Some(url) = scene_url {
-            app.platform.load_scene_url(&url);
+        match app.session.restore(fragment, query_scene) {
+            Some(url) => {
+                app.default_scene_due = Some(now_ms() + REQUESTED_SCENE_WAIT_MS);
+                app.platform.load_scene_url(&url);
+            }
+            None => app.pending_scene = app.default_scene(),
         }
         app
+    }
+
+    /// The default scene, built here rather than embedded: the generator is a fraction of its
+    /// 287 KB .glb (#13).
+    fn default_scene(&mut self) -> Option<Pending> {
+        self.default_scene_due = None;
+        match physcam_scene::load(&physcam_scene::default_scene_glb()) {
+            Ok(scene) => Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
+            Err(e) => {
+                self.session.post(Level::Error, format!("the embedded scene failed to load: {e}"));
+                None
+            }
+        }
     }
 
     /// Uploads `scene` and shows it, or keeps it for when the renderer exists.
@@ -121,6 +140,12 @@ impl ViewerApp {
                     let text = format!("loaded {name} ({} triangles)", scene.triangle_count());
                     self.show_scene(frame, Pending { scene, name, url });
                     self.session.post(Level::Info, text);
+                }
+                Command::SceneError(e) if self.session.scene().is_none() && self.pending_scene.is_none() => {
+                    self.session.post(Level::Error, format!("scene not loaded: {e} (showing the default scene)"));
+                    if let Some(pending) = self.default_scene() {
+                        self.show_scene(frame, pending);
+                    }
                 }
                 Command::SceneError(e) => self.session.post(Level::Error, format!("scene not loaded: {e} (the previous scene stays)")),
                 Command::ImportParams(text) => self.session.import_params(&text),
@@ -311,6 +336,14 @@ impl eframe::App for ViewerApp {
         let time = ctx.input(|i| i.time);
         self.session.set_clock(time);
         self.handle_commands(frame);
+        if self.session.scene().is_some() {
+            self.default_scene_due = None;
+        } else if self.default_scene_due.is_some_and(|due| now_ms() >= due)
+            && let Some(pending) = self.default_scene()
+        {
+            self.session.post(Level::Info, "the requested scene is still loading; the default scene is shown until it arrives");
+            self.show_scene(frame, pending);
+        }
         self.shortcuts(&ctx);
         let dt = self.last_time.map_or(0.0, |t| time - t);
         self.last_time = Some(time);
@@ -347,6 +380,12 @@ impl eframe::App for ViewerApp {
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time));
         self.publish();
         self.times.push(now_ms() - started);
-        ctx.request_repaint();
+        if self.session.scene().is_some() {
+            ctx.request_repaint();
+        } else {
+            // Waiting for the first scene behind the loading screen: a slow redraw leaves the CPU
+            // (and a software GPU) to the download and the parse. Commands are read each frame.
+            ctx.request_repaint_after(std::time::Duration::from_millis(40));
+        }
     }
 }
