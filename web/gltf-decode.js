@@ -32,6 +32,14 @@ function loadDraco() {
       }),
       new Promise((resolve, reject) => {
         if (globalThis.DracoDecoderModule) { resolve(); return; }
+        if (typeof document === 'undefined') {
+          // In the scene worker (a module worker: no <script>, no importScripts): the wrapper is a
+          // classic script defining one global, run at global scope by indirect eval.
+          fetch(new URL('decoders/draco_wasm_wrapper.js', import.meta.url))
+            .then((r) => { if (!r.ok) throw new Error(`the server answered ${r.status} for decoders/draco_wasm_wrapper.js`); return r.text(); })
+            .then((text) => { (0, eval)(`${text}\nglobalThis.DracoDecoderModule = DracoDecoderModule;`); resolve(); }, reject);
+          return;
+        }
         const script = document.createElement('script');
         script.src = new URL('decoders/draco_wasm_wrapper.js', import.meta.url).href;
         script.onload = resolve;

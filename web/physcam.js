@@ -3,6 +3,8 @@
 // all in Rust; this file only moves bytes and events.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 too). Chosen in `main`, before either is fetched.
+import { attach, cancelSceneLoad, loadScene, prefetchScene } from './scenes.js';
+
 let wasm;
 
 const $ = (id) => document.getElementById(id);
@@ -23,96 +25,6 @@ function showFatal(title, detail) {
 
 const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
 async function frames(n) { for (let i = 0; i < n; i++) await nextFrame(); }
-
-// ---- scenes -------------------------------------------------------------------------------
-// `?scene=` is fetched at once, in parallel with the wasm; the app's request for it (after start)
-// takes that response instead of fetching again.
-// The bytes are read here too: the app's first frame waits for them (`main`), so the scene is
-// parsed and drawn in that frame rather than after it.
-const prefetched = new Map();
-function prefetchScene(src) {
-  const url = new URL(src, location.href).href;
-  const response = fetch(url).then(async (r) => ({ response: r, bytes: r.ok ? new Uint8Array(await r.arrayBuffer()) : null }));
-  response.catch(() => {}); // reported when the app asks for it
-  prefetched.set(url, response);
-  return response;
-}
-
-async function loadScene(src, name) {
-  let bytes;
-  let url = null;
-  if (typeof src === 'string') {
-    url = new URL(src, location.href).href;
-    name = name || decodeURIComponent(url.split('/').pop() || url);
-    let response;
-    try {
-      const early = prefetched.get(url);
-      prefetched.delete(url);
-      if (early) ({ response, bytes } = await early);
-      else response = await fetch(url);
-    } catch (e) {
-      // fetch says only "Failed to fetch"; from another origin the usual reason is CORS.
-      const host = new URL(url).host;
-      const msg = new URL(url).origin !== location.origin
-        ? `${name}: the server at ${host} does not allow this page to read the file (CORS), or cannot be reached (${e.message})`
-        : `${name}: could not fetch ${url} (${e.message})`;
-      wasm.api_scene_error(msg);
-      throw new Error(msg);
-    }
-    if (!response.ok) {
-      const msg = `${name}: the server answered ${response.status} ${response.statusText} for ${url}`;
-      wasm.api_scene_error(msg);
-      throw new Error(msg);
-    }
-    bytes = bytes || new Uint8Array(await response.arrayBuffer());
-  } else if (src instanceof ArrayBuffer) {
-    bytes = new Uint8Array(src);
-  } else if (ArrayBuffer.isView(src)) {
-    bytes = new Uint8Array(src.buffer, src.byteOffset, src.byteLength);
-  } else {
-    throw new Error('loadScene takes a URL string or an ArrayBuffer');
-  }
-  name = name || 'scene';
-  const names = [];
-  const files = [];
-  let external = [];
-  try { external = wasm.api_external_uris(bytes); } catch (_) { /* the load below reports it */ }
-  if (external.length && url) {
-    for (const uri of external) {
-      try {
-        const r = await fetch(new URL(uri, url));
-        if (r.ok) { names.push(uri); files.push(new Uint8Array(await r.arrayBuffer())); }
-      } catch (_) { /* missing files are named by the loader */ }
-    }
-  }
-  if (usesMeshCompression(bytes)) {
-    // Draco / meshopt: decoded into a plain .glb by a module (and decoders) fetched only now.
-    try {
-      const { decodeMeshes } = await import('./gltf-decode.js');
-      bytes = await decodeMeshes(bytes, new Map(names.map((n, i) => [n, files[i]])));
-    } catch (e) {
-      const msg = `${name}: ${e.message}`;
-      wasm.api_scene_error(msg);
-      throw new Error(msg);
-    }
-  }
-  const t = window.physcamTimings;
-  t.sceneFetched = performance.now();
-  const info = JSON.parse(wasm.api_load_scene(bytes, name, url ?? undefined, names, files)); // throws Error(message)
-  t.sceneParsed = performance.now();
-  await frames(2);
-  return info;
-}
-
-// Whether a file names a mesh-compression extension in its JSON (the .glb's first chunk, or the
-// .gltf text): only such files load the decoders.
-function usesMeshCompression(bytes) {
-  let json = bytes;
-  if (bytes.length >= 20 && bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46) {
-    json = bytes.subarray(20, 20 + new DataView(bytes.buffer, bytes.byteOffset + 12, 4).getUint32(0, true));
-  }
-  return /"(KHR_draco_mesh_compression|EXT_meshopt_compression|KHR_meshopt_compression)"/.test(new TextDecoder().decode(json));
-}
 
 function pickFile(kind) {
   const input = document.createElement('input');
@@ -365,6 +277,13 @@ const api = {
   params: () => JSON.parse(wasm.api_params()),
   setParams: (doc) => { wasm.api_set_params(typeof doc === 'string' ? doc : JSON.stringify(doc)); },
   loadScene,
+  cancelSceneLoad,
+  // Memory now: the wasm heap (it grows, never shrinks; freed scenes are reused), the JS heap
+  // (Chromium only), and what the shown scene takes in the heap and on the GPU.
+  memory: () => {
+    const s = JSON.parse(wasm.api_stats());
+    return { wasmBytes: wasm.api_memory_bytes(), jsHeapBytes: performance.memory?.usedJSHeapSize ?? null, sceneBytes: s.sceneBytes, gpuBytes: s.gpuBytes };
+  },
   shareUrl: () => wasm.api_share_url(),
   stats: () => JSON.parse(wasm.api_stats()),
   presets: () => JSON.parse(wasm.api_presets()),
@@ -557,6 +476,7 @@ async function main() {
     window.physcamTimings.build = pkg;
     wasm = await import(`./${pkg}/physcam_viewer.js`);
     await wasm.default({ module_or_path: adapter ? early : new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
+    attach(wasm, pkg);
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
     // The app asks for `?scene=` as it starts; with the bytes here it parses them at once and its

@@ -197,3 +197,52 @@ export function sideBySide(images, gap = 8) {
   }
   return { width, height, rgba };
 }
+
+/**
+ * A `.glb` of one flat-ish grid mesh with about `triangles` triangles (positions, normals, u32
+ * indices), `size` m across: a big model made in the test instead of stored.
+ */
+export function gridGlb(triangles, size = 40) {
+  const n = Math.ceil(Math.sqrt(triangles / 2)); // n × n quads
+  const verts = (n + 1) * (n + 1);
+  const pos = new Float32Array(verts * 3);
+  const nor = new Float32Array(verts * 3);
+  for (let j = 0, k = 0; j <= n; j++) {
+    for (let i = 0; i <= n; i++, k++) {
+      const x = (i / n - 0.5) * size;
+      const z = (j / n - 0.5) * size;
+      pos.set([x, 0.6 * Math.sin(x * 0.7) * Math.cos(z * 0.5), z], k * 3);
+      nor.set([0, 1, 0], k * 3);
+    }
+  }
+  const idx = new Uint32Array(n * n * 6);
+  for (let j = 0, t = 0; j < n; j++) {
+    for (let i = 0; i < n; i++, t += 6) {
+      const a = j * (n + 1) + i;
+      idx.set([a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2], t);
+    }
+  }
+  const bin = Buffer.concat([Buffer.from(pos.buffer), Buffer.from(nor.buffer), Buffer.from(idx.buffer)]);
+  const json = {
+    asset: { version: '2.0' },
+    scene: 0, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0, NORMAL: 1 }, indices: 2 }] }],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: verts, type: 'VEC3', min: [-size / 2, -0.6, -size / 2], max: [size / 2, 0.6, size / 2] },
+      { bufferView: 1, componentType: 5126, count: verts, type: 'VEC3' },
+      { bufferView: 2, componentType: 5125, count: idx.length, type: 'SCALAR' },
+    ],
+    bufferViews: [
+      { buffer: 0, byteOffset: 0, byteLength: pos.byteLength },
+      { buffer: 0, byteOffset: pos.byteLength, byteLength: nor.byteLength },
+      { buffer: 0, byteOffset: pos.byteLength * 2, byteLength: idx.byteLength },
+    ],
+    buffers: [{ byteLength: bin.length }],
+  };
+  let text = Buffer.from(JSON.stringify(json));
+  text = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
+  const header = Buffer.alloc(12);
+  header.writeUInt32LE(0x46546c67, 0); header.writeUInt32LE(2, 4); header.writeUInt32LE(12 + 8 + text.length + 8 + bin.length, 8);
+  const chunk = (len, type) => { const b = Buffer.alloc(8); b.writeUInt32LE(len, 0); b.writeUInt32LE(type, 4); return b; };
+  return { glb: Buffer.concat([header, chunk(text.length, 0x4e4f534a), text, chunk(bin.length, 0x004e4942), bin]), triangles: n * n * 2 };
+}

@@ -21,7 +21,7 @@ async function physcam(browser, backend) {
     if (t.firstFrameTriangles !== n) throw new Error(`the first frame showed ${t.firstFrameTriangles} triangles, not the model`);
     return t.firstFrame;
   }, triangles);
-  await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
+  await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
   const frameMs = (await page.evaluate(() => window.physcam.stats())).frameMs;
   await page.close();
   return { shown, frameMs };

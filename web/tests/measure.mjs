@@ -1,6 +1,7 @@
 // Prints the viewer's performance figures for both backends (not a test: numbers for the notes).
 // Navigation → first rendered frame with the scene (physcam.ready), and the median CPU time of the
-// app's frame (input, physics, panel, publishing) over 300 frames on the default scene.
+// app's frame (input, physics, panel, publishing) over 120 frames on the default scene (the app's
+// window: short enough for a software GPU's ~4 frames a second).
 import { launch, url } from './helpers.mjs';
 
 for (const backend of ['webgl2', 'webgpu']) {
@@ -20,12 +21,12 @@ for (const backend of ['webgl2', 'webgpu']) {
       download = await page.evaluate(() => performance.getEntriesByType('resource').concat(performance.getEntriesByType('navigation'))
         .reduce((acc, e) => ({ transfer: acc.transfer + (e.transferSize || 0), body: acc.body + (e.decodedBodySize || 0),
           wasm: e.name.endsWith('.wasm') ? e.transferSize : acc.wasm }), { transfer: 0, body: 0, wasm: 0 }));
-      await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
+      await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
       frame = await page.evaluate(() => window.physcam.stats());
-      // Frame intervals seen by the page over 300 frames (display pacing, for context).
+      // Frame intervals seen by the page over 60 frames (display pacing, for context).
       frame.intervalMs = await page.evaluate(async () => {
         const t = [];
-        for (let i = 0; i <= 300; i++) t.push(await new Promise((r) => requestAnimationFrame(r)));
+        for (let i = 0; i <= 60; i++) t.push(await new Promise((r) => requestAnimationFrame(r)));
         const d = t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b);
         return d[d.length >> 1];
       });
@@ -33,7 +34,7 @@ for (const backend of ['webgl2', 'webgpu']) {
     if (run === RUNS - 1) {
       // CPU per frame with 1 and with 4 views side by side (and the overview) on the default scene.
       const median = async () => {
-        await page.evaluate(async () => { for (let i = 0; i < 320; i++) await new Promise((r) => requestAnimationFrame(r)); });
+        await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
         return (await page.evaluate(() => window.physcam.stats())).frameMs;
       };
       frame.views1 = await median();

@@ -81,6 +81,8 @@ fn dist() -> Result<PathBuf> {
     for (from, to) in [
         ("index.html", "index.html"),
         ("web/physcam.js", "physcam.js"),
+        ("web/scenes.js", "scenes.js"),
+        ("web/scene-worker.js", "scene-worker.js"),
         ("web/gltf-decode.js", "gltf-decode.js"),
         ("web/decoders/meshopt_decoder.module.js", "decoders/meshopt_decoder.module.js"),
         ("web/decoders/draco_wasm_wrapper.js", "decoders/draco_wasm_wrapper.js"),

@@ -59,8 +59,12 @@ pub struct PageDevice {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct PageStats {
-    /// Median CPU time of the app's frame over the last 300 frames, ms.
+    /// Median CPU time of the app's frame over the last 120 frames, ms.
     pub frame_ms: f64,
+    /// The longest of those frames, ms.
+    pub frame_max_ms: f64,
+    /// The last frames' CPU times, oldest first, ms (up to 60: a load's frames, read right after it).
+    pub recent_frames_ms: Vec<f64>,
     /// `webgpu` or `webgl2`.
     pub backend: String,
     /// Triangles of the scene shown.
@@ -69,6 +73,12 @@ pub struct PageStats {
     pub frames: u64,
     /// Frame times the median is taken over.
     pub frame_samples: usize,
+    /// Bytes the shown scene holds in memory (meshes and textures; the wasm heap's share).
+    pub scene_bytes: usize,
+    /// Bytes of vertex, index and texture buffers the renderer holds for it.
+    pub gpu_bytes: u64,
+    /// A scene going up to the GPU: meshes uploaded and meshes in all.
+    pub uploading: Option<(usize, usize)>,
 }
 
 /// One of `messages()`.

@@ -71,6 +71,12 @@ fn triangle_distance2(p: Vec3, [a, b, c]: &[Vec3; 3]) -> f32 {
 }
 
 impl Bvh {
+    /// Bytes its triangles and nodes hold.
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
+        self.triangles.len() * std::mem::size_of::<[Vec3; 3]>() + self.nodes.len() * std::mem::size_of::<Node>()
+    }
+
     /// Builds the tree (median split on the longest axis).
     #[must_use]
     pub fn build(mut triangles: Vec<[Vec3; 3]>) -> Self {

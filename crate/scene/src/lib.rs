@@ -11,6 +11,7 @@ mod builder;
 mod bvh;
 mod load;
 mod material;
+mod transfer;
 
 #[cfg(feature = "writer")]
 mod showcase;
@@ -31,7 +32,7 @@ use std::fmt;
 pub const MAX_EXTENT_M: f32 = 1e9;
 
 /// An axis-aligned box, metres, world frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Bounds {
     /// Smallest corner.
     pub min: Vec3,
@@ -118,6 +119,10 @@ impl Texture {
     }
 }
 
+/// The most triangles one mesh keeps after loading: larger ones are cut into pieces of at most this
+/// many, so that the viewer can upload a big scene a piece per frame.
+pub const MAX_MESH_TRIANGLES: usize = 1 << 17;
+
 /// One triangle list in world space with one material.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Mesh {
@@ -133,8 +138,39 @@ pub struct Mesh {
     pub material: usize,
 }
 
+impl Mesh {
+    /// The mesh cut into pieces of at most `max_triangles` triangles, in order, each with only the
+    /// vertices its triangles use (the whole mesh when it is small enough).
+    #[must_use]
+    pub fn split(self, max_triangles: usize) -> Vec<Mesh> {
+        let max_triangles = max_triangles.max(1);
+        if self.indices.len() / 3 <= max_triangles {
+            return vec![self];
+        }
+        // Where each old vertex went in the current piece (u32::MAX: not in it yet).
+        let mut slot = vec![u32::MAX; self.positions.len()];
+        let mut pieces = Vec::new();
+        for chunk in self.indices.chunks(max_triangles * 3) {
+            let mut piece = Mesh { material: self.material, ..Mesh::default() };
+            for &old in chunk {
+                let o = old as usize;
+                if slot[o] == u32::MAX {
+                    slot[o] = piece.positions.len() as u32;
+                    piece.positions.push(self.positions[o]);
+                    piece.normals.push(self.normals[o]);
+                    piece.uvs.push(self.uvs[o]);
+                }
+                piece.indices.push(slot[o]);
+            }
+            chunk.iter().for_each(|&old| slot[old as usize] = u32::MAX);
+            pieces.push(piece);
+        }
+        pieces
+    }
+}
+
 /// A named place to look from: a glTF camera node (the file's author chose it).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Viewpoint {
     /// The node's or camera's name (`viewpoint N` when it has none).
     pub name: String,
@@ -169,6 +205,14 @@ impl Scene {
     #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.meshes.iter().map(|m| m.indices.len() / 3).sum()
+    }
+
+    /// Bytes the scene's meshes and textures hold (the BVH's, once built, too).
+    #[must_use]
+    pub fn memory_bytes(&self) -> usize {
+        let meshes: usize = self.meshes.iter().map(|m| m.positions.len() * 32 + m.indices.len() * 4).sum();
+        let textures: usize = self.textures.iter().map(|t| t.rgba.len()).sum();
+        meshes + textures + self.bvh.get().map_or(0, Bvh::memory_bytes)
     }
 
     /// Distance in metres from `point` to the nearest triangle (infinity for an empty scene).

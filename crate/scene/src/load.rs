@@ -276,6 +276,7 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
     if scene.meshes.iter().all(|m| m.indices.is_empty()) {
         return Err(fail("the file has no triangle meshes to show"));
     }
+    scene.meshes = scene.meshes.into_iter().flat_map(|m| m.split(crate::MAX_MESH_TRIANGLES)).collect();
     let mut bounds = Bounds::EMPTY;
     for m in &scene.meshes {
         m.positions.iter().for_each(|p| bounds.add(Vec3::from(*p)));

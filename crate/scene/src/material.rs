@@ -4,10 +4,11 @@
 
 use std::collections::HashMap;
 
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 /// How a material's alpha is used (glTF `alphaMode`).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 pub enum AlphaMode {
     /// Alpha ignored.
     #[default]
@@ -19,7 +20,7 @@ pub enum AlphaMode {
 }
 
 /// How texture coordinates outside [0, 1] wrap (glTF sampler `wrapS` / `wrapT`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum Wrap {
     /// The image repeats (glTF's default).
     #[default]
@@ -31,7 +32,7 @@ pub enum Wrap {
 }
 
 /// A glTF sampler: wrapping per axis and filtering.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Sampler {
     /// Along u (glTF `wrapS`).
     pub wrap_u: Wrap,
@@ -53,7 +54,7 @@ impl Default for Sampler {
 }
 
 /// A texture as a material uses it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TextureRef {
     /// Index into [`crate::Scene::textures`].
     pub texture: usize,
@@ -90,7 +91,7 @@ impl TextureRef {
 
 /// A metallic-roughness material. Colours are linear; textures holding colour (base, emissive) are
 /// sRGB-encoded, the others linear, as glTF says.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Material {
     /// RGBA base colour factor.
     pub base_color: [f32; 4],

@@ -8,7 +8,6 @@ use std::sync::Arc;
 use physcam_core::page::PageStats;
 use physcam_core::storage::Storage;
 use physcam_core::{Level, Session};
-use physcam_scene::Scene;
 
 use crate::bridge::{BridgeHandle, Command};
 use crate::dock::Dock;
@@ -16,22 +15,11 @@ use crate::overlay::{self, FrameInfo};
 use crate::panel::{Context, Panel, TakeLibrary, ViewOptions};
 use crate::platform::Platform;
 use crate::render;
+use crate::scenes::{Pending, Scenes};
 use crate::stats::{FrameTimes, now_ms};
 
 /// The UI scales presenter mode and Ctrl +/− allow.
 const UI_SCALES: std::ops::RangeInclusive<f32> = 1.0..=2.5;
-
-/// How long the viewer waits for a requested scene (`?scene=` or the link's) before it shows the
-/// default scene instead, ms. Until then the page's loading screen stays: showing the default scene
-/// first would cost the requested one two or three frames (a quarter second each on a software GPU).
-const REQUESTED_SCENE_WAIT_MS: f64 = 4000.0;
-
-/// A scene parsed but not yet on the GPU (the first frame, before the renderer exists).
-struct Pending {
-    scene: Arc<Scene>,
-    name: String,
-    url: Option<String>,
-}
 
 /// The viewer.
 pub struct ViewerApp {
@@ -43,9 +31,7 @@ pub struct ViewerApp {
     panel_visible: bool,
     /// The browser's take list, as the page last sent it.
     takes: TakeLibrary,
-    pending_scene: Option<Pending>,
-    /// When a requested scene is awaited: the time (`now_ms`) the default scene is shown anyway.
-    default_scene_due: Option<f64>,
+    scenes: Scenes,
     gpu_ready: bool,
     backend: String,
     times: FrameTimes,
@@ -75,8 +61,7 @@ impl ViewerApp {
             view: ViewOptions::default(),
             panel_visible: true,
             takes: TakeLibrary::default(),
-            pending_scene: None,
-            default_scene_due: None,
+            scenes: Scenes::default(),
             gpu_ready: false,
             backend: "unknown".into(),
             times: FrameTimes::default(),
@@ -96,39 +81,12 @@ impl ViewerApp {
                 other => format!("{other:?}").to_lowercase(),
             };
         }
-        match app.session.restore(fragment, query_scene) {
-            Some(url) => {
-                app.default_scene_due = Some(now_ms() + REQUESTED_SCENE_WAIT_MS);
-                app.platform.load_scene_url(&url);
-            }
-            None => app.pending_scene = app.default_scene(),
+        let requested = app.session.restore(fragment, query_scene);
+        app.scenes = Scenes::new(requested.is_some(), &mut app.session);
+        if let Some(url) = requested {
+            app.platform.load_scene_url(&url);
         }
         app
-    }
-
-    /// The default scene, built here rather than embedded: the generator is a fraction of its
-    /// 287 KB .glb (#13).
-    fn default_scene(&mut self) -> Option<Pending> {
-        self.default_scene_due = None;
-        match physcam_scene::load(&physcam_scene::default_scene_glb()) {
-            Ok(scene) => Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
-            Err(e) => {
-                self.session.post(Level::Error, format!("the embedded scene failed to load: {e}"));
-                None
-            }
-        }
-    }
-
-    /// Uploads `scene` and shows it, or keeps it for when the renderer exists.
-    fn show_scene(&mut self, frame: &eframe::Frame, pending: Pending) {
-        let Some(rs) = frame.wgpu_render_state() else {
-            self.pending_scene = Some(pending);
-            return;
-        };
-        for w in render::upload(rs, &pending.scene).into_iter().chain(pending.scene.warnings.iter().cloned()) {
-            self.session.post(Level::Error, w);
-        }
-        self.session.show_scene(pending.scene, pending.name, pending.url);
     }
 
     fn handle_commands(&mut self, frame: &eframe::Frame) {
@@ -136,18 +94,9 @@ impl ViewerApp {
         for c in commands {
             match c {
                 Command::SetParams(p) => self.session.set_params(*p),
-                Command::LoadScene { scene, name, url } => {
-                    let text = format!("loaded {name} ({} triangles)", scene.triangle_count());
-                    self.show_scene(frame, Pending { scene, name, url });
-                    self.session.post(Level::Info, text);
-                }
-                Command::SceneError(e) if self.session.scene().is_none() && self.pending_scene.is_none() => {
-                    self.session.post(Level::Error, format!("scene not loaded: {e} (showing the default scene)"));
-                    if let Some(pending) = self.default_scene() {
-                        self.show_scene(frame, pending);
-                    }
-                }
-                Command::SceneError(e) => self.session.post(Level::Error, format!("scene not loaded: {e} (the previous scene stays)")),
+                Command::LoadScene { scene, name, url } => self.scenes.load(frame, &mut self.session, Pending { scene, name, url }),
+                Command::SceneError(e) => self.scenes.failed(frame, &mut self.session, &e),
+                Command::CancelUpload => self.scenes.cancel_upload(),
                 Command::ImportParams(text) => self.session.import_params(&text),
                 Command::HidConnected(interface) => self.session.hid_connected(interface),
                 Command::HidReport { id, report_id, data, time_s } => self.session.hid_report(id, report_id, &data, time_s),
@@ -260,6 +209,11 @@ impl ViewerApp {
             triangles: self.session.triangles(),
             frames: self.frames,
             frame_samples: self.times.samples(),
+            frame_max_ms: self.times.longest_ms(),
+            recent_frames_ms: self.times.recent().skip(self.times.samples().saturating_sub(60)).collect(),
+            scene_bytes: self.session.scene().map_or(0, |s| s.memory_bytes()),
+            gpu_bytes: self.scenes.gpu_bytes(),
+            uploading: self.scenes.upload_progress(),
         };
         let messages_changed = self.messages_published != Some(self.session.messages().posted());
         let mut b = self.bridge.borrow_mut();
@@ -330,20 +284,11 @@ impl eframe::App for ViewerApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = now_ms();
         let ctx = ui.ctx().clone();
-        if let Some(pending) = self.pending_scene.take() {
-            self.show_scene(frame, pending);
-        }
         let time = ctx.input(|i| i.time);
         self.session.set_clock(time);
+        // Commands first: a load cancelled since the last frame stops its upload before it ends.
         self.handle_commands(frame);
-        if self.session.scene().is_some() {
-            self.default_scene_due = None;
-        } else if self.default_scene_due.is_some_and(|due| now_ms() >= due)
-            && let Some(pending) = self.default_scene()
-        {
-            self.session.post(Level::Info, "the requested scene is still loading; the default scene is shown until it arrives");
-            self.show_scene(frame, pending);
-        }
+        self.scenes.frame(frame, &mut self.session);
         self.shortcuts(&ctx);
         let dt = self.last_time.map_or(0.0, |t| time - t);
         self.last_time = Some(time);

@@ -17,6 +17,7 @@ mod materials;
 pub mod panel;
 pub mod platform;
 pub mod render;
+mod scenes;
 mod stats;
 mod style;
 mod views;

@@ -48,7 +48,11 @@ impl MaterialShared {
                 wgpu::BindGroupLayoutEntry {
                     binding: 0,
                     visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
                     count: None,
                 },
                 texture(1),
@@ -99,7 +103,15 @@ fn gpu_sampler(device: &wgpu::Device, s: Sampler) -> wgpu::Sampler {
 }
 
 /// A texture with `levels` mip levels whose data `rgba` holds all levels, largest first.
-fn texture_view(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32, levels: u32, rgba: &[u8], srgb: bool) -> wgpu::TextureView {
+fn texture_view(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    width: u32,
+    height: u32,
+    levels: u32,
+    rgba: &[u8],
+    srgb: bool,
+) -> wgpu::TextureView {
     let tex = device.create_texture_with_data(
         queue,
         &wgpu::TextureDescriptor {
@@ -142,9 +154,18 @@ fn uniform(m: &Material, bound: [bool; 5]) -> [f32; 64] {
     u
 }
 
-/// Uploads `scene`'s meshes. Textures larger than the device allows are left out (warnings say so).
-pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShared, scene: &Scene) -> (Vec<GpuMesh>, Vec<String>) {
+/// A scene's materials on the GPU (bind group, blended, double-sided), by material index, and
+/// what its textures take.
+pub struct GpuMaterials {
+    groups: HashMap<usize, (wgpu::BindGroup, bool, bool)>,
+    pub texture_bytes: u64,
+}
+
+/// Uploads the materials `scene`'s meshes use, and their textures. Textures larger than the device
+/// allows are left out (warnings say so).
+pub fn upload_materials(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShared, scene: &Scene) -> (GpuMaterials, Vec<String>) {
     let mut warnings = Vec::new();
+    let mut texture_bytes = 0u64;
     let max_side = device.limits().max_texture_dimension_2d;
     // (texture index, sRGB) → view, made the first time a material needs it.
     let mut views: HashMap<(usize, bool), Option<wgpu::TextureView>> = HashMap::new();
@@ -162,80 +183,88 @@ pub fn upload(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShare
                     return None;
                 }
                 let (levels, chain) = image.mip_chain();
+                texture_bytes += chain.len() as u64;
                 Some(texture_view(device, queue, image.width, image.height, levels, &chain, srgb))
             })
             .clone()
     };
     let mut samplers: HashMap<Sampler, wgpu::Sampler> = HashMap::new();
     let mut materials: HashMap<usize, (wgpu::BindGroup, bool, bool)> = HashMap::new();
-    let mut meshes = Vec::new();
     for m in &scene.meshes {
-        if m.indices.is_empty() {
-            continue;
-        }
-        let (group, blend, double_sided) = materials
-            .entry(m.material)
-            .or_insert_with(|| {
-                let material = scene.materials.get(m.material).cloned().unwrap_or_default();
-                let refs = [
-                    (material.base_color_texture, true),
-                    (material.metallic_roughness_texture, false),
-                    (material.normal_texture, false),
-                    (material.occlusion_texture, false),
-                    (material.emissive_texture, true),
-                ];
-                let maps = refs.map(|(t, srgb)| view(t, srgb));
-                let map_samplers: Vec<wgpu::Sampler> = refs
+        materials.entry(m.material).or_insert_with(|| {
+            let material = scene.materials.get(m.material).cloned().unwrap_or_default();
+            let refs = [
+                (material.base_color_texture, true),
+                (material.metallic_roughness_texture, false),
+                (material.normal_texture, false),
+                (material.occlusion_texture, false),
+                (material.emissive_texture, true),
+            ];
+            let maps = refs.map(|(t, srgb)| view(t, srgb));
+            let map_samplers: Vec<wgpu::Sampler> = refs
+                .iter()
+                .map(|(t, _)| {
+                    let s = t.map_or_else(Sampler::default, |t| t.sampler);
+                    samplers.entry(s).or_insert_with(|| gpu_sampler(device, s)).clone()
+                })
+                .collect();
+            let data = uniform(&material, maps.each_ref().map(Option::is_some));
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("material"),
+                contents: bytemuck::cast_slice(&data),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let maps = maps.map(|v| v.unwrap_or_else(|| shared.white.clone()));
+            let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }];
+            entries.extend(
+                maps.iter()
+                    .enumerate()
+                    .map(|(i, v)| wgpu::BindGroupEntry { binding: 1 + i as u32, resource: wgpu::BindingResource::TextureView(v) }),
+            );
+            entries.extend(
+                map_samplers
                     .iter()
-                    .map(|(t, _)| {
-                        let s = t.map_or_else(Sampler::default, |t| t.sampler);
-                        samplers.entry(s).or_insert_with(|| gpu_sampler(device, s)).clone()
-                    })
-                    .collect();
-                let data = uniform(&material, maps.each_ref().map(Option::is_some));
-                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("material"),
-                    contents: bytemuck::cast_slice(&data),
-                    usage: wgpu::BufferUsages::UNIFORM,
-                });
-                let maps = maps.map(|v| v.unwrap_or_else(|| shared.white.clone()));
-                let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }];
-                entries.extend(
-                    maps.iter().enumerate().map(|(i, v)| wgpu::BindGroupEntry { binding: 1 + i as u32, resource: wgpu::BindingResource::TextureView(v) }),
-                );
-                entries.extend(
-                    map_samplers.iter().enumerate().map(|(i, s)| wgpu::BindGroupEntry { binding: 6 + i as u32, resource: wgpu::BindingResource::Sampler(s) }),
-                );
-                let group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("material"), layout: &shared.layout, entries: &entries });
-                (group, material.alpha == AlphaMode::Blend, material.double_sided)
-            })
-            .clone();
-        let mut verts: Vec<f32> = Vec::with_capacity(m.positions.len() * 8);
-        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        for i in 0..m.positions.len() {
-            verts.extend_from_slice(&m.positions[i]);
-            verts.extend_from_slice(&m.normals[i]);
-            verts.extend_from_slice(&m.uvs[i]);
-            lo = lo.min(Vec3::from(m.positions[i]));
-            hi = hi.max(Vec3::from(m.positions[i]));
-        }
-        meshes.push(GpuMesh {
-            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("vertices"),
-                contents: bytemuck::cast_slice(&verts),
-                usage: wgpu::BufferUsages::VERTEX,
-            }),
-            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("indices"),
-                contents: bytemuck::cast_slice(&m.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            }),
-            index_count: m.indices.len() as u32,
-            material: group,
-            blend,
-            double_sided,
-            centre: (lo + hi) * 0.5,
+                    .enumerate()
+                    .map(|(i, s)| wgpu::BindGroupEntry { binding: 6 + i as u32, resource: wgpu::BindingResource::Sampler(s) }),
+            );
+            let group =
+                device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("material"), layout: &shared.layout, entries: &entries });
+            (group, material.alpha == AlphaMode::Blend, material.double_sided)
         });
     }
-    (meshes, warnings)
+    (GpuMaterials { groups: materials, texture_bytes }, warnings)
+}
+
+/// Uploads one mesh (`None` when it has no triangles).
+pub fn upload_mesh(device: &wgpu::Device, materials: &GpuMaterials, m: &physcam_scene::Mesh) -> Option<GpuMesh> {
+    if m.indices.is_empty() {
+        return None;
+    }
+    let (group, blend, double_sided) = materials.groups.get(&m.material)?.clone();
+    let mut verts: Vec<f32> = Vec::with_capacity(m.positions.len() * 8);
+    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for i in 0..m.positions.len() {
+        verts.extend_from_slice(&m.positions[i]);
+        verts.extend_from_slice(&m.normals[i]);
+        verts.extend_from_slice(&m.uvs[i]);
+        lo = lo.min(Vec3::from(m.positions[i]));
+        hi = hi.max(Vec3::from(m.positions[i]));
+    }
+    Some(GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertices"),
+            contents: bytemuck::cast_slice(&verts),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("indices"),
+            contents: bytemuck::cast_slice(&m.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: m.indices.len() as u32,
+        material: group,
+        blend,
+        double_sided,
+        centre: (lo + hi) * 0.5,
+    })
 }

@@ -7,7 +7,9 @@ use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState, Scr
 use glam::{Mat4, Vec3};
 use physcam_scene::Scene;
 
-use crate::materials::{self, GpuMesh, MaterialShared};
+use std::sync::Arc;
+
+use crate::materials::{self, GpuMaterials, GpuMesh, MaterialShared};
 
 /// Depth buffer bits requested from eframe (Depth32Float).
 pub const DEPTH_BITS: u8 = 32;
@@ -89,6 +91,8 @@ pub struct Gpu {
     slots: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
     materials: MaterialShared,
     meshes: Vec<GpuMesh>,
+    /// What `meshes` and their textures take on the GPU.
+    bytes: u64,
     srgb_target: bool,
 }
 
@@ -175,6 +179,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
         slots,
         materials,
         meshes: Vec::new(),
+        bytes: 0,
         srgb_target: target.is_srgb(),
     };
     rs.renderer.write().callback_resources.insert(gpu);
@@ -225,20 +230,63 @@ fn mesh_pipeline(device: &wgpu::Device, gpu: &Gpu, blend: bool, double_sided: bo
     })
 }
 
-/// Uploads a scene's meshes, replacing the previous scene. Textures larger than the device allows
-/// are drawn without (with a warning returned).
-pub fn upload(rs: &RenderState, scene: &Scene) -> Vec<String> {
+/// A scene on its way to the GPU, a few meshes per frame (a big file's would stall one frame for
+/// hundreds of milliseconds); the previous scene is drawn until it is done.
+pub struct Upload {
+    scene: Arc<Scene>,
+    materials: GpuMaterials,
+    next: usize,
+    meshes: Vec<GpuMesh>,
+}
+
+impl Upload {
+    /// Meshes uploaded, of all.
+    #[must_use]
+    pub fn progress(&self) -> (usize, usize) {
+        (self.next, self.scene.meshes.len())
+    }
+}
+
+/// Starts uploading `scene`: its materials and textures now, its meshes in [`continue_upload`].
+/// Textures larger than the device allows are drawn without (with a warning returned).
+pub fn start_upload(rs: &RenderState, scene: Arc<Scene>) -> Result<(Upload, Vec<String>), String> {
+    let renderer = rs.renderer.read();
+    let gpu = renderer.callback_resources.get::<Gpu>().ok_or("renderer not initialised")?;
+    let (materials, warnings) = materials::upload_materials(&rs.device, &rs.queue, &gpu.materials, &scene);
+    Ok((Upload { scene, materials, next: 0, meshes: Vec::new() }, warnings))
+}
+
+/// Uploads meshes until `budget_ms` has passed (one at least). When all are up, the scene replaces
+/// the one drawn (its buffers are freed) and this returns true.
+pub fn continue_upload(rs: &RenderState, upload: &mut Upload, budget_ms: f64) -> bool {
+    let started = crate::stats::now_ms();
+    while let Some(mesh) = upload.scene.meshes.get(upload.next) {
+        upload.meshes.extend(materials::upload_mesh(&rs.device, &upload.materials, mesh));
+        upload.next += 1;
+        if crate::stats::now_ms() - started >= budget_ms {
+            break;
+        }
+    }
+    if upload.next < upload.scene.meshes.len() {
+        return false;
+    }
     let mut renderer = rs.renderer.write();
-    let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return vec!["renderer not initialised".into()] };
-    let (meshes, warnings) = materials::upload(&rs.device, &rs.queue, &gpu.materials, scene);
-    for m in &meshes {
+    let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return true };
+    for m in &upload.meshes {
         let (b, d) = (usize::from(m.blend), usize::from(m.double_sided));
         if gpu.mesh[b][d].is_none() {
             gpu.mesh[b][d] = Some(mesh_pipeline(&rs.device, gpu, m.blend, m.double_sided));
         }
     }
-    gpu.meshes = meshes;
-    warnings
+    gpu.bytes = upload.materials.texture_bytes + upload.meshes.iter().map(|m| m.vertices.size() + m.indices.size()).sum::<u64>();
+    gpu.meshes = std::mem::take(&mut upload.meshes);
+    true
+}
+
+/// Bytes of buffers and textures the shown scene holds on the GPU.
+#[must_use]
+pub fn gpu_bytes(rs: &RenderState) -> u64 {
+    rs.renderer.read().callback_resources.get::<Gpu>().map_or(0, |g| g.bytes)
 }
 
 /// The paint callback for one frame of the 3D view.

@@ -2,9 +2,7 @@
 //! `web/physcam.js` wraps into `window.physcam` and the WebHID shim.
 
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::rc::Rc;
-use std::sync::Arc;
 
 use wasm_bindgen::prelude::*;
 
@@ -15,6 +13,7 @@ use physcam_dynamics::Params;
 
 mod browser;
 mod classroom;
+mod scenes;
 
 #[wasm_bindgen]
 extern "C" {
@@ -155,54 +154,6 @@ pub fn api_set_params(json: &str) -> Result<(), JsError> {
     b.snapshot.params = p.to_value().to_string(); // params() reflects it at once
     b.commands.push(Command::SetParams(Box::new(p)));
     Ok(())
-}
-
-/// The external files a `.gltf` needs, for the page to fetch.
-///
-/// # Errors
-/// The bytes are not glTF.
-#[wasm_bindgen]
-pub fn api_external_uris(bytes: &[u8]) -> Result<Vec<String>, JsError> {
-    physcam_scene::external_uris(bytes).map_err(|e| JsError::new(&e.to_string()))
-}
-
-/// Parses a scene now (throws with the message; the old scene stays) and shows it next frame.
-/// `names` and `files` are the fetched external files, in the same order. Returns JSON
-/// `{triangles, bounds: {min, max}, warnings}` (bounds in the file's metres).
-///
-/// # Errors
-/// A malformed or unsupported file.
-#[wasm_bindgen]
-pub fn api_load_scene(
-    bytes: &[u8],
-    name: String,
-    url: Option<String>,
-    names: Vec<String>,
-    files: Vec<js_sys::Uint8Array>,
-) -> Result<String, JsError> {
-    let external: HashMap<String, Vec<u8>> = names.into_iter().zip(files.iter().map(js_sys::Uint8Array::to_vec)).collect();
-    match physcam_scene::load_with(bytes, &external) {
-        Ok(scene) => {
-            let info = serde_json::json!({
-                "triangles": scene.triangle_count(),
-                "bounds": { "min": scene.bounds.min.to_array(), "max": scene.bounds.max.to_array() },
-                "warnings": scene.warnings,
-            });
-            push(Command::LoadScene { scene: Arc::new(scene), name, url });
-            Ok(info.to_string())
-        }
-        Err(e) => {
-            let message = format!("{name}: {e}");
-            push(Command::SceneError(message.clone()));
-            Err(JsError::new(&message))
-        }
-    }
-}
-
-/// Reports a scene that could not even be fetched.
-#[wasm_bindgen]
-pub fn api_scene_error(message: String) {
-    push(Command::SceneError(message));
 }
 
 /// Imported parameter file text.

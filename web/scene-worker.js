@@ -1,0 +1,28 @@
+// The scene worker: parses a big glTF off the page's main thread (#13), so the view keeps flying
+// while it loads. It runs the page's own wasm build (the same reader; the app is never started
+// here) and answers with the parsed scene as one transferable buffer, which the page only copies
+// into its scene (`physcam_scene::Scene::to_transfer`). One worker per load: the page terminates
+// it to cancel, and its memory goes with it.
+//
+// In:  { pkg, bytes, names, files, decode }  (`decode`: the file names a mesh-compression extension)
+// Out: { stage } while it works, then { parsed } or { error }.
+
+self.onmessage = async ({ data }) => {
+  const { pkg, bytes, names, files, decode } = data;
+  try {
+    self.postMessage({ stage: 'starting the reader' });
+    const wasm = await import(`./${pkg}/physcam_viewer.js`);
+    await wasm.default({ module_or_path: new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
+    let glb = bytes;
+    if (decode) {
+      self.postMessage({ stage: 'decoding compressed meshes' });
+      const { decodeMeshes } = await import('./gltf-decode.js');
+      glb = await decodeMeshes(bytes, new Map(names.map((n, i) => [n, files[i]])));
+    }
+    self.postMessage({ stage: 'reading meshes' });
+    const parsed = wasm.api_parse_scene(glb, names, files);
+    self.postMessage({ parsed }, [parsed.buffer]);
+  } catch (e) {
+    self.postMessage({ error: (e && e.message) || String(e) });
+  }
+};

@@ -1,0 +1,142 @@
+// Big models stay fluid (#13 item 4), on WebGPU and on WebGL2: a 1.2 M-triangle glTF made in the
+// test is parsed in the scene worker while the view keeps drawing, goes up to the GPU a few parts
+// per frame behind a progress bar, and its memory is reused when it is replaced; a new load cancels
+// the one in progress, and the progress bar's Cancel keeps the shown scene.
+import { describe, test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { launch, open, frames, saveArtifact, gridGlb } from './helpers.mjs';
+
+const { glb, triangles } = gridGlb(1.2e6);
+const SMALL = '/fixtures/terrain.glb';
+
+async function page(browser, backend) {
+  const p = await open(browser, backend);
+  await p.route('**/generated/big.glb', (r) => r.fulfill({ body: glb, contentType: 'model/gltf-binary', headers: { 'content-length': String(glb.length) } }));
+  return p;
+}
+
+/**
+ * Starts loading the big model; resolves once the page's progress says `stage`, after pressing the
+ * bar's Cancel then if `cancel` (in the page, at once: a software GPU's slow frames would let the
+ * stage pass before a click from outside arrives).
+ */
+async function startBig(p, stage, { cancel = false } = {}) {
+  const pressed = await p.evaluate(async ({ stage, cancel }) => {
+    window.bigLoad = window.physcam.loadScene('/generated/big.glb').then((info) => ({ info }), (e) => ({ error: e.message }));
+    for (let i = 0; i < 12000 && !window.physcamSceneProgress?.text.startsWith(stage); i++) await new Promise((r) => setTimeout(r, 10));
+    const button = document.querySelector('#scene_progress button');
+    if (cancel && button) button.click();
+    return !!button;
+  }, { stage, cancel });
+  assert.ok(pressed, `the progress bar shows with its Cancel at "${stage}"`);
+}
+
+for (const backend of ['webgl2', 'webgpu']) {
+  describe(`big models on ${backend}`, () => {
+    let browser;
+    before(async () => { browser = await launch(backend); });
+    after(async () => { await browser?.close(); });
+
+    test(`a ${(triangles / 1e6).toFixed(1)} M-triangle model loads in the worker with progress while the view draws, and its memory is reused`, async () => {
+      const p = await page(browser, backend);
+      // Samples taken while the load runs: the app's frame count, the progress stages, and the bar.
+      await p.evaluate(() => {
+        window.bigRun = (async () => {
+        const samples = [];
+        let on = true;
+        (async () => {
+          while (on) {
+            samples.push({ frames: window.physcam.stats().frames, stage: window.physcamSceneProgress?.text ?? null, bar: !!document.getElementById('scene_progress') });
+            await new Promise((r) => setTimeout(r, 25));
+          }
+        })();
+        const before = window.physcam.memory();
+        const f0 = window.physcam.stats().frames;
+        const t0 = performance.now();
+        const info = await window.physcam.loadScene('/generated/big.glb');
+        const ms = performance.now() - t0;
+        const s = window.physcam.stats();
+        on = false;
+        return { info, ms, before, after: window.physcam.memory(), samples, frames: s.frames - f0, recent: s.recentFramesMs };
+        })();
+      });
+      // What the user sees meanwhile: the previous scene, flying, and the progress bar.
+      await p.waitForFunction(() => window.physcamSceneProgress?.text.startsWith('reading meshes'), null, { timeout: 120000, polling: 20 });
+      await saveArtifact(`big-model-progress-${backend}.png`, await p.screenshot());
+      const run = await p.evaluate(() => Promise.race([window.bigRun, new Promise((_, no) => setTimeout(() => no(new Error('the load did not finish in 180 s')), 180000))]));
+      await saveArtifact(`big-model-${backend}.png`, await p.screenshot());
+      assert.equal(run.info.triangles, triangles);
+      const stats = await p.evaluate(() => window.physcam.stats());
+      assert.equal(stats.triangles, triangles);
+      assert.equal(stats.uploading, null);
+      assert.equal(await p.$('#scene_progress'), null, 'the progress bar is gone once the model shows');
+      // Each stage was shown in turn, in the bar.
+      const stages = await p.evaluate(() => window.physcamSceneProgressLog);
+      for (const s of ['downloading', 'reading meshes', 'uploading to the GPU']) {
+        assert.ok(stages.some((t) => t.includes(s)), `stage "${s}" shown (saw ${[...new Set(stages)].join(' | ')})`);
+      }
+      assert.ok(run.samples.some((s) => s.bar));
+      // The app kept drawing while the worker started and read the file: frames went on between
+      // the first and the last sample of those stages (a parse on the main thread would hold them).
+      const worker = run.samples.filter((s) => s.stage === 'starting the reader' || s.stage === 'reading meshes');
+      assert.ok(worker.length >= 2 && worker.at(-1).frames > worker[0].frames, `frames while the worker ran: ${worker.map((s) => s.frames)}`);
+      // Uploaded in parts of at most 2^17 triangles: ⌈T / 2^17⌉ of them.
+      const parts = stages.filter((t) => t.includes('uploading')).map((t) => Number(t.match(/of (\d+) parts/)[1]));
+      assert.equal(parts[0], Math.ceil(triangles / 2 ** 17));
+      // Memory: the heap holds the mesh as uploaded (32 bytes per vertex: position, normal, uv; 4 per
+      // index); each part repeats the vertices on its border, so a little more than the file's.
+      const n = Math.sqrt(triangles / 2);
+      const least = (n + 1) ** 2 * 32 + triangles * 3 * 4;
+      assert.ok(run.after.sceneBytes >= least && run.after.sceneBytes < least * 1.05, `${run.after.sceneBytes} vs ${least}`);
+      assert.equal(run.after.gpuBytes, run.after.sceneBytes, 'the same bytes on the GPU (no textures)');
+      // Replaced by itself twice: once the heap holds the old and the new scene together, a third
+      // load fits in what the second freed (a scene not freed would add ~sceneBytes each time).
+      const again = await p.evaluate(async () => {
+        const m = [];
+        for (let i = 0; i < 2; i++) { await window.physcam.loadScene('/generated/big.glb'); m.push(window.physcam.memory()); }
+        return m;
+      });
+      assert.ok(again[1].wasmBytes <= again[0].wasmBytes, `wasm heap ${again.map((m) => m.wasmBytes)}`);
+      // Replaced by a small scene: what the scene holds (heap and GPU) goes down with it.
+      await p.evaluate((u) => window.physcam.loadScene(u), SMALL);
+      const small = await p.evaluate(() => window.physcam.memory());
+      assert.ok(small.sceneBytes < run.after.sceneBytes / 50 && small.gpuBytes < run.after.gpuBytes / 50, JSON.stringify(small));
+      const longest = Math.max(...run.recent.slice(-Math.min(run.frames, run.recent.length)));
+      console.log(`# ${backend}: ${triangles} triangles (${(glb.length / 1e6).toFixed(1)} MB) shown ${run.ms.toFixed(0)} ms after loadScene, `
+        + `${run.frames} frames meanwhile, longest app frame ${longest.toFixed(1)} ms; wasm heap ${(run.before.wasmBytes / 1e6).toFixed(0)} → `
+        + `${(run.after.wasmBytes / 1e6).toFixed(0)} → ${again.map((m) => (m.wasmBytes / 1e6).toFixed(0)).join(' → ')} MB (replaced twice), JS heap `
+        + `${(run.after.jsHeapBytes / 1e6).toFixed(0)} MB; scene ${(run.after.sceneBytes / 1e6).toFixed(1)} MB, GPU ${(run.after.gpuBytes / 1e6).toFixed(1)} MB; `
+        + `after a small scene: scene ${(small.sceneBytes / 1e6).toFixed(2)} MB, GPU ${(small.gpuBytes / 1e6).toFixed(2)} MB`);
+      assert.deepEqual(p.errors, []);
+      await p.close();
+    });
+
+    test('a new load cancels the one in progress, and Cancel keeps the scene shown', async () => {
+      const p = await page(browser, backend);
+      const small = await p.evaluate((u) => window.physcam.loadScene(u), SMALL);
+      // 1. Another scene opened while the worker reads the big one: the small one shows, the big
+      //    one never does, and its promise says why.
+      await startBig(p, 'reading meshes');
+      await p.evaluate((u) => window.physcam.loadScene(u), SMALL);
+      const big = await p.evaluate(() => window.bigLoad);
+      assert.match(big.error, /^big\.glb: loading was cancelled: another scene was opened/);
+      await frames(p, 6);
+      assert.equal((await p.evaluate(() => window.physcam.stats())).triangles, small.triangles);
+      // 2. Cancel while the worker reads it.
+      await startBig(p, 'reading meshes', { cancel: true });
+      assert.match((await p.evaluate(() => window.bigLoad)).error, /^big\.glb: loading was cancelled$/);
+      // 3. Cancel while its parts go up to the GPU: the upload stops, the small scene stays.
+      await startBig(p, 'uploading to the GPU', { cancel: true });
+      assert.match((await p.evaluate(() => window.bigLoad)).error, /^big\.glb: loading was cancelled$/);
+      await frames(p, 6);
+      const stats = await p.evaluate(() => window.physcam.stats());
+      assert.equal(stats.triangles, small.triangles);
+      assert.equal(stats.uploading, null);
+      assert.equal(await p.$('#scene_progress'), null);
+      const messages = (await p.evaluate(() => window.physcam.messages())).map((m) => m.text);
+      assert.ok(messages.some((m) => m.startsWith('scene not loaded: big.glb: loading was cancelled')), messages.join('\n'));
+      assert.deepEqual(p.errors, []);
+      await p.close();
+    });
+  });
+}
