@@ -65,7 +65,7 @@ function progress(p) {
     bar = document.createElement('div');
     bar.id = 'scene_progress';
     bar.setAttribute('role', 'progressbar');
-    bar.style.cssText = 'position:absolute;left:50%;bottom:28px;transform:translateX(-50%);z-index:5;display:flex;align-items:center;gap:12px;'
+    bar.style.cssText = 'position:absolute;left:50%;top:56px;transform:translateX(-50%);z-index:5;display:flex;align-items:center;gap:12px;white-space:nowrap;'
       + 'padding:10px 14px;border-radius:8px;background:rgba(24,27,33,0.92);color:#dde;font:14px system-ui,sans-serif;box-shadow:0 2px 12px rgba(0,0,0,0.4)';
     bar.innerHTML = '<span class="text"></span><span style="width:180px;height:6px;border-radius:3px;background:#445;overflow:hidden">'
       + '<span class="fill" style="display:block;height:100%;background:#9bf;width:0"></span></span>'
@@ -139,6 +139,8 @@ async function run(load, src) {
     load.name = decodeURIComponent(url.split('/').pop() || url);
     const name = load.name;
     let response;
+    // A server slow to answer gets the bar (and its Cancel) after a moment; a quick one never shows it.
+    const slow = setTimeout(() => { if (current === load) progress({ name, text: 'waiting for the server', fraction: 0 }); }, 300);
     try {
       const early = prefetched.get(url);
       prefetched.delete(url);
@@ -151,7 +153,10 @@ async function run(load, src) {
       reject(new URL(url).origin !== location.origin
         ? `${name}: the server at ${host} does not allow this page to read the file (CORS), or cannot be reached (${e.message})`
         : `${name}: could not fetch ${url} (${e.message})`);
+    } finally {
+      clearTimeout(slow);
     }
+    check(load);
     if (!response.ok) reject(`${name}: the server answered ${response.status} ${response.statusText} for ${url}`);
     try {
       bytes = bytes || await readBody(response, load);

@@ -12,8 +12,16 @@ const SMALL = '/fixtures/terrain.glb';
 async function page(browser, backend) {
   const p = await open(browser, backend);
   await p.route('**/generated/big.glb', (r) => r.fulfill({ body: glb, contentType: 'model/gltf-binary', headers: { 'content-length': String(glb.length) } }));
+  // A server that takes 8 s to answer.
+  await p.route('**/generated/slow.glb', async (r) => {
+    await new Promise((done) => setTimeout(done, 8000));
+    await r.fulfill({ body: glb, contentType: 'model/gltf-binary' }).catch(() => {}); // the page may have given up
+  });
   return p;
 }
+
+/** Waits until the app has shown a message naming bad.glb (it reads its commands each frame). */
+const badSaid = (p) => p.waitForFunction(() => window.physcam.messages().some((m) => m.text.includes('bad.glb')), null, { timeout: 20000 });
 
 /**
  * Starts loading the big model; resolves once the page's progress says `stage`, after pressing the
@@ -60,9 +68,6 @@ for (const backend of ['webgl2', 'webgpu']) {
         return { info, ms, before, after: window.physcam.memory(), samples, frames: s.frames - f0, recent: s.recentFramesMs };
         })();
       });
-      // What the user sees meanwhile: the previous scene, flying, and the progress bar.
-      await p.waitForFunction(() => window.physcamSceneProgress?.text.startsWith('reading meshes'), null, { timeout: 120000, polling: 20 });
-      await saveArtifact(`big-model-progress-${backend}.png`, await p.screenshot());
       const run = await p.evaluate(() => Promise.race([window.bigRun, new Promise((_, no) => setTimeout(() => no(new Error('the load did not finish in 180 s')), 180000))]));
       await saveArtifact(`big-model-${backend}.png`, await p.screenshot());
       assert.equal(run.info.triangles, triangles);
@@ -90,13 +95,14 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.ok(run.after.sceneBytes >= least && run.after.sceneBytes < least * 1.05, `${run.after.sceneBytes} vs ${least}`);
       assert.equal(run.after.gpuBytes, run.after.sceneBytes, 'the same bytes on the GPU (no textures)');
       // Replaced by itself twice: once the heap holds the old and the new scene together, a third
-      // load fits in what the second freed (a scene not freed would add ~sceneBytes each time).
+      // load fits in what the second freed, but for small allocations; a scene not freed would add
+      // at least its sceneBytes each time.
       const again = await p.evaluate(async () => {
         const m = [];
         for (let i = 0; i < 2; i++) { await window.physcam.loadScene('/generated/big.glb'); m.push(window.physcam.memory()); }
         return m;
       });
-      assert.ok(again[1].wasmBytes <= again[0].wasmBytes, `wasm heap ${again.map((m) => m.wasmBytes)}`);
+      assert.ok(again[1].wasmBytes - again[0].wasmBytes < run.after.sceneBytes / 4, `wasm heap ${again.map((m) => m.wasmBytes)}`);
       // Replaced by a small scene: what the scene holds (heap and GPU) goes down with it.
       await p.evaluate((u) => window.physcam.loadScene(u), SMALL);
       const small = await p.evaluate(() => window.physcam.memory());
@@ -111,6 +117,35 @@ for (const backend of ['webgl2', 'webgpu']) {
       await p.close();
     });
 
+    test('a big file the worker cannot read is refused with the reason, and a missing ?scene= falls back to the default scene', async () => {
+      const p = await page(browser, backend);
+      const before = (await p.evaluate(() => window.physcam.stats())).triangles;
+      // 6 MB that claims to be a .glb but whose JSON chunk is not JSON: read in the worker.
+      const bad = Buffer.alloc(6 << 20, 0x20);
+      bad.writeUInt32LE(0x46546c67, 0); bad.writeUInt32LE(2, 4); bad.writeUInt32LE(bad.length, 8);
+      bad.writeUInt32LE(bad.length - 20, 12); bad.writeUInt32LE(0x4e4f534a, 16); bad.write('{"asset": oops', 20);
+      await p.route('**/generated/bad.glb', (r) => r.fulfill({ body: bad, contentType: 'model/gltf-binary' }));
+      const res = await p.evaluate(() => window.physcam.loadScene('/generated/bad.glb').then(() => ({}), (e) => ({ error: e.message })));
+      assert.match(res.error, /^bad\.glb: malformed binary glTF \(\.glb\): /);
+      await badSaid(p);
+      const after = await p.evaluate(() => ({ stats: window.physcam.stats(), messages: window.physcam.messages().map((m) => m.text) }));
+      assert.equal(after.stats.triangles, before, 'the old scene stays');
+      assert.ok(after.messages.some((m) => m.startsWith('scene not loaded: bad.glb: malformed binary glTF')), after.messages.join('\n'));
+      assert.deepEqual(p.errors, []);
+      await p.close();
+      // ?scene= that is not there: the reason, then the default scene (not an empty page).
+      const ctx = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+      await ctx.route('**/generated/missing.glb', (r) => r.fulfill({ status: 404, body: 'no' }));
+      const q = await open(browser, backend, { query: 'scene=/generated/missing.glb', context: ctx });
+      // (On a busy machine the default scene may come first, after the app's 4 s wait: then the
+      // message says it stays.)
+      await q.waitForFunction(() => window.physcam.messages().some((m) => m.text.includes('missing.glb')), null, { timeout: 20000 });
+      const shown = await q.evaluate(() => ({ stats: window.physcam.stats(), messages: window.physcam.messages().map((m) => m.text) }));
+      assert.equal(shown.stats.triangles, before, 'the default scene');
+      assert.ok(shown.messages.some((m) => /^scene not loaded: missing\.glb: the server answered 404 .*\((showing the default scene|the previous scene stays)\)$/.test(m)), shown.messages.join('\n'));
+      await ctx.close();
+    });
+
     test('a new load cancels the one in progress, and Cancel keeps the scene shown', async () => {
       const p = await page(browser, backend);
       const small = await p.evaluate((u) => window.physcam.loadScene(u), SMALL);
@@ -122,10 +157,20 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.match(big.error, /^big\.glb: loading was cancelled: another scene was opened/);
       await frames(p, 6);
       assert.equal((await p.evaluate(() => window.physcam.stats())).triangles, small.triangles);
-      // 2. Cancel while the worker reads it.
+      // 2. A server slow to answer: the bar shows after a moment, over the scene still flying
+      //    (the artifact), and its Cancel gives up the request.
+      await p.evaluate(() => {
+        window.bigLoad = window.physcam.loadScene('/generated/slow.glb').then((info) => ({ info }), (e) => ({ error: e.message }));
+      });
+      await p.waitForFunction(() => window.physcamSceneProgress?.text === 'waiting for the server', null, { timeout: 6000, polling: 20 });
+      await saveArtifact(`big-model-progress-${backend}.png`, await p.screenshot());
+      await p.click('#scene_progress button');
+      assert.match((await p.evaluate(() => window.bigLoad)).error, /^slow\.glb: loading was cancelled$/);
+      assert.equal(await p.$('#scene_progress'), null);
+      // 3. Cancel while the worker reads it.
       await startBig(p, 'reading meshes', { cancel: true });
       assert.match((await p.evaluate(() => window.bigLoad)).error, /^big\.glb: loading was cancelled$/);
-      // 3. Cancel while its parts go up to the GPU: the upload stops, the small scene stays.
+      // 4. Cancel while its parts go up to the GPU: the upload stops, the small scene stays.
       await startBig(p, 'uploading to the GPU', { cancel: true });
       assert.match((await p.evaluate(() => window.bigLoad)).error, /^big\.glb: loading was cancelled$/);
       await frames(p, 6);
