@@ -216,7 +216,11 @@ async function run(load, src) {
   for (let i = 0; i < 3600; i++) {
     check(load);
     const up = JSON.parse(wasm.api_stats()).uploading;
-    if (!up) break;
+    if (!up) {
+      // Shown: from here on there is nothing left to cancel.
+      if (current === load) { current = null; progress(null); }
+      break;
+    }
     if (load.serial) progress({ name, text: `uploading to the GPU (${up[0]} of ${up[1]} parts)`, fraction: 0.8 + 0.2 * (up[0] / up[1]) });
     await nextFrame();
   }
