@@ -118,7 +118,7 @@ export async function loadScene(src, name) {
     return await run(load, src);
   } catch (e) {
     if (!(e instanceof Cancelled)) throw e;
-    wasm.api_scene_error(e.message);
+    wasm.api_scene_cancelled(e.message);
     throw new Error(e.message);
   } finally {
     if (current === load) { current = null; progress(null); }

@@ -178,8 +178,10 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.equal(stats.triangles, small.triangles);
       assert.equal(stats.uploading, null);
       assert.equal(await p.$('#scene_progress'), null);
-      const messages = (await p.evaluate(() => window.physcam.messages())).map((m) => m.text);
-      assert.ok(messages.some((m) => m.startsWith('scene not loaded: big.glb: loading was cancelled')), messages.join('\n'));
+      // Said as information, not as an error: the user asked for it.
+      const messages = await p.evaluate(() => window.physcam.messages());
+      const said = messages.filter((m) => m.text.startsWith('scene not loaded: big.glb: loading was cancelled'));
+      assert.ok(said.length >= 3 && said.every((m) => m.level === 'info'), JSON.stringify(messages));
       assert.deepEqual(p.errors, []);
       await p.close();
     });

@@ -95,7 +95,8 @@ impl ViewerApp {
             match c {
                 Command::SetParams(p) => self.session.set_params(*p),
                 Command::LoadScene { scene, name, url } => self.scenes.load(frame, &mut self.session, Pending { scene, name, url }),
-                Command::SceneError(e) => self.scenes.failed(frame, &mut self.session, &e),
+                Command::SceneError(e) => self.scenes.not_loaded(frame, &mut self.session, Level::Error, &e),
+                Command::SceneCancelled(e) => self.scenes.not_loaded(frame, &mut self.session, Level::Info, &e),
                 Command::CancelUpload => self.scenes.cancel_upload(),
                 Command::ImportParams(text) => self.session.import_params(&text),
                 Command::HidConnected(interface) => self.session.hid_connected(interface),

@@ -20,6 +20,8 @@ pub enum Command {
     LoadScene { scene: Arc<Scene>, name: String, url: Option<String> },
     /// A scene failed to load; show the message (the old scene stays).
     SceneError(String),
+    /// A scene load the user cancelled (or replaced by another): said as information.
+    SceneCancelled(String),
     /// A load was cancelled while its scene went up to the GPU: drop that upload.
     CancelUpload,
     /// Imported parameter JSON text from a file.

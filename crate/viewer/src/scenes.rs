@@ -83,12 +83,13 @@ impl Scenes {
         }
     }
 
-    /// A scene that could not be loaded: said, and the default scene shown if there is no other.
-    pub fn failed(&mut self, frame: &eframe::Frame, session: &mut Session, message: &str) {
+    /// A scene that was not loaded (`Level::Error`: it could not be; `Level::Info`: its load was
+    /// cancelled): said, and the default scene shown if there is no other.
+    pub fn not_loaded(&mut self, frame: &eframe::Frame, session: &mut Session, level: Level, message: &str) {
         if session.scene().is_some() || self.pending.is_some() || self.uploading.is_some() {
-            session.post(Level::Error, format!("scene not loaded: {message} (the previous scene stays)"));
+            session.post(level, format!("scene not loaded: {message} (the previous scene stays)"));
         } else {
-            session.post(Level::Error, format!("scene not loaded: {message} (showing the default scene)"));
+            session.post(level, format!("scene not loaded: {message} (showing the default scene)"));
             if let Some(pending) = self.default_scene(session) {
                 self.load(frame, session, pending);
             }

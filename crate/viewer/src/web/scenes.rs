@@ -87,6 +87,12 @@ pub fn api_scene_error(message: String) {
     push(Command::SceneError(message));
 }
 
+/// Reports a scene load that was cancelled (by the user, or by opening another scene).
+#[wasm_bindgen]
+pub fn api_scene_cancelled(message: String) {
+    push(Command::SceneCancelled(message));
+}
+
 /// Stops uploading a scene still going up (its load was cancelled); the shown scene stays.
 #[wasm_bindgen]
 pub fn api_cancel_upload() {
