@@ -15,7 +15,7 @@ export function attach(module, build) {
 }
 
 /** Files larger than this are parsed in the worker (about 10 ms per MB on the main thread here). */
-export const WORKER_BYTES = 4 << 20;
+const WORKER_BYTES = 4 << 20;
 
 const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
 
@@ -45,6 +45,11 @@ function cancel(load, reason) {
   load.abort.abort();
   load.worker?.terminate();
   if (load.uploading) wasm.api_cancel_upload();
+  finish(load);
+}
+
+/** The load is over (shown, refused or cancelled): its bar goes, and nothing is left to cancel. */
+function finish(load) {
   if (current === load) { current = null; progress(null); }
 }
 
@@ -121,7 +126,7 @@ export async function loadScene(src, name) {
     wasm.api_scene_cancelled(e.message);
     throw new Error(e.message);
   } finally {
-    if (current === load) { current = null; progress(null); }
+    finish(load);
   }
 }
 
@@ -216,12 +221,8 @@ async function run(load, src) {
   for (let i = 0; i < 3600; i++) {
     check(load);
     const up = JSON.parse(wasm.api_stats()).uploading;
-    if (!up) {
-      // Shown: from here on there is nothing left to cancel.
-      if (current === load) { current = null; progress(null); }
-      break;
-    }
-    if (load.serial) progress({ name, text: `uploading to the GPU (${up[0]} of ${up[1]} parts)`, fraction: 0.8 + 0.2 * (up[0] / up[1]) });
+    if (!up) { finish(load); break; } // shown: from here on a Cancel has nothing to stop
+    progress({ name, text: `uploading to the GPU (${up[0]} of ${up[1]} parts)`, fraction: 0.8 + 0.2 * (up[0] / up[1]) });
     await nextFrame();
   }
   await nextFrame();
@@ -235,6 +236,7 @@ function inWorker(load, bytes, names, files, decode) {
   progress({ name: load.name, text: 'starting the reader', fraction: 0.5 });
   return new Promise((resolve, rejectPromise) => {
     const done = () => { worker.terminate(); load.worker = null; };
+    const fail = (message) => { try { reject(message); } catch (e) { rejectPromise(e); } };
     load.abort.signal.addEventListener('abort', () => { done(); rejectPromise(new Cancelled(`${load.name}: loading was ${load.cancelled}`)); });
     worker.onmessage = ({ data }) => {
       if (data.stage) progress({ name: load.name, text: data.stage, fraction: data.stage === 'reading meshes' ? null : 0.55 });
@@ -242,17 +244,13 @@ function inWorker(load, bytes, names, files, decode) {
       else {
         done();
         // The messages the main-thread reader gives, with the file's name first.
-        const message = `${load.name}: ${data.error}`;
-        wasm.api_scene_error(message);
-        rejectPromise(new Error(message));
+        fail(`${load.name}: ${data.error}`);
       }
     };
     worker.onmessageerror = () => worker.onerror({ message: 'its answer could not be read' });
     worker.onerror = (e) => {
       done();
-      const message = `${load.name}: the scene worker failed (${e.message || 'it could not start'})`;
-      wasm.api_scene_error(message);
-      rejectPromise(new Error(message));
+      fail(`${load.name}: the scene worker failed (${e.message || 'it could not start'})`);
     };
     worker.postMessage({ pkg, bytes, names, files, decode }, [bytes.buffer]);
   });
