@@ -41,8 +41,10 @@ fn main() -> ExitCode {
         Some("dist") => dist().map(|_| ()),
         Some("serve") => dist().and_then(|dir| serve(&dir, port)),
         Some("test") => test(),
+        // `measure step`: only the physics step's cost (a minute instead of a quarter hour).
+        Some("measure") if args.get(1).map(String::as_str) == Some("step") => browser_prerequisites().and_then(|()| step_cost()),
         Some("measure") => measure(),
-        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure".into()),
+        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure [step]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -229,17 +231,33 @@ fn measure() -> Result {
     ]))
 }
 
-/// ns per prepared physics step, native (release) and as wasm (the shipped `wasm-release` profile,
-/// wasm32-wasip1 under Node's WASI), with their ratio.
+/// ns per prepared physics step, native (release) and as wasm (the shipped `wasm-release` profile
+/// and the page's `simd128`, as wasm32-wasip1) run by node:wasi and by the page's browser, with the
+/// ratios. The target (≤ 1.5×) is judged in the browser: that is where the page runs the step, and
+/// node 20's V8 is years older than Chromium 156's.
 fn step_cost() -> Result {
     let root = root();
-    step("physics step cost: native and wasm (wasm32-wasip1 under node:wasi)");
+    step("physics step cost: native, and wasm under node:wasi and in Chromium");
     if have("rustup") {
         run(Command::new("rustup").args(["target", "add", "wasm32-wasip1"]))?;
     }
     let cargo = |args: &[&str]| run(Command::new(env!("CARGO")).current_dir(&root).args(args));
     cargo(&["build", "--quiet", "--release", "-p", "physcam-step-timing"])?;
-    cargo(&["build", "--quiet", "--profile", "wasm-release", "--target", "wasm32-wasip1", "-p", "physcam-step-timing"])?;
+    // The page's wasm flags (`.cargo/config.toml`), in a target dir of its own so that switching
+    // them does not rebuild the other wasip1 outputs.
+    run(Command::new(env!("CARGO")).current_dir(&root).env("CARGO_TARGET_WASM32_WASIP1_RUSTFLAGS", "-Ctarget-feature=+simd128").args([
+        "build",
+        "--quiet",
+        "--profile",
+        "wasm-release",
+        "--target",
+        "wasm32-wasip1",
+        "-p",
+        "physcam-step-timing",
+        "--target-dir",
+        "target/step-timing",
+    ]))?;
+    let wasm = root.join("target/step-timing/wasm32-wasip1/wasm-release/physcam-step-timing.wasm");
     let output = |cmd: &mut Command| -> Result<String> {
         let out = cmd.env("STEPS", "300000").output().map_err(|e| format!("could not run {cmd:?}: {e}"))?;
         if !out.status.success() {
@@ -247,14 +265,11 @@ fn step_cost() -> Result {
         }
         Ok(String::from_utf8_lossy(&out.stdout).into_owned())
     };
-    let native = output(&mut Command::new(root.join("target/release/physcam-step-timing")))?;
-    let wasm = output(
-        Command::new("node")
-            .current_dir(root.join("web"))
-            .arg("--no-warnings")
-            .arg("tests/wasi-step.mjs")
-            .arg(root.join("target/wasm32-wasip1/wasm-release/physcam-step-timing.wasm")),
-    )?;
+    let in_web = |script: &str| {
+        let mut cmd = Command::new("node");
+        cmd.current_dir(root.join("web")).arg("--no-warnings").arg(script).arg(&wasm);
+        cmd
+    };
     let parse = |text: &str| -> Vec<(String, f64)> {
         text.lines()
             .filter_map(|l| {
@@ -264,13 +279,30 @@ fn step_cost() -> Result {
             })
             .collect()
     };
-    let (native, wasm) = (parse(&native), parse(&wasm));
-    println!("{:<34} {:>9} {:>9} {:>7}", "preset, integrator (prepared)", "native", "wasm", "ratio");
-    let mut worst: f64 = 0.0;
-    for ((name, n), (_, w)) in native.iter().zip(&wasm) {
-        println!("{name:<34} {n:>7.1}ns {w:>7.1}ns {:>6.2}×", w / n);
-        worst = worst.max(w / n);
+    // Three interleaved rounds, the fastest of each row kept: this machine's speed drifts by tens
+    // of percent over a minute, which one round of each would read as a ratio.
+    let fastest = |into: &mut Vec<(String, f64)>, run: Vec<(String, f64)>| {
+        if into.is_empty() {
+            *into = run;
+        } else {
+            for ((_, best), (_, ns)) in into.iter_mut().zip(run) {
+                *best = best.min(ns);
+            }
+        }
+    };
+    let (mut native, mut node, mut browser) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..3 {
+        fastest(&mut native, parse(&output(&mut Command::new(root.join("target/release/physcam-step-timing")))?));
+        fastest(&mut node, parse(&output(&mut in_web("tests/wasi-step.mjs"))?));
+        fastest(&mut browser, parse(&output(&mut in_web("tests/browser-step.mjs"))?));
     }
-    println!("wasm / native, worst: {worst:.2}× (target ≤ 1.5×)");
+    println!("{:<34} {:>9} {:>16} {:>16}", "preset, integrator (prepared)", "native", "wasm, node 20", "wasm, Chromium");
+    let (mut worst_node, mut worst_browser): (f64, f64) = (0.0, 0.0);
+    for (((name, n), (_, w)), (_, b)) in native.iter().zip(&node).zip(&browser) {
+        println!("{name:<34} {n:>7.1}ns {w:>7.1}ns {:>5.2}× {b:>7.1}ns {:>5.2}×", w / n, b / n);
+        worst_node = worst_node.max(w / n);
+        worst_browser = worst_browser.max(b / n);
+    }
+    println!("wasm / native, worst: Chromium {worst_browser:.2}× (target ≤ 1.5×), node 20 {worst_node:.2}×");
     Ok(())
 }

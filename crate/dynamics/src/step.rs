@@ -329,23 +329,45 @@ struct Mount<'a> {
 }
 
 impl Mount<'_> {
-    /// The step of rail or gimbal `i` (`rail` picks which) of mass or moment `moment` in `motion`,
-    /// handed to `with` in place (copying a prepared entry out costs store-forwarding stalls).
-    /// `fixed_moment` is false for the level head's yaw, whose moment about world up changes with
-    /// pitch.
+    /// The prepared step of rail or gimbal `i` (`rail` picks which) in `motion`, where one applies:
+    /// not with the field's extra friction on a dynamic axis, nor for a moment that changes each
+    /// step (`fixed_moment` is false for the level head's yaw, whose moment about world up changes
+    /// with pitch). Read in place: copying an entry out costs store-forwarding stalls.
     #[inline(always)]
-    fn with_axis<R>(&self, rail: bool, i: usize, motion: Motion, moment: f64, fixed_moment: bool, with: impl FnOnce(&AxisStep) -> R) -> R {
-        if let Some(p) = self.prepared
-            && fixed_moment
-            && (motion.held() || self.field[usize::from(!rail)] == 0.0)
-        {
+    fn prepared_axis(&self, rail: bool, i: usize, motion: Motion, fixed_moment: bool) -> Option<&AxisStep> {
+        let p = self.prepared?;
+        if fixed_moment && (motion.held() || self.field[usize::from(!rail)] == 0.0) {
             let table = if rail { &p.rails } else { &p.gimbals };
-            return with(&table[i][usize::from(motion.0)]);
+            Some(&table[i][usize::from(motion.0)])
+        } else {
+            None
         }
-        with(&self.compute(rail, i, motion, moment))
     }
 
-    /// The step [`Self::with_axis`] applies, computed from the parameters.
+    /// Axis `i` (`rail` picks the side) of mass or moment `moment` moved one step in `motion` from
+    /// `(x0, v0)` under `force`: [`AxisStep::apply`] of the prepared step, or of one computed here.
+    /// Plain methods rather than a closure handed the step: wasm's inliner left such closures as
+    /// calls, with their arrays in memory (the step ran 1.8× native in Chromium; #13).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn apply(&self, rail: bool, i: usize, motion: Motion, moment: f64, fixed_moment: bool, force: f64, x0: f64, v0: f64) -> (f64, f64) {
+        match self.prepared_axis(rail, i, motion, fixed_moment) {
+            Some(a) => a.apply(force, x0, v0),
+            None => self.compute(rail, i, motion, moment).apply(force, x0, v0),
+        }
+    }
+
+    /// [`Self::apply`]'s velocity from an undeflected axis ([`AxisStep::velocity`]).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn velocity(&self, rail: bool, i: usize, motion: Motion, moment: f64, fixed_moment: bool, force: f64, v0: f64) -> f64 {
+        match self.prepared_axis(rail, i, motion, fixed_moment) {
+            Some(a) => a.velocity(force, v0),
+            None => self.compute(rail, i, motion, moment).velocity(force, v0),
+        }
+    }
+
+    /// The step [`Self::apply`] applies where none is prepared, computed from the parameters.
     fn compute(&self, rail: bool, i: usize, motion: Motion, moment: f64) -> AxisStep {
         let p = self.params;
         let (friction, holds) = if rail { (&p.linear, self.holds.rails) } else { (&p.angular, self.holds.gimbals) };
@@ -377,19 +399,23 @@ struct Moved<const N: usize> {
     deflection: [f64; N],
 }
 
-/// Moves `N` axes one step, each from its deflection `x0` and speed `v` under `drive`, with
-/// `axis(i, motion, with)` handing axis `i`'s step to `with`.
+/// Moves `N` axes of one side (`rail`) one step, each from its deflection `x0` and speed `v` under
+/// `drive`, with mass or moment `moment[i]` (`fixed_moment`: see [`Mount::prepared_axis`]).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn move_axes<const N: usize>(
+    mount: &Mount<'_>,
+    rail: bool,
     kinds: Kinds,
+    moment: [f64; N],
+    fixed_moment: [bool; N],
     drive: [f64; N],
     x0: [f64; N],
     v: [f64; N],
-    axis: impl Fn(usize, Motion, &dyn Fn(&AxisStep) -> (f64, f64)) -> (f64, f64),
 ) -> Moved<N> {
     let mut out = Moved { moved: [0.0; N], speed: [0.0; N], deflection: [0.0; N] };
     for i in 0..N {
-        let (x, vel) = axis(i, kinds.motion(i), &|a| a.apply(drive[i], x0[i], v[i]));
+        let (x, vel) = mount.apply(rail, i, kinds.motion(i), moment[i], fixed_moment[i], drive[i], x0[i], v[i]);
         out.moved[i] = x - x0[i];
         out.speed[i] = vel;
         // Held axes are never locked (`AxisHolds`), so this keeps the stretch of static ones only.
@@ -428,9 +454,7 @@ fn advance(next: &mut CameraState, params: &Params, drive: &Drive, dt: f64, scen
     } else {
         rail_rests(kinds.held, state.rest_mask, rails, state.position, state.linear_rest)
     };
-    let m = move_axes(kinds, drive.wrench.force.to_array(), stretch, v_rail.to_array(), |i, motion, with| {
-        mount.with_axis(true, i, motion, params.mass, true, with)
-    });
+    let m = move_axes(&mount, true, kinds, [params.mass; 3], [true; 3], drive.wrench.force.to_array(), stretch, v_rail.to_array());
     *next = CameraState {
         time: state.time + dt,
         position: state.position + rails * DVec3::from_array(m.moved),
@@ -569,7 +593,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         let mid = q;
         let (t, moment, inv) = (torque.to_array(), inertia.to_array(), inv.to_array());
         let mut l: [f64; 3] = std::array::from_fn(|i| {
-            let w = mount.with_axis(false, i, kinds.dynamic(), moment[i], true, |a| a.velocity(t[i], l[i] * inv[i]));
+            let w = mount.velocity(false, i, kinds.dynamic(), moment[i], true, t[i], l[i] * inv[i]);
             moment[i] * w
         });
         rotation::spin(&mut q, &l, spin);
@@ -608,9 +632,7 @@ fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: D
         gimbal_rests(kinds.held, state.rest_mask, q0, state.angular_rest)
     };
     let moment = inertia.to_array();
-    let m = move_axes(kinds, (torque - gyro).to_array(), deflection, w.to_array(), |i, motion, with| {
-        mount.with_axis(false, i, motion, moment[i], true, with)
-    });
+    let m = move_axes(mount, false, kinds, moment, [true; 3], (torque - gyro).to_array(), deflection, w.to_array());
     let turn = DVec3::from_array(m.moved);
     let q = rotation::renormalize(q0 * rotation::from_rotation_vector(turn));
     // The rails half-way along the turn, computed alongside it rather than after it.
@@ -703,8 +725,8 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
         let yaw1 = 0.5 * half * p_yaw * (inv_j0 + inv_mid);
         // B(h): both rates' viscous steps, the yaw moment held at its mid-step value.
         let (rate, yaw_rate) = (p * inv_x, p_yaw * inv_mid);
-        let rate_b = mount.with_axis(false, 0, kinds.dynamic(), moment[0], true, |a| a.velocity(head_torque.x, rate));
-        let yaw_b = mount.with_axis(false, 1, kinds.dynamic(), j_mid, false, |a| a.velocity(torque.dot(up_mid), yaw_rate));
+        let rate_b = mount.velocity(false, 0, kinds.dynamic(), moment[0], true, head_torque.x, rate);
+        let yaw_b = mount.velocity(false, 1, kinds.dynamic(), j_mid, false, torque.dot(up_mid), yaw_rate);
         let energy = energy + 0.5 * (i_x * (rate_b * rate_b - rate * rate) + j_mid * (yaw_b * yaw_b - yaw_rate * yaw_rate));
         let p_yaw = j_mid * yaw_b;
         let p2 = p_yaw * p_yaw;
@@ -737,9 +759,7 @@ fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: 
             head_rests(kinds.held, state.rest_mask, head, state.angular_rest)
         };
         let drive = [head_torque.x + coupling[0], head_torque.y + coupling[1]];
-        let m = move_axes(kinds, drive, stretch, [head_rate.x, head_rate.y], |i, motion, with| {
-            mount.with_axis(false, i, motion, moment[i], i != 1, with)
-        });
+        let m = move_axes(mount, false, kinds, moment, [true, false], drive, stretch, [head_rate.x, head_rate.y]);
         let end_up = Head { yaw: [1.0, 0.0], pitch: rotation::rotate_pair(head.pitch, rotation::half_angle(m.moved[0])) }.up_in_body();
         let yaw_rate = m.speed[1] * moment[1] / yaw_moment(end_up);
         HeadStep { yaw: m.moved[1], pitch: m.moved[0], pitch_rate: m.speed[0], yaw_rate, deflection: m.deflection, rest }
