@@ -182,7 +182,12 @@ async function run(load, src) {
   const names = [];
   const files = [];
   let external = [];
-  try { external = wasm.api_external_uris(bytes); } catch (_) { /* the load below reports it */ }
+  const json = jsonText(bytes);
+  // A file with no "uri" at all has no external files: no need for the wasm's full parse (a .glb's
+  // usual case; it cost ~10–25 ms of a ?scene= first frame, #13).
+  if (json.includes('"uri"')) {
+    try { external = wasm.api_external_uris(bytes); } catch (_) { /* the load below reports it */ }
+  }
   if (external.length && url) {
     for (const uri of external) {
       try {
@@ -192,7 +197,7 @@ async function run(load, src) {
       check(load);
     }
   }
-  const compressed = usesMeshCompression(bytes);
+  const compressed = usesMeshCompression(json);
   const size = bytes.length + files.reduce((n, f) => n + f.length, 0);
   const t = window.physcamTimings;
   t.sceneFetched = performance.now();
@@ -258,10 +263,16 @@ function inWorker(load, bytes, names, files, decode) {
 
 // Whether a file names a mesh-compression extension in its JSON (the .glb's first chunk, or the
 // .gltf text): only such files load the decoders.
-function usesMeshCompression(bytes) {
+/** The glTF JSON as text: a .glb's JSON chunk, or a .gltf's whole file (for the cheap checks below;
+ *  the reader in the wasm parses it properly). */
+function jsonText(bytes) {
   let json = bytes;
   if (bytes.length >= 20 && bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46) {
     json = bytes.subarray(20, 20 + new DataView(bytes.buffer, bytes.byteOffset + 12, 4).getUint32(0, true));
   }
-  return /"(KHR_draco_mesh_compression|EXT_meshopt_compression|KHR_meshopt_compression)"/.test(new TextDecoder().decode(json));
+  return new TextDecoder().decode(json);
+}
+
+function usesMeshCompression(json) {
+  return /"(KHR_draco_mesh_compression|EXT_meshopt_compression|KHR_meshopt_compression)"/.test(json);
 }

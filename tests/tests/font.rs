@@ -36,3 +36,35 @@ fn the_font_subset_covers_what_physcam_writes() {
         assert_eq!(subset.glyph_index(c).is_some(), full.glyph_index(c).is_some(), "{c}");
     }
 }
+
+/// The characters of `text` outside comments: the text a user can see (strings, labels).
+fn outside_comments(text: &str) -> String {
+    text.lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .map(|l| l.split_once(" // ").map_or(l, |(code, _)| code))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn every_character_the_viewer_writes_has_a_glyph_in_a_bundled_font() {
+    // A character no bundled font has is drawn by eframe's canvas fallback in a browser (several
+    // ms the first time, in the browser's own style) and as a box natively.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut text = String::new();
+    for c in ["crate/viewer/src", "crate/core/src", "crate/dynamics/src", "crate/input/src", "crate/scene/src"] {
+        sources(&root.join(c), &mut text);
+    }
+    let fonts: Vec<Vec<u8>> = ["Ubuntu-Light-subset.ttf", "DejaVuSans-symbols.ttf"]
+        .iter()
+        .map(|f| std::fs::read(root.join("crate/viewer/assets").join(f)).unwrap())
+        .chain([epaint_default_fonts::EGUI_ICONS.to_vec()])
+        .collect();
+    let faces: Vec<ttf_parser::Face<'_>> = fonts.iter().map(|b| ttf_parser::Face::parse(b, 0).unwrap()).collect();
+    let mut shown: Vec<char> = outside_comments(&text).chars().filter(|c| !c.is_control() && !c.is_whitespace()).collect();
+    shown.sort_unstable();
+    shown.dedup();
+    assert!(shown.contains(&'●') && shown.contains(&'a'), "the scan found the viewer's strings");
+    let missing: Vec<char> = shown.into_iter().filter(|&c| faces.iter().all(|f| f.glyph_index(c).is_none())).collect();
+    assert!(missing.is_empty(), "characters no bundled font draws: {missing:?}");
+}

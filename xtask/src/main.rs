@@ -75,7 +75,9 @@ fn dist() -> Result<PathBuf> {
         std::fs::create_dir_all(&pkg).map_err(|e| format!("cannot create {}: {e}", pkg.display()))?;
         step("running wasm-bindgen");
         let mut b = wasm_bindgen_cli_support::Bindgen::new();
-        b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(true).remove_producers_section(true).typescript(false);
+        // PHYSCAM_KEEP_NAMES=1 keeps the function names, for a browser profile that names them.
+        let names = std::env::var_os("PHYSCAM_KEEP_NAMES").is_some_and(|v| v == "1");
+        b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(!names).remove_producers_section(true).typescript(false);
         b.generate(&pkg).map_err(|e| format!("wasm-bindgen: {e}"))?;
     }
     std::fs::create_dir_all(dist.join("decoders")).map_err(|e| format!("cannot create dist/decoders: {e}"))?;

@@ -269,14 +269,20 @@ fn to_json<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
-/// Ubuntu Light (a subset: `assets/README.md`) for both proportional and monospace text, plus
-/// egui's small icon font.
+/// Ubuntu Light (a subset: `assets/README.md`) for both proportional and monospace text, then the
+/// few symbols it lacks (from DejaVu Sans) and egui's small icon font.
 fn install_fonts(ctx: &egui::Context) {
     let mut fonts = egui::FontDefinitions::empty();
-    fonts.font_data.insert("ubuntu".into(), Arc::new(egui::FontData::from_static(include_bytes!("../assets/Ubuntu-Light-subset.ttf"))));
-    fonts.font_data.insert("icons".into(), Arc::new(egui::FontData::from_static(epaint_default_fonts::EGUI_ICONS)));
+    // No hinting: the subset has no TrueType instructions, so egui would run skrifa's autohinter,
+    // whose set-up and per-glyph fitting cost ~35 ms of the first frame (of ~170; #13) for text
+    // that looks the same at 1× (compared in screenshots) and on any high-DPI screen.
+    let tweak = egui::FontTweak { hinting: Some(false), ..Default::default() };
+    let font = |bytes: &'static [u8]| Arc::new(egui::FontData::from_static(bytes).tweak(tweak.clone()));
+    fonts.font_data.insert("ubuntu".into(), font(include_bytes!("../assets/Ubuntu-Light-subset.ttf")));
+    fonts.font_data.insert("symbols".into(), font(include_bytes!("../assets/DejaVuSans-symbols.ttf")));
+    fonts.font_data.insert("icons".into(), font(epaint_default_fonts::EGUI_ICONS));
     for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
-        fonts.families.insert(family, vec!["ubuntu".into(), "icons".into()]);
+        fonts.families.insert(family, vec!["ubuntu".into(), "symbols".into(), "icons".into()]);
     }
     ctx.set_fonts(fonts);
 }
