@@ -97,17 +97,17 @@ for (const backend of ['webgl2', 'webgpu']) {
       const least = (n + 1) ** 2 * 32 + triangles * 3 * 4;
       assert.ok(run.after.sceneBytes >= least && run.after.sceneBytes < least * 1.05, `${run.after.sceneBytes} vs ${least}`);
       assert.equal(run.after.gpuBytes, run.after.sceneBytes, 'the same bytes on the GPU (no textures)');
-      // Replaced by itself three times. While one scene replaces another, at most three copies live
-      // in the heap (the worker's buffer copied in, the new scene, the old one until the new is up),
-      // so after any number of loads it needs about base + 3 × sceneBytes and what fragmentation
-      // adds (here up to ~1.6 × more: 8 → 78 → 136 → 165 → 165 MB); if replaced scenes were not
-      // freed, four loads would need base + 6 × sceneBytes.
+      // Replaced by itself three times. While one scene replaces another, two copies live in the heap
+      // (the new scene, read from the worker's buffer straight out of JS a part at a time, and the old
+      // one until the new is up), so after any number of loads it needs about base + 2 × sceneBytes and
+      // what fragmentation adds (here up to ~1.6 × more: 7 → 81 → 113 → 117 → 117 MB on WebGL2); if
+      // replaced scenes were not freed, four loads would need base + 4 × sceneBytes at the least.
       const again = await p.evaluate(async () => {
         const m = [];
         for (let i = 0; i < 3; i++) { await window.physcam.loadScene('/generated/big.glb'); m.push(window.physcam.memory()); }
         return m;
       });
-      const limit = run.before.wasmBytes + 5.5 * run.after.sceneBytes;
+      const limit = run.before.wasmBytes + 4 * run.after.sceneBytes;
       assert.ok(again.at(-1).wasmBytes < limit, `wasm heap ${again.map((m) => m.wasmBytes)} vs ${limit}`);
       // Replaced by a small scene: what the scene holds (heap and GPU) goes down with it.
       await p.evaluate((u) => window.physcam.loadScene(u), SMALL);

@@ -23,6 +23,7 @@ pub use showcase::{materials_glb, rgba_png};
 pub use bvh::Bvh;
 pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
 pub use load::{external_uris, load, load_with};
+pub use transfer::TransferSource;
 
 use glam::{DVec3, Vec3};
 use std::fmt;

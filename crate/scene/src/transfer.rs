@@ -73,14 +73,25 @@ impl Scene {
     /// # Errors
     /// The buffer is not a transfer buffer, is cut short, or refers to what it does not hold.
     pub fn from_transfer(bytes: &[u8]) -> Result<Scene, SceneError> {
+        Self::from_transfer_in(bytes)
+    }
+
+    /// [`Scene::from_transfer`] from bytes the reader copies out a piece at a time: the page reads
+    /// the worker's buffer straight from JS into the scene's arrays, so the wasm heap never holds
+    /// the whole buffer beside the scene made from it (#13: a big model's peak memory).
+    ///
+    /// # Errors
+    /// As [`Scene::from_transfer`].
+    pub fn from_transfer_in(bytes: &(impl TransferSource + ?Sized)) -> Result<Scene, SceneError> {
         let fail = |what: String| SceneError(format!("the parsed scene cannot be read: {what}"));
-        if bytes.get(..4) != Some(MAGIC) {
+        let mut reader = Reader { bytes, at: 0 };
+        if reader.take(4).as_deref() != Some(MAGIC) {
             return Err(fail("it does not start with PCS1".into()));
         }
-        let len = bytes.get(4..8).map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
-        let json = bytes.get(8..8 + len).ok_or_else(|| fail("its header is cut short".into()))?;
-        let header: Header = serde_json::from_slice(json).map_err(|e| fail(format!("its header: {e}")))?;
-        let mut reader = Reader { bytes, at: (8 + len).next_multiple_of(4) };
+        let len = reader.take(4).map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+        let json = reader.take(len).ok_or_else(|| fail("its header is cut short".into()))?;
+        let header: Header = serde_json::from_slice(&json).map_err(|e| fail(format!("its header: {e}")))?;
+        reader.at = reader.at.next_multiple_of(4);
         let mut scene = Scene { materials: header.materials, viewpoints: header.viewpoints, warnings: header.warnings, ..Scene::default() };
         for (i, m) in header.meshes.iter().enumerate() {
             let cut = || fail(format!("mesh {i} is cut short"));
@@ -98,7 +109,7 @@ impl Scene {
         }
         for (i, &(width, height)) in header.textures.iter().enumerate() {
             let n = (width as usize).checked_mul(height as usize).and_then(|p| p.checked_mul(4)).ok_or_else(|| fail(format!("texture {i} is too large")))?;
-            let rgba = reader.take(n).ok_or_else(|| fail(format!("texture {i} is cut short")))?.to_vec();
+            let rgba = reader.take(n).ok_or_else(|| fail(format!("texture {i} is cut short")))?;
             reader.at = reader.at.next_multiple_of(4);
             scene.textures.push(Texture { width, height, rgba });
         }
@@ -121,15 +132,41 @@ impl Scene {
     }
 }
 
-struct Reader<'a> {
-    bytes: &'a [u8],
+/// What [`Scene::from_transfer_in`] reads from: a byte slice, or memory outside the wasm heap.
+pub trait TransferSource {
+    /// Its length in bytes.
+    fn byte_len(&self) -> usize;
+
+    /// Copies `out.len()` bytes from offset `at` into `out`; the reader keeps to the length.
+    fn copy_into(&self, at: usize, out: &mut [u8]);
+}
+
+impl TransferSource for [u8] {
+    fn byte_len(&self) -> usize {
+        self.len()
+    }
+
+    fn copy_into(&self, at: usize, out: &mut [u8]) {
+        out.copy_from_slice(&self[at..at + out.len()]);
+    }
+}
+
+struct Reader<'a, S: TransferSource + ?Sized> {
+    bytes: &'a S,
     at: usize,
 }
 
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Option<&[u8]> {
-        let out = self.bytes.get(self.at..self.at.checked_add(n)?)?;
-        self.at += n;
+impl<S: TransferSource + ?Sized> Reader<'_, S> {
+    /// The next `n` bytes, or `None` past the end. Meshes arrive split into parts of at most
+    /// [`crate::MAX_MESH_TRIANGLES`], so one array's copy here stays a few MB at most.
+    fn take(&mut self, n: usize) -> Option<Vec<u8>> {
+        let end = self.at.checked_add(n)?;
+        if end > self.bytes.byte_len() {
+            return None;
+        }
+        let mut out = vec![0; n];
+        self.bytes.copy_into(self.at, &mut out);
+        self.at = end;
         Some(out)
     }
 

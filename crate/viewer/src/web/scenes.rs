@@ -77,8 +77,22 @@ pub fn api_parse_scene(bytes: &[u8], names: Vec<String>, files: Vec<js_sys::Uint
 /// # Errors
 /// The buffer does not hold a parsed scene.
 #[wasm_bindgen]
-pub fn api_load_parsed(parsed: &[u8], name: String, url: Option<String>) -> Result<String, JsError> {
-    show(Scene::from_transfer(parsed), name, url)
+pub fn api_load_parsed(parsed: js_sys::Uint8Array, name: String, url: Option<String>) -> Result<String, JsError> {
+    show(Scene::from_transfer_in(&JsBytes(parsed)), name, url)
+}
+
+/// The worker's buffer, read from JS a piece at a time (not copied whole into the heap first).
+struct JsBytes(js_sys::Uint8Array);
+
+impl physcam_scene::TransferSource for JsBytes {
+    fn byte_len(&self) -> usize {
+        self.0.length() as usize
+    }
+
+    fn copy_into(&self, at: usize, out: &mut [u8]) {
+        // Offsets fit in u32: a Uint8Array's length does (wasm32).
+        self.0.subarray(at as u32, (at + out.len()) as u32).copy_to(out);
+    }
 }
 
 /// Reports a scene that could not even be fetched.
