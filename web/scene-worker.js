@@ -4,11 +4,12 @@
 // into its scene (`physcam_scene::Scene::to_transfer`). One worker per load: the page terminates
 // it to cancel, and its memory goes with it.
 //
-// In:  { pkg, bytes, names, files, decode }  (`decode`: the file names a mesh-compression extension)
+// In:  { pkg, bytes, names, files, decode, images }  (`decode`: the file names a mesh-compression
+//      extension; `images`: it has images, which the browser's decoders read here)
 // Out: { stage } while it works, then { parsed } or { error }.
 
 self.onmessage = async ({ data }) => {
-  const { pkg, bytes, names, files, decode } = data;
+  const { pkg, bytes, names, files, decode, images } = data;
   try {
     self.postMessage({ stage: 'starting the reader' });
     const wasm = await import(`./${pkg}/physcam_viewer.js`);
@@ -19,8 +20,14 @@ self.onmessage = async ({ data }) => {
       const { decodeMeshes } = await import('./gltf-decode.js');
       glb = await decodeMeshes(bytes, new Map(names.map((n, i) => [n, files[i]])));
     }
+    let decoded = { sizes: [], pixels: [], errors: [] };
+    if (images) {
+      self.postMessage({ stage: 'decoding images' });
+      const { sceneImages } = await import('./image-decode.js');
+      decoded = await sceneImages(wasm, glb, names, files);
+    }
     self.postMessage({ stage: 'reading meshes' });
-    const parsed = wasm.api_parse_scene(glb, names, files);
+    const parsed = wasm.api_parse_scene(glb, names, files, decoded.sizes, decoded.pixels, decoded.errors);
     self.postMessage({ parsed }, [parsed.buffer]);
   } catch (e) {
     self.postMessage({ error: (e && e.message) || String(e) });

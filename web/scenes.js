@@ -203,7 +203,7 @@ async function run(load, src) {
   t.sceneFetched = performance.now();
   let info;
   if (size > WORKER_BYTES) {
-    const parsed = await inWorker(load, owned ? bytes : bytes.slice(), names, files, compressed);
+    const parsed = await inWorker(load, owned ? bytes : bytes.slice(), names, files, compressed, json.includes('"images"'));
     check(load);
     info = JSON.parse(wasm.api_load_parsed(parsed, name, url ?? undefined));
   } else {
@@ -217,7 +217,15 @@ async function run(load, src) {
       }
       check(load);
     }
-    info = JSON.parse(wasm.api_load_scene(bytes, name, url ?? undefined, names, files)); // throws Error(message)
+    // Images are decoded by the browser (the wasm has no decoders); a module fetched only for them.
+    let images = { sizes: [], pixels: [], errors: [] };
+    if (json.includes('"images"')) {
+      if (bar) progress({ name, text: 'decoding images', fraction: 0.6 }); // said where a bar is up already
+      const { sceneImages } = await import('./image-decode.js');
+      images = await sceneImages(wasm, bytes, names, files);
+      check(load);
+    }
+    info = JSON.parse(wasm.api_load_scene(bytes, name, url ?? undefined, names, files, images.sizes, images.pixels, images.errors)); // throws Error(message)
   }
   t.sceneParsed = performance.now();
   // Shown once the app has uploaded it (a big scene goes up over several frames).
@@ -235,7 +243,7 @@ async function run(load, src) {
 }
 
 /** Parses in a fresh scene worker; resolves with the transfer buffer. */
-function inWorker(load, bytes, names, files, decode) {
+function inWorker(load, bytes, names, files, decode, images) {
   const worker = new Worker(new URL('./scene-worker.js', import.meta.url), { type: 'module' });
   load.worker = worker;
   progress({ name: load.name, text: 'starting the reader', fraction: 0.5 });
@@ -257,7 +265,7 @@ function inWorker(load, bytes, names, files, decode) {
       done();
       fail(`${load.name}: the scene worker failed (${e.message || 'it could not start'})`);
     };
-    worker.postMessage({ pkg, bytes, names, files, decode }, [bytes.buffer]);
+    worker.postMessage({ pkg, bytes, names, files, decode, images }, [bytes.buffer]);
   });
 }
 

@@ -2,7 +2,8 @@
 // the default scene and a fixture, made in this run by npm gltfpack and glTF-Transform (the tools
 // people export with), load with the plain file's triangle count and bounds; the Khronos validator
 // finds no errors in them; the decoders are fetched only for files that need them; refusals say
-// the reason first and keep the old scene; the materials scene looks as three.js draws it.
+// the reason first and keep the old scene; the materials scene looks as three.js draws it; images
+// (WebP too) are decoded by the browser, exactly.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -32,6 +33,7 @@ function makeFiles() {
     run('gltf-transform', (out) => ['meshopt', input, out], `${source}-gt-meshopt.glb`);
     run('gltf-transform', (out) => ['draco', input, out], `${source}-gt-draco.glb`);
     run('gltf-transform', (out) => ['draco', input, out], `${source}-gt-draco.gltf`); // + .bin (+ images)
+    run('gltf-transform', (out) => ['webp', input, out], `${source}-gt-webp.glb`); // EXT_texture_webp, required
   }
   const files = new Map(readdirSync(dir).map((f) => [f, readFileSync(join(dir, f))]));
   for (const [source, input] of Object.entries(SOURCES)) files.set(`${source}-plain.glb`, readFileSync(input));
@@ -96,6 +98,8 @@ for (const backend of ['webgl2', 'webgpu']) {
         const before = page.requested.length;
         const r = await loadScene(page, `/generated/${name}`);
         assert.ok(!r.error, `${name}: ${r.error}`);
+        // Every image decoded (by the browser: PNG, JPEG, WebP; external ones of the .gltf too).
+        assert.deepEqual(r.warnings.filter((w) => w.includes('skipped')), [], name);
         const want = plain[source];
         assert.equal(r.triangles, want.triangles, `${name} (${used.join(', ')}) triangles`);
         // Quantized positions are off by up to half a step: 2^-14 of the extent with the tools'
@@ -114,7 +118,7 @@ for (const backend of ['webgl2', 'webgpu']) {
           saveArtifact(`files-meshopt-default-${backend}.png`, await page.screenshot());
         }
       }
-      for (const e of ['KHR_draco_mesh_compression', 'EXT_meshopt_compression', 'KHR_mesh_quantization']) assert.ok(seen.has(e), `a file used ${e}`);
+      for (const e of ['KHR_draco_mesh_compression', 'EXT_meshopt_compression', 'KHR_mesh_quantization', 'EXT_texture_webp']) assert.ok(seen.has(e), `a file used ${e}`);
       // KHR_meshopt_compression (the ratified name, same JSON): gltfpack's file renamed.
       const ext = Buffer.from(generated.files.get('default-gltfpack-meshopt.glb'));
       const jsonEnd = 20 + ext.readUInt32LE(12);
@@ -124,6 +128,78 @@ for (const backend of ['webgl2', 'webgpu']) {
       // Each decoder was fetched once however many files used it.
       assert.equal(page.requested.filter((p) => p.endsWith('draco_decoder.wasm')).length, 1);
       assert.equal(page.requested.filter((p) => p.endsWith('meshopt_decoder.module.js')).length, 1);
+      assert.deepEqual(page.errors, []);
+      await page.context().close();
+    });
+
+    test('images are decoded by the browser, exactly: WebP from glTF-Transform draws its texture, transparent pixels keep their colour', async () => {
+      const page = await openWithFiles();
+      // The default scene's ground is a white material times the grass texture: drawn untextured it
+      // would be grey-white, with it green. The WebP copy (lossy) looks as the PNG one does.
+      const ground = async (name) => {
+        const loaded = await loadScene(page, `/generated/${name}`);
+        assert.ok(!loaded.error && loaded.warnings.length === 0, `${name}: ${loaded.error || loaded.warnings}`);
+        await page.evaluate(() => window.physcam.goToViewpoint('gallery doorway'));
+        await frames(page, 3);
+        await page.waitForFunction(() => {
+          const s = window.physcam.state();
+          return Math.hypot(...s.velocity) < 1e-3 && Math.hypot(...s.angularVelocity) < 1e-3;
+        }, null, { timeout: 30000 });
+        await frames(page, 3);
+        const [x, y, w, h] = (await page.evaluate(() => window.physcam.panes()))[0].rect;
+        const shot = await page.screenshot({ clip: { x, y, width: w, height: h } });
+        const img = decodePng(shot);
+        // The bottom tenth of the view is ground.
+        let [r, g, b, n] = [0, 0, 0, 0];
+        for (let yy = Math.floor(img.height * 0.9); yy < img.height; yy += 2) {
+          for (let xx = 0; xx < img.width; xx += 4) {
+            const i = (yy * img.width + xx) * 4;
+            r += img.rgba[i]; g += img.rgba[i + 1]; b += img.rgba[i + 2]; n++;
+          }
+        }
+        return { shot, mean: [r / n, g / n, b / n] };
+      };
+      const png = await ground('default-plain.glb');
+      const webp = await ground('default-gt-webp.glb');
+      // Over 4 MB (its binary chunk padded), the same file goes to the scene worker, which decodes
+      // its images there with the same decoders.
+      const small = generated.files.get('default-gt-webp.glb');
+      const pad = 5 << 20;
+      const big = Buffer.concat([small, Buffer.alloc(pad)]);
+      const binAt = 20 + small.readUInt32LE(12);
+      big.writeUInt32LE(big.length, 8);
+      big.writeUInt32LE(small.readUInt32LE(binAt) + pad, binAt);
+      generated.files.set('default-gt-webp-big.glb', big);
+      await page.evaluate(() => { window.physcamSceneProgressLog = []; });
+      const inWorker = await ground('default-gt-webp-big.glb');
+      const stages = await page.evaluate(() => window.physcamSceneProgressLog);
+      assert.ok(stages.includes('decoding images') && stages.includes('reading meshes'), `worker stages: ${stages}`);
+      inWorker.mean.forEach((c, i) => assert.ok(Math.abs(c - webp.mean[i]) < 3, `worker's ground ${inWorker.mean} vs ${webp.mean}`));
+      saveArtifact(`files-webp-ground-${backend}.png`, encodePng(sideBySide([decodePng(png.shot), decodePng(webp.shot)])));
+      assert.ok(webp.mean[1] > webp.mean[0] + 10 && webp.mean[1] > webp.mean[2] + 10, `green ground: ${webp.mean}`);
+      webp.mean.forEach((c, i) => assert.ok(Math.abs(c - png.mean[i]) < 6, `WebP ground ${webp.mean} vs PNG ${png.mean}`));
+      assert.ok(page.requested.some((p) => p.endsWith('image-decode.js')), 'the decoder module was fetched for images');
+
+      // Exact pixels: an RGBA PNG whose transparent and faint pixels have colours (a 2D canvas would
+      // premultiply them away), an opaque one, a broken one, and one whose bytes were missing.
+      const faint = Uint8Array.from([10, 200, 30, 0, 250, 5, 60, 3, 1, 2, 3, 128, 255, 255, 255, 255]);
+      const opaque = Uint8Array.from([9, 99, 199, 255, 200, 100, 0, 255, 1, 2, 3, 255, 4, 5, 6, 255]);
+      const images = [faint, opaque].map((rgba) => Array.from(encodePng({ width: 2, height: 2, rgba })));
+      const out = await page.evaluate(async (images) => {
+        const { decodeImages } = await import('/image-decode.js');
+        const d = await decodeImages([
+          ...images.map((b) => ({ mime: 'image/png', bytes: new Uint8Array(b) })),
+          { mime: 'image/jpeg', bytes: new Uint8Array([1, 2, 3]) },
+          'image 3 `tex.png` is an external file',
+        ]);
+        return { sizes: d.sizes, pixels: d.pixels.map((p) => Array.from(p)), errors: d.errors };
+      }, images);
+      assert.deepEqual(out.sizes, [2, 2, 2, 2, 0, 0, 0, 0]);
+      assert.deepEqual(out.pixels[0], Array.from(faint), 'transparent pixels keep their colour');
+      assert.deepEqual(out.pixels[1], Array.from(opaque));
+      assert.equal(out.errors[0], '');
+      assert.match(out.errors[2], /^the browser cannot decode it as image\/jpeg/);
+      assert.equal(out.errors[3], 'image 3 `tex.png` is an external file');
       assert.deepEqual(page.errors, []);
       await page.context().close();
     });

@@ -48,7 +48,12 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.waitForTimeout(800);
       const s2 = await state(page);
       assert.ok(Math.abs(norm(s2.velocity) - v1) / v1 < 1e-6, `still drifting at the same speed: ${v1} then ${norm(s2.velocity)}`);
-      assert.ok(norm(sub(s2.position, s1.position)) > 0.5 * v1 * 0.8);
+      // Drifting at v1 (no friction): it covers v1 × the simulated time between the two states
+      // (simulated, not wall time: a loaded machine clamps frames, so the two can differ).
+      const dt = s2.t - s1.t;
+      assert.ok(dt > 0.1, `simulated ${dt} s`);
+      const drift = norm(sub(s2.position, s1.position));
+      assert.ok(Math.abs(drift - v1 * dt) < 0.01 * v1 * dt, `drifted ${drift} m in ${dt} s at ${v1} m/s`);
       await page.context().close();
     });
 

@@ -87,6 +87,7 @@ fn dist() -> Result<PathBuf> {
         ("web/physcam.js", "physcam.js"),
         ("web/scenes.js", "scenes.js"),
         ("web/scene-worker.js", "scene-worker.js"),
+        ("web/image-decode.js", "image-decode.js"),
         ("web/gltf-decode.js", "gltf-decode.js"),
         ("web/decoders/meshopt_decoder.module.js", "decoders/meshopt_decoder.module.js"),
         ("web/decoders/draco_wasm_wrapper.js", "decoders/draco_wasm_wrapper.js"),
@@ -111,7 +112,7 @@ fn dist() -> Result<PathBuf> {
 /// real host serves them; returns the wasm's compressed sizes.
 fn precompress(dist: &Path) -> Result<(usize, usize)> {
     use std::io::Write as _;
-    let mut files = vec![dist.join("index.html"), dist.join("physcam.js"), dist.join("gltf-decode.js")];
+    let mut files = ["index.html", "physcam.js", "scenes.js", "scene-worker.js", "image-decode.js", "gltf-decode.js"].map(|f| dist.join(f)).to_vec();
     for dir in ["pkg", "pkg-webgl2", "decoders"] {
         for entry in std::fs::read_dir(dist.join(dir)).map_err(|e| e.to_string())?.flatten() {
             let p = entry.path();

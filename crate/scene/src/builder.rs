@@ -378,7 +378,9 @@ impl GlbBuilder {
     }
 }
 
-/// A PNG checkerboard, `cells × cells` squares of `cell` pixels, two sRGB colours.
+/// A PNG checkerboard, `cells × cells` squares of `cell` pixels, two sRGB colours (native builds:
+/// the viewer's wasm links no image codecs).
+#[cfg(not(target_arch = "wasm32"))]
 #[must_use]
 pub fn checker_png(cells: u32, cell: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
     let size = cells * cell;
@@ -386,6 +388,7 @@ pub fn checker_png(cells: u32, cell: u32, a: [u8; 3], b: [u8; 3]) -> Vec<u8> {
 }
 
 /// An image as PNG bytes.
+#[cfg(not(target_arch = "wasm32"))]
 pub(crate) fn png(img: image::DynamicImage) -> Vec<u8> {
     let mut out = std::io::Cursor::new(Vec::new());
     // Writing a PNG to memory cannot fail for a valid image; an empty result would only drop the texture.
@@ -396,6 +399,32 @@ pub(crate) fn png(img: image::DynamicImage) -> Vec<u8> {
 /// The default scene's ground texture, `checker_png(8, 8, [118, 140, 96], [104, 126, 84])` as
 /// committed (a test checks), so the viewer builds the scene without linking a PNG encoder.
 pub const GRASS_PNG: &[u8] = include_bytes!("../assets/grass.png");
+
+/// [`GRASS_PNG`] decoded: the same 64 × 64 checkerboard made directly (a test checks), so the
+/// viewer shows the default scene without linking a PNG decoder (the page decodes with the browser's).
+#[must_use]
+pub fn grass_texture() -> crate::Texture {
+    let ([a, b], cell): ([[u8; 3]; 2], u32) = ([[118, 140, 96], [104, 126, 84]], 8);
+    let size = 8 * cell;
+    let rgba = (0..size * size)
+        .flat_map(|i| {
+            let (x, y) = (i % size, i / size);
+            let [r, g, b] = if (x / cell + y / cell).is_multiple_of(2) { a } else { b };
+            [r, g, b, 255]
+        })
+        .collect();
+    crate::Texture { width: size, height: size, rgba }
+}
+
+/// [`default_scene_glb`] as a scene, its ground texture [`grass_texture`] (no image decoder).
+///
+/// # Errors
+/// None in practice: the scene is made here (the error is the reader's, should it change).
+pub fn default_scene() -> Result<crate::Scene, crate::SceneError> {
+    crate::load_decoded(&default_scene_glb(), &std::collections::HashMap::new(), &mut |_, encoded| {
+        if encoded == GRASS_PNG { Ok(grass_texture()) } else { Err("the default scene has only the grass texture".into()) }
+    })
+}
 
 /// The embedded default scene: a textured ground, an open-air gallery to walk through, a torus-knot
 /// sculpture on a plinth to inspect close up, a ring of columns, and towers far away. About 120 m

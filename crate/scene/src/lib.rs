@@ -13,16 +13,19 @@ mod load;
 mod material;
 mod transfer;
 
-#[cfg(feature = "writer")]
+// The materials scene and the PNG checkerboard encode PNGs: native only (no codecs in the wasm).
+#[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 mod showcase;
 
 #[cfg(feature = "writer")]
-pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, checker_png, default_scene_glb};
-#[cfg(feature = "writer")]
+pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_texture};
+#[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
+pub use builder::checker_png;
+#[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use showcase::{materials_glb, rgba_png};
 pub use bvh::Bvh;
 pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
-pub use load::{external_uris, load, load_with};
+pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, load, load_decoded, load_with};
 pub use transfer::TransferSource;
 
 use glam::{DVec3, Vec3};

@@ -9,7 +9,13 @@ use crate::{Bounds, Material, Mesh, Scene, SceneError, Texture};
 
 /// Required extensions this reader handles: quantized attributes ([`read_f32`]) and the two
 /// material extensions the renderer shades.
-pub const READ_HERE: &[&str] = &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength"];
+/// WebP and AVIF images (`EXT_texture_webp`, `EXT_texture_avif`) are the decoder's to read: the
+/// page's browser reads both, a native build WebP.
+pub const READ_HERE: &[&str] =
+    &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength", "EXT_texture_webp", "EXT_texture_avif"];
+
+/// The texture extensions that name their own image, in the order they are preferred.
+pub(crate) const IMAGE_EXTENSIONS: [&str; 2] = ["EXT_texture_avif", "EXT_texture_webp"];
 
 /// Most triangles a scene may have (a browser tab has limited memory).
 const MAX_TRIANGLES: usize = 20_000_000;
@@ -50,8 +56,10 @@ fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, serde_json::Va
             Some(_) => {}
         }
     }
-    let value = references_exist(bytes, is_glb, reading)?;
+    let mut value = references_exist(bytes, is_glb, reading)?;
     let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
+    let patched = give_textures_a_source(&mut value).then(|| with_json(bytes, is_glb, &value));
+    let bytes = patched.as_deref().unwrap_or(bytes);
     let parsed = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| fail(format!("malformed {kind}: {e}")))?;
     // gltf validates `extensionsRequired` against its own list, which lacks KHR_mesh_quantization:
     // the ones read here are taken off before it validates the rest.
@@ -75,6 +83,43 @@ fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, serde_json::Va
         e => fail(format!("malformed {kind}: {e}")),
     })?;
     Ok((gltf::Gltf { document, blob: parsed.blob }, value))
+}
+
+/// A texture whose image is only in `EXT_texture_webp` / `EXT_texture_avif` (no PNG or JPEG
+/// fallback, as optimisers write them) has no core `source`, which gltf 1.4 requires: it is given
+/// the extension's. Returns whether any was.
+fn give_textures_a_source(doc: &mut serde_json::Value) -> bool {
+    let Some(textures) = doc.get_mut("textures").and_then(serde_json::Value::as_array_mut) else { return false };
+    let mut changed = false;
+    for texture in textures.iter_mut().filter(|t| t.get("source").is_none()) {
+        let own = IMAGE_EXTENSIONS.iter().find_map(|e| texture.pointer(&format!("/extensions/{e}/source")).filter(|s| s.is_u64()).cloned());
+        if let (Some(source), Some(t)) = (own, texture.as_object_mut()) {
+            t.insert("source".into(), source);
+            changed = true;
+        }
+    }
+    changed
+}
+
+/// The file with its JSON replaced by `doc` (a .glb keeps its binary chunk).
+fn with_json(bytes: &[u8], is_glb: bool, doc: &serde_json::Value) -> Vec<u8> {
+    let mut json = serde_json::to_vec(doc).unwrap_or_default();
+    if !is_glb {
+        return json;
+    }
+    json.resize(json.len().next_multiple_of(4), b' ');
+    // The JSON chunk was read from these bytes (references_exist), so its length is in range.
+    let old = bytes.get(12..16).map_or(0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+    let rest = bytes.get(20 + old..).unwrap_or_default();
+    let total = 20 + json.len() + rest.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(&bytes[..8]);
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(rest);
+    out
 }
 
 /// gltf 1.4 panics instead of reporting on a few malformed documents: its validation looks up each
@@ -164,31 +209,9 @@ pub fn load(bytes: &[u8]) -> Result<Scene, SceneError> {
     load_with(bytes, &HashMap::new())
 }
 
-fn data_uri(uri: &str) -> Result<Vec<u8>, SceneError> {
-    let (head, data) = uri.split_once(',').ok_or_else(|| fail("a data URI has no `,` before its data"))?;
-    if !head.ends_with(";base64") {
-        return Err(fail(format!("unsupported data URI `{}…`: only base64 data URIs are supported", &head[..head.len().min(40)])));
-    }
-    base64::engine::general_purpose::STANDARD.decode(data.trim()).map_err(|e| fail(format!("a base64 data URI does not decode: {e}")))
-}
-
-fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result<Vec<u8>, SceneError> {
-    if uri.starts_with("data:") {
-        return data_uri(uri);
-    }
-    external
-        .get(uri)
-        .cloned()
-        .ok_or_else(|| fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched")))
-}
-
-/// Loads a glTF with external files supplied by the caller, keyed by the URI as written in the file.
-///
-/// # Errors
-/// Not a glTF file, malformed JSON or binary chunks, a missing or short buffer, an unsupported
-/// data URI, accessors out of range, or no triangles at all.
-pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Scene, SceneError> {
-    let (gltf, json) = parse(bytes)?;
+/// The document's buffers: the .glb's binary chunk or external / data-URI files, each checked to
+/// be as long as the file says and to hold its buffer views.
+fn buffers(gltf: &gltf::Gltf, external: &HashMap<String, Vec<u8>>) -> Result<Vec<Vec<u8>>, SceneError> {
     let doc = &gltf.document;
     let mut blob = gltf.blob.clone();
     let mut buffers: Vec<Vec<u8>> = Vec::new();
@@ -208,21 +231,122 @@ pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Sc
             return Err(fail(format!("buffer view {} reaches byte {end}, past the end of buffer {}", view.index(), view.buffer().index())));
         }
     }
+    Ok(buffers)
+}
+
+/// An image's encoded bytes: from its buffer view, a data URI or an external file.
+fn image_bytes(image: &gltf::Image<'_>, buffers: &[Vec<u8>], external: &HashMap<String, Vec<u8>>) -> Result<Vec<u8>, SceneError> {
+    match image.source() {
+        gltf::image::Source::View { view, .. } => {
+            let b = &buffers[view.buffer().index()];
+            Ok(b[view.offset()..view.offset() + view.length()].to_vec())
+        }
+        gltf::image::Source::Uri { uri, .. } => resolve(uri, external, &format!("image {}", image.index())),
+    }
+}
+
+/// An image decoded by the `image` crate (native builds; the page decodes with the browser's).
+#[cfg(not(target_arch = "wasm32"))]
+fn decode_image(encoded: &[u8]) -> Result<Texture, String> {
+    let rgba = image::load_from_memory(encoded).map_err(|e| e.to_string())?.to_rgba8();
+    Ok(Texture { width: rgba.width(), height: rgba.height(), rgba: rgba.into_raw() })
+}
+
+/// A wasm build has no decoders: its caller decodes ([`load_decoded`]).
+#[cfg(target_arch = "wasm32")]
+fn decode_image(_: &[u8]) -> Result<Texture, String> {
+    Err("this build decodes no images (the page decodes them: load_decoded)".into())
+}
+
+fn data_uri(uri: &str) -> Result<Vec<u8>, SceneError> {
+    let (head, data) = uri.split_once(',').ok_or_else(|| fail("a data URI has no `,` before its data"))?;
+    if !head.ends_with(";base64") {
+        return Err(fail(format!("unsupported data URI `{}…`: only base64 data URIs are supported", &head[..head.len().min(40)])));
+    }
+    base64::engine::general_purpose::STANDARD.decode(data.trim()).map_err(|e| fail(format!("a base64 data URI does not decode: {e}")))
+}
+
+fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result<Vec<u8>, SceneError> {
+    if uri.starts_with("data:") {
+        return data_uri(uri);
+    }
+    external
+        .get(uri)
+        .cloned()
+        .ok_or_else(|| fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched")))
+}
+
+/// Loads a glTF with external files supplied by the caller, keyed by the URI as written in the file.
+/// Images are decoded here (the `image` crate: PNG, JPEG, WebP; a wasm build has no decoders and
+/// draws them untextured, with a warning: the page uses [`load_decoded`]).
+///
+/// # Errors
+/// Not a glTF file, malformed JSON or binary chunks, a missing or short buffer, an unsupported
+/// data URI, accessors out of range, or no triangles at all.
+pub fn load_with(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Scene, SceneError> {
+    load_decoded(bytes, external, &mut |_, encoded| decode_image(encoded))
+}
+
+/// An image's bytes as the file stores them, for a caller that decodes images itself (the web
+/// page: the browser's decoders, which also read WebP and AVIF).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EncodedImage {
+    /// The file's `mimeType` for the image, where it gives one.
+    pub mime: Option<String>,
+    /// The encoded image (PNG, JPEG, …).
+    pub bytes: Vec<u8>,
+}
+
+/// Every image of the document in index order, as stored: for [`load_decoded`]'s caller to decode.
+/// An image whose bytes cannot be had (a missing external file, a broken data URI) is the reason.
+///
+/// # Errors
+/// As [`load_with`], for the document and its buffers.
+pub fn encoded_images(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Vec<Result<EncodedImage, String>>, SceneError> {
+    let (gltf, _) = parse(bytes)?;
+    let buffers = buffers(&gltf, external)?;
+    Ok(gltf
+        .document
+        .images()
+        .map(|image| {
+            let mime = match image.source() {
+                gltf::image::Source::View { mime_type, .. } => Some(mime_type.to_owned()),
+                gltf::image::Source::Uri { mime_type, .. } => mime_type.map(str::to_owned),
+            };
+            image_bytes(&image, &buffers, external).map(|bytes| EncodedImage { mime, bytes }).map_err(|e| e.0)
+        })
+        .collect())
+}
+
+/// Decodes image `index` of a document from its stored bytes: a texture, or why not.
+pub type ImageDecoder<'a> = dyn FnMut(usize, &[u8]) -> Result<Texture, String> + 'a;
+
+/// [`load_with`] with the images decoded by `decode(index, encoded)`.
+///
+/// # Errors
+/// As [`load_with`].
+pub fn load_decoded(
+    bytes: &[u8],
+    external: &HashMap<String, Vec<u8>>,
+    decode: &mut ImageDecoder<'_>,
+) -> Result<Scene, SceneError> {
+    let (gltf, json) = parse(bytes)?;
+    let doc = &gltf.document;
+    let buffers = buffers(&gltf, external)?;
     let mut scene = Scene::default();
     let mut image_slot: HashMap<usize, usize> = HashMap::new();
     for image in doc.images() {
-        let encoded = match image.source() {
-            gltf::image::Source::View { view, .. } => {
-                let b = &buffers[view.buffer().index()];
-                Ok(b[view.offset()..view.offset() + view.length()].to_vec())
+        let texture = image_bytes(&image, &buffers, external).and_then(|bytes| decode(image.index(), &bytes).map_err(fail)).and_then(|t| {
+            let expected = (t.width as usize).checked_mul(t.height as usize).and_then(|n| n.checked_mul(4));
+            if t.width == 0 || t.height == 0 || expected != Some(t.rgba.len()) {
+                return Err(fail(format!("the decoder gave {} bytes for {}×{} pixels", t.rgba.len(), t.width, t.height)));
             }
-            gltf::image::Source::Uri { uri, .. } => resolve(uri, external, &format!("image {}", image.index())),
-        };
-        match encoded.and_then(|bytes| image::load_from_memory(&bytes).map_err(|e| fail(e.to_string()))) {
-            Ok(img) => {
-                let rgba = img.to_rgba8();
+            Ok(t)
+        });
+        match texture {
+            Ok(t) => {
                 image_slot.insert(image.index(), scene.textures.len());
-                scene.textures.push(Texture { width: rgba.width(), height: rgba.height(), rgba: rgba.into_raw() });
+                scene.textures.push(t);
             }
             Err(e) => scene.warnings.push(format!("image {} skipped (drawn untextured): {e}", image.index())),
         }

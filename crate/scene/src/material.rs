@@ -161,13 +161,16 @@ fn numbers<const N: usize>(v: &Value, default: [f32; N]) -> [f32; N] {
 /// did not decode, or that use a second set of coordinates, are named in `warnings`.
 fn texture(info: &Value, doc: &Value, slots: &HashMap<usize, usize>, what: &str, warnings: &mut Vec<String>) -> Option<TextureRef> {
     let index = info.get("index")?.as_u64()? as usize;
-    let source = doc.pointer(&format!("/textures/{index}/source")).and_then(Value::as_u64)? as usize;
+    // EXT_texture_avif / EXT_texture_webp name their own image, which is used where it decoded
+    // (a native build reads no AVIF); the core `source` is the file's fallback, if it has one.
+    let own = crate::load::IMAGE_EXTENSIONS.map(|e| doc.pointer(&format!("/textures/{index}/extensions/{e}/source")));
+    let mut sources = own.into_iter().chain([doc.pointer(&format!("/textures/{index}/source"))]).flatten().filter_map(Value::as_u64);
     let sampler = sampler(
         doc.pointer(&format!("/textures/{index}/sampler"))
             .and_then(Value::as_u64)
             .and_then(|i| doc.pointer(&format!("/samplers/{i}"))),
     );
-    let texture = *slots.get(&source)?;
+    let texture = sources.find_map(|s| slots.get(&(s as usize)).copied())?;
     let t = info.pointer("/extensions/KHR_texture_transform");
     let coord = t.and_then(|t| t.get("texCoord")).or_else(|| info.get("texCoord")).and_then(Value::as_u64).unwrap_or(0);
     if coord != 0 {

@@ -440,3 +440,127 @@ fn materials_read_every_metallic_roughness_feature() {
 fn the_committed_grass_texture_is_current() {
     assert!(physcam_scene::GRASS_PNG == physcam_scene::checker_png(8, 8, [118, 140, 96], [104, 126, 84]).as_slice());
 }
+
+#[test]
+fn the_default_scene_without_a_decoder_is_the_default_scene_decoded() {
+    // The viewer builds the default scene with `grass_texture` in place of decoding GRASS_PNG: the
+    // same pixels, so the same scene as `load` (which decodes) gives.
+    let decoded = physcam_scene::load(&physcam_scene::default_scene_glb()).unwrap();
+    let direct = physcam_scene::default_scene().unwrap();
+    assert_eq!(direct.textures.len(), 1);
+    assert_eq!(direct.textures[0].rgba, decoded.textures[0].rgba);
+    assert_eq!((direct.textures[0].width, direct.textures[0].height), (64, 64));
+    assert_eq!(direct.triangle_count(), decoded.triangle_count());
+    assert_eq!(direct.materials, decoded.materials);
+    assert!(direct.warnings.is_empty(), "{:?}", direct.warnings);
+}
+
+#[test]
+fn images_can_be_listed_and_decoded_by_the_caller() {
+    // `encoded_images` hands over each image as stored; `load_decoded` takes the caller's pixels,
+    // checks their size, and a decoder's refusal is a warning (the mesh drawn untextured).
+    let glb = physcam_scene::materials_glb();
+    let images = physcam_scene::encoded_images(&glb, &HashMap::new()).unwrap();
+    assert!(images.len() >= 2);
+    for image in &images {
+        let image = image.as_ref().unwrap();
+        assert_eq!(image.mime.as_deref(), Some("image/png"));
+        assert!(image.bytes.starts_with(b"\x89PNG"));
+    }
+    let reference = physcam_scene::load(&glb).unwrap();
+    let mut seen = Vec::new();
+    let same = physcam_scene::load_decoded(&glb, &HashMap::new(), &mut |i, bytes| {
+        seen.push(i);
+        assert_eq!(bytes, images[i].as_ref().unwrap().bytes.as_slice());
+        let rgba = image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8();
+        Ok(physcam_scene::Texture { width: rgba.width(), height: rgba.height(), rgba: rgba.into_raw() })
+    })
+    .unwrap();
+    assert_eq!(seen, (0..images.len()).collect::<Vec<_>>());
+    assert_eq!(same.textures.len(), reference.textures.len());
+    assert_eq!(same.materials, reference.materials);
+    let wrong = physcam_scene::load_decoded(&glb, &HashMap::new(), &mut |i, _| {
+        if i == 0 { Ok(physcam_scene::Texture { width: 2, height: 2, rgba: vec![0; 3] }) } else { Err("cannot decode this".into()) }
+    })
+    .unwrap();
+    assert!(wrong.textures.is_empty());
+    assert!(wrong.warnings.iter().any(|w| w.starts_with("image 0 skipped") && w.contains("3 bytes for 2×2 pixels")), "{:?}", wrong.warnings);
+    assert!(wrong.warnings.iter().any(|w| w.starts_with("image 1 skipped") && w.contains("cannot decode this")), "{:?}", wrong.warnings);
+}
+
+/// A .glb of `doc` and `bin` (both chunks padded to 4 bytes).
+fn glb(doc: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
+    let mut json = doc.to_string().into_bytes();
+    json.resize(json.len().next_multiple_of(4), b' ');
+    let mut bin = bin.to_vec();
+    bin.resize(bin.len().next_multiple_of(4), 0);
+    let mut out = b"glTF".to_vec();
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
+
+#[test]
+fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
+    // A 2×1 WebP (lossless: the pixels come back exactly), one transparent pixel with a colour.
+    let pixels = [10, 200, 30, 0, 250, 5, 60, 255];
+    let mut webp = std::io::Cursor::new(Vec::new());
+    image::DynamicImage::ImageRgba8(image::RgbaImage::from_raw(2, 1, pixels.to_vec()).unwrap()).write_to(&mut webp, image::ImageFormat::WebP).unwrap();
+    let mut b = GlbBuilder::new();
+    let m = b.material("webp", [1.0; 4], Some(webp.get_ref()));
+    let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
+    let n = b.node("n", Some(mesh), Place::at(Vec3::ZERO), &[]);
+    let mut doc = b.json(&[n]);
+    // As optimisers write it: the image only in EXT_texture_webp, no core `source`, required.
+    doc["images"][0]["mimeType"] = serde_json::json!("image/webp");
+    doc["textures"][0] = serde_json::json!({ "extensions": { "EXT_texture_webp": { "source": 0 } } });
+    doc["extensionsUsed"] = serde_json::json!(["EXT_texture_webp"]);
+    doc["extensionsRequired"] = serde_json::json!(["EXT_texture_webp"]);
+    for file in [glb(&doc, b.bin()), {
+        let mut d = doc.clone();
+        d["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
+        d.to_string().into_bytes()
+    }] {
+        let s = load(&file).unwrap();
+        assert_eq!(s.textures.len(), 1, "{:?}", s.warnings);
+        assert_eq!(s.textures[0].rgba, pixels);
+        assert_eq!(s.materials[1].base_color_texture.map(|t| t.texture), Some(0));
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+        // The page lists it with its type, to decode with the browser's decoder.
+        let images = physcam_scene::encoded_images(&file, &HashMap::new()).unwrap();
+        assert_eq!(images[0].as_ref().unwrap().mime.as_deref(), Some("image/webp"));
+    }
+
+    // AVIF with a PNG fallback: a native build reads no AVIF, so the fallback is drawn (and the
+    // AVIF named in a warning); a decoder that reads it (the browser) draws the AVIF.
+    let png = checker_png(1, 1, [0, 0, 255], [0, 0, 255]);
+    let mut b = GlbBuilder::new();
+    let m = b.material("avif", [1.0; 4], Some(&png));
+    let avif = b.texture(b"\0\0\0\x1cftypavif not really");
+    let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
+    let n = b.node("n", Some(mesh), Place::at(Vec3::ZERO), &[]);
+    let mut doc = b.json(&[n]);
+    doc["images"][avif]["mimeType"] = serde_json::json!("image/avif");
+    doc["textures"][0]["extensions"] = serde_json::json!({ "EXT_texture_avif": { "source": avif } });
+    doc["extensionsUsed"] = serde_json::json!(["EXT_texture_avif"]);
+    let file = glb(&doc, b.bin());
+    let s = load(&file).unwrap();
+    assert_eq!(s.textures.len(), 1);
+    assert_eq!(&s.textures[0].rgba[..4], &[0, 0, 255, 255]);
+    assert!(s.warnings.iter().any(|w| w.starts_with(&format!("image {avif} skipped"))), "{:?}", s.warnings);
+    let s = physcam_scene::load_decoded(&file, &HashMap::new(), &mut |i, bytes| {
+        if i == avif { Ok(physcam_scene::Texture { width: 1, height: 1, rgba: vec![9, 8, 7, 255] }) } else {
+            let rgba = image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8();
+            Ok(physcam_scene::Texture { width: rgba.width(), height: rgba.height(), rgba: rgba.into_raw() })
+        }
+    })
+    .unwrap();
+    let used = s.materials[1].base_color_texture.unwrap().texture;
+    assert_eq!(s.textures[used].rgba, [9, 8, 7, 255]);
+}

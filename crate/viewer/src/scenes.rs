@@ -53,10 +53,10 @@ impl Scenes {
     }
 
     /// The default scene, built here rather than embedded: the generator is a fraction of its
-    /// 287 KB .glb (#13).
+    /// 287 KB .glb, and its texture is made rather than decoded (#13).
     fn default_scene(&mut self, session: &mut Session) -> Option<Pending> {
         self.default_due = None;
-        match physcam_scene::load(&physcam_scene::default_scene_glb()) {
+        match physcam_scene::default_scene() {
             Ok(scene) => Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
             Err(e) => {
                 session.post(Level::Error, format!("the embedded scene failed to load: {e}"));

@@ -20,21 +20,71 @@ pub fn api_external_uris(bytes: &[u8]) -> Result<Vec<String>, JsError> {
     physcam_scene::external_uris(bytes).map_err(|e| JsError::new(&e.to_string()))
 }
 
+/// Every image of a scene as stored, for the page to decode with the browser's decoders (PNG, JPEG,
+/// WebP, AVIF: the wasm carries none). An array, in image order, of `{mime, bytes}` or, for an
+/// image whose bytes cannot be had, the reason (a string).
+///
+/// # Errors
+/// The bytes are not a readable glTF (the load after this says so with the file's name).
+#[wasm_bindgen]
+pub fn api_scene_images(bytes: &[u8], names: Vec<String>, files: Vec<js_sys::Uint8Array>) -> Result<js_sys::Array, JsError> {
+    let images = physcam_scene::encoded_images(bytes, &external(names, &files)).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(images
+        .into_iter()
+        .map(|image| -> JsValue {
+            match image {
+                Ok(image) => {
+                    let o = js_sys::Object::new();
+                    // Setting a fresh object's own data properties cannot fail.
+                    let _ = js_sys::Reflect::set(&o, &"mime".into(), &image.mime.map_or(JsValue::NULL, |m| m.into()));
+                    let _ = js_sys::Reflect::set(&o, &"bytes".into(), &js_sys::Uint8Array::from(image.bytes.as_slice()));
+                    o.into()
+                }
+                Err(reason) => reason.into(),
+            }
+        })
+        .collect())
+}
+
 /// Parses a scene now (throws with the message; the old scene stays) and shows it next frame.
-/// `names` and `files` are the fetched external files, in the same order. Returns JSON
-/// `{triangles, bounds: {min, max}, warnings}` (bounds in the file's metres).
+/// `names` and `files` are the fetched external files, in the same order; `sizes` (width, height
+/// per image), `pixels` (RGBA) and `errors` (empty where decoded) are the page's decoding of
+/// [`api_scene_images`]' images. Returns JSON `{triangles, bounds: {min, max}, warnings}` (bounds
+/// in the file's metres).
 ///
 /// # Errors
 /// A malformed or unsupported file.
 #[wasm_bindgen]
+#[allow(clippy::too_many_arguments)]
 pub fn api_load_scene(
     bytes: &[u8],
     name: String,
     url: Option<String>,
     names: Vec<String>,
     files: Vec<js_sys::Uint8Array>,
+    sizes: Vec<u32>,
+    pixels: Vec<js_sys::Uint8Array>,
+    errors: Vec<String>,
 ) -> Result<String, JsError> {
-    show(physcam_scene::load_with(bytes, &external(names, &files)), name, url)
+    let decoded = Decoded { sizes, pixels, errors };
+    show(physcam_scene::load_decoded(bytes, &external(names, &files), &mut |i, _| decoded.texture(i)), name, url)
+}
+
+/// The page's decoding of a scene's images (see [`api_load_scene`]).
+struct Decoded {
+    sizes: Vec<u32>,
+    pixels: Vec<js_sys::Uint8Array>,
+    errors: Vec<String>,
+}
+
+impl Decoded {
+    fn texture(&self, i: usize) -> Result<physcam_scene::Texture, String> {
+        match (self.errors.get(i), self.sizes.get(2 * i..2 * i + 2), self.pixels.get(i)) {
+            (Some(e), _, _) if !e.is_empty() => Err(e.clone()),
+            (_, Some(&[width, height]), Some(p)) => Ok(physcam_scene::Texture { width, height, rgba: p.to_vec() }),
+            _ => Err("the page did not decode it".into()),
+        }
+    }
 }
 
 fn external(names: Vec<String>, files: &[js_sys::Uint8Array]) -> HashMap<String, Vec<u8>> {
@@ -61,14 +111,25 @@ fn show(scene: Result<Scene, physcam_scene::SceneError>, name: String, url: Opti
     }
 }
 
-/// In the scene worker: parses a scene and returns it as one buffer for [`api_load_parsed`].
+/// In the scene worker: parses a scene (its images decoded by the worker, as for [`api_load_scene`])
+/// and returns it as one buffer for [`api_load_parsed`].
 /// Touches nothing of the page (the worker has no app).
 ///
 /// # Errors
 /// A malformed or unsupported file (the message `api_load_scene` would give, without the name).
 #[wasm_bindgen]
-pub fn api_parse_scene(bytes: &[u8], names: Vec<String>, files: Vec<js_sys::Uint8Array>) -> Result<Vec<u8>, JsError> {
-    physcam_scene::load_with(bytes, &external(names, &files)).map(|s| s.to_transfer()).map_err(|e| JsError::new(&e.to_string()))
+pub fn api_parse_scene(
+    bytes: &[u8],
+    names: Vec<String>,
+    files: Vec<js_sys::Uint8Array>,
+    sizes: Vec<u32>,
+    pixels: Vec<js_sys::Uint8Array>,
+    errors: Vec<String>,
+) -> Result<Vec<u8>, JsError> {
+    let decoded = Decoded { sizes, pixels, errors };
+    physcam_scene::load_decoded(bytes, &external(names, &files), &mut |i, _| decoded.texture(i))
+        .map(|s| s.to_transfer())
+        .map_err(|e| JsError::new(&e.to_string()))
 }
 
 /// On the page: shows a scene the worker parsed ([`api_parse_scene`]'s buffer), as
