@@ -7,7 +7,10 @@ import { argv, env } from 'node:process';
 import { launch } from './helpers.mjs';
 
 const bytes = await readFile(argv[2]);
-const browser = await launch('webgl2');
+// Optimised code from the start (V8's TurboFan, no Liftoff baseline): the page runs the step for
+// minutes, so its steady state is what counts, and a tier-up that lags on a busy machine would be
+// read as a slow step.
+const browser = await launch('webgl2', ['--js-flags=--no-liftoff']);
 try {
   const page = await (await browser.newContext()).newPage();
   const out = await page.evaluate(async ({ b64, steps }) => {

@@ -270,7 +270,8 @@ fn step_cost() -> Result {
     };
     let in_web = |script: &str| {
         let mut cmd = Command::new("node");
-        cmd.current_dir(root.join("web")).arg("--no-warnings").arg(script).arg(&wasm);
+        // --no-liftoff: optimised code from the start, as browser-step.mjs asks of Chromium.
+        cmd.current_dir(root.join("web")).args(["--no-warnings", "--no-liftoff"]).arg(script).arg(&wasm);
         cmd
     };
     let parse = |text: &str| -> Vec<(String, f64)> {
@@ -282,8 +283,8 @@ fn step_cost() -> Result {
             })
             .collect()
     };
-    // Three interleaved rounds, the fastest of each row kept: this machine's speed drifts by tens
-    // of percent over a minute, which one round of each would read as a ratio.
+    // Five interleaved rounds, the fastest of each row kept: this machine's speed drifts by tens
+    // of percent for tens of seconds at a time, which a round or three of each would read as a ratio.
     let fastest = |into: &mut Vec<(String, f64)>, run: Vec<(String, f64)>| {
         if into.is_empty() {
             *into = run;
@@ -294,7 +295,7 @@ fn step_cost() -> Result {
         }
     };
     let (mut native, mut node, mut browser) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..3 {
+    for _ in 0..5 {
         fastest(&mut native, parse(&output(&mut Command::new(root.join("target/release/physcam-step-timing")))?));
         fastest(&mut node, parse(&output(&mut in_web("tests/wasi-step.mjs"))?));
         fastest(&mut browser, parse(&output(&mut in_web("tests/browser-step.mjs"))?));
