@@ -488,24 +488,6 @@ fn images_can_be_listed_and_decoded_by_the_caller() {
     assert!(wrong.warnings.iter().any(|w| w.starts_with("image 1 skipped") && w.contains("cannot decode this")), "{:?}", wrong.warnings);
 }
 
-/// A .glb of `doc` and `bin` (both chunks padded to 4 bytes).
-fn glb(doc: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
-    let mut json = doc.to_string().into_bytes();
-    json.resize(json.len().next_multiple_of(4), b' ');
-    let mut bin = bin.to_vec();
-    bin.resize(bin.len().next_multiple_of(4), 0);
-    let mut out = b"glTF".to_vec();
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
-}
-
 #[test]
 fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
     // A 2×1 WebP (lossless: the pixels come back exactly), one transparent pixel with a colour.
@@ -522,7 +504,7 @@ fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
     doc["textures"][0] = serde_json::json!({ "extensions": { "EXT_texture_webp": { "source": 0 } } });
     doc["extensionsUsed"] = serde_json::json!(["EXT_texture_webp"]);
     doc["extensionsRequired"] = serde_json::json!(["EXT_texture_webp"]);
-    for file in [glb(&doc, b.bin()), {
+    for file in [physcam_scene::glb(&doc, b.bin()), {
         let mut d = doc.clone();
         d["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
         d.to_string().into_bytes()
@@ -549,7 +531,7 @@ fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
     doc["images"][avif]["mimeType"] = serde_json::json!("image/avif");
     doc["textures"][0]["extensions"] = serde_json::json!({ "EXT_texture_avif": { "source": avif } });
     doc["extensionsUsed"] = serde_json::json!(["EXT_texture_avif"]);
-    let file = glb(&doc, b.bin());
+    let file = physcam_scene::glb(&doc, b.bin());
     let s = load(&file).unwrap();
     assert_eq!(s.textures.len(), 1);
     assert_eq!(&s.textures[0].rgba[..4], &[0, 0, 255, 255]);
