@@ -269,8 +269,6 @@ function inWorker(load, bytes, names, files, decode, images) {
   });
 }
 
-// Whether a file names a mesh-compression extension in its JSON (the .glb's first chunk, or the
-// .gltf text): only such files load the decoders.
 /** The glTF JSON as text: a .glb's JSON chunk, or a .gltf's whole file (for the cheap checks below;
  *  the reader in the wasm parses it properly). */
 function jsonText(bytes) {
@@ -281,6 +279,7 @@ function jsonText(bytes) {
   return new TextDecoder().decode(json);
 }
 
+/** Whether a file's JSON names a mesh-compression extension: only such files load the decoders. */
 function usesMeshCompression(json) {
   return /"(KHR_draco_mesh_compression|EXT_meshopt_compression|KHR_meshopt_compression)"/.test(json);
 }
