@@ -14,8 +14,6 @@ use crate::{Bounds, Material, Mesh, Scene, SceneError, Texture};
 pub const READ_HERE: &[&str] =
     &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength", "EXT_texture_webp", "EXT_texture_avif"];
 
-/// The texture extensions that name their own image, in the order they are preferred.
-pub(crate) const IMAGE_EXTENSIONS: [&str; 2] = ["EXT_texture_avif", "EXT_texture_webp"];
 
 /// Most triangles a scene may have (a browser tab has limited memory).
 const MAX_TRIANGLES: usize = 20_000_000;
@@ -92,7 +90,7 @@ fn give_textures_a_source(doc: &mut serde_json::Value) -> bool {
     let Some(textures) = doc.get_mut("textures").and_then(serde_json::Value::as_array_mut) else { return false };
     let mut changed = false;
     for texture in textures.iter_mut().filter(|t| t.get("source").is_none()) {
-        let own = IMAGE_EXTENSIONS.iter().find_map(|e| texture.pointer(&format!("/extensions/{e}/source")).filter(|s| s.is_u64()).cloned());
+        let own = crate::material::IMAGE_EXTENSIONS.iter().find_map(|e| texture.pointer(&format!("/extensions/{e}/source")).filter(|s| s.is_u64()).cloned());
         if let (Some(source), Some(t)) = (own, texture.as_object_mut()) {
             t.insert("source".into(), source);
             changed = true;

@@ -157,13 +157,16 @@ fn numbers<const N: usize>(v: &Value, default: [f32; N]) -> [f32; N] {
     }
 }
 
+/// The texture extensions that name their own image, in the order they are preferred.
+pub(crate) const IMAGE_EXTENSIONS: [&str; 2] = ["EXT_texture_avif", "EXT_texture_webp"];
+
 /// glTF's texture-info object → a texture of the scene, with its transform. Textures whose image
 /// did not decode, or that use a second set of coordinates, are named in `warnings`.
 fn texture(info: &Value, doc: &Value, slots: &HashMap<usize, usize>, what: &str, warnings: &mut Vec<String>) -> Option<TextureRef> {
     let index = info.get("index")?.as_u64()? as usize;
     // EXT_texture_avif / EXT_texture_webp name their own image, which is used where it decoded
     // (a native build reads no AVIF); the core `source` is the file's fallback, if it has one.
-    let own = crate::load::IMAGE_EXTENSIONS.map(|e| doc.pointer(&format!("/textures/{index}/extensions/{e}/source")));
+    let own = IMAGE_EXTENSIONS.map(|e| doc.pointer(&format!("/textures/{index}/extensions/{e}/source")));
     let mut sources = own.into_iter().chain([doc.pointer(&format!("/textures/{index}/source"))]).flatten().filter_map(Value::as_u64);
     let sampler = sampler(
         doc.pointer(&format!("/textures/{index}/sampler"))
