@@ -355,30 +355,10 @@ impl GlbBuilder {
     /// The finished `.glb` with `roots` as the scene's root nodes.
     #[must_use]
     pub fn finish(self, roots: &[usize]) -> Vec<u8> {
-        glb(&self.json(roots), &self.bin)
+        crate::glb(&self.json(roots), &self.bin)
     }
 }
 
-/// A `.glb` of a glTF document and its binary chunk (both padded to 4 bytes).
-#[must_use]
-pub fn glb(doc: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut json = doc.to_string().into_bytes();
-    json.resize(json.len().next_multiple_of(4), b' ');
-    let mut bin = bin.to_vec();
-    bin.resize(bin.len().next_multiple_of(4), 0);
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
-}
 
 /// A PNG checkerboard, `cells × cells` squares of `cell` pixels, two sRGB colours (native builds:
 /// the viewer's wasm links no image codecs).

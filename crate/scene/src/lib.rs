@@ -18,7 +18,7 @@ mod transfer;
 mod showcase;
 
 #[cfg(feature = "writer")]
-pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, glb, grass_texture};
+pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_texture};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use builder::checker_png;
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
@@ -274,3 +274,24 @@ impl fmt::Display for SceneError {
 }
 
 impl std::error::Error for SceneError {}
+
+/// A `.glb` of a glTF document and its binary chunk (both padded to 4 bytes).
+#[must_use]
+pub fn glb(doc: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
+    let mut json = doc.to_string().into_bytes();
+    json.resize(json.len().next_multiple_of(4), b' ');
+    let mut bin = bin.to_vec();
+    bin.resize(bin.len().next_multiple_of(4), 0);
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
