@@ -15,13 +15,19 @@ fn sources(dir: &Path, out: &mut String) {
     }
 }
 
-#[test]
-fn the_font_subset_covers_what_physcam_writes() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+/// The Rust sources whose text the viewer can show.
+fn physcam_sources(root: &Path) -> String {
     let mut text = String::new();
     for c in ["crate/viewer/src", "crate/core/src", "crate/dynamics/src", "crate/input/src", "crate/scene/src"] {
         sources(&root.join(c), &mut text);
     }
+    text
+}
+
+#[test]
+fn the_font_subset_covers_what_physcam_writes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = physcam_sources(&root);
     let subset_bytes = std::fs::read(root.join("crate/viewer/assets/Ubuntu-Light-subset.ttf")).unwrap();
     let subset = ttf_parser::Face::parse(&subset_bytes, 0).unwrap();
     let full = ttf_parser::Face::parse(epaint_default_fonts::UBUNTU_LIGHT, 0).unwrap();
@@ -51,10 +57,7 @@ fn every_character_the_viewer_writes_has_a_glyph_in_a_bundled_font() {
     // A character no bundled font has is drawn by eframe's canvas fallback in a browser (several
     // ms the first time, in the browser's own style) and as a box natively.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let mut text = String::new();
-    for c in ["crate/viewer/src", "crate/core/src", "crate/dynamics/src", "crate/input/src", "crate/scene/src"] {
-        sources(&root.join(c), &mut text);
-    }
+    let text = physcam_sources(&root);
     let fonts: Vec<Vec<u8>> = ["Ubuntu-Light-subset.ttf", "DejaVuSans-symbols.ttf"]
         .iter()
         .map(|f| std::fs::read(root.join("crate/viewer/assets").join(f)).unwrap())
