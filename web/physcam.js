@@ -437,6 +437,12 @@ function watchGpu(canvas) {
 let unloading = false;
 window.addEventListener('pagehide', () => { unloading = true; });
 
+let webgl2 = null;
+function webgl2Available() {
+  webgl2 ??= !!document.createElement('canvas').getContext('webgl2');
+  return webgl2;
+}
+
 async function main() {
   const query = new URLSearchParams(location.search);
   // Read before the app replaces the fragment with its own (which carries no lesson).
@@ -445,12 +451,15 @@ async function main() {
   const forceWebgl2 = query.get('backend') === 'webgl2';
   window.physcamTimings = {};
   const hasWebgpu = !!navigator.gpu && !forceWebgl2;
-  const hasWebgl2 = !!document.createElement('canvas').getContext('webgl2');
-  if (!hasWebgpu && !hasWebgl2) {
-    showFatal('physcam needs WebGPU or WebGL2', 'This browser offers neither. Try a current Chrome, Edge, Firefox or Safari, and check that hardware acceleration is on.');
-    rejectReady(new Error('no WebGPU or WebGL2'));
-    return;
-  }
+  // The build's bytes and glue are on their way before anything else here: index.html asked for
+  // them as it was parsed (`physcamEarly`), else they are asked for now.
+  const fetchBuild = (pkg) => {
+    const early = window.physcamEarly?.pkg === pkg ? window.physcamEarly.wasm : null;
+    const glue = import(`./${pkg}/physcam_viewer.js`);
+    glue.catch(() => {}); // awaited below
+    return { pkg, wasm: early || fetch(new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url)), glue };
+  };
+  let build = fetchBuild(hasWebgpu ? 'pkg' : 'pkg-webgl2');
   onFirstFrame = (backend) => {
     window.physcamTimings.firstFrame = performance.now();
     window.physcamTimings.firstFrameTriangles = JSON.parse(wasm.api_stats()).triangles;
@@ -467,15 +476,13 @@ async function main() {
   };
   watchGpu($('physcam_canvas'));
   try {
-    // The WebGPU build's bytes are requested while the adapter is asked for; a browser whose
-    // WebGPU has no adapter takes the WebGL2 build instead.
-    const early = hasWebgpu ? fetch(new URL('./pkg/physcam_viewer_bg.wasm', import.meta.url)) : null;
-    early?.catch(() => {});
-    const adapter = hasWebgpu ? await navigator.gpu.requestAdapter().catch(() => null) : null;
-    const pkg = adapter ? 'pkg' : 'pkg-webgl2';
+    // A browser whose WebGPU has no adapter takes the WebGL2 build instead.
+    const adapter = hasWebgpu ? await (window.physcamEarly?.adapter || navigator.gpu.requestAdapter().catch(() => null)) : null;
+    if (hasWebgpu && !adapter) build = fetchBuild('pkg-webgl2');
+    const { pkg } = build;
     window.physcamTimings.build = pkg;
-    wasm = await import(`./${pkg}/physcam_viewer.js`);
-    await wasm.default({ module_or_path: adapter ? early : new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
+    wasm = await build.glue;
+    await wasm.default({ module_or_path: build.wasm });
     attach(wasm, pkg);
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
@@ -488,7 +495,14 @@ async function main() {
     window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);
-    if (!forceWebgl2 && hasWebgl2) {
+    // Asked only now: creating a WebGL2 context to see whether there is one costs 30–300 ms here
+    // (the GPU process sets up ANGLE), and the renderer's own context is the answer where it works.
+    if (!hasWebgpu && !webgl2Available()) {
+      showFatal('physcam needs WebGPU or WebGL2', 'This browser offers neither. Try a current Chrome, Edge, Firefox or Safari, and check that hardware acceleration is on.');
+      rejectReady(new Error('no WebGPU or WebGL2'));
+      return;
+    }
+    if (!forceWebgl2 && webgl2Available()) {
       // WebGPU present but unusable (no adapter): retry on WebGL2.
       query.set('backend', 'webgl2');
       location.replace(`${location.pathname}?${query}${location.hash}`);

@@ -274,6 +274,23 @@ for (const backend of ['webgl2', 'webgpu']) {
       await ctx.close();
     });
 
+    test('starting makes no throwaway WebGL2 context (only the renderer\'s own, on WebGL2)', async () => {
+      // Asking for a context to see whether WebGL2 exists cost 30–300 ms of the start (#13).
+      const page = await open(browser, backend, {
+        init: () => {
+          window.__contexts = [];
+          const original = HTMLCanvasElement.prototype.getContext;
+          HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+            window.__contexts.push(`${kind}@${this.id || 'detached'}`);
+            return original.call(this, kind, ...rest);
+          };
+        },
+      });
+      const contexts = [...new Set(await page.evaluate(() => window.__contexts))];
+      assert.deepEqual(contexts, backend === 'webgl2' ? ['webgl2@physcam_canvas'] : ['webgpu@physcam_canvas']);
+      await page.context().close();
+    });
+
     test('a lost GPU says so, and the reload brings the parameters back', async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => {
