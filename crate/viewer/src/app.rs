@@ -245,23 +245,31 @@ impl ViewerApp {
         }
     }
 
+    /// Whether the first frame with a scene has been drawn (the page's `ready`), or cannot be (no
+    /// renderer: the panel and messages say so).
+    fn first_frame_shown(&self) -> bool {
+        !self.gpu_ready || self.bridge.borrow().snapshot.backend.is_some()
+    }
+
     /// The camera views side by side (and the overview), with the HUD and the messages over
-    /// them. A click on a view selects its camera.
-    fn view(&mut self, ui: &mut egui::Ui, dt: f64, time: f64) {
+    /// them where `text` (not in the first frame). A click on a view selects its camera.
+    fn view(&mut self, ui: &mut egui::Ui, dt: f64, time: f64, text: bool) {
         let rect = ui.max_rect();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         crate::input::read(ui.ctx(), &response, &mut self.session.live);
         let pads = self.platform.gamepads();
         self.session.advance(&pads, self.platform.page_active(), dt);
-        let shown = crate::views::show(ui, rect, &response, &self.session, &self.view, self.gpu_ready);
+        let shown = crate::views::show(ui, rect, &response, &self.session, &self.view, self.gpu_ready, text);
         if let Some(id) = shown.clicked {
             self.session.select(id);
         }
         self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
-        let info = FrameInfo { frame_ms: self.times.median_ms(), backend: &self.backend, panel_visible: self.panel_visible };
-        overlay::hud(ui, shown.selected, &self.session, &info);
-        overlay::take_badge(ui, rect, &self.session);
-        overlay::messages(ui, rect, &self.session, time);
+        if text {
+            let info = FrameInfo { frame_ms: self.times.median_ms(), backend: &self.backend, panel_visible: self.panel_visible };
+            overlay::hud(ui, shown.selected, &self.session, &info);
+            overlay::take_badge(ui, rect, &self.session);
+            overlay::messages(ui, rect, &self.session, time);
+        }
     }
 }
 
@@ -313,9 +321,10 @@ impl eframe::App for ViewerApp {
             ctx.set_zoom_factor(self.view.ui_scale);
         }
         crate::panel::set_highlight(&ctx, &self.session.highlight);
-        // The first frame shows the scene alone: laying out the panel's text the first time takes a
-        // few hundred milliseconds in wasm, and the scene should not wait for it.
-        if self.panel_visible && self.frames > 0 {
+        // The first frame with a scene shows it alone: laying out the panel's (and any) text the
+        // first time takes a few hundred milliseconds in wasm, and the scene should not wait for it.
+        let text = self.first_frame_shown();
+        if self.panel_visible && text {
             let mut cx =
                 Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
             // A fixed range, so opening a section never moves the click targets.
@@ -324,12 +333,12 @@ impl eframe::App for ViewerApp {
         if self.session.lesson().is_some() {
             egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session));
         }
-        if self.view.dock && self.frames > 0 {
+        if self.view.dock && text {
             let session = &self.session;
             let dock = &mut self.dock;
             egui::Panel::bottom("plots").resizable(true).default_size(190.0).size_range(110.0..=700.0).show(ui, |ui| dock.ui(ui, session));
         }
-        egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time));
+        egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time, text));
         self.publish();
         self.times.push(now_ms() - started);
         if self.session.scene().is_some() {

@@ -82,8 +82,9 @@ pub struct Shown {
     pub panes: Vec<PanePlace>,
 }
 
-/// Draws every pane into `rect`.
-pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, options: &ViewOptions, gpu_ready: bool) -> Shown {
+/// Draws every pane into `rect`; with `text` false, the scenes and frames only (the first frame:
+/// text laid out for the first time costs ~100 ms in wasm here, and the scene should not wait; #13).
+pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, options: &ViewOptions, gpu_ready: bool, text: bool) -> Shown {
     let cameras = session.cameras();
     let overview = session.overview_pose();
     let n = cameras.len() + usize::from(overview.is_some());
@@ -115,21 +116,22 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
         let f = [(field.near * scale) as f32, (field.far * scale) as f32, if field.enabled { 1.0 } else { 0.0 }];
         let view = view_of(session, world.position, world.orientation, r, options, f);
         paint_scene(painter, r, view, i, gpu_ready);
-        let preset = c.preset.unwrap_or("custom");
-        let same = c.name.replace(' ', "-") == preset;
-        let text = if same { c.name.clone() } else { format!("{} · {preset}", c.name) };
-        label(painter, r, &text, camera_color(i), c.id == selected && n > 1);
         if c.id == selected {
             selected_rect = r;
-            mount_diagram(painter, r, session, options);
-        } else {
-            painter.text(
-                r.left_bottom() + egui::vec2(8.0, -8.0),
-                egui::Align2::LEFT_BOTTOM,
-                format!("{:.2} m/s", c.rig.state_world().speed()),
-                egui::FontId::monospace(14.0),
-                Color32::from_gray(20),
-            );
+        }
+        if text {
+            pane_label(painter, r, c, i, c.id == selected && n > 1);
+            if c.id == selected {
+                mount_diagram(painter, r, session, options);
+            } else {
+                painter.text(
+                    r.left_bottom() + egui::vec2(8.0, -8.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    format!("{:.2} m/s", c.rig.state_world().speed()),
+                    egui::FontId::monospace(14.0),
+                    Color32::from_gray(20),
+                );
+            }
         }
         if response.clicked() && response.interact_pointer_pos().is_some_and(|p| r.contains(p)) {
             clicked = Some(c.id);
@@ -141,13 +143,23 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
         places.push(place("overview", r));
         let view = view_of(session, eye, orientation, r, options, [0.0, 1.0, 0.0]);
         paint_scene(painter, r, view, i, gpu_ready);
-        let projector = Projector { view_proj: view.view_proj(), rect: r };
-        let clipped = painter.with_clip_rect(r);
-        overview_overlay(&clipped, &projector, session, eye);
-        let kind = session.overview.label();
-        label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false);
+        if text {
+            let projector = Projector { view_proj: view.view_proj(), rect: r };
+            let clipped = painter.with_clip_rect(r);
+            overview_overlay(&clipped, &projector, session, eye);
+            let kind = session.overview.label();
+            label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false);
+        }
     }
     Shown { clicked, selected: selected_rect, panes: places }
+}
+
+/// A camera's pane label: its name, and its preset where that differs.
+fn pane_label(painter: &egui::Painter, r: Rect, c: &physcam_core::Camera, slot: usize, framed: bool) {
+    let preset = c.preset.unwrap_or("custom");
+    let same = c.name.replace(' ', "-") == preset;
+    let text = if same { c.name.clone() } else { format!("{} · {preset}", c.name) };
+    label(painter, r, &text, camera_color(slot), framed);
 }
 
 fn paint_scene(painter: &egui::Painter, r: Rect, view: View, slot: usize, gpu_ready: bool) {
