@@ -192,6 +192,21 @@ pub struct GlbBuilder {
     /// Per image (= texture): its sampler's index, if any.
     texture_samplers: Vec<Option<usize>>,
     samplers: Vec<Value>,
+    /// What the document says, kept as it was given for [`GlbBuilder::scene`] (`direct.rs`):
+    /// each mesh's shape and material, each node, each image's encoded bytes.
+    pub(crate) shapes: Vec<(Shape, usize)>,
+    pub(crate) records: Vec<NodeRecord>,
+    pub(crate) encoded: Vec<Vec<u8>>,
+}
+
+/// A node as [`GlbBuilder::node`] was given it.
+#[derive(Clone, Debug)]
+pub(crate) struct NodeRecord {
+    pub name: String,
+    pub mesh: Option<usize>,
+    pub place: Place,
+    pub children: Vec<usize>,
+    pub camera: bool,
 }
 
 impl GlbBuilder {
@@ -247,6 +262,7 @@ impl GlbBuilder {
     pub fn texture(&mut self, png: &[u8]) -> usize {
         let view = self.view(png, None);
         self.images.push(json!({ "bufferView": view, "mimeType": "image/png" }));
+        self.encoded.push(png.to_vec());
         self.images.len() - 1
     }
 
@@ -281,6 +297,7 @@ impl GlbBuilder {
         let idx = self.accessors.len() - 1;
         self.meshes.push(json!({ "name": name, "primitives": [{
             "attributes": { "POSITION": pos, "NORMAL": nor, "TEXCOORD_0": uv }, "indices": idx, "material": material }] }));
+        self.shapes.push((shape.clone(), material));
         self.meshes.len() - 1
     }
 
@@ -296,6 +313,7 @@ impl GlbBuilder {
             n["children"] = json!(children);
         }
         self.nodes.push(n);
+        self.records.push(NodeRecord { name: name.to_owned(), mesh, place, children: children.to_vec(), camera: false });
         self.nodes.len() - 1
     }
 
@@ -308,6 +326,7 @@ impl GlbBuilder {
         let rotation = Quat::from_mat3(&glam::Mat3::from_cols(right, up, -forward)).normalize();
         let index = self.node(name, None, Place { at: eye, rotation, scale: Vec3::ONE }, &[]);
         self.nodes[index]["camera"] = json!(self.cameras.len() - 1);
+        self.records[index].camera = true;
         index
     }
 
@@ -398,14 +417,22 @@ pub fn grass_texture() -> crate::Texture {
     crate::Texture { width: size, height: size, rgba }
 }
 
-/// [`default_scene_glb`] as a scene, its ground texture [`grass_texture`] (no image decoder).
+/// [`default_scene_glb`] as a scene, made without writing and reading the file ([`GlbBuilder::scene`];
+/// a test checks it equals the file loaded), its ground texture [`grass_texture`] (no image decoder).
 ///
 /// # Errors
 /// None in practice: the scene is made here (the error is the reader's, should it change).
 pub fn default_scene() -> Result<crate::Scene, crate::SceneError> {
-    crate::load_decoded(&default_scene_glb(), &std::collections::HashMap::new(), &mut |_, encoded| {
-        if encoded == GRASS_PNG { Ok(grass_texture()) } else { Err("the default scene has only the grass texture".into()) }
-    })
+    let (b, roots) = default_scene_document();
+    b.scene(&roots, &mut grass_decoder)
+}
+
+/// Decodes the default scene's one image, [`GRASS_PNG`], without a PNG decoder.
+///
+/// # Errors
+/// For any other image.
+pub fn grass_decoder(_: usize, encoded: &[u8]) -> Result<crate::Texture, String> {
+    if encoded == GRASS_PNG { Ok(grass_texture()) } else { Err("the default scene has only the grass texture".into()) }
 }
 
 /// The embedded default scene: a textured ground, an open-air gallery to walk through, a torus-knot
@@ -413,6 +440,12 @@ pub fn default_scene() -> Result<crate::Scene, crate::SceneError> {
 /// across; the sculpture is at the origin.
 #[must_use]
 pub fn default_scene_glb() -> Vec<u8> {
+    let (b, roots) = default_scene_document();
+    b.finish(&roots)
+}
+
+/// The default scene's document and its root nodes.
+fn default_scene_document() -> (GlbBuilder, Vec<usize>) {
     let mut b = GlbBuilder::new();
     let ground_m = b.material("ground", [1.0, 1.0, 1.0, 1.0], Some(GRASS_PNG));
     let stone = b.material("stone", [0.72, 0.70, 0.66, 1.0], None);
@@ -484,5 +517,5 @@ pub fn default_scene_glb() -> Vec<u8> {
         let tower = b.mesh("tower", &Shape::cuboid(Vec3::new(5.0, *height, 5.0)), tower_m[i]);
         roots.push(b.node("tower", Some(tower), Place::at(Vec3::new(dist * a.cos(), height / 2.0, dist * a.sin())), &[]));
     }
-    b.finish(&roots)
+    (b, roots)
 }

@@ -8,6 +8,8 @@
 
 #[cfg(feature = "writer")]
 mod builder;
+#[cfg(feature = "writer")]
+mod direct;
 mod bvh;
 mod load;
 mod material;
@@ -18,7 +20,7 @@ mod transfer;
 mod showcase;
 
 #[cfg(feature = "writer")]
-pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_texture};
+pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_decoder, grass_texture};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use builder::checker_png;
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]

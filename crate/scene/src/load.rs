@@ -365,11 +365,8 @@ pub fn load_decoded(
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if let Some(camera) = node.camera() {
-            let (_, rotation, position) = world.to_scale_rotation_translation();
-            if position.is_finite() && rotation.is_finite() && rotation.length() > 0.5 {
-                let name = node.name().or_else(|| camera.name()).map_or_else(|| format!("viewpoint {}", node.index()), str::to_owned);
-                viewpoints.push((node.index(), crate::Viewpoint { name, position, rotation: rotation.normalize() }));
-            }
+            let name = node.name().or_else(|| camera.name()).map_or_else(|| format!("viewpoint {}", node.index()), str::to_owned);
+            viewpoints.extend(viewpoint(name, world).map(|v| (node.index(), v)));
         }
         if let Some(mesh) = node.mesh() {
             for primitive in mesh.primitives() {
@@ -393,6 +390,11 @@ pub fn load_decoded(
         }
         stack.extend(node.children().map(|c| (c, world, depth + 1)));
     }
+    finish(scene, viewpoints)
+}
+
+/// The scene's last steps: viewpoints in node order, meshes cut to size, bounds.
+pub(crate) fn finish(mut scene: Scene, mut viewpoints: Vec<(usize, crate::Viewpoint)>) -> Result<Scene, SceneError> {
     viewpoints.sort_by_key(|(index, _)| *index);
     scene.viewpoints = viewpoints.into_iter().map(|(_, v)| v).collect();
     if scene.meshes.iter().all(|m| m.indices.is_empty()) {
@@ -405,6 +407,12 @@ pub fn load_decoded(
     }
     scene.bounds = bounds;
     Ok(scene)
+}
+
+/// A camera node's viewpoint, where its world transform is usable.
+pub(crate) fn viewpoint(name: String, world: Mat4) -> Option<crate::Viewpoint> {
+    let (_, rotation, position) = world.to_scale_rotation_translation();
+    (position.is_finite() && rotation.is_finite() && rotation.length() > 0.5).then(|| crate::Viewpoint { name, position, rotation: rotation.normalize() })
 }
 
 /// An accessor's element shape and component type.
@@ -443,6 +451,24 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
     if let Some(bad) = indices.iter().find(|&&i| i as usize >= n) {
         return Err(format!("index {bad} is out of range for {n} vertices"));
     }
+    let normals = attribute(Semantic::Normals).and_then(|a| read_f32::<3>(a, buffers));
+    let uvs: Vec<[f32; 2]> = match attribute(Semantic::TexCoords(0)) {
+        Some(a) => read_f32(a, buffers).ok_or("its TEXCOORD_0 data cannot be read")?,
+        None => vec![[0.0, 0.0]; n],
+    };
+    world_mesh(&positions, normals, uvs, indices, world)
+}
+
+/// A primitive's arrays (indices in range) placed in the world by `world`: normals transformed (or
+/// made, where the file has none), and the winding kept counter-clockwise under a mirroring.
+pub(crate) fn world_mesh(
+    positions: &[[f32; 3]],
+    normals: Option<Vec<[f32; 3]>>,
+    uvs: Vec<[f32; 2]>,
+    indices: Vec<u32>,
+    world: Mat4,
+) -> Result<Mesh, String> {
+    let n = positions.len();
     if !indices.len().is_multiple_of(3) {
         return Err(format!("{} indices is not a whole number of triangles", indices.len()));
     }
@@ -457,17 +483,13 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
             crate::MAX_EXTENT_M
         ));
     }
-    let normals: Vec<[f32; 3]> = match attribute(Semantic::Normals).and_then(|a| read_f32::<3>(a, buffers)) {
+    let normals: Vec<[f32; 3]> = match normals {
         Some(ns) if n > 0 => ns.into_iter().map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero().to_array()).collect(),
         _ => smooth_normals(&world_positions, &indices),
     };
     if normals.len() != n {
         return Err(format!("{} normals for {n} positions", normals.len()));
     }
-    let uvs: Vec<[f32; 2]> = match attribute(Semantic::TexCoords(0)) {
-        Some(a) => read_f32(a, buffers).ok_or("its TEXCOORD_0 data cannot be read")?,
-        None => vec![[0.0, 0.0]; n],
-    };
     if uvs.len() != n {
         return Err(format!("{} texture coordinates for {n} positions", uvs.len()));
     }

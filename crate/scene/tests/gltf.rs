@@ -441,18 +441,80 @@ fn the_committed_grass_texture_is_current() {
     assert!(physcam_scene::GRASS_PNG == physcam_scene::checker_png(8, 8, [118, 140, 96], [104, 126, 84]).as_slice());
 }
 
+/// `a` and `b` are the same scene: arrays in the same order, floats within `tol` (the reader and the
+/// builder compose a node's transform from the same T, R, S in different ways).
+fn assert_same_scene(a: &physcam_scene::Scene, b: &physcam_scene::Scene, tol: f32) {
+    let close = |x: &[f32], y: &[f32], what: &str| {
+        assert_eq!(x.len(), y.len(), "{what}");
+        for (p, q) in x.iter().zip(y) {
+            assert!((p - q).abs() <= tol * (1.0 + q.abs()), "{what}: {p} vs {q}");
+        }
+    };
+    assert_eq!(a.meshes.len(), b.meshes.len());
+    for (i, (m, n)) in a.meshes.iter().zip(&b.meshes).enumerate() {
+        assert_eq!(m.material, n.material, "mesh {i} material");
+        assert_eq!(m.indices, n.indices, "mesh {i} indices");
+        assert_eq!(m.uvs, n.uvs, "mesh {i} uvs");
+        close(m.positions.as_flattened(), n.positions.as_flattened(), &format!("mesh {i} positions"));
+        close(m.normals.as_flattened(), n.normals.as_flattened(), &format!("mesh {i} normals"));
+    }
+    assert_eq!(a.materials, b.materials);
+    assert_eq!(a.textures, b.textures);
+    assert_eq!(a.warnings, b.warnings);
+    close(&[a.bounds.min.to_array(), a.bounds.max.to_array()].concat(), &[b.bounds.min.to_array(), b.bounds.max.to_array()].concat(), "bounds");
+    assert_eq!(a.viewpoints.len(), b.viewpoints.len());
+    for (v, w) in a.viewpoints.iter().zip(&b.viewpoints) {
+        assert_eq!(v.name, w.name);
+        close(&v.position.to_array(), &w.position.to_array(), "viewpoint position");
+        // q and −q are the same rotation.
+        let dot = v.rotation.dot(w.rotation).abs();
+        assert!(dot > 1.0 - tol, "viewpoint {} rotation: {} vs {}", v.name, v.rotation, w.rotation);
+    }
+}
+
 #[test]
-fn the_default_scene_without_a_decoder_is_the_default_scene_decoded() {
-    // The viewer builds the default scene with `grass_texture` in place of decoding GRASS_PNG: the
-    // same pixels, so the same scene as `load` (which decodes) gives.
-    let decoded = physcam_scene::load(&physcam_scene::default_scene_glb()).unwrap();
-    let direct = physcam_scene::default_scene().unwrap();
-    assert_eq!(direct.textures.len(), 1);
-    assert_eq!(direct.textures[0].rgba, decoded.textures[0].rgba);
-    assert_eq!((direct.textures[0].width, direct.textures[0].height), (64, 64));
-    assert_eq!(direct.triangle_count(), decoded.triangle_count());
-    assert_eq!(direct.materials, decoded.materials);
-    assert!(direct.warnings.is_empty(), "{:?}", direct.warnings);
+fn the_default_scene_is_made_as_loading_its_file_gives_it() {
+    // The viewer makes the default scene from the builder (`GlbBuilder::scene`), with
+    // `grass_texture` in place of decoding GRASS_PNG: the same scene as `load` (which writes
+    // nothing, decodes the PNG and reads the file) gives.
+    let loaded = physcam_scene::load(&physcam_scene::default_scene_glb()).unwrap();
+    let made = physcam_scene::default_scene().unwrap();
+    assert_eq!((made.textures[0].width, made.textures[0].height), (64, 64));
+    assert!(made.warnings.is_empty(), "{:?}", made.warnings);
+    assert!(made.triangle_count() > 10_000 && made.viewpoints.len() == 4);
+    assert_same_scene(&made, &loaded, 1e-6);
+}
+
+#[test]
+fn a_builder_document_is_the_same_scene_made_or_written_and_read() {
+    // What the default scene does not use: a mirrored node (the winding flips), scale and rotation
+    // under a parent, a camera under a rotated parent, a sampler, an untextured material, an image
+    // the decoder refuses (a warning in both).
+    let mut b = GlbBuilder::new();
+    let checker = checker_png(2, 4, [255, 0, 0], [0, 0, 255]);
+    let textured = b.material("textured", [1.0, 1.0, 1.0, 1.0], Some(&checker));
+    b.sample_with(0, serde_json::json!({ "wrapS": 33071, "magFilter": 9728 }));
+    let refused = b.material("refused", [0.5, 0.5, 0.5, 1.0], Some(b"not an image"));
+    let plain = b.material("plain", [0.2, 0.8, 0.2, 0.5], None);
+    let cube = b.mesh("cube", &Shape::cuboid(Vec3::new(1.0, 2.0, 3.0)), textured);
+    let ball = b.mesh("ball", &Shape::sphere(0.5, 8, 4), plain);
+    let knot = b.mesh("knot", &Shape::torus_knot(0.5, 0.1, 2.0, 3.0, 32, 6), refused);
+    let mirrored = Place { at: Vec3::new(2.0, 0.0, 0.0), rotation: glam::Quat::IDENTITY, scale: Vec3::new(-1.0, 1.0, 1.0) };
+    let m = b.node("mirrored", Some(cube), mirrored, &[]);
+    let eye = b.camera("under the turn", Vec3::new(0.0, 1.0, 5.0), Vec3::ZERO);
+    let scaled = Place { at: Vec3::new(0.0, 1.0, 0.0), rotation: glam::Quat::from_rotation_x(0.7), scale: Vec3::splat(2.5) };
+    let s = b.node("scaled", Some(knot), scaled, &[]);
+    let turned = b.node("turned", Some(ball), Place::at_yaw(Vec3::new(-3.0, 0.0, 1.0), 1.1), &[s, eye]);
+    let roots = [m, turned];
+    let mut decode = |_: usize, bytes: &[u8]| -> Result<physcam_scene::Texture, String> {
+        if bytes.starts_with(b"\x89PNG") { Ok(physcam_scene::Texture { width: 8, height: 8, rgba: image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8().into_raw() }) } else { Err("not a PNG".into()) }
+    };
+    let made = b.scene(&roots, &mut decode).unwrap();
+    let read = physcam_scene::load_decoded(&b.finish(&roots), &HashMap::new(), &mut decode).unwrap();
+    assert_eq!(made.meshes.len(), 3);
+    assert_eq!(made.viewpoints.len(), 1);
+    assert_eq!(made.warnings.len(), 1, "{:?}", made.warnings);
+    assert_same_scene(&made, &read, 1e-5);
 }
 
 #[test]

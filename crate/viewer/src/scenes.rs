@@ -33,9 +33,8 @@ thread_local! {
 }
 
 /// Makes the default scene now, for the app to take when it starts: the page calls this while the
-/// browser creates the GPU device, time the main thread otherwise waits (40–120 ms of the first
-/// frame in wasm here, most of it compiling the loader's code on first use; #13). Does nothing
-/// once the app has its default scene.
+/// browser creates the GPU device, time the main thread may otherwise spend waiting (#13). Does
+/// nothing once the app has its default scene.
 pub fn make_default_scene_ahead() {
     DEFAULT_SCENE.with_borrow_mut(|ahead| {
         if matches!(ahead, Ahead::NotYet) {
