@@ -482,8 +482,15 @@ async function main() {
     const { pkg } = build;
     window.physcamTimings.build = pkg;
     wasm = await build.glue;
-    await wasm.default({ module_or_path: build.wasm });
-    attach(wasm, pkg);
+    // Compiled here rather than by the glue, so that the scene worker is handed the compiled module
+    // (a second download and compile of the wasm cost it 0.2–0.5 s here; #13).
+    const response = await build.wasm;
+    if (!response.ok) throw new Error(`the viewer's wasm could not be fetched: the server answered ${response.status} ${response.statusText}`);
+    const compiled = response.headers.get('Content-Type')?.startsWith('application/wasm')
+      ? await WebAssembly.compileStreaming(response)
+      : await WebAssembly.compile(await response.arrayBuffer()); // a host that does not say it is wasm
+    await wasm.default({ module_or_path: compiled });
+    attach(wasm, pkg, compiled);
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
     // The app asks for `?scene=` as it starts; with the bytes here it parses them at once and its

@@ -4,16 +4,17 @@
 // into its scene (`physcam_scene::Scene::to_transfer`). One worker per load: the page terminates
 // it to cancel, and its memory goes with it.
 //
-// In:  { pkg, bytes, names, files, decode, images }  (`decode`: the file names a mesh-compression
-//      extension; `images`: it has images, which the browser's decoders read here)
+// In:  { pkg, module, bytes, names, files, decode, images }  (`module`: the page's compiled wasm,
+//      instantiated here without a second download or compile; `decode`: the file names a
+//      mesh-compression extension; `images`: it has images, which the browser's decoders read here)
 // Out: { stage } while it works, then { parsed } or { error }.
 
 self.onmessage = async ({ data }) => {
-  const { pkg, bytes, names, files, decode, images } = data;
+  const { pkg, module, bytes, names, files, decode, images } = data;
   try {
     self.postMessage({ stage: 'starting the reader' });
     const wasm = await import(`./${pkg}/physcam_viewer.js`);
-    await wasm.default({ module_or_path: new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
+    await wasm.default({ module_or_path: module || new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url) });
     let glb = bytes;
     if (decode) {
       self.postMessage({ stage: 'decoding compressed meshes' });

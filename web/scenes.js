@@ -7,11 +7,14 @@
 
 let wasm = null;
 let pkg = null;
+let compiled = null;
 
-/** Called once the wasm module is ready: `module` its exports, `build` its folder (`pkg`…). */
-export function attach(module, build) {
+/** Called once the wasm module is ready: `module` its exports, `build` its folder (`pkg`…),
+ *  `wasmModule` the compiled `WebAssembly.Module` (which the scene worker instantiates). */
+export function attach(module, build, wasmModule) {
   wasm = module;
   pkg = build;
+  compiled = wasmModule;
 }
 
 /** Files larger than this are parsed in the worker (about 10 ms per MB on the main thread here). */
@@ -265,7 +268,7 @@ function inWorker(load, bytes, names, files, decode, images) {
       done();
       fail(`${load.name}: the scene worker failed (${e.message || 'it could not start'})`);
     };
-    worker.postMessage({ pkg, bytes, names, files, decode, images }, [bytes.buffer]);
+    worker.postMessage({ pkg, module: compiled, bytes, names, files, decode, images }, [bytes.buffer]);
   });
 }
 

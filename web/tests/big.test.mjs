@@ -50,6 +50,10 @@ for (const backend of ['webgl2', 'webgpu']) {
     test(`a ${(triangles / 1e6).toFixed(1)} M-triangle model loads in the worker with progress while the view draws, and its memory is reused`, { timeout: 300000 }, async (t) => {
       const p = await page(browser, backend);
       t.after(() => p.close().catch(() => {}));
+      // What the worker fetches (Playwright reports a dedicated worker's requests on its page): its
+      // script and the glue, not the wasm, whose compiled module the page hands it.
+      const fetched = [];
+      p.on('request', (r) => fetched.push(new URL(r.url()).pathname));
       // Samples taken while the load runs: the app's frame count, the progress stages, and the bar.
       await p.evaluate(() => {
         window.bigRun = (async () => {
@@ -84,6 +88,9 @@ for (const backend of ['webgl2', 'webgpu']) {
         assert.ok(stages.some((t) => t.includes(s)), `stage "${s}" shown (saw ${[...new Set(stages)].join(' | ')})`);
       }
       assert.ok(run.samples.some((s) => s.bar));
+      const build = backend === 'webgpu' ? '/pkg/' : '/pkg-webgl2/';
+      assert.ok(fetched.includes('/scene-worker.js') && fetched.includes(`${build}physcam_viewer.js`), `the worker and its glue: ${fetched.join(', ')}`);
+      assert.ok(!fetched.some((f) => f.endsWith('_bg.wasm')), `no second download of the wasm: ${fetched.join(', ')}`);
       // The app kept drawing while the worker started and read the file: frames went on between
       // the first and the last sample of those stages (a parse on the main thread would hold them).
       const worker = run.samples.filter((s) => s.stage === 'starting the reader' || s.stage === 'reading meshes');

@@ -242,12 +242,23 @@ fn peer(dist: &Path) -> Result {
 fn measure() -> Result {
     let dist = dist()?;
     browser_prerequisites()?;
-    let wasm = std::fs::read(dist.join("pkg/physcam_viewer_bg.wasm")).map_err(|e| e.to_string())?;
-    let gz = {
+    let size = |name: &str| std::fs::metadata(dist.join(name)).map(|m| m.len() as f64 / 1e6).map_err(|e| format!("{name}: {e}"));
+    let gzip9 = {
         let out = Command::new("gzip").arg("-9c").arg(dist.join("pkg/physcam_viewer_bg.wasm")).output().map_err(|e| e.to_string())?;
-        out.stdout.len()
+        out.stdout.len() as f64 / 1e6
     };
-    println!("wasm raw: {:.2} MB, gzip -9: {:.2} MB", wasm.len() as f64 / 1e6, gz as f64 / 1e6);
+    // What a WebGPU browser fetches before the first frame of the default scene.
+    let first = ["index.html", "physcam.js", "scenes.js", "pkg/physcam_viewer.js", "pkg/physcam_viewer_bg.wasm"];
+    let total = |ext: &str| first.iter().map(|f| size(&format!("{f}{ext}"))).sum::<Result<f64>>();
+    println!(
+        "WebGPU wasm: raw {:.2} MB, served as brotli {:.2} MB or gzip {:.2} MB (zopfli; gzip -9 gives {gzip9:.2} MB); \
+         before the first frame in all: brotli {:.2} MB, gzip {:.2} MB",
+        size("pkg/physcam_viewer_bg.wasm")?,
+        size("pkg/physcam_viewer_bg.wasm.br")?,
+        size("pkg/physcam_viewer_bg.wasm.gz")?,
+        total(".br")?,
+        total(".gz")?,
+    );
     browser_tests(&dist, "tests/measure.mjs", &[])?;
     peer(&dist)?;
     browser_tests(&dist, "tests/measure-peer.mjs", &[])?;
