@@ -149,10 +149,11 @@ for (const backend of ['webgl2', 'webgpu']) {
         const [x, y, w, h] = (await page.evaluate(() => window.physcam.panes()))[0].rect;
         const shot = await page.screenshot({ clip: { x, y, width: w, height: h } });
         const img = decodePng(shot);
-        // The bottom tenth of the view is ground.
+        // Ground: near the bottom of the view, right of the middle, where no overlay is drawn (the
+        // messages and the mount diagram are bottom left, the frame time bottom right).
         let [r, g, b, n] = [0, 0, 0, 0];
-        for (let yy = Math.floor(img.height * 0.9); yy < img.height; yy += 2) {
-          for (let xx = 0; xx < img.width; xx += 4) {
+        for (let yy = Math.floor(img.height * 0.88); yy < img.height * 0.96; yy += 2) {
+          for (let xx = Math.floor(img.width * 0.5); xx < img.width * 0.8; xx += 4) {
             const i = (yy * img.width + xx) * 4;
             r += img.rgba[i]; g += img.rgba[i + 1]; b += img.rgba[i + 2]; n++;
           }
@@ -172,6 +173,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       generated.files.set('default-gt-webp-big.glb', big);
       await page.evaluate(() => { window.physcamSceneProgressLog = []; });
       const inWorker = await ground('default-gt-webp-big.glb');
+      saveArtifact(`files-webp-ground-worker-${backend}.png`, inWorker.shot);
       const stages = await page.evaluate(() => window.physcamSceneProgressLog);
       assert.ok(stages.includes('decoding images') && stages.includes('reading meshes'), `worker stages: ${stages}`);
       inWorker.mean.forEach((c, i) => assert.ok(Math.abs(c - webp.mean[i]) < 3, `worker's ground ${inWorker.mean} vs ${webp.mean}`));
