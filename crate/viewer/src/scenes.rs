@@ -20,29 +20,6 @@ const REQUESTED_SCENE_WAIT_MS: f64 = 4000.0;
 /// has at most `physcam_scene::MAX_MESH_TRIANGLES` triangles, ~10 ms to upload on a software GPU).
 const UPLOAD_BUDGET_MS: f64 = 25.0;
 
-/// The default scene made before the app asked for it (or not).
-enum Ahead {
-    NotYet,
-    Made(Result<Arc<Scene>, physcam_scene::SceneError>),
-    /// The app has taken it, or made its own: making it now would be wasted.
-    Taken,
-}
-
-thread_local! {
-    static DEFAULT_SCENE: std::cell::RefCell<Ahead> = const { std::cell::RefCell::new(Ahead::NotYet) };
-}
-
-/// Makes the default scene now, for the app to take when it starts: the page calls this while the
-/// browser creates the GPU device, time the main thread may otherwise spend waiting (#13). Does
-/// nothing once the app has its default scene.
-pub fn make_default_scene_ahead() {
-    DEFAULT_SCENE.with_borrow_mut(|ahead| {
-        if matches!(ahead, Ahead::NotYet) {
-            *ahead = Ahead::Made(physcam_scene::default_scene().map(Arc::new));
-        }
-    });
-}
-
 /// A parsed scene with what the session records of it.
 pub struct Pending {
     pub scene: Arc<Scene>,
@@ -76,16 +53,12 @@ impl Scenes {
     }
 
     /// The default scene, built here rather than embedded: the generator is a fraction of its
-    /// 287 KB .glb, and its texture is made rather than decoded (#13). Taken from
-    /// [`make_default_scene_ahead`] where that ran.
+    /// 287 KB .glb, and its texture is made rather than decoded; it is made from its builder,
+    /// without writing and reading the file (#13).
     fn default_scene(&mut self, session: &mut Session) -> Option<Pending> {
         self.default_due = None;
-        let made = DEFAULT_SCENE.with_borrow_mut(|ahead| match std::mem::replace(ahead, Ahead::Taken) {
-            Ahead::Made(scene) => scene,
-            Ahead::NotYet | Ahead::Taken => physcam_scene::default_scene().map(Arc::new),
-        });
-        match made {
-            Ok(scene) => Some(Pending { scene, name: "default scene".into(), url: None }),
+        match physcam_scene::default_scene() {
+            Ok(scene) => Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
             Err(e) => {
                 session.post(Level::Error, format!("the embedded scene failed to load: {e}"));
                 None

@@ -57,8 +57,6 @@ pub async fn start(canvas_id: String, force_webgl2: bool, scene: Option<String>)
         create.instance_descriptor.backends = wgpu::Backends::GL;
     }
     let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
-    // Runs at the start's first wait for the browser (the GPU adapter and device), not before it.
-    wasm_bindgen_futures::spawn_local(async { crate::scenes::make_default_scene_ahead() });
     let runner = eframe::WebRunner::new();
     runner
         .start(
