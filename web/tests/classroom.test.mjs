@@ -139,6 +139,7 @@ for (const backend of ['webgl2', 'webgpu']) {
         assert.equal(st.step, i);
         assert.equal(st.stepTitle, step.title);
         const before = await cameras(page);
+        const t0 = (await page.evaluate(() => window.physcam.lessonState())).inputT;
         assert.deepEqual(before.map((c) => c.name), step.views.map((v) => v.name), `step ${i + 1}: its views`);
         for (const [k, v] of step.views.entries()) {
           if (v.preset) assert.equal(before[k].preset, v.preset, `step ${i + 1}: ${v.name} is ${v.preset}`);
@@ -147,7 +148,7 @@ for (const backend of ['webgl2', 'webgpu']) {
         const after = await cameras(page);
         const moved = after.some((c, k) => Math.hypot(...c.position.map((x, j) => x - before[k].position[j])) > 1e-3
           || c.orientation.some((q, j) => Math.abs(q - before[k].orientation[j]) > 1e-4));
-        assert.ok(moved, `step ${i + 1} (${step.title}): its input moves a camera`);
+        assert.ok(moved, `step ${i + 1} (${step.title}): its input moves a camera (input at ${t0} s when the cameras were read)`);
         if (backend === 'webgl2') saveArtifact(`lesson-step-${i + 1}.png`, await page.screenshot());
       }
       await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });

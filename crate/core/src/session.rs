@@ -364,8 +364,10 @@ impl Session {
         }
         let run = self.script.as_mut()?;
         let drive = run.script.drive_at(run.t);
+        // The cameras step at most `MAX_FRAME` of a long frame (a stall, a hidden tab): the script
+        // goes as far, or a stall would skip its pushes while the cameras stood.
         if frame_dt.is_finite() && frame_dt > 0.0 {
-            run.t += frame_dt;
+            run.t += frame_dt.min(physcam_dynamics::MAX_FRAME);
         }
         Some(drive)
     }

@@ -274,6 +274,32 @@ fn a_scripted_input_starts_over_from_the_same_place() {
     assert_eq!(script.drive_at(0.9).wrench.force.z, 0.0);
 }
 
+/// A stalled frame (5 s, a busy machine or a hidden tab) steps the cameras `MAX_FRAME` of it; the
+/// script goes as far, so it neither skips its push nor starts over while the cameras stood:
+/// after the stall both are where one frame of exactly `MAX_FRAME` puts them.
+#[test]
+fn a_stalled_frame_plays_the_script_as_far_as_the_cameras_go() {
+    let lesson = || {
+        Lesson::from_json(
+            r#"{"lesson": 1, "steps": [{"title": "push", "views": [{"name": "v", "preset": "acceleration-control"}],
+                "input": [{"for": 0.5, "force": [0, 0, -2]}, {"for": 0.5}]}]}"#,
+        )
+        .unwrap()
+    };
+    let (mut stalled, mut exact) = (with_scene(), with_scene());
+    stalled.start_lesson(lesson());
+    exact.start_lesson(lesson());
+    stalled.advance(&[], true, 5.0);
+    exact.advance(&[], true, physcam_dynamics::MAX_FRAME);
+    let (t, duration) = stalled.script_time().unwrap();
+    assert_eq!(t, physcam_dynamics::MAX_FRAME, "the script went as far as the cameras ({t} of {duration} s)");
+    assert_eq!(stalled.selected().rig.state_world(), exact.selected().rig.state_world());
+    // And the push went on: a second stall is still inside it (0.5 s), and the camera speeds up.
+    let v1 = stalled.selected().rig.state_world().speed();
+    stalled.advance(&[], true, 5.0);
+    assert!(stalled.selected().rig.state_world().speed() > 1.5 * v1, "the push went on");
+}
+
 #[test]
 fn the_current_setup_becomes_a_lesson_step() {
     let mut s = with_scene();
