@@ -106,8 +106,8 @@ fn fog_and_field(color: vec3<f32>, world: vec3<f32>) -> vec3<f32> {
     return mix(c, sky_color(normalize(-to_eye)), clamp(fog, 0.0, 0.85));
 }
 
-@fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+// The lit colour in the target's encoding, and the base colour's alpha.
+fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     // Maps are sampled only where bound (a software rasteriser pays for every sample). The flags
     // are uniform, so these branches keep the derivatives (and implicit-LOD samples) valid.
     var base = material.base_color;
@@ -143,9 +143,6 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     var emitted = material.emissive.rgb;
     if (material.maps2.x > 0.5) {
         emitted = emitted * textureSample(emissive_texture, emissive_sampler, map_uv(4u, in.uv)).rgb;
-    }
-    if (material.alpha.x > 0.5 && material.alpha.x < 1.5 && base.a < material.alpha.y) {
-        discard;
     }
     roughness = clamp(roughness, 0.0525, 1.0);
 
@@ -197,6 +194,22 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     color = color + ambient * occlusion;
 
     color = fog_and_field(color + emitted, in.world);
-    let out_alpha = select(1.0, base.a, material.alpha.x > 1.5);
-    return vec4<f32>(to_target(color), out_alpha);
+    return vec4<f32>(to_target(color), base.a);
+}
+
+// Opaque materials. No `discard` here, so a software rasteriser tests depth before shading, and
+// with the meshes drawn near to far a hidden pixel is seldom shaded.
+@fragment
+fn fs_opaque(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(in, front).rgb, 1.0);
+}
+
+// Masked materials (discarded below the cutoff) and blended ones (their alpha).
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let c = shade(in, front);
+    if (material.alpha.x > 0.5 && material.alpha.x < 1.5 && c.a < material.alpha.y) {
+        discard;
+    }
+    return vec4<f32>(c.rgb, select(1.0, c.a, material.alpha.x > 1.5));
 }

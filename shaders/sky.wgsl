@@ -1,5 +1,8 @@
 // Background (after common.wgsl): a sky gradient and an endless ground grid at the scene's floor, drawn as one
-// full-screen triangle. Grid fragments write their true depth so scene objects hide them.
+// full-screen triangle at the far plane. Two ways: `fs_behind`, after the opaque meshes, shades only
+// the pixels no mesh covers (the usual case: the grid lies below every mesh, so from above it a ray
+// meets any mesh before the grid); `fs_main`, first, writes the grid's true depth so that from below
+// the floor the grid hides the scene.
 
 
 struct VertexOut {
@@ -29,15 +32,19 @@ struct FragOut {
     @builtin(frag_depth) depth: f32,
 };
 
-@fragment
-fn fs_main(in: VertexOut) -> FragOut {
-    let far_h = globals.inv_view_proj * vec4<f32>(in.ndc, 1.0, 1.0);
-    let near_h = globals.inv_view_proj * vec4<f32>(in.ndc, 0.0, 1.0);
+struct Background {
+    color: vec3<f32>,
+    depth: f32,
+};
+
+fn background(ndc: vec2<f32>) -> Background {
+    let far_h = globals.inv_view_proj * vec4<f32>(ndc, 1.0, 1.0);
+    let near_h = globals.inv_view_proj * vec4<f32>(ndc, 0.0, 1.0);
     let far_p = far_h.xyz / far_h.w;
     let near_p = near_h.xyz / near_h.w;
     let dir = normalize(far_p - near_p);
-    var out: FragOut;
-    var color = sky_color(dir);
+    var out: Background;
+    out.color = sky_color(dir);
     out.depth = 1.0;
     let eye = globals.eye.xyz;
     let h = globals.grid.x;
@@ -50,12 +57,27 @@ fn fs_main(in: VertexOut) -> FragOut {
         let dist = length(hit - eye);
         let ground = vec3<f32>(0.46, 0.49, 0.47);
         let fade = exp(-dist / max(globals.grid.z, 1e-6));
-        var g = mix(ground, vec3<f32>(0.2, 0.22, 0.22), lines * fade);
-        g = mix(color, g, clamp(fade * 1.5, 0.0, 1.0));
-        color = g;
+        let g = mix(ground, vec3<f32>(0.2, 0.22, 0.22), lines * fade);
+        out.color = mix(out.color, g, clamp(fade * 1.5, 0.0, 1.0));
         let clip = globals.view_proj * vec4<f32>(hit, 1.0);
         out.depth = clamp(clip.z / clip.w, 0.0, 1.0);
     }
-    out.color = vec4<f32>(to_target(color), 1.0);
     return out;
+}
+
+// First, before the meshes, with the grid's depth (a camera below the floor).
+@fragment
+fn fs_main(in: VertexOut) -> FragOut {
+    let b = background(in.ndc);
+    var out: FragOut;
+    out.color = vec4<f32>(to_target(b.color), 1.0);
+    out.depth = b.depth;
+    return out;
+}
+
+// Last of the opaque draws, where the depth is still the cleared far plane. It writes no depth,
+// so a software rasteriser tests depth before shading and skips the covered pixels.
+@fragment
+fn fs_behind(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(to_target(background(in.ndc).color), 1.0);
 }

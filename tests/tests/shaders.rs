@@ -20,8 +20,13 @@ fn every_shader_validates() {
         Validator::new(ValidationFlags::all(), Capabilities::empty())
             .validate(&module)
             .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
-        for ep in ["vs_main", "fs_main"] {
-            assert!(module.entry_points.iter().any(|e| e.name == ep), "{}: no {ep}", path.display());
+        let also: &[&str] = match path.file_name().and_then(|n| n.to_str()) {
+            Some("scene.wgsl") => &["fs_opaque"],
+            Some("sky.wgsl") => &["fs_behind"],
+            _ => &[],
+        };
+        for ep in ["vs_main", "fs_main"].iter().chain(also) {
+            assert!(module.entry_points.iter().any(|e| e.name == *ep), "{}: no {ep}", path.display());
         }
         count += 1;
     }

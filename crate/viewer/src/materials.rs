@@ -15,12 +15,33 @@ pub struct GpuMesh {
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     pub material: wgpu::BindGroup,
-    /// Alpha-blended: drawn after the opaque meshes, far to near, without depth writes.
-    pub blend: bool,
+    /// Its pipeline and its place in the frame's order.
+    pub draw: Draw,
     /// Both faces drawn (no culling).
     pub double_sided: bool,
-    /// Centre of the mesh's bounds (world m), for ordering blended meshes.
+    /// Centre of the mesh's bounds (world m), for ordering the meshes by distance.
     pub centre: Vec3,
+}
+
+/// How a mesh's material draws (glTF `alphaMode`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Draw {
+    /// With depth writes and a shader without `discard` (depth tested before shading).
+    Opaque = 0,
+    /// With depth writes, discarded below the alpha cutoff.
+    Masked = 1,
+    /// Blended after the opaque meshes and the sky, far to near, without depth writes.
+    Blended = 2,
+}
+
+impl Draw {
+    fn of(alpha: AlphaMode) -> Self {
+        match alpha {
+            AlphaMode::Opaque => Self::Opaque,
+            AlphaMode::Mask(_) => Self::Masked,
+            AlphaMode::Blend => Self::Blended,
+        }
+    }
 }
 
 /// What every material bind group shares.
@@ -154,10 +175,10 @@ fn uniform(m: &Material, bound: [bool; 5]) -> [f32; 64] {
     u
 }
 
-/// A scene's materials on the GPU (bind group, blended, double-sided), by material index, and
-/// what its textures take.
+/// A scene's materials on the GPU (bind group, how it draws, double-sided), by material index,
+/// and what its textures take.
 pub struct GpuMaterials {
-    groups: HashMap<usize, (wgpu::BindGroup, bool, bool)>,
+    groups: HashMap<usize, (wgpu::BindGroup, Draw, bool)>,
     pub texture_bytes: u64,
 }
 
@@ -189,7 +210,7 @@ pub fn upload_materials(device: &wgpu::Device, queue: &wgpu::Queue, shared: &Mat
             .clone()
     };
     let mut samplers: HashMap<Sampler, wgpu::Sampler> = HashMap::new();
-    let mut materials: HashMap<usize, (wgpu::BindGroup, bool, bool)> = HashMap::new();
+    let mut materials: HashMap<usize, (wgpu::BindGroup, Draw, bool)> = HashMap::new();
     for m in &scene.meshes {
         materials.entry(m.material).or_insert_with(|| {
             let material = scene.materials.get(m.material).cloned().unwrap_or_default();
@@ -229,7 +250,7 @@ pub fn upload_materials(device: &wgpu::Device, queue: &wgpu::Queue, shared: &Mat
             );
             let group =
                 device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("material"), layout: &shared.layout, entries: &entries });
-            (group, material.alpha == AlphaMode::Blend, material.double_sided)
+            (group, Draw::of(material.alpha), material.double_sided)
         });
     }
     (GpuMaterials { groups: materials, texture_bytes }, warnings)
@@ -240,7 +261,7 @@ pub fn upload_mesh(device: &wgpu::Device, materials: &GpuMaterials, m: &physcam_
     if m.indices.is_empty() {
         return None;
     }
-    let (group, blend, double_sided) = materials.groups.get(&m.material)?.clone();
+    let (group, draw, double_sided) = materials.groups.get(&m.material)?.clone();
     let mut verts: Vec<f32> = Vec::with_capacity(m.positions.len() * 8);
     let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
     for i in 0..m.positions.len() {
@@ -263,7 +284,7 @@ pub fn upload_mesh(device: &wgpu::Device, materials: &GpuMaterials, m: &physcam_
         }),
         index_count: m.indices.len() as u32,
         material: group,
-        blend,
+        draw,
         double_sided,
         centre: (lo + hi) * 0.5,
     })

@@ -9,7 +9,7 @@ use physcam_scene::Scene;
 
 use std::sync::Arc;
 
-use crate::materials::{self, GpuMaterials, GpuMesh, MaterialShared};
+use crate::materials::{self, Draw, GpuMaterials, GpuMesh, MaterialShared};
 
 /// Depth buffer bits requested from eframe (Depth32Float).
 pub const DEPTH_BITS: u8 = 32;
@@ -61,6 +61,13 @@ impl View {
         proj * view
     }
 
+    /// Whether the eye is below the ground grid: the grid then hides the scene above it, so the
+    /// background is drawn first, with the grid's depth.
+    #[must_use]
+    pub fn below_floor(&self) -> bool {
+        self.eye.y < self.floor
+    }
+
     fn globals(&self, srgb_target: bool) -> Globals {
         let size = self.scene_size.max(1e-4);
         let vp = self.view_proj();
@@ -78,11 +85,18 @@ impl View {
 
 /// GPU resources, kept in egui's callback resources.
 pub struct Gpu {
-    sky: wgpu::RenderPipeline,
-    /// Mesh pipelines by (blended, double-sided): back faces culled unless double-sided; blended
+    /// The sky and grid where no opaque mesh is (drawn after them: the covered pixels are not
+    /// shaded, which on a software GPU was a quarter of the frame).
+    sky_behind: wgpu::RenderPipeline,
+    /// The sky and grid first, with the grid's depth: for a camera below the floor. Made when a
+    /// view first needs it.
+    sky_first: Option<wgpu::RenderPipeline>,
+    sky_layout: wgpu::PipelineLayout,
+    sky_module: wgpu::ShaderModule,
+    /// Mesh pipelines by ([`Draw`], double-sided): back faces culled unless double-sided; blended
     /// ones without depth writes. Made when a scene first needs one (each costs a shader compile
     /// before the first frame).
-    mesh: [[Option<wgpu::RenderPipeline>; 2]; 2],
+    mesh: [[Option<wgpu::RenderPipeline>; 2]; 3],
     mesh_layout: wgpu::PipelineLayout,
     scene_module: wgpu::ShaderModule,
     target: wgpu::TextureFormat,
@@ -126,7 +140,6 @@ pub fn init(rs: &RenderState) -> Option<()> {
         })
         .collect();
     let target = rs.target_format;
-    let color = [Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })];
     let sky_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("sky.wgsl"),
         source: wgpu::ShaderSource::Wgsl(
@@ -149,29 +162,12 @@ pub fn init(rs: &RenderState) -> Option<()> {
         bind_group_layouts: &[Some(&globals_layout), Some(&materials.layout)],
         immediate_size: 0,
     });
-    let sky = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("sky"),
-        layout: Some(&sky_layout),
-        vertex: wgpu::VertexState {
-            module: &sky_module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        fragment: Some(wgpu::FragmentState {
-            module: &sky_module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &color,
-        }),
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: depth_state(true, wgpu::CompareFunction::Always),
-        multisample: wgpu::MultisampleState::default(),
-        multiview_mask: None,
-        cache: None,
-    });
+    let sky_behind = sky_pipeline(device, &sky_layout, &sky_module, target, false);
     let gpu = Gpu {
-        sky,
+        sky_behind,
+        sky_first: None,
+        sky_layout,
+        sky_module,
         mesh: Default::default(),
         mesh_layout,
         scene_module,
@@ -186,6 +182,38 @@ pub fn init(rs: &RenderState) -> Option<()> {
     Some(())
 }
 
+/// The background's pipeline: `first`, before the meshes with the grid's depth (`fs_main`); else
+/// after the opaque meshes where the depth is still the cleared far plane (`fs_behind`).
+fn sky_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    target: wgpu::TextureFormat,
+    first: bool,
+) -> wgpu::RenderPipeline {
+    let color = [Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(if first { "sky first" } else { "sky behind" }),
+        layout: Some(layout),
+        vertex: wgpu::VertexState { module, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(if first { "fs_main" } else { "fs_behind" }),
+            compilation_options: Default::default(),
+            targets: &color,
+        }),
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: if first {
+            depth_state(true, wgpu::CompareFunction::Always)
+        } else {
+            depth_state(false, wgpu::CompareFunction::LessEqual)
+        },
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 fn depth_state(write: bool, compare: wgpu::CompareFunction) -> Option<wgpu::DepthStencilState> {
     Some(wgpu::DepthStencilState {
         format: DEPTH_FORMAT,
@@ -196,7 +224,8 @@ fn depth_state(write: bool, compare: wgpu::CompareFunction) -> Option<wgpu::Dept
     })
 }
 
-fn mesh_pipeline(device: &wgpu::Device, gpu: &Gpu, blend: bool, double_sided: bool) -> wgpu::RenderPipeline {
+fn mesh_pipeline(device: &wgpu::Device, gpu: &Gpu, draw: Draw, double_sided: bool) -> wgpu::RenderPipeline {
+    let blend = draw == Draw::Blended;
     let targets = [Some(wgpu::ColorTargetState {
         format: gpu.target,
         blend: blend.then_some(wgpu::BlendState::ALPHA_BLENDING),
@@ -218,7 +247,7 @@ fn mesh_pipeline(device: &wgpu::Device, gpu: &Gpu, blend: bool, double_sided: bo
         },
         fragment: Some(wgpu::FragmentState {
             module: &gpu.scene_module,
-            entry_point: Some("fs_main"),
+            entry_point: Some(if draw == Draw::Opaque { "fs_opaque" } else { "fs_main" }),
             compilation_options: Default::default(),
             targets: &targets,
         }),
@@ -273,9 +302,9 @@ pub fn continue_upload(rs: &RenderState, upload: &mut Upload, budget_ms: f64) ->
     let mut renderer = rs.renderer.write();
     let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return true };
     for m in &upload.meshes {
-        let (b, d) = (usize::from(m.blend), usize::from(m.double_sided));
-        if gpu.mesh[b][d].is_none() {
-            gpu.mesh[b][d] = Some(mesh_pipeline(&rs.device, gpu, m.blend, m.double_sided));
+        let (a, d) = (m.draw as usize, usize::from(m.double_sided));
+        if gpu.mesh[a][d].is_none() {
+            gpu.mesh[a][d] = Some(mesh_pipeline(&rs.device, gpu, m.draw, m.double_sided));
         }
     }
     gpu.bytes = upload.materials.texture_bytes + upload.meshes.iter().map(|m| m.vertices.size() + m.indices.size()).sum::<u64>();
@@ -300,16 +329,18 @@ pub struct ViewCallback {
 impl CallbackTrait for ViewCallback {
     fn prepare(
         &self,
-        _device: &wgpu::Device,
+        device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen: &ScreenDescriptor,
         _encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
-        if let Some(gpu) = resources.get::<Gpu>()
-            && let Some((buffer, _)) = gpu.slots.get(self.slot)
-        {
+        let Some(gpu) = resources.get_mut::<Gpu>() else { return Vec::new() };
+        if let Some((buffer, _)) = gpu.slots.get(self.slot) {
             queue.write_buffer(buffer, 0, bytemuck::bytes_of(&self.view.globals(gpu.srgb_target)));
+        }
+        if self.view.below_floor() && gpu.sky_first.is_none() {
+            gpu.sky_first = Some(sky_pipeline(device, &gpu.sky_layout, &gpu.sky_module, gpu.target, true));
         }
         Vec::new()
     }
@@ -318,21 +349,41 @@ impl CallbackTrait for ViewCallback {
         let Some(gpu) = resources.get::<Gpu>() else { return };
         let Some((_, group)) = gpu.slots.get(self.slot) else { return };
         pass.set_bind_group(0, group, &[]);
-        pass.set_pipeline(&gpu.sky);
-        pass.draw(0..3, 0..1);
-        // Opaque and masked meshes first, then blended ones far to near (each mesh as a whole).
-        let mut blended: Vec<(f32, &GpuMesh)> =
-            gpu.meshes.iter().filter(|m| m.blend).map(|m| (m.centre.distance_squared(self.view.eye), m)).collect();
+        let sky_first = gpu.sky_first.as_ref().filter(|_| self.view.below_floor());
+        if let Some(sky) = sky_first {
+            pass.set_pipeline(sky);
+            pass.draw(0..3, 0..1);
+        }
+        // Opaque and masked meshes near to far (each mesh as a whole: what is hidden is mostly
+        // not shaded), the sky where none is, then blended ones far to near.
+        let eye = self.view.eye;
+        let by_distance = |draw: fn(Draw) -> bool| -> Vec<(f32, &GpuMesh)> {
+            gpu.meshes.iter().filter(|m| draw(m.draw)).map(|m| (m.centre.distance_squared(eye), m)).collect()
+        };
+        let mut solid = by_distance(|d| d != Draw::Blended);
+        solid.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut blended = by_distance(|d| d == Draw::Blended);
         blended.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for m in gpu.meshes.iter().filter(|m| !m.blend).chain(blended.into_iter().map(|(_, m)| m)) {
-            let Some(pipeline) = &gpu.mesh[usize::from(m.blend)][usize::from(m.double_sided)] else { continue };
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(1, &m.material, &[]);
-            pass.set_vertex_buffer(0, m.vertices.slice(..));
-            pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..m.index_count, 0, 0..1);
+        for (_, m) in &solid {
+            draw_mesh(pass, gpu, m);
+        }
+        if sky_first.is_none() {
+            pass.set_pipeline(&gpu.sky_behind);
+            pass.draw(0..3, 0..1);
+        }
+        for (_, m) in &blended {
+            draw_mesh(pass, gpu, m);
         }
     }
+}
+
+fn draw_mesh(pass: &mut wgpu::RenderPass<'static>, gpu: &Gpu, m: &GpuMesh) {
+    let Some(pipeline) = &gpu.mesh[m.draw as usize][usize::from(m.double_sided)] else { return };
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(1, &m.material, &[]);
+    pass.set_vertex_buffer(0, m.vertices.slice(..));
+    pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+    pass.draw_indexed(0..m.index_count, 0, 0..1);
 }
 
 /// The egui shape that paints the view into `rect` with uniform slot `slot`.
