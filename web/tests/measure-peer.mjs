@@ -1,12 +1,20 @@
 // Prints physcam next to the three.js peer (web/peer/, built by `cargo xtask measure`) on the same
 // ~120 k-triangle model opened with `?scene=`, the same browser and flags, five interleaved loads
-// each: navigation → the first frame showing the model, and the median CPU time per frame.
+// each: navigation → the first frame showing the model, the median CPU time per frame, and the
+// median interval between frames (on a software GPU mostly the time it takes to draw one).
 // Not a test: figures and their ratios for the notes.
 import { launch, url, BASE } from './helpers.mjs';
 
 const MODEL = '/measure/knot.glb';
 const RUNS = Number(process.env.PEER_RUNS || 5);
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.length >> 1]; };
+// The median interval between 40 animation frames, in the page.
+const interval = (page) => page.evaluate(async () => {
+  const t = [];
+  for (let i = 0; i < 41; i++) t.push(await new Promise((r) => requestAnimationFrame(r)));
+  const d = t.slice(1).map((x, i) => x - t[i]).sort((a, b) => a - b);
+  return d[d.length >> 1];
+});
 
 async function physcam(browser, backend) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -23,8 +31,9 @@ async function physcam(browser, backend) {
   }, triangles);
   await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
   const frameMs = (await page.evaluate(() => window.physcam.stats())).frameMs;
+  const intervalMs = await interval(page);
   await page.close();
-  return { shown, frameMs };
+  return { shown, frameMs, intervalMs };
 }
 
 async function peer(browser) {
@@ -32,9 +41,10 @@ async function peer(browser) {
   await page.goto(`${BASE}peer/three-viewer.html?scene=${MODEL}`, { timeout: 120000 });
   await page.waitForFunction(() => window.peer && (window.peer.frameMs !== undefined || window.peer.error), null, { timeout: 120000 });
   const p = await page.evaluate(() => window.peer);
+  const intervalMs = p.error ? 0 : await interval(page);
   await page.close();
   if (p.error) throw new Error(`the three.js peer failed: ${p.error}`);
-  return { shown: p.firstFrame, frameMs: p.frameMs, triangles: p.triangles };
+  return { shown: p.firstFrame, frameMs: p.frameMs, intervalMs, triangles: p.triangles };
 }
 
 for (const backend of ['webgl2', 'webgpu']) {
@@ -46,10 +56,11 @@ for (const backend of ['webgl2', 'webgpu']) {
     theirs.push(await peer(browser));
   }
   await browser.close();
-  const a = { shown: median(ours.map((r) => r.shown)), frame: median(ours.map((r) => r.frameMs)) };
-  const b = { shown: median(theirs.map((r) => r.shown)), frame: median(theirs.map((r) => r.frameMs)) };
+  const summary = (rs) => ({ shown: median(rs.map((r) => r.shown)), frame: median(rs.map((r) => r.frameMs)), interval: median(rs.map((r) => r.intervalMs)) });
+  const [a, b] = [summary(ours), summary(theirs)];
   console.log(`${backend} (three.js on WebGL in both runs), ${theirs[0].triangles} triangles via ?scene=: `
     + `navigation → model shown: physcam ${a.shown.toFixed(0)} ms, three.js ${b.shown.toFixed(0)} ms (physcam/three.js ×${(a.shown / b.shown).toFixed(2)}); `
     + `CPU per frame: physcam ${a.frame.toFixed(3)} ms, three.js ${b.frame.toFixed(3)} ms (×${(a.frame / b.frame).toFixed(2)}); `
+    + `frame interval: physcam ${a.interval.toFixed(1)} ms, three.js ${b.interval.toFixed(1)} ms (×${(a.interval / b.interval).toFixed(2)}); `
     + `runs: physcam ${ours.map((r) => r.shown.toFixed(0)).join(', ')}; three.js ${theirs.map((r) => r.shown.toFixed(0)).join(', ')} ms`);
 }

@@ -1,0 +1,73 @@
+// A/B of the start: `node tests/measure-ab.mjs before=DIR after=DIR …` serves each copy of `dist/`
+// (as `cargo xtask serve` does: the `.br` beside a file where there is one) and loads them in turn,
+// interleaved, in headless Chromium; prints the medians of the page's marks (`physcamTimings`:
+// wasmReady, started, firstFrame) and the median interval between frames once shown (on a software
+// GPU mostly the time it takes to draw one). BACKEND=webgl2|webgpu (default webgpu), N loads each
+// (default 9), QUERY added to the URL (e.g. `scene=/measure/knot.glb`). Not a test: for the notes.
+// Copy `dist/` aside before changing the build (`cp -r dist /tmp/before`).
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { launch } from './helpers.mjs';
+
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.glb': 'model/gltf-binary', '.json': 'application/json' };
+
+function serve(dir) {
+  const server = http.createServer((req, res) => {
+    let p = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    if (p.endsWith('/')) p += 'index.html';
+    const file = path.join(dir, path.normalize(p));
+    const headers = { 'Content-Type': TYPES[path.extname(file)] || 'application/octet-stream', 'Cache-Control': 'no-store' };
+    if ((req.headers['accept-encoding'] || '').includes('br') && fs.existsSync(`${file}.br`)) {
+      res.writeHead(200, { ...headers, 'Content-Encoding': 'br' });
+      fs.createReadStream(`${file}.br`).pipe(res);
+    } else if (fs.existsSync(file) && fs.statSync(file).isFile()) {
+      res.writeHead(200, headers);
+      fs.createReadStream(file).pipe(res);
+    } else {
+      res.writeHead(404);
+      res.end();
+    }
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+const variants = process.argv.slice(2).map((a) => a.split('='));
+if (!variants.length || variants.some((v) => v.length !== 2 || !fs.existsSync(path.join(v[1], 'index.html')))) {
+  console.error('usage: node tests/measure-ab.mjs NAME=DIST_DIR … (each DIR a copy of dist/ with its index.html)');
+  process.exit(2);
+}
+const backend = process.env.BACKEND || 'webgpu';
+const runs = Number(process.env.N || 9);
+const servers = await Promise.all(variants.map(([, dir]) => serve(dir)));
+const browser = await launch(backend);
+const results = variants.map(() => []);
+for (let i = 0; i < runs; i++) {
+  for (const [k, server] of servers.entries()) {
+    const context = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+    const page = await context.newPage();
+    await page.bringToFront(); // only the front page gets animation frames
+    const query = new URLSearchParams(process.env.QUERY || '');
+    if (backend === 'webgl2') query.set('backend', 'webgl2');
+    await page.goto(`http://127.0.0.1:${server.address().port}/?${query}`);
+    await page.waitForFunction(() => window.physcamTimings?.firstFrame, null, { timeout: 60000 });
+    const marks = await page.evaluate(() => ({ ...window.physcamTimings }));
+    marks.interval = await page.evaluate(async () => {
+      const t = [];
+      for (let j = 0; j < 21; j++) t.push(await new Promise((r) => requestAnimationFrame(r)));
+      const d = t.slice(1).map((x, j) => x - t[j]).sort((a, b) => a - b);
+      return d[d.length >> 1];
+    });
+    results[k].push(marks);
+    await context.close();
+  }
+}
+await browser.close();
+servers.forEach((s) => s.close());
+const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.length >> 1]; };
+for (const [k, [name]] of variants.entries()) {
+  const r = results[k];
+  const m = (key) => median(r.map((x) => x[key])).toFixed(0);
+  console.log(`${backend} ${name}: wasmReady ${m('wasmReady')} ms, started ${m('started')} ms, firstFrame ${m('firstFrame')} ms `
+    + `(each: ${r.map((x) => x.firstFrame.toFixed(0)).join(', ')}); frame interval ${m('interval')} ms`);
+}
