@@ -85,8 +85,8 @@ impl View {
 
 /// GPU resources, kept in egui's callback resources.
 pub struct Gpu {
-    /// The sky and grid where no opaque mesh is (drawn after them: the covered pixels are not
-    /// shaded, which on a software GPU was a quarter of the frame).
+    /// The sky and grid where no opaque mesh is (drawn after them, the covered pixels are not
+    /// shaded: the sky was ~15 % of a software GPU's frame, and this saves about half of it).
     sky_behind: wgpu::RenderPipeline,
     /// The sky and grid first, with the grid's depth: for a camera below the floor. Made when a
     /// view first needs it.
