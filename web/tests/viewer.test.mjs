@@ -34,6 +34,27 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a slow start shows a turning spinner; a quick one only the text (its frames would slow the start)', async () => {
+      const context = await browser.newContext({ viewport: { width: 800, height: 500 } });
+      const page = await context.newPage();
+      await page.bringToFront();
+      // The wasm held back 2.5 s: past the 0.8 s after which the spinner turns.
+      await page.route('**/*_bg.wasm', async (route) => { await new Promise((r) => setTimeout(r, 2500)); await route.continue(); });
+      await page.goto(BASE + (backend === 'webgl2' ? '?backend=webgl2' : ''));
+      await page.waitForFunction(() => document.getElementById('loading').classList.contains('slow'), null, { timeout: 10000 });
+      const spinner = () => page.evaluate(() => {
+        const s = getComputedStyle(document.querySelector('#loading .spinner'));
+        return { visibility: s.visibility, animation: s.animationName, text: document.getElementById('loading_text').textContent };
+      });
+      assert.deepEqual(await spinner(), { visibility: 'visible', animation: 'spin', text: 'Loading physcam…' });
+      // Before that, the same screen without the spinner: the text alone, nothing animating.
+      await page.evaluate(() => document.getElementById('loading').classList.remove('slow'));
+      assert.deepEqual(await spinner(), { visibility: 'hidden', animation: 'none', text: 'Loading physcam…' });
+      await page.evaluate(() => window.physcam.ready);
+      assert.equal(await page.locator('#loading').isVisible(), false, 'gone once the first frame is up');
+      await context.close();
+    });
+
     test('holding W moves forward along the view; acceleration control keeps drifting', async () => {
       const page = await open(browser, backend);
       await preset(page, 'acceleration-control');
