@@ -34,7 +34,8 @@ function serve(dir) {
 
 const variants = process.argv.slice(2).map((a) => a.split('='));
 if (!variants.length || variants.some((v) => v.length !== 2 || !fs.existsSync(path.join(v[1], 'index.html')))) {
-  console.error('usage: node tests/measure-ab.mjs NAME=DIST_DIR … (each DIR a copy of dist/ with its index.html)');
+  console.error('measure-ab needs one or more NAME=DIR arguments, each DIR a copy of dist/ with its index.html. '
+    + 'Usage: node tests/measure-ab.mjs before=/tmp/before after=../dist');
   process.exit(2);
 }
 const backend = process.env.BACKEND || 'webgpu';

@@ -355,23 +355,26 @@ impl CallbackTrait for ViewCallback {
             pass.draw(0..3, 0..1);
         }
         // Opaque and masked meshes near to far (each mesh as a whole: what is hidden is mostly
-        // not shaded), the sky where none is, then blended ones far to near.
-        let eye = self.view.eye;
-        let by_distance = |draw: fn(Draw) -> bool| -> Vec<(f32, &GpuMesh)> {
-            gpu.meshes.iter().filter(|m| draw(m.draw)).map(|m| (m.centre.distance_squared(eye), m)).collect()
-        };
-        let mut solid = by_distance(|d| d != Draw::Blended);
-        solid.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut blended = by_distance(|d| d == Draw::Blended);
-        blended.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, m) in &solid {
+        // not shaded), the sky where none is, then blended ones far to near: one sort, blended
+        // last and by negated distance.
+        let mut order: Vec<(bool, f32, &GpuMesh)> = gpu
+            .meshes
+            .iter()
+            .map(|m| {
+                let (blended, d) = (m.draw == Draw::Blended, m.centre.distance_squared(self.view.eye));
+                (blended, if blended { -d } else { d }, m)
+            })
+            .collect();
+        order.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let solid = order.partition_point(|(blended, ..)| !blended);
+        for (_, _, m) in &order[..solid] {
             draw_mesh(pass, gpu, m);
         }
         if sky_first.is_none() {
             pass.set_pipeline(&gpu.sky_behind);
             pass.draw(0..3, 0..1);
         }
-        for (_, m) in &blended {
+        for (_, _, m) in &order[solid..] {
             draw_mesh(pass, gpu, m);
         }
     }
