@@ -3,7 +3,7 @@
 // all in Rust; this file only moves bytes and events.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 too). Chosen in `main`, before either is fetched.
-import { attach, cancelSceneLoad, loadScene, prefetchScene } from './scenes.js';
+import { attach, cancelSceneLoad, loadScene, loadSceneEarly, loadSceneUrl, prefetchScene } from './scenes.js';
 
 let wasm;
 
@@ -261,7 +261,7 @@ let onFirstFrame = () => {};
 function firstFrame(backend) { queueMicrotask(() => onFirstFrame(backend)); }
 
 window.physcamPage = {
-  showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadScene(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest,
+  showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadSceneUrl(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest,
   copyText, download, downloadBytes, takeStore, fullscreen,
 };
 
@@ -493,10 +493,9 @@ async function main() {
     attach(wasm, pkg, compiled);
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
-    // The app asks for `?scene=` as it starts; with the bytes here it parses them at once and its
-    // first frame shows the scene (else the parse waits behind a first frame of empty sky).
-    // Waited for only briefly: a slow download is shown behind the loading screen's progress.
-    if (sceneBytes) await Promise.race([sceneBytes.catch(() => {}), new Promise((r) => setTimeout(r, 1500))]);
+    // `?scene=` is parsed now, while the app starts (its device is set up by the browser's GPU
+    // process meanwhile); the app's request for it joins this load, and its first frame shows it.
+    if (sceneBytes) loadSceneEarly(query.get('scene'));
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
     await wasm.start('physcam_canvas', !adapter, query.get('scene') || undefined);
     window.physcamTimings.started = performance.now();

@@ -23,9 +23,9 @@ const WORKER_BYTES = 4 << 20;
 const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
 
 // ---- `?scene=` ---------------------------------------------------------------------------
-// Fetched at once, in parallel with the wasm; the app's request for it (after start) takes these
-// bytes instead of fetching again. `main` waits for them briefly, so the scene is parsed and drawn
-// in the app's first frame rather than after it.
+// Fetched at once, in parallel with the wasm, and parsed as soon as the wasm is ready
+// (`loadSceneEarly`); the app's request for it (as it starts) joins that load instead of fetching
+// again, and its first frame shows the scene.
 const prefetched = new Map();
 export function prefetchScene(src) {
   const url = new URL(src, location.href).href;
@@ -34,6 +34,29 @@ export function prefetchScene(src) {
   response.catch(() => {}); // reported when the app asks for it
   prefetched.set(url, response);
   return response;
+}
+
+/** `?scene=`'s load, begun by `main` as soon as the wasm is ready, before the app starts: its parse
+ *  then runs while the browser sets up the GPU device (it ran after, on the first frame's critical
+ *  path; #13). The app's request for that URL (`loadSceneUrl`) joins it instead of loading again. */
+let early = null;
+export function loadSceneEarly(src) {
+  const promise = loadScene(src);
+  promise.catch(() => {}); // said by the app (the load reports its errors to it)
+  early = { url: new URL(src, location.href).href, promise };
+}
+
+/** The app's request for a scene URL: the early load of the same URL if there is one, else a load. */
+export function loadSceneUrl(src) {
+  window.physcamTimings.sceneRequested ??= performance.now();
+  const url = new URL(src, location.href).href;
+  if (early?.url === url) {
+    const { promise } = early;
+    early = null;
+    return promise;
+  }
+  early = null;
+  return loadScene(src);
 }
 
 // ---- progress and cancelling -----------------------------------------------------------------
@@ -236,7 +259,9 @@ async function run(load, src) {
   await nextFrame();
   for (let i = 0; i < 3600; i++) {
     check(load);
-    const up = JSON.parse(wasm.api_stats()).uploading;
+    const stats = wasm.api_stats(); // empty until the app has drawn a frame (an early load)
+    if (!stats) { await nextFrame(); continue; }
+    const up = JSON.parse(stats).uploading;
     if (!up) { finish(load); break; } // shown: from here on a Cancel has nothing to stop
     progress({ name, text: `uploading to the GPU (${up[0]} of ${up[1]} parts)`, fraction: 0.8 + 0.2 * (up[0] / up[1]) });
     await nextFrame();

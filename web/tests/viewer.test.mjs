@@ -273,6 +273,34 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a ?scene= model is parsed while the app starts; one that comes late does not hold the start back', async () => {
+      // The model here before the wasm (the wasm held back 1 s): parsed once the wasm is ready,
+      // before the app has started (its GPU device set up meanwhile), and in its first frame.
+      const early = await browser.newContext({ viewport: { width: 800, height: 500 } });
+      const fetched = [];
+      early.on('request', (r) => { if (new URL(r.url()).pathname === '/fixtures/terrain.glb') fetched.push(r.url()); });
+      await early.route('**/*_bg.wasm', async (route) => { await new Promise((r) => setTimeout(r, 1000)); await route.continue(); });
+      let page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', context: early });
+      let t = await page.evaluate(() => window.physcamTimings);
+      // The app asks for its scene once its device is up (`sceneRequested`).
+      assert.ok(t.wasmReady <= t.sceneFetched && t.sceneParsed < t.sceneRequested,
+        `parsed at ${t.sceneParsed?.toFixed(0)} ms: not between the wasm being ready (${t.wasmReady.toFixed(0)} ms) and the app asking for it (${t.sceneRequested?.toFixed(0)} ms)`);
+      assert.equal(t.firstFrameTriangles, 12, 'the first frame shows the model');
+      assert.equal(fetched.length, 1, `fetched ${fetched.length} times`);
+      await early.close();
+      // The model 3 s late: the app starts without waiting for it (it waited up to 1.5 s), the
+      // loading screen stays, and the first frame shows the model (not the default scene first).
+      const late = await browser.newContext({ viewport: { width: 800, height: 500 } });
+      await late.route('**/fixtures/terrain.glb', async (route) => { await new Promise((r) => setTimeout(r, 3000)); await route.continue(); });
+      page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', context: late });
+      t = await page.evaluate(() => window.physcamTimings);
+      assert.ok(t.started < t.sceneFetched && t.started - t.wasmReady < 1500,
+        `the app started at ${t.started.toFixed(0)} ms (the wasm ready at ${t.wasmReady.toFixed(0)} ms, the model at ${t.sceneFetched.toFixed(0)} ms): held back by the model`);
+      assert.equal(t.firstFrameTriangles, 12, 'the first frame shows the model');
+      assert.equal((await page.evaluate(() => window.physcam.messages())).some((m) => /default scene/.test(m.text)), false, 'no default scene shown meanwhile');
+      await late.close();
+    });
+
     test('a WebGPU page fetches only the WebGPU build; a WebGL2 page only the WebGL2 build', async () => {
       const ctx = await browser.newContext({ viewport: { width: 1200, height: 760 } });
       const paths = [];

@@ -209,9 +209,10 @@ pub fn load(bytes: &[u8]) -> Result<Scene, SceneError> {
 
 /// The document's buffers: the .glb's binary chunk or external / data-URI files, each checked to
 /// be as long as the file says and to hold its buffer views.
-fn buffers(gltf: &gltf::Gltf, external: &HashMap<String, Vec<u8>>) -> Result<Vec<Vec<u8>>, SceneError> {
+/// The .glb's binary chunk is moved out of `gltf` (not copied: a model's megabytes).
+fn buffers(gltf: &mut gltf::Gltf, external: &HashMap<String, Vec<u8>>) -> Result<Vec<Vec<u8>>, SceneError> {
+    let mut blob = gltf.blob.take();
     let doc = &gltf.document;
-    let mut blob = gltf.blob.clone();
     let mut buffers: Vec<Vec<u8>> = Vec::new();
     for buffer in doc.buffers() {
         let data = match buffer.source() {
@@ -301,8 +302,8 @@ pub struct EncodedImage {
 /// # Errors
 /// As [`load_with`], for the document and its buffers.
 pub fn encoded_images(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Vec<Result<EncodedImage, String>>, SceneError> {
-    let (gltf, _) = parse(bytes)?;
-    let buffers = buffers(&gltf, external)?;
+    let (mut gltf, _) = parse(bytes)?;
+    let buffers = buffers(&mut gltf, external)?;
     Ok(gltf
         .document
         .images()
@@ -328,9 +329,9 @@ pub fn load_decoded(
     external: &HashMap<String, Vec<u8>>,
     decode: &mut ImageDecoder<'_>,
 ) -> Result<Scene, SceneError> {
-    let (gltf, json) = parse(bytes)?;
+    let (mut gltf, json) = parse(bytes)?;
+    let buffers = buffers(&mut gltf, external)?;
     let doc = &gltf.document;
-    let buffers = buffers(&gltf, external)?;
     let mut scene = Scene::default();
     let mut image_slot: HashMap<usize, usize> = HashMap::new();
     for image in doc.images() {
@@ -439,15 +440,11 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
         check_layout(&a, &[(D::Scalar, T::U8), (D::Scalar, T::U16), (D::Scalar, T::U32)], &[], quantized)
             .map_err(|e| format!("indices: {e}"))?;
     }
-    let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let attribute = |s: Semantic| primitive.get(&s);
     let positions: Vec<[f32; 3]> = read_f32(attribute(Semantic::Positions).ok_or("has no POSITION attribute")?, buffers)
         .ok_or("its POSITION data cannot be read")?;
     let n = positions.len();
-    let indices: Vec<u32> = match reader.read_indices() {
-        Some(i) => i.into_u32().collect(),
-        None => (0..n as u32).collect(),
-    };
+    let indices: Vec<u32> = read_indices(primitive, buffers).unwrap_or_else(|| (0..n as u32).collect());
     if let Some(bad) = indices.iter().find(|&&i| i as usize >= n) {
         return Err(format!("index {bad} is out of range for {n} vertices"));
     }
@@ -544,10 +541,16 @@ where
     [i16; N]: gltf::accessor::Item,
     [u16; N]: gltf::accessor::Item,
     [u32; N]: gltf::accessor::Item,
+    [f32; N]: bytemuck::Pod,
 {
     use gltf::accessor::{DataType as T, Iter};
     if a.dimensions().multiplicity() != N {
         return None;
+    }
+    if a.data_type() == T::F32
+        && let Some(bytes) = packed(&a, buffers)
+    {
+        return Some(bytemuck::pod_collect_to_vec(bytes));
     }
     let get = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
     let norm = a.normalized();
@@ -562,6 +565,32 @@ where
         T::U16 => each(Iter::<[u16; N]>::new(a, get)?, |c| if norm { f32::from(c) / 65535.0 } else { f32::from(c) }),
         T::U32 => each(Iter::<[u32; N]>::new(a, get)?, |c| c as f32),
     })
+}
+
+/// A dense accessor's bytes where its elements lie back to back, on a little-endian machine (the
+/// usual layout): read with one copy. Iterating element by element was most of a model's parse in
+/// the page (~10× native: wasm's baseline tier runs the iterator's calls; #13). `None` otherwise
+/// (strided, sparse, without a view): the iterator, the reference this fast path is tested against.
+fn packed<'b>(a: &gltf::Accessor<'_>, buffers: &'b [Vec<u8>]) -> Option<&'b [u8]> {
+    let view = a.view()?;
+    if !cfg!(target_endian = "little") || a.sparse().is_some() || view.stride().is_some_and(|s| s != a.size()) {
+        return None;
+    }
+    let start = view.offset().checked_add(a.offset())?;
+    let len = a.count().checked_mul(a.size())?;
+    // In range: `check_accessor` and `buffers` checked the accessor against its view and buffer.
+    buffers.get(view.buffer().index())?.get(start..start.checked_add(len)?)
+}
+
+/// A primitive's indices as `u32` (`None`: no index accessor).
+fn read_indices(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Option<Vec<u32>> {
+    use gltf::accessor::DataType as T;
+    let a = primitive.indices()?;
+    match (a.data_type(), packed(&a, buffers)) {
+        (T::U32, Some(bytes)) => Some(bytemuck::pod_collect_to_vec(bytes)),
+        (T::U16, Some(bytes)) => Some(bytes.chunks_exact(2).map(|b| u32::from(u16::from_le_bytes([b[0], b[1]]))).collect()),
+        _ => primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice)).read_indices().map(|i| i.into_u32().collect()),
+    }
 }
 
 fn smooth_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {

@@ -371,6 +371,114 @@ fn quantized_attributes_load_as_their_float_values() {
     assert!(e.contains("which glTF allows only with KHR_mesh_quantization"), "{e}");
 }
 
+/// Packed accessors are read with one copy (`packed` in load.rs), others element by element by
+/// gltf's iterator, the reference: the same box written packed (as the builder does: f32 attributes
+/// back to back, u32 indices), interleaved in one strided view with u16 indices, with u8 indices,
+/// and with its positions as a sparse accessor over zeros must load as the same scene, value for
+/// value (both paths read the same little-endian f32 bits; no arithmetic differs).
+#[test]
+fn packed_strided_sparse_and_narrow_index_layouts_load_the_same_arrays() {
+    let (b, n) = one_box(Vec3::new(0.5, 2.0, -1.0));
+    let packed = load(&as_gltf(&b, &[n], None)).unwrap();
+    let doc = b.json(&[n]);
+    let bin = b.bin().to_vec();
+    let prim = doc["meshes"][0]["primitives"][0].clone();
+    let floats = |accessor: &serde_json::Value, comps: usize| -> Vec<f32> {
+        let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let count = accessor["count"].as_u64().unwrap() as usize;
+        (0..count * comps).map(|i| f32::from_le_bytes(bin[start + 4 * i..start + 4 * i + 4].try_into().unwrap())).collect()
+    };
+    let attribute = |name: &str| doc["accessors"][prim["attributes"][name].as_u64().unwrap() as usize].clone();
+    let (positions, normals, uvs) = (floats(&attribute("POSITION"), 3), floats(&attribute("NORMAL"), 3), floats(&attribute("TEXCOORD_0"), 2));
+    let index_accessor = &doc["accessors"][prim["indices"].as_u64().unwrap() as usize];
+    let indices: Vec<u32> = floats(index_accessor, 1).iter().map(|f| f.to_bits()).collect();
+    let count = positions.len() / 3;
+    let position_bounds = (attribute("POSITION")["min"].clone(), attribute("POSITION")["max"].clone());
+    // A document of one primitive from `views` (bytes, stride) and `accessors` over them.
+    let write = |views: Vec<(Vec<u8>, Option<usize>)>, accessors: Vec<serde_json::Value>, attributes: serde_json::Value, index: usize| {
+        let mut out = doc.clone();
+        let mut data = Vec::new();
+        let mut view_docs = Vec::new();
+        for (bytes, stride) in views {
+            data.resize(data.len().next_multiple_of(4), 0);
+            let mut v = serde_json::json!({"buffer": 0, "byteOffset": data.len(), "byteLength": bytes.len()});
+            if let Some(s) = stride {
+                v["byteStride"] = serde_json::json!(s);
+            }
+            view_docs.push(v);
+            data.extend_from_slice(&bytes);
+        }
+        out["bufferViews"] = serde_json::json!(view_docs);
+        out["accessors"] = serde_json::json!(accessors);
+        out["meshes"][0]["primitives"][0]["attributes"] = attributes;
+        out["meshes"][0]["primitives"][0]["indices"] = serde_json::json!(index);
+        out["buffers"][0]["byteLength"] = serde_json::json!(data.len());
+        out["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&data)));
+        load(out.to_string().as_bytes()).unwrap()
+    };
+    let le = |v: &[f32]| -> Vec<u8> { v.iter().flat_map(|f| f.to_le_bytes()).collect() };
+    let accessor = |view: usize, offset: usize, component: u32, kind: &str| {
+        let mut a = serde_json::json!({"bufferView": view, "byteOffset": offset, "componentType": component, "type": kind, "count": count});
+        if kind == "VEC3" && offset == 0 {
+            a["min"] = position_bounds.0.clone();
+            a["max"] = position_bounds.1.clone();
+        }
+        a
+    };
+    let attributes = serde_json::json!({"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2});
+    // Interleaved: position, normal, uv in one 32-byte stride; u16 indices.
+    let interleaved: Vec<u8> = (0..count)
+        .flat_map(|i| [le(&positions[3 * i..3 * i + 3]), le(&normals[3 * i..3 * i + 3]), le(&uvs[2 * i..2 * i + 2])].concat())
+        .collect();
+    let u16s: Vec<u8> = indices.iter().flat_map(|&i| u16::try_from(i).unwrap().to_le_bytes()).collect();
+    let mut index_u16 = serde_json::json!({"bufferView": 1, "componentType": 5123, "type": "SCALAR", "count": indices.len()});
+    let strided = write(
+        vec![(interleaved, Some(32)), (u16s, None)],
+        vec![accessor(0, 0, 5126, "VEC3"), accessor(0, 12, 5126, "VEC3"), accessor(0, 24, 5126, "VEC2"), index_u16.clone()],
+        attributes.clone(),
+        3,
+    );
+    assert_same_arrays(&strided, &packed);
+    // Packed attributes in their own views; u8 indices.
+    let u8s: Vec<u8> = indices.iter().map(|&i| u8::try_from(i).unwrap()).collect();
+    let narrow = write(
+        vec![(le(&positions), None), (le(&normals), None), (le(&uvs), None), (u8s, None)],
+        vec![accessor(0, 0, 5126, "VEC3"), accessor(1, 0, 5126, "VEC3"), accessor(2, 0, 5126, "VEC2"), {
+            index_u16["bufferView"] = serde_json::json!(3);
+            index_u16["componentType"] = serde_json::json!(5121);
+            index_u16
+        }],
+        attributes.clone(),
+        3,
+    );
+    assert_same_arrays(&narrow, &packed);
+    // Positions as a sparse accessor (no view: zeros) naming every vertex.
+    let all: Vec<u8> = (0..count as u32).flat_map(u32::to_le_bytes).collect();
+    let u32s: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+    let mut sparse_positions = serde_json::json!({"componentType": 5126, "type": "VEC3", "count": count,
+        "sparse": {"count": count, "indices": {"bufferView": 3, "componentType": 5125}, "values": {"bufferView": 0}}});
+    sparse_positions["min"] = position_bounds.0.clone();
+    sparse_positions["max"] = position_bounds.1.clone();
+    let sparse = write(
+        vec![(le(&positions), None), (le(&normals), None), (le(&uvs), None), (all, None), (u32s, None)],
+        vec![sparse_positions, accessor(1, 0, 5126, "VEC3"), accessor(2, 0, 5126, "VEC2"), serde_json::json!({"bufferView": 4, "componentType": 5125, "type": "SCALAR", "count": indices.len()})],
+        attributes,
+        3,
+    );
+    assert_same_arrays(&sparse, &packed);
+}
+
+fn assert_same_arrays(a: &physcam_scene::Scene, b: &physcam_scene::Scene) {
+    assert_eq!(a.meshes.len(), b.meshes.len());
+    for (x, y) in a.meshes.iter().zip(&b.meshes) {
+        assert_eq!(x.positions, y.positions);
+        assert_eq!(x.normals, y.normals);
+        assert_eq!(x.uvs, y.uvs);
+        assert_eq!(x.indices, y.indices);
+    }
+}
+
 /// A compressed `.gltf` (Draco placeholders: accessors without buffer views) still lists the files
 /// it needs, for the page to fetch before it decodes; reading it here is refused in one sentence.
 #[test]
