@@ -3,7 +3,9 @@
 // interleaved, in headless Chromium; prints the medians of the page's marks (`physcamTimings`:
 // wasmReady, started, firstFrame) and the median interval between frames once shown (on a software
 // GPU mostly the time it takes to draw one). BACKEND=webgl2|webgpu (default webgpu), N loads each
-// (default 9), QUERY added to the URL (e.g. `scene=/measure/knot.glb`). Not a test: for the notes.
+// (default 9), QUERY added to the URL (e.g. `scene=/measure/knot.glb`), PEER=1 also loads the
+// three.js peer (`peer/three-viewer.html` of the first DIR, built by `cargo xtask measure`) in each
+// round with the same QUERY and prints each build's ratio to it. Not a test: for the notes.
 // Copy `dist/` aside before changing the build (`cp -r dist /tmp/before`).
 import http from 'node:http';
 import fs from 'node:fs';
@@ -43,6 +45,19 @@ const runs = Number(process.env.N || 9);
 const servers = await Promise.all(variants.map(([, dir]) => serve(dir)));
 const browser = await launch(backend);
 const results = variants.map(() => []);
+const peer = [];
+// The peer's navigation → first frame showing the model (its `window.peer.firstFrame`).
+async function peerFirstFrame() {
+  const context = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+  const page = await context.newPage();
+  await page.bringToFront();
+  await page.goto(`http://127.0.0.1:${servers[0].address().port}/peer/three-viewer.html?${process.env.QUERY || ''}`);
+  await page.waitForFunction(() => window.peer && (window.peer.firstFrame !== undefined || window.peer.error), null, { timeout: 60000 });
+  const p = await page.evaluate(() => window.peer);
+  await context.close();
+  if (p.error) throw new Error(`the three.js peer failed: ${p.error}`);
+  return p.firstFrame;
+}
 for (let i = 0; i < runs; i++) {
   for (const [k, server] of servers.entries()) {
     const context = await browser.newContext({ viewport: { width: 1200, height: 760 } });
@@ -62,6 +77,7 @@ for (let i = 0; i < runs; i++) {
     results[k].push(marks);
     await context.close();
   }
+  if (process.env.PEER === '1') peer.push(await peerFirstFrame());
 }
 await browser.close();
 servers.forEach((s) => s.close());
@@ -69,6 +85,8 @@ const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.lengt
 for (const [k, [name]] of variants.entries()) {
   const r = results[k];
   const m = (key) => median(r.map((x) => x[key])).toFixed(0);
-  console.log(`${backend} ${name}: wasmReady ${m('wasmReady')} ms, started ${m('started')} ms, firstFrame ${m('firstFrame')} ms `
+  const ratio = peer.length ? ` (×${(median(r.map((x) => x.firstFrame)) / median(peer)).toFixed(2)} the peer's)` : '';
+  console.log(`${backend} ${name}: wasmReady ${m('wasmReady')} ms, started ${m('started')} ms, firstFrame ${m('firstFrame')} ms${ratio} `
     + `(each: ${r.map((x) => x.firstFrame.toFixed(0)).join(', ')}); frame interval ${m('interval')} ms`);
 }
+if (peer.length) console.log(`three.js peer: first frame ${median(peer).toFixed(0)} ms (each: ${peer.map((x) => x.toFixed(0)).join(', ')})`);

@@ -460,9 +460,10 @@ fn packed_strided_sparse_and_narrow_index_layouts_load_the_same_arrays() {
         "sparse": {"count": count, "indices": {"bufferView": 3, "componentType": 5125}, "values": {"bufferView": 0}}});
     sparse_positions["min"] = position_bounds.0.clone();
     sparse_positions["max"] = position_bounds.1.clone();
+    let index_u32 = serde_json::json!({"bufferView": 4, "componentType": 5125, "type": "SCALAR", "count": indices.len()});
     let sparse = write(
         vec![(le(&positions), None), (le(&normals), None), (le(&uvs), None), (all, None), (u32s, None)],
-        vec![sparse_positions, accessor(1, 0, 5126, "VEC3"), accessor(2, 0, 5126, "VEC2"), serde_json::json!({"bufferView": 4, "componentType": 5125, "type": "SCALAR", "count": indices.len()})],
+        vec![sparse_positions, accessor(1, 0, 5126, "VEC3"), accessor(2, 0, 5126, "VEC2"), index_u32],
         attributes,
         3,
     );
