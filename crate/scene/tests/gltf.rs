@@ -291,6 +291,14 @@ fn camera_nodes_are_the_scenes_viewpoints() {
     assert!((scene.viewpoints[0].position - glam::Vec3::new(10.0, 0.0, 5.0)).length() < 1e-5);
 }
 
+/// A builder document's packed 4-byte accessor as stored (f32 values; u32 indices as their bits).
+fn stored_f32(doc: &serde_json::Value, bin: &[u8], accessor: &serde_json::Value, comps: usize) -> Vec<f32> {
+    let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
+    let start = view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let count = accessor["count"].as_u64().unwrap() as usize;
+    (0..count * comps).map(|i| f32::from_le_bytes(bin[start + 4 * i..start + 4 * i + 4].try_into().unwrap())).collect()
+}
+
 /// KHR_mesh_quantization: a box whose positions are normalized i16 (scaled back by the node, as
 /// gltfpack writes them), normals normalized i8 and texture coordinates normalized u16 loads as the
 /// float box. Normalized signed c maps to max(c/32767, −1) (glTF §3.11), so each coordinate is off
@@ -303,12 +311,7 @@ fn quantized_attributes_load_as_their_float_values() {
         let mut doc = b.json(&[n]);
         let mut bin = b.bin().to_vec();
         let prim = doc["meshes"][0]["primitives"][0].clone();
-        let read = |accessor: &serde_json::Value, comps: usize| -> Vec<f32> {
-            let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
-            let start = view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
-            let count = accessor["count"].as_u64().unwrap() as usize;
-            (0..count * comps).map(|i| f32::from_le_bytes(bin[start + 4 * i..start + 4 * i + 4].try_into().unwrap())).collect()
-        };
+        let read = |accessor: &serde_json::Value, comps: usize| stored_f32(&doc, &bin, accessor, comps);
         let attribute = |name: &str| &doc["accessors"][prim["attributes"][name].as_u64().unwrap() as usize];
         let (positions, normals, uvs) = (read(attribute("POSITION"), 3), read(attribute("NORMAL"), 3), read(attribute("TEXCOORD_0"), 2));
         let scale = positions.iter().fold(0f32, |m, c| m.max(c.abs()));
@@ -383,12 +386,7 @@ fn packed_strided_sparse_and_narrow_index_layouts_load_the_same_arrays() {
     let doc = b.json(&[n]);
     let bin = b.bin().to_vec();
     let prim = doc["meshes"][0]["primitives"][0].clone();
-    let floats = |accessor: &serde_json::Value, comps: usize| -> Vec<f32> {
-        let view = &doc["bufferViews"][accessor["bufferView"].as_u64().unwrap() as usize];
-        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize + accessor["byteOffset"].as_u64().unwrap_or(0) as usize;
-        let count = accessor["count"].as_u64().unwrap() as usize;
-        (0..count * comps).map(|i| f32::from_le_bytes(bin[start + 4 * i..start + 4 * i + 4].try_into().unwrap())).collect()
-    };
+    let floats = |accessor: &serde_json::Value, comps: usize| stored_f32(&doc, &bin, accessor, comps);
     let attribute = |name: &str| doc["accessors"][prim["attributes"][name].as_u64().unwrap() as usize].clone();
     let (positions, normals, uvs) = (floats(&attribute("POSITION"), 3), floats(&attribute("NORMAL"), 3), floats(&attribute("TEXCOORD_0"), 2));
     let index_accessor = &doc["accessors"][prim["indices"].as_u64().unwrap() as usize];
