@@ -447,7 +447,8 @@ async function main() {
   const query = new URLSearchParams(location.search);
   // Read before the app replaces the fragment with its own (which carries no lesson).
   const startHash = new URLSearchParams(location.hash.replace(/^#/, ''));
-  const sceneBytes = query.get('scene') ? prefetchScene(query.get('scene')) : null;
+  const sceneUrl = query.get('scene');
+  if (sceneUrl) prefetchScene(sceneUrl);
   const forceWebgl2 = query.get('backend') === 'webgl2';
   window.physcamTimings = {};
   const hasWebgpu = !!navigator.gpu && !forceWebgl2;
@@ -495,9 +496,9 @@ async function main() {
     hidSetup();
     // `?scene=` is parsed now, while the app starts (its device is set up by the browser's GPU
     // process meanwhile); the app's request for it joins this load, and its first frame shows it.
-    if (sceneBytes) loadSceneEarly(query.get('scene'));
+    if (sceneUrl) loadSceneEarly(sceneUrl);
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
-    await wasm.start('physcam_canvas', !adapter, query.get('scene') || undefined);
+    await wasm.start('physcam_canvas', !adapter, sceneUrl || undefined);
     window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);

@@ -33,7 +33,6 @@ export function prefetchScene(src) {
   const response = fetch(url, { signal: load.abort.signal }).then(async (r) => ({ response: r, bytes: r.ok ? await readBody(r, load) : null }));
   response.catch(() => {}); // reported when the app asks for it
   prefetched.set(url, response);
-  return response;
 }
 
 /** `?scene=`'s load, begun by `main` as soon as the wasm is ready, before the app starts: its parse
@@ -49,14 +48,9 @@ export function loadSceneEarly(src) {
 /** The app's request for a scene URL: the early load of the same URL if there is one, else a load. */
 export function loadSceneUrl(src) {
   window.physcamTimings.sceneRequested ??= performance.now();
-  const url = new URL(src, location.href).href;
-  if (early?.url === url) {
-    const { promise } = early;
-    early = null;
-    return promise;
-  }
-  early = null;
-  return loadScene(src);
+  const joined = early?.url === new URL(src, location.href).href ? early.promise : null;
+  early = null; // joined once: a later request for the same URL loads it again
+  return joined || loadScene(src);
 }
 
 // ---- progress and cancelling -----------------------------------------------------------------
