@@ -4,6 +4,10 @@
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 too). Chosen in `main`, before either is fetched.
 import { attach, cancelSceneLoad, loadScene, loadSceneEarly, loadSceneUrl, prefetchScene } from './scenes.js';
+import { bufferInfo, capPixelRatio, keepBufferSized } from './screen.js';
+
+// Before the wasm reads it: eframe's points-per-pixel is the ratio the page draws at.
+capPixelRatio();
 
 let wasm;
 
@@ -336,6 +340,9 @@ const api = {
   // The classroom: every camera, a comparison, lessons, viewpoints, the overview, the UI scale.
   cameras: () => JSON.parse(wasm.api_cameras()),
   panes: () => JSON.parse(wasm.api_panes()),
+  // Where the panel and its button are (CSS px; `panel` null while hidden), and the canvas's
+  // pixel ratio and sizes.
+  layout: () => ({ ...JSON.parse(wasm.api_layout() || '{}'), ...bufferInfo($('physcam_canvas')) }),
   compare: async (docs) => {
     wasm.api_compare(JSON.stringify(docs)); // throws for a bad list; nothing changes
     await frames(2);
@@ -499,6 +506,7 @@ async function main() {
     if (sceneUrl) loadSceneEarly(sceneUrl);
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
     await wasm.start('physcam_canvas', !adapter, sceneUrl || undefined);
+    keepBufferSized($('physcam_canvas'));
     window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);

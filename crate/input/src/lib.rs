@@ -8,12 +8,14 @@
 //!   physical units, with deadzone, response curve, dominant axis, remapping and buttons.
 //! - [`keyboard`], [`pointer`] (mouse and touch), [`gamepad`]: the fallbacks, each with gains in N and
 //!   N·m.
+//! - [`motion`]: a phone's tilt from a neutral attitude as a torque, calibrated like a 3D mouse.
 //!
 //! Body frame: +x right, +y up, −z forward. A torque about +x pitches up, about +y yaws left, about
 //! +z rolls left (right-hand rule).
 
 pub mod gamepad;
 pub mod keyboard;
+pub mod motion;
 pub mod pointer;
 pub mod spacemouse;
 
@@ -28,9 +30,9 @@ pub struct Gains {
     pub key_force: f64,
     /// Keyboard torque per held key, N·m. Default 0.05 N·m.
     pub key_torque: f64,
-    /// Mouse/touch look torque per pixel-per-second of drag, N·m·s/px. Default 2e-4.
+    /// Mouse look torque per pixel-per-second of drag, N·m·s/px. Default 2e-4.
     pub drag_torque: f64,
-    /// Mouse/touch move force per pixel-per-second of drag, N·s/px. Default 0.01.
+    /// Mouse move force per pixel-per-second of drag, N·s/px. Default 0.01.
     pub drag_force: f64,
     /// Forward push per wheel notch (held for [`pointer::WHEEL_HOLD_S`]), N. Default 6 N.
     pub wheel_force: f64,
@@ -42,11 +44,18 @@ pub struct Gains {
     /// pushes less than a press: 0.1 s of a 4 N key is 1 N, below `hand-held`'s 2 N threshold.
     /// 0: at once. Default 0.4 s.
     pub key_ramp: f64,
+    /// One-finger look torque per pixel-per-second of swipe, N·m·s/px. Larger than the mouse's:
+    /// a phone's screen is a few hundred pixels across, and a swipe across it should turn the
+    /// default camera by a clearly visible amount (README, "Phones and tablets"). Default 1e-3.
+    pub touch_torque: f64,
+    /// Two-finger move force per pixel-per-second, N·s/px; a pinch pushes forward at twice it.
+    /// Default 0.03.
+    pub touch_force: f64,
 }
 
 impl Default for Gains {
     fn default() -> Self {
-        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06, key_ramp: 0.4 }
+        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06, key_ramp: 0.4, touch_torque: 1e-3, touch_force: 0.03 }
     }
 }
 
@@ -66,7 +75,7 @@ pub struct GainRange {
 
 impl Gains {
     /// Every gain, in the order of the struct's fields.
-    pub const RANGES: [GainRange; 8] = [
+    pub const RANGES: [GainRange; 10] = [
         GainRange { key: "key_force", label: "keyboard force", unit: "N", max: 1e3 },
         GainRange { key: "key_torque", label: "keyboard torque", unit: "N·m", max: 10.0 },
         GainRange { key: "drag_torque", label: "mouse look", unit: "N·m·s/px", max: 0.1 },
@@ -75,10 +84,12 @@ impl Gains {
         GainRange { key: "pad_force", label: "gamepad force", unit: "N", max: 1e3 },
         GainRange { key: "pad_torque", label: "gamepad torque", unit: "N·m", max: 10.0 },
         GainRange { key: "key_ramp", label: "key force ramp", unit: "s", max: 5.0 },
+        GainRange { key: "touch_torque", label: "touch look", unit: "N·m·s/px", max: 0.1 },
+        GainRange { key: "touch_force", label: "touch move", unit: "N·s/px", max: 1.0 },
     ];
 
     /// The gains as a mutable array, in [`Gains::RANGES`]' order.
-    pub fn values_mut(&mut self) -> [&mut f64; 8] {
+    pub fn values_mut(&mut self) -> [&mut f64; 10] {
         [
             &mut self.key_force,
             &mut self.key_torque,
@@ -88,6 +99,8 @@ impl Gains {
             &mut self.pad_force,
             &mut self.pad_torque,
             &mut self.key_ramp,
+            &mut self.touch_torque,
+            &mut self.touch_force,
         ]
     }
 
@@ -117,6 +130,8 @@ impl Gains {
             pad_force: self.pad_force * force,
             pad_torque: self.pad_torque * torque,
             key_ramp: self.key_ramp,
+            touch_torque: self.touch_torque * torque,
+            touch_force: self.touch_force * force,
         }
     }
 }

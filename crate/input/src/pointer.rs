@@ -25,6 +25,8 @@ pub enum Gesture {
 pub struct Pointer {
     look: DVec2,
     moved: DVec2,
+    touch_look: DVec2,
+    touch_moved: DVec2,
     pinch: f64,
     wheel_left_s: f64,
     wheel_dir: f64,
@@ -39,6 +41,18 @@ impl Pointer {
         match gesture {
             Gesture::Look => self.look += delta,
             Gesture::Move => self.moved += delta,
+        }
+    }
+
+    /// Adds a finger drag of `delta` pixels for `gesture` (one finger looks, two move), at the
+    /// touch gains.
+    pub fn touch(&mut self, gesture: Gesture, delta: DVec2) {
+        if !delta.is_finite() {
+            return;
+        }
+        match gesture {
+            Gesture::Look => self.touch_look += delta,
+            Gesture::Move => self.touch_moved += delta,
         }
     }
 
@@ -62,19 +76,21 @@ impl Pointer {
         if dt.is_nan() || dt <= 0.0 {
             return Wrench::ZERO;
         }
-        let look = self.look / dt;
-        let moved = self.moved / dt;
         // Drag right yaws right (−y torque); drag down pitches down (−x torque).
-        let torque = DVec3::new(-look.y, -look.x, 0.0) * gains.drag_torque;
+        let turn = |look: DVec2| DVec3::new(-look.y, -look.x, 0.0) / dt;
         // Move drags grab the scene: dragging right moves the camera right, dragging up moves up.
-        let mut force = DVec3::new(moved.x, -moved.y, 0.0) * gains.drag_force;
-        force.z -= self.pinch / dt * gains.drag_force * 2.0;
+        let slide = |moved: DVec2| DVec3::new(moved.x, -moved.y, 0.0) / dt;
+        let torque = turn(self.look) * gains.drag_torque + turn(self.touch_look) * gains.touch_torque;
+        let mut force = slide(self.moved) * gains.drag_force + slide(self.touch_moved) * gains.touch_force;
+        force.z -= self.pinch / dt * gains.touch_force * 2.0;
         if self.wheel_left_s > 0.0 {
             force.z -= self.wheel_dir * gains.wheel_force;
             self.wheel_left_s -= dt;
         }
         self.look = DVec2::ZERO;
         self.moved = DVec2::ZERO;
+        self.touch_look = DVec2::ZERO;
+        self.touch_moved = DVec2::ZERO;
         self.pinch = 0.0;
         Wrench { force, torque }
     }

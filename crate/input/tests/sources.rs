@@ -199,6 +199,27 @@ fn pointer_drags_wheel_and_pinch() {
     assert!(p.take_wrench(&g, 0.0).is_finite());
 }
 
+/// A finger drag pushes at the touch gains, a mouse drag at the mouse's: the torque of a drag of
+/// d px over dt s is d/dt × gain, on the same axes (drag right yaws right, drag up moves up).
+#[test]
+fn touch_drags_use_the_touch_gains() {
+    let g = Gains { drag_torque: 1e-4, touch_torque: 3e-3, drag_force: 0.01, touch_force: 0.05, ..Gains::default() };
+    let mut p = Pointer::default();
+    p.touch(Gesture::Look, DVec2::new(12.0, 0.0));
+    let w = p.take_wrench(&g, 0.02);
+    assert!((w.torque.y - (-12.0 / 0.02 * 3e-3)).abs() < 1e-12, "touch look torque {:?}", w.torque);
+    p.drag(Gesture::Look, DVec2::new(12.0, 0.0));
+    let m = p.take_wrench(&g, 0.02);
+    assert!((m.torque.y - (-12.0 / 0.02 * 1e-4)).abs() < 1e-12, "mouse look torque {:?}", m.torque);
+    p.touch(Gesture::Move, DVec2::new(0.0, -4.0));
+    let f = p.take_wrench(&g, 0.02);
+    assert!((f.force.y - 4.0 / 0.02 * 0.05).abs() < 1e-12, "two fingers up move up: {:?}", f.force);
+    p.pinch(10.0);
+    assert!((p.take_wrench(&g, 0.02).force.z - (-10.0 / 0.02 * 0.05 * 2.0)).abs() < 1e-12, "a pinch at twice the touch force");
+    p.touch(Gesture::Move, DVec2::new(f64::INFINITY, 0.0));
+    assert_eq!(p.take_wrench(&g, 0.02), physcam_input::Wrench::ZERO, "a non-finite finger delta is ignored");
+}
+
 #[test]
 fn gamepad_standard_mapping() {
     let g = Gains::default();

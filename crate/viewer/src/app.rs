@@ -16,6 +16,7 @@ use crate::panel::{Context, Panel, TakeLibrary, ViewOptions};
 use crate::platform::Platform;
 use crate::render;
 use crate::scenes::{Pending, Scenes};
+use crate::screen::{self, Screen};
 use crate::stats::{FrameTimes, now_ms};
 
 /// The UI scales presenter mode and Ctrl +/− allow.
@@ -39,6 +40,7 @@ pub struct ViewerApp {
     frames: u64,
     messages_published: Option<u64>,
     dock: Dock,
+    screen: Screen,
 }
 
 impl ViewerApp {
@@ -69,6 +71,7 @@ impl ViewerApp {
             frames: 0,
             messages_published: None,
             dock: Dock::default(),
+            screen: Screen::default(),
         };
         install_fonts(&cc.egui_ctx);
         // Ctrl +/− are physcam's UI scale: the page maps them to `setUiScale` (1–2.5×), not egui's zoom.
@@ -259,16 +262,37 @@ impl ViewerApp {
         crate::input::read(ui.ctx(), &response, &mut self.session.live);
         let pads = self.platform.gamepads();
         self.session.advance(&pads, self.platform.page_active(), dt);
-        let shown = crate::views::show(ui, rect, &response, &self.session, &self.view, self.gpu_ready, text);
+        // The panel's button sits top left while the panel is hidden: the pane labels make room.
+        let button = text && !self.panel_visible;
+        let options = ViewOptions { label_inset: if button { screen::BUTTON_PX + 8.0 } else { 0.0 }, ..self.view };
+        let shown = crate::views::show(ui, rect, &response, &self.session, &options, self.gpu_ready, text);
         if let Some(id) = shown.clicked {
             self.session.select(id);
         }
         self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
+        if self.session.live.last.wrench != physcam_dynamics::Wrench::ZERO || self.session.live.last.brake {
+            self.screen.flown = true;
+        }
         if text {
-            let info = FrameInfo { frame_ms: self.times.median_ms(), backend: &self.backend, panel_visible: self.panel_visible };
+            let info = FrameInfo {
+                frame_ms: self.times.median_ms(),
+                backend: &self.backend,
+                panel_visible: self.panel_visible,
+                compact: self.screen.compact,
+            };
             overlay::hud(ui, shown.selected, &self.session, &info);
             overlay::take_badge(ui, rect, &self.session);
             overlay::messages(ui, rect, &self.session, time, shown.mount);
+            if !self.screen.flown {
+                screen::hint(ui, shown.selected, self.screen.touch);
+            }
+            if button {
+                let open = screen::open_button(ui, rect);
+                self.screen.button_at(ui.ctx(), open.rect);
+                if open.clicked() {
+                    self.panel_visible = true;
+                }
+            }
         }
     }
 }
@@ -308,6 +332,13 @@ impl eframe::App for ViewerApp {
         let dt = self.last_time.map_or(0.0, |t| time - t);
         self.last_time = Some(time);
 
+        if self.screen.update(&ctx, self.platform.coarse_pointer()) {
+            // A phone's screen is the view's: the panel, the plots and the mount diagram start
+            // closed (the panel's button and its "Views" section open them).
+            self.panel_visible = false;
+            self.view.dock = false;
+            self.view.physics = false;
+        }
         if ctx.input(|i| i.key_pressed(egui::Key::Tab) && i.modifiers.shift) {
             self.panel_visible = !self.panel_visible;
         }
@@ -327,8 +358,29 @@ impl eframe::App for ViewerApp {
         if self.panel_visible && text {
             let mut cx =
                 Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
-            // A fixed range, so opening a section never moves the click targets.
-            egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| self.panel.ui(ui, &mut cx));
+            let panel = &mut self.panel;
+            let (rect, (close, close_rect)) = if self.screen.compact {
+                // A drawer over the view's left side: the view keeps the whole screen.
+                let screen_rect = ctx.content_rect();
+                let width = Screen::drawer_width(&ctx);
+                let shown = egui::Area::new(egui::Id::unique("drawer")).fixed_pos(screen_rect.min).order(egui::Order::Foreground).show(&ctx, |ui| {
+                    egui::Frame::side_top_panel(ui.style()).show(ui, |ui| {
+                        ui.set_width(width);
+                        ui.set_height(screen_rect.height() - 12.0);
+                        panel.ui(ui, &mut cx)
+                    })
+                });
+                (shown.response.rect, shown.inner.inner)
+            } else {
+                // A fixed range, so opening a section never moves the click targets.
+                let shown = egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| panel.ui(ui, &mut cx));
+                (shown.response.rect, shown.inner)
+            };
+            self.screen.panel_at(&ctx, rect);
+            self.screen.button_at(&ctx, close_rect);
+            if close {
+                self.panel_visible = false;
+            }
         }
         if self.session.lesson().is_some() {
             egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session));
@@ -339,6 +391,7 @@ impl eframe::App for ViewerApp {
             egui::Panel::bottom("plots").resizable(true).default_size(190.0).size_range(110.0..=700.0).show(ui, |ui| dock.ui(ui, session));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time, text));
+        self.bridge.borrow_mut().snapshot.layout = to_json(&self.screen.layout);
         self.publish();
         self.times.push(now_ms() - started);
         if self.session.scene().is_some() {

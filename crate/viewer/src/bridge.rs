@@ -104,6 +104,8 @@ pub struct Snapshot {
     pub ui_scale: f32,
     /// `panes()`: where each view is, `PanePlace`s.
     pub panes: String,
+    /// `layout()`: where the panel and its button are, a `PageLayout`.
+    pub layout: String,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.

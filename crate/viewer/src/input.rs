@@ -30,9 +30,13 @@ pub fn read(ctx: &egui::Context, view: &egui::Response, live: &mut LiveInput) {
     }
     let pointer = &mut live.pointer;
     let vec = |v: egui::Vec2| glam::DVec2::new(f64::from(v.x), f64::from(v.y));
+    // A finger's drag is at the touch gains (egui reports one finger as the primary button too).
+    let finger = ctx.input(egui::InputState::any_touches);
     if let Some(m) = ctx.multi_touch().filter(|m| m.num_touches >= 2) {
-        pointer.drag(Gesture::Move, vec(m.translation_delta));
+        pointer.touch(Gesture::Move, vec(m.translation_delta));
         pointer.pinch(f64::from(m.zoom_delta - 1.0) * 300.0);
+    } else if view.dragged_by(egui::PointerButton::Primary) && finger {
+        pointer.touch(Gesture::Look, vec(view.drag_delta()));
     } else if view.dragged_by(egui::PointerButton::Primary) {
         pointer.drag(Gesture::Look, vec(view.drag_delta()));
     } else if view.dragged_by(egui::PointerButton::Secondary) || view.dragged_by(egui::PointerButton::Middle) {

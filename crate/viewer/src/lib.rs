@@ -18,6 +18,7 @@ pub mod panel;
 pub mod platform;
 pub mod render;
 mod scenes;
+mod screen;
 mod stats;
 mod style;
 mod views;

@@ -11,6 +11,8 @@ pub struct FrameInfo<'a> {
     pub backend: &'a str,
     /// Whether the panel is shown (else the HUD says how to bring it back).
     pub panel_visible: bool,
+    /// A phone's layout: the HUD in one short line, without the frame figures.
+    pub compact: bool,
 }
 
 /// The heads-up display of the selected camera, top right of its pane: speed and turn rate in
@@ -23,18 +25,23 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     let drive = camera.last_drive;
     // The preset is in the pane's label, unless a blend or an edit made the parameters custom.
     let mode = if camera.preset.is_some() { String::new() } else { format!("{mode}\n") };
-    let text = format!(
+    let text = if info.compact {
+        format!("{:.2} m/s · {:.0}°/s{}", s.speed(), s.angular_velocity.length().to_degrees(), if drive.brake { " · BRAKE" } else { "" })
+    } else {
+        format!(
         "{:.2} m/s · {:.0}°/s{}\n{mode}force {:.2} N · torque {:.3} N·m",
         s.speed(),
         s.angular_velocity.length().to_degrees(),
         if drive.brake { " · BRAKE" } else { "" },
         drive.wrench.force.length(),
         drive.wrench.torque.length(),
-    );
+    )
+    };
     let size = if rect.width() < 600.0 { 12.5 } else { 14.0 };
     let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(size), Color32::from_gray(15));
-    // Top right; in a narrow pane, under the pane's label instead of over it.
-    let narrow = rect.width() < galley.size().x + 300.0;
+    // Top right; in a narrow pane, under the pane's label instead of over it (a phone's short
+    // line fits beside it).
+    let narrow = rect.width() < galley.size().x + if info.compact { 200.0 } else { 300.0 };
     let at = if narrow { egui::pos2(rect.left() + 8.0, rect.top() + 44.0) } else { egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0) };
     let plate = egui::Rect::from_min_size(at, galley.size() + egui::vec2(12.0, 8.0));
     let painter = ui.painter().with_clip_rect(rect);
@@ -51,6 +58,9 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
             Color32::from_rgb(40, 90, 200),
         );
     }
+    if info.compact {
+        return;
+    }
     let frame = format!("{:.2} ms/frame · {}", info.frame_ms, info.backend);
     ui.painter().text(
         ui.max_rect().right_bottom() + egui::vec2(-8.0, -6.0),
@@ -63,7 +73,7 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
         ui.painter().text(
             ui.max_rect().right_bottom() + egui::vec2(-8.0, -24.0),
             egui::Align2::RIGHT_BOTTOM,
-            "Shift+Tab: panel",
+            "☰ or Shift+Tab: panel",
             egui::FontId::proportional(14.0),
             Color32::from_gray(40),
         );

@@ -36,6 +36,10 @@ pub trait Platform {
     /// The first frame with the scene is being drawn on `backend`; the page may announce readiness
     /// once the current frame has been painted.
     fn first_frame(&self, backend: &str);
+    /// Whether the main pointer is a finger (`(pointer: coarse)`): a phone or tablet.
+    fn coarse_pointer(&self) -> bool {
+        false
+    }
 }
 
 /// A host with none of these services (native builds, tests).

@@ -123,7 +123,8 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
             selected_rect = r;
         }
         if text {
-            pane_label(painter, r, c, i, c.id == selected && n > 1);
+            let inset = if r.left() - rect.left() < 2.0 && r.top() - rect.top() < 2.0 { options.label_inset } else { 0.0 };
+            pane_label(painter, r, c, i, c.id == selected && n > 1, inset);
             if c.id == selected {
                 mount = mount_diagram(painter, r, session, options);
                 if let Some(place) = places.last_mut() {
@@ -154,18 +155,19 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
             let clipped = painter.with_clip_rect(r);
             overview_overlay(&clipped, &projector, session, eye);
             let kind = session.overview.label();
-            label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false);
+            let inset = if r.left() - rect.left() < 2.0 && r.top() - rect.top() < 2.0 { options.label_inset } else { 0.0 };
+            label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false, inset);
         }
     }
     Shown { clicked, selected: selected_rect, panes: places, mount }
 }
 
 /// A camera's pane label: its name, and its preset where that differs.
-fn pane_label(painter: &egui::Painter, r: Rect, c: &physcam_core::Camera, slot: usize, framed: bool) {
+fn pane_label(painter: &egui::Painter, r: Rect, c: &physcam_core::Camera, slot: usize, framed: bool, inset: f32) {
     let preset = c.preset.unwrap_or("custom");
     let same = c.name.replace(' ', "-") == preset;
     let text = if same { c.name.clone() } else { format!("{} · {preset}", c.name) };
-    label(painter, r, &text, camera_color(slot), framed);
+    label(painter, r, &text, camera_color(slot), framed, inset);
 }
 
 fn paint_scene(painter: &egui::Painter, r: Rect, view: View, slot: usize, gpu_ready: bool) {
@@ -177,12 +179,12 @@ fn paint_scene(painter: &egui::Painter, r: Rect, view: View, slot: usize, gpu_re
 }
 
 /// A pane's label, top left, on a light plate; the selected pane also gets a frame.
-fn label(painter: &egui::Painter, r: Rect, text: &str, color: Color32, framed: bool) {
+fn label(painter: &egui::Painter, r: Rect, text: &str, color: Color32, framed: bool, inset: f32) {
     if framed {
         painter.rect_stroke(r.shrink(1.5), 0.0, Stroke::new(3.0, color), egui::StrokeKind::Inside);
     }
     let galley = painter.layout_no_wrap(text.to_owned(), egui::FontId::proportional(16.0), Color32::from_gray(15));
-    let plate = Rect::from_min_size(r.left_top() + egui::vec2(8.0, 8.0), galley.size() + egui::vec2(26.0, 8.0));
+    let plate = Rect::from_min_size(r.left_top() + egui::vec2(8.0 + inset, 8.0), galley.size() + egui::vec2(26.0, 8.0));
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(215));
     painter.circle_filled(plate.left_center() + egui::vec2(10.0, 0.0), 5.0, color);
     painter.galley(plate.min + egui::vec2(20.0, 4.0), galley, Color32::from_gray(15));

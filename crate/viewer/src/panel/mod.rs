@@ -39,11 +39,13 @@ pub struct ViewOptions {
     pub ui_scale: f32,
     /// Presenter mode was asked for (the app applies it and clears this).
     pub presenter: bool,
+    /// Room kept left of the top-left pane's label (for the panel's button), points.
+    pub label_inset: f32,
 }
 
 impl Default for ViewOptions {
     fn default() -> Self {
-        Self { field_tint: true, physics: true, dock: true, ui_scale: 1.0, presenter: false }
+        Self { field_tint: true, physics: true, dock: true, ui_scale: 1.0, presenter: false, label_inset: 0.0 }
     }
 }
 
@@ -103,10 +105,17 @@ impl Default for Panel {
 }
 
 impl Panel {
-    /// Draws the panel.
-    pub fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
+    /// Draws the panel. Returns whether its close button was clicked, and where that is.
+    pub fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) -> (bool, egui::Rect) {
+        // The header stays put above the scrolled sections: its button hides the panel (on a
+        // phone, the only way to; Shift+Tab on a keyboard).
+        let close = ui
+            .horizontal(|ui| {
+                ui.heading("physcam");
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), crate::screen::close_button).inner
+            })
+            .inner;
         egui::ScrollArea::vertical().auto_shrink([false; 2]).show(ui, |ui| {
-            ui.heading("physcam");
             ui.label(RichText::new("The camera is a rigid body on a mount with friction and springs (Turner et al. 1991).").small());
             ui.separator();
             for section in &mut self.sections {
@@ -114,8 +123,9 @@ impl Panel {
             }
             ui.separator();
             ui.label(
-                "Shift+Tab hides this panel. Keys: W/S A/D R/F move, arrows turn (yaw, pitch), Q/E roll, Space brake; a key's push grows over its ramp time, so a tap is small. Ctrl+R records a take, Esc stops a take or a lesson's input, PageDown/PageUp step through a lesson, Ctrl +/− scale the UI. Mouse: left-drag look, right-drag move, wheel forward.",
+                "Shift+Tab or ✕ hides this panel. Keys: W/S A/D R/F move, arrows turn (yaw, pitch), Q/E roll, Space brake; a key's push grows over its ramp time, so a tap is small. Ctrl+R records a take, Esc stops a take or a lesson's input, PageDown/PageUp step through a lesson, Ctrl +/− scale the UI. Mouse: left-drag look, right-drag move, wheel forward. Touch: one finger looks, two move, spread them to go forward.",
             );
         });
+        (close.clicked(), close.rect)
     }
 }

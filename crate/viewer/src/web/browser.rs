@@ -51,6 +51,9 @@ impl Storage for LocalStorage {
 }
 
 impl Platform for Browser {
+    fn coarse_pointer(&self) -> bool {
+        web_sys::window().and_then(|w| w.match_media("(pointer: coarse)").ok().flatten()).is_some_and(|q| q.matches())
+    }
     fn set_fragment(&self, fragment: &str) {
         if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
             let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));

@@ -104,6 +104,13 @@ pub fn api_state() -> String {
     bridge().borrow().snapshot.state.clone()
 }
 
+/// `physcam.layout()` as JSON: where the panel and its button are (the page adds the canvas's sizes).
+#[wasm_bindgen]
+#[must_use]
+pub fn api_layout() -> String {
+    bridge().borrow().snapshot.layout.clone()
+}
+
 /// `physcam.params()` as JSON.
 #[wasm_bindgen]
 #[must_use]

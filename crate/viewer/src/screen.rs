@@ -1,0 +1,105 @@
+//! The page's layout for the screen it is on: a desktop's side panel, or on a phone or tablet (a
+//! narrow screen or a finger as the pointer) the view on the whole screen with the panel in a
+//! drawer that a button opens. Also the panel's button and the first screen's flying hint.
+
+use egui::{Color32, Rect, Ui};
+
+/// Below this width (CSS pixels) the page is laid out as on a phone.
+pub const COMPACT_BELOW_CSS_PX: f32 = 700.0;
+/// The panel button's side, CSS pixels at UI scale 1: a finger's target (44 px or more).
+pub const BUTTON_PX: f32 = 48.0;
+/// The drawer's widest, points.
+const DRAWER_MAX: f32 = 380.0;
+
+/// Where the panel and its button are this frame, CSS pixels, for `physcam.layout()`.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PageLayout {
+    /// The panel's `[x, y, w, h]`, or `None` while it is hidden.
+    pub panel: Option<[f32; 4]>,
+    /// The button that opens the panel (over the view) or closes it (in its header).
+    pub panel_button: Option<[f32; 4]>,
+    /// Laid out as on a phone: the view on the whole screen, the panel a drawer over it.
+    pub compact: bool,
+    /// The first screen's hint how to fly is shown (until the first input).
+    pub hint: bool,
+}
+
+/// The layout's state: decided once at the start from the screen, then kept (a rotation or a
+/// resize keeps what the user opened and closed).
+#[derive(Debug, Default)]
+pub struct Screen {
+    /// Laid out as on a phone (see [`COMPACT_BELOW_CSS_PX`]); a finger as the pointer counts too.
+    pub compact: bool,
+    /// The main pointer is a finger.
+    pub touch: bool,
+    started: bool,
+    /// Input has arrived since the page opened: the hint is gone.
+    pub flown: bool,
+    /// This frame's places, for the page.
+    pub layout: PageLayout,
+}
+
+impl Screen {
+    /// Reads the screen's width (points × zoom = CSS px) and the pointer kind. Returns true once,
+    /// on the first frame, where the page starts compact (the caller then hides what a phone has
+    /// no room for: the panel, the plots, the mount diagram).
+    pub fn update(&mut self, ctx: &egui::Context, coarse_pointer: bool) -> bool {
+        let css_width = ctx.content_rect().width() * ctx.zoom_factor();
+        self.touch = coarse_pointer;
+        self.compact = css_width < COMPACT_BELOW_CSS_PX || coarse_pointer;
+        self.layout = PageLayout { compact: self.compact, hint: !self.flown, ..PageLayout::default() };
+        let first = !self.started;
+        self.started = true;
+        first && self.compact
+    }
+
+    /// The drawer's width on this screen, points: nearly all of a phone's, leaving a strip of the
+    /// view to see what a change does.
+    pub fn drawer_width(ctx: &egui::Context) -> f32 {
+        (ctx.content_rect().width() - BUTTON_PX - 8.0).clamp(200.0, DRAWER_MAX)
+    }
+
+    /// Records where the panel is (points).
+    pub fn panel_at(&mut self, ctx: &egui::Context, rect: Rect) {
+        self.layout.panel = Some(css(ctx, rect));
+    }
+
+    /// Records where the panel's button is (points).
+    pub fn button_at(&mut self, ctx: &egui::Context, rect: Rect) {
+        self.layout.panel_button = Some(css(ctx, rect));
+    }
+}
+
+fn css(ctx: &egui::Context, r: Rect) -> [f32; 4] {
+    let z = ctx.zoom_factor();
+    [r.left() * z, r.top() * z, r.width() * z, r.height() * z]
+}
+
+/// The button over the view that opens the panel, top left of `view`. Returns its response.
+pub fn open_button(ui: &mut Ui, view: Rect) -> egui::Response {
+    let r = Rect::from_min_size(view.left_top() + egui::vec2(8.0, 8.0), egui::vec2(BUTTON_PX, BUTTON_PX));
+    let button = egui::Button::new(egui::RichText::new("☰").size(24.0)).fill(Color32::from_white_alpha(225)).corner_radius(8.0);
+    ui.put(r, button).on_hover_text("Open the panel (Shift+Tab)")
+}
+
+/// The button in the panel's header that hides it.
+pub fn close_button(ui: &mut Ui) -> egui::Response {
+    let button = egui::Button::new(egui::RichText::new("✕").size(20.0)).min_size(egui::vec2(BUTTON_PX, BUTTON_PX)).corner_radius(8.0);
+    ui.add(button).on_hover_text("Hide the panel (Shift+Tab)")
+}
+
+/// How to fly, over the middle of `pane` until the first input: the keys and the mouse on a
+/// desktop, the fingers on a touch screen.
+pub fn hint(ui: &Ui, pane: Rect, touch: bool) {
+    let text = if touch {
+        "How to fly: one finger looks around · two fingers move · spread them to go forward\n☰ opens the panel (presets, Use motion for the phone's tilt)"
+    } else {
+        "How to fly: W A S D move · R F up and down · arrows turn · Q E roll · Space brakes\nmouse: drag to look · right-drag to move · wheel forward"
+    };
+    let width = (pane.width() - 40.0).max(120.0);
+    let galley = ui.painter().layout(text.to_owned(), egui::FontId::proportional(15.0), Color32::WHITE, width);
+    let plate = Rect::from_center_size(egui::pos2(pane.center().x, pane.top() + pane.height() * 0.62), galley.size() + egui::vec2(24.0, 16.0));
+    ui.painter().rect_filled(plate, 8.0, Color32::from_black_alpha(170));
+    ui.painter().galley(plate.min + egui::vec2(12.0, 8.0), galley, Color32::WHITE);
+}

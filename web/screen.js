@@ -1,0 +1,80 @@
+// Device pixels: the canvas's drawing buffer is its CSS size × the pixel ratio the page draws at,
+// so that egui's point is one CSS pixel and text is sharp on a Retina laptop or a phone.
+//
+// eframe sizes the buffer from a ResizeObserver's `devicePixelContentBoxSize`, which some browsers
+// report in CSS pixels (Chromium under device emulation does; so the UI came out twice too big at
+// devicePixelRatio 2), and takes its points-per-pixel from `window.devicePixelRatio`. This file
+// gives both one value: the ratio the page draws at, `min(devicePixelRatio, MAX_PIXEL_RATIO)`,
+// and sets the buffer after eframe's observer has run (observers run in the order they were made).
+
+/** Above 2 the difference is hard to see on a phone, and each frame fills 2.25× the pixels at 3. */
+export const MAX_PIXEL_RATIO = 2;
+
+const descriptor = Object.getOwnPropertyDescriptor(window, 'devicePixelRatio')
+  || Object.getOwnPropertyDescriptor(Object.getPrototypeOf(window), 'devicePixelRatio');
+/** The screen's own ratio (browser zoom included). */
+const screenRatio = () => {
+  const r = descriptor && descriptor.get ? descriptor.get.call(window) : 1;
+  return r > 0 && Number.isFinite(r) ? r : 1;
+};
+
+/** The ratio the page draws at: what eframe reads as `devicePixelRatio` from now on. */
+export function pixelRatio() {
+  return Math.min(screenRatio(), MAX_PIXEL_RATIO);
+}
+
+/** Makes `window.devicePixelRatio` the drawing ratio. Called before the wasm starts. */
+export function capPixelRatio() {
+  if (!descriptor || !descriptor.configurable) return;
+  Object.defineProperty(window, 'devicePixelRatio', { configurable: true, enumerable: true, get: pixelRatio });
+}
+
+let sized = null;
+
+/** Keeps `canvas`'s buffer at its CSS size × the drawing ratio: on a resize, and on a change of
+ *  the screen's ratio (a window dragged to another monitor, browser zoom), which need not resize
+ *  it in CSS pixels. Called after eframe's runner started (so its observer runs first). */
+export function keepBufferSized(canvas) {
+  const fit = () => {
+    const rect = canvas.getBoundingClientRect();
+    const r = pixelRatio();
+    const w = Math.max(1, Math.round(rect.width * r));
+    const h = Math.max(1, Math.round(rect.height * r));
+    // eframe's own size where it agrees to a pixel: setting the size clears the buffer.
+    if (Math.abs(canvas.width - w) > 1 || Math.abs(canvas.height - h) > 1) {
+      canvas.width = w;
+      canvas.height = h;
+    }
+    sized = { ratio: r, screenRatio: screenRatio(), css: [rect.width, rect.height], buffer: [canvas.width, canvas.height] };
+  };
+  new ResizeObserver(fit).observe(canvas, { box: 'content-box' });
+  // A media query on the current ratio: it stops matching when the ratio changes, then is made anew.
+  const watchRatio = () => {
+    const query = matchMedia(`(resolution: ${screenRatio()}dppx)`);
+    query.addEventListener('change', () => {
+      // eframe's own handler for the change may run after this one: size again on the next frame.
+      fit();
+      requestAnimationFrame(fit);
+      watchRatio();
+    }, { once: true });
+  };
+  watchRatio();
+  fit();
+}
+
+/** What `physcam.layout()` reports of the canvas: ratios and sizes now. */
+export function bufferInfo(canvas) {
+  const rect = canvas.getBoundingClientRect();
+  return {
+    ...(sized || {}),
+    ratio: pixelRatio(),
+    screenRatio: screenRatio(),
+    css: [rect.width, rect.height],
+    buffer: [canvas.width, canvas.height],
+  };
+}
+
+/** Whether the main pointer is a finger (a phone or tablet). */
+export function coarsePointer() {
+  return matchMedia('(pointer: coarse)').matches;
+}
