@@ -5,6 +5,7 @@
 // `pkg-webgl2/` (WebGL2 too). Chosen in `main`, before either is fetched.
 import { attach, cancelSceneLoad, loadScene, loadSceneEarly, loadSceneUrl, prefetchScene } from './scenes.js';
 import { bufferInfo, capPixelRatio, keepBufferSized } from './screen.js';
+import { attachMotion, disableMotion, enableMotion, motionStatus } from './motion.js';
 
 // Before the wasm reads it: eframe's points-per-pixel is the ratio the page draws at.
 capPixelRatio();
@@ -267,6 +268,8 @@ function firstFrame(backend) { queueMicrotask(() => onFirstFrame(backend)); }
 window.physcamPage = {
   showFatal, firstFrame, pickFile, loadSceneUrl: (url) => loadSceneUrl(url).catch((e) => console.warn(e.message)), hidStatus, hidRequest,
   copyText, download, downloadBytes, takeStore, fullscreen,
+  // The panel's motion controls (the reason of a refusal is shown over the view by motion.js).
+  enableMotion: () => { enableMotion().catch(() => {}); }, disableMotion, motionStatus: () => JSON.stringify(motionStatus()),
 };
 
 // ---- window.physcam -----------------------------------------------------------------------
@@ -361,6 +364,11 @@ const api = {
   setOverview: async (kind) => { wasm.api_set_overview(kind); await frames(2); },
   setUiScale: async (x) => { wasm.api_set_ui_scale(x); await frames(3); return wasm.api_ui_scale(); },
   uiScale: () => wasm.api_ui_scale(),
+  // The phone's motion as a source: status, attitudes (degrees), the torque it applies (N·m).
+  motion: () => ({ ...motionStatus(), ...JSON.parse(wasm.api_motion()) }),
+  enableMotion: async () => { await enableMotion(); await frames(2); return api.motion(); },
+  disableMotion: async () => { disableMotion(); await frames(2); return api.motion(); },
+  recentreMotion: () => wasm.motion_recentre(),
   keepTake: (take) => putTake(typeof take === 'string' ? take : JSON.stringify(take)),
   __panicForTest: () => wasm.api_test_panic(),
 };
@@ -499,6 +507,7 @@ async function main() {
       : await WebAssembly.compile(await response.arrayBuffer()); // a host that does not say it is wasm
     await wasm.default({ module_or_path: compiled });
     attach(wasm, pkg, compiled);
+    attachMotion(wasm);
     window.physcamTimings.wasmReady = performance.now();
     hidSetup();
     // `?scene=` is parsed now, while the app starts (its device is set up by the browser's GPU

@@ -33,7 +33,8 @@ let sized = null;
 
 /** Keeps `canvas`'s buffer at its CSS size × the drawing ratio: on a resize, and on a change of
  *  the screen's ratio (a window dragged to another monitor, browser zoom), which need not resize
- *  it in CSS pixels. Called after eframe's runner started (so its observer runs first). */
+ *  it in CSS pixels. Called after eframe's runner started (so its observer runs first; eframe's own
+ *  handler of a ratio change scales the buffer from its start ratio, and this one runs after it). */
 export function keepBufferSized(canvas) {
   const fit = () => {
     const rect = canvas.getBoundingClientRect();
@@ -48,17 +49,17 @@ export function keepBufferSized(canvas) {
     sized = { ratio: r, screenRatio: screenRatio(), css: [rect.width, rect.height], buffer: [canvas.width, canvas.height] };
   };
   new ResizeObserver(fit).observe(canvas, { box: 'content-box' });
-  // A media query on the current ratio: it stops matching when the ratio changes, then is made anew.
+  // A change of ratio is looked for each frame: a `(resolution: Ndppx)` media query's change event
+  // does not fire everywhere (not under Chromium's device emulation), and a property read is cheap.
+  let last = screenRatio();
   const watchRatio = () => {
-    const query = matchMedia(`(resolution: ${screenRatio()}dppx)`);
-    query.addEventListener('change', () => {
-      // eframe's own handler for the change may run after this one: size again on the next frame.
+    if (screenRatio() !== last) {
+      last = screenRatio();
       fit();
-      requestAnimationFrame(fit);
-      watchRatio();
-    }, { once: true });
+    }
+    requestAnimationFrame(watchRatio);
   };
-  watchRatio();
+  requestAnimationFrame(watchRatio);
   fit();
 }
 

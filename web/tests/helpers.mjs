@@ -33,7 +33,7 @@ export function url(backend, { query = '', hash = '' } = {}) {
 }
 
 /** Opens the viewer in a fresh context (fresh localStorage) and waits for `physcam.ready`. */
-export async function open(browser, backend, { query, hash, init, context } = {}) {
+export async function open(browser, backend, { query, hash, init, context, focusAt = { x: 760, y: 300 } } = {}) {
   const ctx = context || await browser.newContext({ viewport: { width: 1200, height: 760 } });
   const page = await ctx.newPage();
   // Only the front page gets animation frames reliably in headless Chromium.
@@ -48,7 +48,7 @@ export async function open(browser, backend, { query, hash, init, context } = {}
   ]));
   page.errors = errors;
   page.readyInfo = ready;
-  await page.click('#physcam_canvas', { position: { x: 760, y: 300 } }); // keyboard focus
+  if (focusAt) await page.click('#physcam_canvas', { position: focusAt }); // keyboard focus
   return page;
 }
 

@@ -87,6 +87,7 @@ fn dist() -> Result<PathBuf> {
         ("web/physcam.js", "physcam.js"),
         ("web/scenes.js", "scenes.js"),
         ("web/screen.js", "screen.js"),
+        ("web/motion.js", "motion.js"),
         ("web/scene-worker.js", "scene-worker.js"),
         ("web/image-decode.js", "image-decode.js"),
         ("web/gltf-decode.js", "gltf-decode.js"),
@@ -112,7 +113,7 @@ fn dist() -> Result<PathBuf> {
 /// Writes `.br` and `.gz` beside each of `dist/`'s files over 1 KB that a browser fetches, as a
 /// real host serves them; returns the wasm's compressed sizes.
 fn precompress(dist: &Path) -> Result<(usize, usize)> {
-    let mut files = ["index.html", "physcam.js", "scenes.js", "screen.js", "scene-worker.js", "image-decode.js", "gltf-decode.js"].map(|f| dist.join(f)).to_vec();
+    let mut files = ["index.html", "physcam.js", "scenes.js", "screen.js", "motion.js", "scene-worker.js", "image-decode.js", "gltf-decode.js"].map(|f| dist.join(f)).to_vec();
     for dir in ["pkg", "pkg-webgl2", "decoders"] {
         for entry in std::fs::read_dir(dist.join(dir)).map_err(|e| e.to_string())?.flatten() {
             let p = entry.path();
@@ -249,7 +250,7 @@ fn measure() -> Result {
         out.stdout.len() as f64 / 1e6
     };
     // What a WebGPU browser fetches before the first frame of the default scene.
-    let first = ["index.html", "physcam.js", "scenes.js", "screen.js", "pkg/physcam_viewer.js", "pkg/physcam_viewer_bg.wasm"];
+    let first = ["index.html", "physcam.js", "scenes.js", "screen.js", "motion.js", "pkg/physcam_viewer.js", "pkg/physcam_viewer_bg.wasm"];
     let total = |ext: &str| first.iter().map(|f| size(&format!("{f}{ext}"))).sum::<Result<f64>>();
     println!(
         "WebGPU wasm: raw {:.2} MB, served as brotli {:.2} MB or gzip {:.2} MB (zopfli; gzip -9 gives {gzip9:.2} MB); \

@@ -8,6 +8,7 @@ use physcam_dynamics::{Drive, MAX_DRIVE, Wrench};
 use physcam_input::Gains;
 use physcam_input::gamepad::PadReading;
 use physcam_input::keyboard::Keyboard;
+use physcam_input::motion::{Motion, MotionCalibration};
 use physcam_input::pointer::Pointer;
 use physcam_input::spacemouse::{AxisFormat, ButtonAction, ButtonEvent, Calibration, Collection, Interface, SpaceMouse, product_name};
 
@@ -78,6 +79,18 @@ pub struct LiveInput {
     pub selected_device: Option<String>,
     /// Ignore device input while the page is hidden or unfocused.
     pub ignore_unfocused: bool,
+    /// The phone's tilt (`deviceorientation`), summed while [`LiveInput::motion_on`].
+    pub motion: Motion,
+    /// How the tilt becomes torque, saved like a 3D mouse's calibration.
+    pub motion_calibration: MotionCalibration,
+    /// The phone's motion is a source (the *Use motion* button).
+    pub motion_on: bool,
+    /// Orientation readings taken while on.
+    pub motion_readings: u64,
+    /// The page's clock now, s (the session's): how old the tilt's last reading is.
+    pub now_s: f64,
+    /// The last frame's length, s.
+    pub frame_s: f64,
     /// A device button held as the brake.
     brake_from_device: bool,
     /// The last frame's summed drive (for the HUD and plots).
@@ -96,6 +109,12 @@ impl Default for LiveInput {
             calibrations: HashMap::new(),
             selected_device: None,
             ignore_unfocused: true,
+            motion: Motion::default(),
+            motion_calibration: MotionCalibration::default(),
+            motion_on: false,
+            motion_readings: 0,
+            now_s: 0.0,
+            frame_s: 0.0,
             brake_from_device: false,
             last: Drive::IDLE,
             clamped: false,
@@ -170,6 +189,7 @@ impl LiveInput {
     /// (device input is dropped otherwise, unless [`LiveInput::ignore_unfocused`] is off).
     pub fn drive(&mut self, pads: &[PadInput], active: bool, dt: f64) -> Drive {
         let gains = self.gains;
+        self.frame_s = dt;
         self.keyboard.advance(dt);
         let mut wrench = self.keyboard.wrench(&gains).plus(self.pointer.take_wrench(&gains, dt));
         let mut brake = self.keyboard.brake() || self.brake_from_device;
@@ -195,6 +215,10 @@ impl LiveInput {
                 wrench = wrench.plus(d.mouse.wrench(&cal));
                 brake |= d.mouse.brake(&cal);
             }
+        }
+        // With no reading for half a second (a stopped sensor, a hidden page) the tilt pushes no more.
+        if self.motion_on && active {
+            wrench = wrench.plus(self.motion.wrench(&self.motion_calibration, self.now_s, dt));
         }
         if !wrench.is_finite() {
             wrench = Wrench::ZERO;

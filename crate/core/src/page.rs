@@ -55,6 +55,34 @@ pub struct PageDevice {
     pub ignored: u64,
 }
 
+/// The Rust half of `motion()` (the page adds whether the browser has the sensors, whether the
+/// page is secure and the permission): degrees, N·m, N.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PageMotion {
+    /// The phone's motion is a source.
+    pub active: bool,
+    /// A reading came within the last half second: the tilt pushes.
+    pub live: bool,
+    /// The neutral attitude `[α, β, γ]`, once read.
+    pub neutral: Option<[f64; 3]>,
+    /// The latest reading `[α, β, γ]`.
+    pub attitude: Option<[f64; 3]>,
+    /// The tilt from neutral about the screen's x, y, z (pitch, yaw, roll), degrees.
+    pub tilt: [f64; 3],
+    /// The torque it applies now, body frame.
+    pub torque: [f64; 3],
+    /// The force it applies now (none: the tilt only turns; the fingers push).
+    pub force: [f64; 3],
+    /// `devicemotion`'s rotation rate (α, β, γ, °/s), where the phone has one.
+    pub rate: Option<[f64; 3]>,
+    /// Readings taken, and ignored as not numbers in range.
+    pub readings: u64,
+    /// See `readings`.
+    pub ignored: u64,
+    /// The calibration in use.
+    pub calibration: physcam_input::motion::MotionCalibration,
+}
+
 /// `stats()`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]

@@ -151,6 +151,11 @@ impl Session {
         {
             self.live.calibrations = map;
         }
+        if let Some(text) = self.storage.get(keys::MOTION)
+            && let Ok(calibration) = serde_json::from_str(&text)
+        {
+            self.live.motion_calibration = calibration;
+        }
         let shared = match Shared::from_fragment(fragment) {
             Ok(Some(s)) => Some(s),
             Ok(None) => self.storage.get(keys::LAST).and_then(|f| Shared::from_fragment(&f).ok().flatten()),
@@ -329,6 +334,7 @@ impl Session {
     /// Sets the session's clock (the app's time, s): messages are stamped with it.
     pub fn set_clock(&mut self, now: f64) {
         self.clock = now;
+        self.live.now_s = now;
     }
 
     /// One displayed frame of `frame_dt` seconds: sums the live sources (`pads` this frame;
@@ -762,6 +768,61 @@ impl Session {
     }
 
     // ---- devices ---------------------------------------------------------------------------
+
+    /// Turns the phone's motion on or off as a source. On, the next reading is the neutral
+    /// attitude; off, it pushes no more.
+    pub fn set_motion(&mut self, on: bool) {
+        if on != self.live.motion_on {
+            self.live.motion.stop();
+            self.live.motion_on = on;
+            self.post(Level::Info, if on { "phone motion on: tilt the phone to turn the camera (re-centre sets the neutral attitude)" } else { "phone motion off" });
+        }
+    }
+
+    /// A `deviceorientation` reading (degrees) at the screen's angle, taken at `time_s` on the
+    /// session's clock. A reading that is not numbers in range is ignored, said once.
+    pub fn motion_reading(&mut self, attitude: physcam_input::motion::Attitude, screen_angle_deg: f64, time_s: f64) {
+        if !self.live.motion_on {
+            return;
+        }
+        match self.live.motion.reading(attitude, screen_angle_deg, time_s) {
+            Ok(()) => self.live.motion_readings += 1,
+            Err(e) if self.live.motion.ignored == 1 => self.post(Level::Error, e),
+            Err(_) => {}
+        }
+    }
+
+    /// `motion()`'s Rust half.
+    #[must_use]
+    pub fn page_motion(&self) -> crate::page::PageMotion {
+        let m = &self.live.motion;
+        let now = self.live.now_s;
+        let frame = self.live.frame_s;
+        let wrench = if self.live.motion_on { m.wrench(&self.live.motion_calibration, now, frame) } else { physcam_dynamics::Wrench::ZERO };
+        let angles = |a: physcam_input::motion::Attitude| [a.alpha, a.beta, a.gamma];
+        let tilt = m.tilt();
+        crate::page::PageMotion {
+            active: self.live.motion_on,
+            live: self.live.motion_on && m.live(now, frame),
+            neutral: m.neutral().map(angles),
+            attitude: m.latest().map(angles),
+            tilt: [tilt.x.to_degrees(), tilt.y.to_degrees(), tilt.z.to_degrees()],
+            torque: wrench.torque.to_array(),
+            force: wrench.force.to_array(),
+            rate: m.rate,
+            readings: self.live.motion_readings,
+            ignored: m.ignored,
+            calibration: self.live.motion_calibration.clone(),
+        }
+    }
+
+    /// Replaces the motion source's calibration and saves it.
+    pub fn set_motion_calibration(&mut self, calibration: physcam_input::motion::MotionCalibration) {
+        self.live.motion_calibration = calibration;
+        if let Ok(text) = serde_json::to_string(&self.live.motion_calibration) {
+            self.storage.set(keys::MOTION, &text);
+        }
+    }
 
     /// A HID interface of a granted 3D mouse was opened (WebHID).
     pub fn hid_connected(&mut self, interface: HidInterface) {
@@ -1292,6 +1353,17 @@ impl Session {
                     reports: d.mouse.reports,
                     ignored: d.mouse.ignored,
                 })
+                .chain(self.live.motion_on.then(|| {
+                    // The tilt as the rotation axes' raw values, hundredths of a degree.
+                    let tilt = self.live.motion.tilt() * (100.0 * 180.0 / std::f64::consts::PI);
+                    PageDevice {
+                        name: "phone motion".into(),
+                        layout: "tilt",
+                        raw: [0, 0, 0, tilt.x.round() as i32, tilt.y.round() as i32, tilt.z.round() as i32],
+                        reports: self.live.motion_readings,
+                        ignored: self.live.motion.ignored,
+                    }
+                }))
                 .collect(),
             ignored_interfaces: self
                 .live

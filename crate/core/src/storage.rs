@@ -13,6 +13,8 @@ pub mod keys {
     pub const SETS: &str = "physcam.sets";
     /// Per-device calibrations, a JSON object `vendor:product` → calibration.
     pub const DEVICES: &str = "physcam.devices";
+    /// The phone motion source's calibration, a JSON `MotionCalibration`.
+    pub const MOTION: &str = "physcam.motion";
     /// The user's viewpoint bookmarks, a JSON object scene name → list of viewpoints.
     pub const VIEWPOINTS: &str = "physcam.viewpoints";
 }

@@ -350,3 +350,59 @@ fn a_receivers_other_interfaces_never_move_the_camera() {
     s.hid_disconnected(2);
     assert_eq!(s.page_state().ignored_interfaces.len(), 1);
 }
+
+/// The phone's tilt through the session as the page drives it: a turn of the phone about its long
+/// axis yaws the camera the same way (+y, left), noise and a stopped sensor leave it at rest, and a
+/// bad reading is ignored with one message. Velocity control's rotation is viscous (I ω' = τ − k ω
+/// from rest), so a steady torque gives ω(t) = τ/k (1 − e^{−kt/I}): positive, below τ/k.
+#[test]
+fn the_phones_tilt_turns_the_camera_and_stops_when_readings_stop() {
+    use physcam_input::motion::Attitude;
+    let (mut s, store) = session();
+    let upright = Attitude { alpha: 0.0, beta: 60.0, gamma: 0.0 };
+    let mut t = 0.0;
+    let mut frame = |s: &mut Session, reading: Option<Attitude>| {
+        t += 1.0 / 60.0;
+        s.set_clock(t);
+        if let Some(a) = reading {
+            s.motion_reading(a, 0.0, t);
+        }
+        s.advance(&[], true, 1.0 / 60.0);
+    };
+    s.motion_reading(upright, 0.0, 0.0);
+    assert_eq!(s.live.motion_readings, 0, "off: readings are not taken");
+    s.set_motion(true);
+    frame(&mut s, Some(upright));
+    for _ in 0..30 {
+        frame(&mut s, Some(Attitude { gamma: upright.gamma + 0.4, ..upright }));
+    }
+    assert!(s.page_state().angular_velocity.iter().all(|w| w.abs() < 1e-12), "noise inside the dead zone does not turn it");
+    // γ = 20°: about the phone's y (its long axis, at β = 60° tilted back from vertical) by 20°.
+    for _ in 0..30 {
+        frame(&mut s, Some(Attitude { gamma: 20.0, ..upright }));
+    }
+    let m = s.page_motion();
+    let (tau, k) = (m.torque[1], s.params().angular.viscous.y);
+    let w = s.page_state().angular_velocity;
+    let yaw = s.selected().rig.state().angular_velocity.y;
+    assert!(tau > 0.0 && yaw > 0.0 && yaw < tau / k, "yaw rate {yaw} within (0, τ/k = {})", tau / k);
+    assert!(w.iter().any(|v| v.abs() > 1e-3), "the camera turns: {w:?}");
+    assert!(s.page_state().devices.iter().any(|d| d.name == "phone motion"), "state().devices lists it");
+    // No reading for longer than half a second: no torque.
+    for _ in 0..40 {
+        frame(&mut s, None);
+    }
+    assert_eq!(s.page_motion().torque, [0.0; 3], "stopped readings push nothing");
+    assert_eq!(s.live.last.wrench.torque, DVec3::ZERO);
+    let before = s.page_motion();
+    s.motion_reading(Attitude { beta: f64::NAN, ..upright }, 0.0, t);
+    s.motion_reading(Attitude { gamma: 120.0, ..upright }, 0.0, t);
+    assert_eq!(s.page_motion().attitude, before.attitude, "bad readings change nothing");
+    let said: Vec<_> = s.messages().all().filter(|m| m.text.starts_with("the phone's motion sensor sent")).collect();
+    assert_eq!(said.len(), 1, "said once");
+    let cal = physcam_input::motion::MotionCalibration { torque_per_rad: 0.5, ..Default::default() };
+    s.set_motion_calibration(cal.clone());
+    let (mut again, _) = (Session::new(Box::new(store.clone())), ());
+    again.restore("", None);
+    assert_eq!(again.live.motion_calibration, cal, "the calibration is kept");
+}

@@ -124,7 +124,8 @@ pub struct Motion {
     neutral: Option<Attitude>,
     latest: Option<Attitude>,
     screen_angle_deg: f64,
-    since_event_s: f64,
+    /// When the latest reading came, s on the page's clock.
+    read_at_s: f64,
     /// `devicemotion`'s rotation rate where the phone has one (α, β, γ rates, °/s): shown, not
     /// summed (the tilt is the input).
     pub rate: Option<[f64; 3]>,
@@ -133,12 +134,13 @@ pub struct Motion {
 }
 
 impl Motion {
-    /// A reading at the screen's orientation angle (`screen.orientation.angle`, degrees). The
-    /// first reading (and the first after a rotation of the screen) becomes the neutral attitude.
+    /// A reading at the screen's orientation angle (`screen.orientation.angle`, degrees), taken
+    /// at `time_s` on the page's clock. The first reading (and the first after a rotation of the
+    /// screen) becomes the neutral attitude.
     ///
     /// # Errors
     /// A reading with an angle out of range or not a number: ignored, the state kept.
-    pub fn reading(&mut self, attitude: Attitude, screen_angle_deg: f64) -> Result<(), String> {
+    pub fn reading(&mut self, attitude: Attitude, screen_angle_deg: f64, time_s: f64) -> Result<(), String> {
         if let Err(e) = attitude.check() {
             self.ignored += 1;
             return Err(e);
@@ -151,7 +153,7 @@ impl Motion {
         }
         self.latest = Some(attitude);
         self.neutral.get_or_insert(attitude);
-        self.since_event_s = 0.0;
+        self.read_at_s = time_s;
         Ok(())
     }
 
@@ -168,17 +170,13 @@ impl Motion {
         self.rate = None;
     }
 
-    /// Time passes (a frame of `dt` s) without necessarily a reading.
-    pub fn advance(&mut self, dt: f64) {
-        if dt.is_finite() && dt > 0.0 {
-            self.since_event_s += dt;
-        }
-    }
-
-    /// Whether the last reading is recent enough to push.
+    /// Whether the last reading is recent enough at `now_s` (the page's clock) to push. `frame_s`,
+    /// the last frame's length, is allowed on top: events cannot arrive while a frame runs, so on
+    /// a page slower than two frames a second a live sensor's reading would look stale.
     #[must_use]
-    pub fn live(&self) -> bool {
-        self.latest.is_some() && self.since_event_s <= STALE_AFTER_S
+    pub fn live(&self, now_s: f64, frame_s: f64) -> bool {
+        let grace = if frame_s.is_finite() { frame_s.clamp(0.0, 1.0) } else { 0.0 };
+        self.latest.is_some() && now_s - self.read_at_s <= STALE_AFTER_S + grace
     }
 
     /// The latest reading, if any since the source started.
@@ -207,10 +205,10 @@ impl Motion {
         DQuat::from_rotation_z(self.screen_angle_deg.to_radians()) * device
     }
 
-    /// The torque now: zero when no recent reading.
+    /// The torque at `now_s` after a frame of `frame_s`: zero without a recent reading.
     #[must_use]
-    pub fn wrench(&self, calibration: &MotionCalibration) -> Wrench {
-        if !self.live() {
+    pub fn wrench(&self, calibration: &MotionCalibration, now_s: f64, frame_s: f64) -> Wrench {
+        if !self.live(now_s, frame_s) {
             return Wrench::ZERO;
         }
         Wrench { force: DVec3::ZERO, torque: calibration.torque(self.tilt()) }

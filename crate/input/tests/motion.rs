@@ -52,21 +52,21 @@ fn each_axis_of_the_phone_turns_its_own_camera_axis() {
     for (axis, name) in [(DVec3::X, "pitch"), (DVec3::Y, "yaw"), (DVec3::Z, "roll")] {
         for degrees in [12.0, -12.0, 45.0] {
             let mut m = Motion::default();
-            m.reading(neutral(), 0.0).unwrap();
-            m.reading(tilted(axis, degrees), 0.0).unwrap();
+            m.reading(neutral(), 0.0, 0.0).unwrap();
+            m.reading(tilted(axis, degrees), 0.0, 0.0).unwrap();
             let tilt = m.tilt();
             assert!((tilt - axis * degrees.to_radians()).length() < 1e-9, "{name} {degrees}°: tilt {tilt:?}");
-            let torque = m.wrench(&cal).torque;
+            let torque = m.wrench(&cal, 0.0, 0.0).torque;
             let expected = axis * closed_form(&cal, degrees);
             assert!((torque - expected).length() < 1e-12, "{name} {degrees}°: torque {torque:?}, expected {expected:?}");
-            assert_eq!(m.wrench(&cal).force, DVec3::ZERO, "the tilt pushes no force");
+            assert_eq!(m.wrench(&cal, 0.0, 0.0).force, DVec3::ZERO, "the tilt pushes no force");
         }
     }
     // The documented signs: the top edge tipped away (a negative turn about x) pitches down.
     let mut m = Motion::default();
-    m.reading(neutral(), 0.0).unwrap();
-    m.reading(Attitude { beta: neutral().beta - 10.0, ..neutral() }, 0.0).unwrap();
-    assert!(m.wrench(&cal).torque.x < 0.0, "β falling (top edge away) pitches the camera down");
+    m.reading(neutral(), 0.0, 0.0).unwrap();
+    m.reading(Attitude { beta: neutral().beta - 10.0, ..neutral() }, 0.0, 0.0).unwrap();
+    assert!(m.wrench(&cal, 0.0, 0.0).torque.x < 0.0, "β falling (top edge away) pitches the camera down");
 }
 
 #[test]
@@ -75,11 +75,11 @@ fn alphas_wrap_is_a_small_tilt() {
     // the numbers wrap.
     let cal = MotionCalibration { deadzone_deg: 0.0, curve: 1.0, ..MotionCalibration::default() };
     let mut m = Motion::default();
-    m.reading(Attitude { alpha: 359.5, ..neutral() }, 0.0).unwrap();
-    m.reading(Attitude { alpha: 0.5, ..neutral() }, 0.0).unwrap();
+    m.reading(Attitude { alpha: 359.5, ..neutral() }, 0.0, 0.0).unwrap();
+    m.reading(Attitude { alpha: 0.5, ..neutral() }, 0.0, 0.0).unwrap();
     assert!((m.tilt().length().to_degrees() - 1.0).abs() < 1e-9, "tilt {:?}", m.tilt());
     // Linear, no dead zone: the torque is the tilt times the torque per radian.
-    let torque = m.wrench(&cal).torque.length();
+    let torque = m.wrench(&cal, 0.0, 0.0).torque.length();
     assert!((torque - 1f64.to_radians() * cal.torque_per_rad).abs() < 1e-12, "torque {torque}");
 }
 
@@ -87,7 +87,8 @@ fn alphas_wrap_is_a_small_tilt() {
 fn noise_around_neutral_does_not_push() {
     let cal = MotionCalibration::default();
     let mut m = Motion::default();
-    m.reading(neutral(), 0.0).unwrap();
+    m.reading(neutral(), 0.0, 0.0).unwrap();
+    let mut t = 0.0;
     // ±0.5° on every angle, a fixed pseudo-random walk (a linear congruential generator).
     let mut seed = 12345u64;
     let mut noise = || {
@@ -96,9 +97,9 @@ fn noise_around_neutral_does_not_push() {
     };
     for _ in 0..1000 {
         let a = neutral();
-        m.reading(Attitude { alpha: a.alpha + noise(), beta: a.beta + noise(), gamma: a.gamma + noise() }, 0.0).unwrap();
-        assert_eq!(m.wrench(&cal).torque, DVec3::ZERO, "tilt {:?}", m.tilt());
-        m.advance(1.0 / 60.0);
+        t += 1.0 / 60.0;
+        m.reading(Attitude { alpha: a.alpha + noise(), beta: a.beta + noise(), gamma: a.gamma + noise() }, 0.0, t).unwrap();
+        assert_eq!(m.wrench(&cal, t, 0.0).torque, DVec3::ZERO, "tilt {:?}", m.tilt());
     }
 }
 
@@ -106,25 +107,26 @@ fn noise_around_neutral_does_not_push() {
 fn readings_that_stop_stop_pushing() {
     let cal = MotionCalibration::default();
     let mut m = Motion::default();
-    m.reading(neutral(), 0.0).unwrap();
-    m.reading(tilted(DVec3::Y, 20.0), 0.0).unwrap();
-    m.advance(STALE_AFTER_S * 0.6);
-    assert!(m.wrench(&cal).torque.y > 0.0, "still pushing shortly after the reading");
-    m.advance(STALE_AFTER_S * 0.6);
-    assert_eq!(m.wrench(&cal).torque, DVec3::ZERO, "nothing more than {STALE_AFTER_S} s after the last reading");
-    m.reading(tilted(DVec3::Y, 20.0), 0.0).unwrap();
-    assert!(m.wrench(&cal).torque.y > 0.0, "a new reading pushes again");
+    m.reading(neutral(), 0.0, 0.0).unwrap();
+    m.reading(tilted(DVec3::Y, 20.0), 0.0, 10.0).unwrap();
+    assert!(m.wrench(&cal, 10.0 + STALE_AFTER_S * 0.6, 0.0).torque.y > 0.0, "still pushing shortly after the reading");
+    assert_eq!(m.wrench(&cal, 10.0 + STALE_AFTER_S * 1.2, 0.0).torque, DVec3::ZERO, "nothing more than {STALE_AFTER_S} s after the last reading");
+    m.reading(tilted(DVec3::Y, 20.0), 0.0, 11.0).unwrap();
+    assert!(m.wrench(&cal, 11.0, 0.0).torque.y > 0.0, "a new reading pushes again");
+    // A slow page (a frame of 0.4 s) gets that much longer: events could not arrive meanwhile.
+    assert!(m.wrench(&cal, 11.0 + STALE_AFTER_S + 0.3, 0.4).torque.y > 0.0, "within the slow frame's grace");
+    assert_eq!(m.wrench(&cal, 11.0 + STALE_AFTER_S + 0.5, 0.4).torque, DVec3::ZERO, "past it");
     m.stop();
-    assert_eq!(m.wrench(&cal).torque, DVec3::ZERO, "stopped");
-    m.reading(tilted(DVec3::Y, 20.0), 0.0).unwrap();
+    assert_eq!(m.wrench(&cal, 11.0, 0.0).torque, DVec3::ZERO, "stopped");
+    m.reading(tilted(DVec3::Y, 20.0), 0.0, 0.0).unwrap();
     assert_eq!(m.tilt(), DVec3::ZERO, "after a stop the next reading is the neutral attitude");
 }
 
 #[test]
 fn bad_readings_are_ignored() {
     let mut m = Motion::default();
-    m.reading(neutral(), 0.0).unwrap();
-    m.reading(tilted(DVec3::X, 15.0), 0.0).unwrap();
+    m.reading(neutral(), 0.0, 0.0).unwrap();
+    m.reading(tilted(DVec3::X, 15.0), 0.0, 0.0).unwrap();
     let before = m.tilt();
     for bad in [
         Attitude { alpha: f64::NAN, ..neutral() },
@@ -132,7 +134,7 @@ fn bad_readings_are_ignored() {
         Attitude { gamma: -91.0, ..neutral() },
         Attitude { alpha: f64::INFINITY, ..neutral() },
     ] {
-        let e = m.reading(bad, 0.0).unwrap_err();
+        let e = m.reading(bad, 0.0, 0.0).unwrap_err();
         assert!(e.starts_with("the phone's motion sensor sent "), "{e}");
     }
     assert_eq!(m.tilt(), before, "the state is kept");
@@ -144,27 +146,27 @@ fn landscape_turns_the_tilt_into_the_screens_frame() {
     // screen.orientation.angle 90: the phone turned anticlockwise onto its side, so its x axis
     // points up the screen and its y axis to the screen's left: v_screen = Rz(90°) v_device.
     let mut m = Motion::default();
-    m.reading(neutral(), 90.0).unwrap();
-    m.reading(tilted(DVec3::X, 10.0), 90.0).unwrap();
+    m.reading(neutral(), 90.0, 0.0).unwrap();
+    m.reading(tilted(DVec3::X, 10.0), 90.0, 0.0).unwrap();
     assert!((m.tilt() - DVec3::Y * 10f64.to_radians()).length() < 1e-9, "about the phone's x = the screen's vertical: yaw; {:?}", m.tilt());
-    m.reading(tilted(DVec3::Y, 10.0), 90.0).unwrap();
+    m.reading(tilted(DVec3::Y, 10.0), 90.0, 0.0).unwrap();
     assert!((m.tilt() + DVec3::X * 10f64.to_radians()).length() < 1e-9, "about the phone's y = the screen's −x; {:?}", m.tilt());
     // Rotating the screen back is not a 90° tilt: the reading after it is the new neutral.
-    m.reading(tilted(DVec3::Y, 10.0), 0.0).unwrap();
+    m.reading(tilted(DVec3::Y, 10.0), 0.0, 0.0).unwrap();
     assert_eq!(m.tilt(), DVec3::ZERO);
 }
 
 #[test]
 fn recentre_dominant_and_invert() {
     let mut m = Motion::default();
-    m.reading(neutral(), 0.0).unwrap();
+    m.reading(neutral(), 0.0, 0.0).unwrap();
     let both = euler(neutral().rotation() * DQuat::from_rotation_x(10f64.to_radians()) * DQuat::from_rotation_y(20f64.to_radians()));
-    m.reading(both, 0.0).unwrap();
+    m.reading(both, 0.0, 0.0).unwrap();
     let dominant = MotionCalibration { dominant: true, ..MotionCalibration::default() };
-    let t = m.wrench(&dominant).torque;
+    let t = m.wrench(&dominant, 0.0, 0.0).torque;
     assert!(t.x == 0.0 && t.z == 0.0 && t.y > 0.0, "only the larger (yaw) passes: {t:?}");
     let inverted = MotionCalibration { invert: [false, true, false], ..MotionCalibration::default() };
-    assert!(m.wrench(&inverted).torque.y < 0.0, "yaw inverted");
+    assert!(m.wrench(&inverted, 0.0, 0.0).torque.y < 0.0, "yaw inverted");
     m.recentre();
     assert!(m.tilt().length() < 1e-12, "re-centred: this attitude is neutral");
     assert_eq!(m.neutral(), Some(both));

@@ -9,7 +9,7 @@ use physcam_core::page::PageStats;
 use physcam_core::storage::Storage;
 use physcam_core::{Level, Session};
 
-use crate::bridge::{BridgeHandle, Command};
+use crate::bridge::{BridgeHandle, Command, MotionEvent};
 use crate::dock::Dock;
 use crate::overlay::{self, FrameInfo};
 use crate::panel::{Context, Panel, TakeLibrary, ViewOptions};
@@ -158,8 +158,20 @@ impl ViewerApp {
                     }
                 }
                 Command::SetOverview(kind) => self.session.overview = kind,
+                Command::Motion(event) => self.motion(event),
                 Command::Panic => panic!("test panic requested through window.physcam.__panicForTest()"),
             }
+        }
+    }
+
+    fn motion(&mut self, event: MotionEvent) {
+        match event {
+            MotionEvent::On(on) => self.session.set_motion(on),
+            MotionEvent::Reading(attitude, angle, time) => self.session.motion_reading(attitude, angle, time),
+            MotionEvent::Rate(rate) => self.session.live.motion.rate = Some(rate),
+            MotionEvent::Stop => self.session.live.motion.stop(),
+            MotionEvent::Recentre => self.session.live.motion.recentre(),
+            MotionEvent::Message(text) => self.session.post(Level::Error, text),
         }
     }
 
@@ -237,6 +249,7 @@ impl ViewerApp {
         b.snapshot.lesson = to_json(&self.session.page_lesson());
         b.snapshot.ui_scale = self.view.ui_scale;
         b.snapshot.playback = to_json(&self.session.page_playback());
+        b.snapshot.motion = to_json(&self.session.page_motion());
         if b.snapshot.take_serial != self.session.take_serial() {
             b.snapshot.take = self.session.take().map(|t| t.to_json()).unwrap_or_default();
             b.snapshot.take_serial = self.session.take_serial();
@@ -270,7 +283,11 @@ impl ViewerApp {
             self.session.select(id);
         }
         self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
-        if self.session.live.last.wrench != physcam_dynamics::Wrench::ZERO || self.session.live.last.brake {
+        // The first input of any kind (a press, a key, a push from a device) ends the hint.
+        let pressed = ui.ctx().input(|i| {
+            i.pointer.any_pressed() || i.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. } | egui::Event::Touch { .. }))
+        });
+        if pressed || self.session.live.last.wrench != physcam_dynamics::Wrench::ZERO || self.session.live.last.brake {
             self.screen.flown = true;
         }
         if text {
@@ -291,6 +308,16 @@ impl ViewerApp {
                 self.screen.button_at(ui.ctx(), open.rect);
                 if open.clicked() {
                     self.panel_visible = true;
+                }
+                if self.screen.compact && self.platform.motion_status().available {
+                    let on = self.session.live.motion_on;
+                    let (toggled, recentred) = screen::motion_buttons(ui, rect, on);
+                    if toggled {
+                        if on { self.platform.disable_motion() } else { self.platform.enable_motion() }
+                    }
+                    if recentred {
+                        self.session.live.motion.recentre();
+                    }
                 }
             }
         }
@@ -332,7 +359,7 @@ impl eframe::App for ViewerApp {
         let dt = self.last_time.map_or(0.0, |t| time - t);
         self.last_time = Some(time);
 
-        if self.screen.update(&ctx, self.platform.coarse_pointer()) {
+        if self.screen.update(&ctx, self.platform.css_width(), self.platform.coarse_pointer()) {
             // A phone's screen is the view's: the panel, the plots and the mount diagram start
             // closed (the panel's button and its "Views" section open them).
             self.panel_visible = false;

@@ -66,8 +66,26 @@ pub enum Command {
     GoToViewpoint(String),
     /// Show this overview.
     SetOverview(physcam_core::Overview),
+    /// The phone's motion sensors.
+    Motion(MotionEvent),
     /// Test hook: panic inside the app, to check the panic overlay.
     Panic,
+}
+
+/// What the page's motion source reports.
+pub enum MotionEvent {
+    /// The source on or off.
+    On(bool),
+    /// A `deviceorientation` reading at the screen's angle (degrees), at a time (s, page clock).
+    Reading(physcam_input::motion::Attitude, f64, f64),
+    /// `devicemotion`'s rotation rate, °/s.
+    Rate([f64; 3]),
+    /// Readings stopped (the page was hidden).
+    Stop,
+    /// The current attitude becomes neutral.
+    Recentre,
+    /// A message to show.
+    Message(String),
 }
 
 /// The app's state as the page reads it: JSON of the typed values in `physcam_core::page`, ready
@@ -106,6 +124,8 @@ pub struct Snapshot {
     pub panes: String,
     /// `layout()`: where the panel and its button are, a `PageLayout`.
     pub layout: String,
+    /// `motion()`'s Rust half: a `PageMotion`.
+    pub motion: String,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.

@@ -73,7 +73,7 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
         ui.painter().text(
             ui.max_rect().right_bottom() + egui::vec2(-8.0, -24.0),
             egui::Align2::RIGHT_BOTTOM,
-            "☰ or Shift+Tab: panel",
+            "the button top left or Shift+Tab: panel",
             egui::FontId::proportional(14.0),
             Color32::from_gray(40),
         );

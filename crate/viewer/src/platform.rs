@@ -40,6 +40,31 @@ pub trait Platform {
     fn coarse_pointer(&self) -> bool {
         false
     }
+    /// The page's width in CSS pixels, where the host knows it (the canvas's drawing buffer can
+    /// lag a change of pixel ratio by a frame; the layout is chosen from this).
+    fn css_width(&self) -> Option<f32> {
+        None
+    }
+    /// What the browser offers for the phone's motion.
+    fn motion_status(&self) -> MotionStatus {
+        MotionStatus { available: false, secure: false, permission: "unneeded".into() }
+    }
+    /// Starts the motion source, asking for permission where the browser does (must follow a
+    /// tap); a refusal is said over the view.
+    fn enable_motion(&self) {}
+    /// Stops the motion source.
+    fn disable_motion(&self) {}
+}
+
+/// The browser's side of the phone's motion (`motion()`'s first three fields).
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+pub struct MotionStatus {
+    /// The browser has orientation events.
+    pub available: bool,
+    /// The page is a secure context (HTTPS or localhost): motion needs it.
+    pub secure: bool,
+    /// `granted`, `denied`, `prompt` (iOS, not asked yet) or `unneeded`.
+    pub permission: String,
 }
 
 /// A host with none of these services (native builds, tests).

@@ -41,11 +41,11 @@ pub struct Screen {
 }
 
 impl Screen {
-    /// Reads the screen's width (points × zoom = CSS px) and the pointer kind. Returns true once,
-    /// on the first frame, where the page starts compact (the caller then hides what a phone has
-    /// no room for: the panel, the plots, the mount diagram).
-    pub fn update(&mut self, ctx: &egui::Context, coarse_pointer: bool) -> bool {
-        let css_width = ctx.content_rect().width() * ctx.zoom_factor();
+    /// Reads the screen's width (CSS px: the host's, else points × zoom) and the pointer kind.
+    /// Returns true once, on the first frame, where the page starts compact (the caller then
+    /// hides what a phone has no room for: the panel, the plots, the mount diagram).
+    pub fn update(&mut self, ctx: &egui::Context, css_width: Option<f32>, coarse_pointer: bool) -> bool {
+        let css_width = css_width.unwrap_or_else(|| ctx.content_rect().width() * ctx.zoom_factor());
         self.touch = coarse_pointer;
         self.compact = css_width < COMPACT_BELOW_CSS_PX || coarse_pointer;
         self.layout = PageLayout { compact: self.compact, hint: !self.flown, ..PageLayout::default() };
@@ -76,24 +76,50 @@ fn css(ctx: &egui::Context, r: Rect) -> [f32; 4] {
     [r.left() * z, r.top() * z, r.width() * z, r.height() * z]
 }
 
-/// The button over the view that opens the panel, top left of `view`. Returns its response.
+/// The button over the view that opens the panel, top left of `view`: three bars, drawn (no
+/// font has the glyph). Returns its response.
 pub fn open_button(ui: &mut Ui, view: Rect) -> egui::Response {
     let r = Rect::from_min_size(view.left_top() + egui::vec2(8.0, 8.0), egui::vec2(BUTTON_PX, BUTTON_PX));
-    let button = egui::Button::new(egui::RichText::new("☰").size(24.0)).fill(Color32::from_white_alpha(225)).corner_radius(8.0);
-    ui.put(r, button).on_hover_text("Open the panel (Shift+Tab)")
+    let response = ui.put(r, egui::Button::new("").fill(Color32::from_white_alpha(225)).corner_radius(8.0)).on_hover_text("Open the panel (Shift+Tab)");
+    let stroke = egui::Stroke::new(3.0, Color32::from_gray(40));
+    for dy in [-8.0, 0.0, 8.0] {
+        let y = r.center().y + dy;
+        ui.painter().line_segment([egui::pos2(r.left() + 13.0, y), egui::pos2(r.right() - 13.0, y)], stroke);
+    }
+    response
 }
 
-/// The button in the panel's header that hides it.
+/// On a phone, the motion source's buttons under the panel's: *tilt* turns it on (off when on)
+/// and, while on, *re-centre*. Returns (toggle clicked, re-centre clicked).
+pub fn motion_buttons(ui: &mut Ui, view: Rect, on: bool) -> (bool, bool) {
+    let at = view.left_top() + egui::vec2(8.0, 8.0 + BUTTON_PX + 8.0);
+    let fill = if on { Color32::from_rgb(200, 225, 255) } else { Color32::from_white_alpha(225) };
+    let toggle = egui::Button::new(if on { "tilt on" } else { "tilt" }).fill(fill).corner_radius(8.0);
+    let toggled = ui.put(Rect::from_min_size(at, egui::vec2(80.0, BUTTON_PX)), toggle).on_hover_text("Use the phone's tilt as a torque").clicked();
+    let recentred = on
+        && ui
+            .put(Rect::from_min_size(at + egui::vec2(88.0, 0.0), egui::vec2(96.0, BUTTON_PX)), egui::Button::new("re-centre").fill(Color32::from_white_alpha(225)).corner_radius(8.0))
+            .clicked();
+    (toggled, recentred)
+}
+
+/// The button in the panel's header that hides it: a drawn cross.
 pub fn close_button(ui: &mut Ui) -> egui::Response {
-    let button = egui::Button::new(egui::RichText::new("✕").size(20.0)).min_size(egui::vec2(BUTTON_PX, BUTTON_PX)).corner_radius(8.0);
-    ui.add(button).on_hover_text("Hide the panel (Shift+Tab)")
+    let button = egui::Button::new("").min_size(egui::vec2(BUTTON_PX, BUTTON_PX)).corner_radius(8.0);
+    let response = ui.add(button).on_hover_text("Hide the panel (Shift+Tab)");
+    let c = response.rect.center();
+    let stroke = egui::Stroke::new(2.5, Color32::from_gray(40));
+    for (a, b) in [(egui::vec2(-9.0, -9.0), egui::vec2(9.0, 9.0)), (egui::vec2(9.0, -9.0), egui::vec2(-9.0, 9.0))] {
+        ui.painter().line_segment([c + a, c + b], stroke);
+    }
+    response
 }
 
 /// How to fly, over the middle of `pane` until the first input: the keys and the mouse on a
 /// desktop, the fingers on a touch screen.
 pub fn hint(ui: &Ui, pane: Rect, touch: bool) {
     let text = if touch {
-        "How to fly: one finger looks around · two fingers move · spread them to go forward\n☰ opens the panel (presets, Use motion for the phone's tilt)"
+        "How to fly: one finger looks around · two fingers move · spread them to go forward\nthe button top left opens the panel; tilt makes the phone's tilt turn the camera"
     } else {
         "How to fly: W A S D move · R F up and down · arrows turn · Q E roll · Space brakes\nmouse: drag to look · right-drag to move · wheel forward"
     };

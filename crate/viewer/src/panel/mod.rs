@@ -9,6 +9,7 @@ mod gains;
 mod integrator;
 mod lessons;
 mod locks;
+pub mod motion;
 mod plots;
 mod presets;
 mod scene;
@@ -96,6 +97,7 @@ impl Default for Panel {
                 Box::new(field::Field),
                 Box::new(gains::Gains),
                 Box::new(spacemouse::SpaceMouse),
+                Box::new(motion::Motion),
                 Box::new(takes::Takes::default()),
                 Box::new(sharing::Sharing::default()),
                 Box::new(plots::Plots),
@@ -123,7 +125,7 @@ impl Panel {
             }
             ui.separator();
             ui.label(
-                "Shift+Tab or ✕ hides this panel. Keys: W/S A/D R/F move, arrows turn (yaw, pitch), Q/E roll, Space brake; a key's push grows over its ramp time, so a tap is small. Ctrl+R records a take, Esc stops a take or a lesson's input, PageDown/PageUp step through a lesson, Ctrl +/− scale the UI. Mouse: left-drag look, right-drag move, wheel forward. Touch: one finger looks, two move, spread them to go forward.",
+                "Shift+Tab or the × button hides this panel. Keys: W/S A/D R/F move, arrows turn (yaw, pitch), Q/E roll, Space brake; a key's push grows over its ramp time, so a tap is small. Ctrl+R records a take, Esc stops a take or a lesson's input, PageDown/PageUp step through a lesson, Ctrl +/− scale the UI. Mouse: left-drag look, right-drag move, wheel forward. Touch: one finger looks, two move, spread them to go forward.",
             );
         });
         (close.clicked(), close.rect)

@@ -31,6 +31,12 @@ extern "C" {
     fn js_take_store(op: &str, id: &str, arg: &str);
     #[wasm_bindgen(js_namespace = physcamPage, js_name = firstFrame)]
     fn js_first_frame(backend: &str);
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = enableMotion)]
+    fn js_enable_motion();
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = disableMotion)]
+    fn js_disable_motion();
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = motionStatus)]
+    fn js_motion_status() -> String;
 }
 
 /// The browser as the app's [`Platform`].
@@ -51,6 +57,18 @@ impl Storage for LocalStorage {
 }
 
 impl Platform for Browser {
+    fn css_width(&self) -> Option<f32> {
+        web_sys::window().and_then(|w| w.inner_width().ok()).and_then(|v| v.as_f64()).map(|v| v as f32)
+    }
+    fn motion_status(&self) -> crate::platform::MotionStatus {
+        serde_json::from_str(&js_motion_status()).unwrap_or_default()
+    }
+    fn enable_motion(&self) {
+        js_enable_motion();
+    }
+    fn disable_motion(&self) {
+        js_disable_motion();
+    }
     fn coarse_pointer(&self) -> bool {
         web_sys::window().and_then(|w| w.match_media("(pointer: coarse)").ok().flatten()).is_some_and(|q| q.matches())
     }

@@ -13,6 +13,7 @@ use physcam_dynamics::Params;
 
 mod browser;
 mod classroom;
+mod motion;
 mod scenes;
 
 #[wasm_bindgen]
