@@ -1,7 +1,6 @@
 // physcam on every screen: device pixels at devicePixelRatio 1, 2 and 3 (and a change of ratio
 // while open), a phone's layout and touch, and the phone's tilt as a torque (synthetic
-// `deviceorientation` events). The layout runs on both backends; the motion source is page logic
-// the backend does not touch, so it runs on WebGL2 only.
+// `deviceorientation` events), each on both backends.
 import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import { launch, open, state, frames, preset, waitSim, forward, rotate, decodePng, saveArtifact } from './helpers.mjs';
@@ -199,15 +198,15 @@ const SENSOR = `(() => {
   };
 })();`;
 
-describe('phone motion (webgl2)', () => {
+for (const backend of ['webgl2', 'webgpu']) describe(`phone motion on ${backend}`, () => {
   let browser;
-  before(async () => { browser = await launch('webgl2'); });
+  before(async () => { browser = await launch(backend); });
   after(async () => { await browser?.close(); });
   afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
   test('each tilt turns the camera the documented way; noise gives no drift; the alpha wrap is small; stopped events stop the torque', async () => {
     const context = await browser.newContext(PHONE);
-    const page = await open(browser, 'webgl2', { context, init: SENSOR, focusAt: null });
+    const page = await open(browser, backend, { context, init: SENSOR, focusAt: null });
     await preset(page, 'velocity-control');
     let m = await page.evaluate(() => window.physcam.motion());
     assert.deepEqual([m.available, m.secure, m.active], [true, true, false]);
@@ -285,14 +284,14 @@ describe('phone motion (webgl2)', () => {
     assert.ok((await page.evaluate(() => window.physcam.motion())).ignored >= 2);
     const said = (await page.evaluate(() => window.physcam.messages())).filter((x) => x.text.startsWith("the phone's motion sensor sent"));
     assert.equal(said.length, 1, 'a reading without angles is said once');
-    saveArtifact('webgl2-phone-motion.png', await page.screenshot());
+    saveArtifact(`${backend}-phone-motion.png`, await page.screenshot());
     assert.deepEqual(page.errors, []);
     await context.close();
   });
 
   test('a denied permission and a page without HTTPS say so, and the page keeps working', async () => {
     const denied = await browser.newContext(PHONE);
-    let page = await open(browser, 'webgl2', { context: denied, focusAt: null, init: 'DeviceOrientationEvent.requestPermission = async () => "denied";' });
+    let page = await open(browser, backend, { context: denied, focusAt: null, init: 'DeviceOrientationEvent.requestPermission = async () => "denied";' });
     assert.equal((await page.evaluate(() => window.physcam.motion())).permission, 'prompt');
     let error = await page.evaluate(() => window.physcam.enableMotion().then(() => null, (e) => e.message));
     assert.match(error, /^Phone motion was not allowed/);
@@ -304,7 +303,7 @@ describe('phone motion (webgl2)', () => {
     await denied.close();
 
     const insecure = await browser.newContext(PHONE);
-    page = await open(browser, 'webgl2', { context: insecure, focusAt: null, init: 'Object.defineProperty(window, "isSecureContext", { get: () => false });' });
+    page = await open(browser, backend, { context: insecure, focusAt: null, init: 'Object.defineProperty(window, "isSecureContext", { get: () => false });' });
     error = await page.evaluate(() => window.physcam.enableMotion().then(() => null, (e) => e.message));
     assert.match(error, /^Phone motion needs a secure page: open physcam over HTTPS \(or on localhost\)\./);
     m = await page.evaluate(() => window.physcam.motion());

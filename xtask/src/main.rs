@@ -217,7 +217,7 @@ fn test() -> Result {
     let dist = dist()?;
     browser_prerequisites()?;
     peer(&dist)?;
-    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs", "tests/files.test.mjs", "tests/big.test.mjs"])
+    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs", "tests/files.test.mjs", "tests/screens.test.mjs", "tests/big.test.mjs"])
 }
 
 /// The three.js peer (`web/peer/`, bundled with esbuild) and the model both open, in `dist/`.

@@ -9,7 +9,7 @@ use physcam_core::page::PageStats;
 use physcam_core::storage::Storage;
 use physcam_core::{Level, Session};
 
-use crate::bridge::{BridgeHandle, Command, MotionEvent};
+use crate::bridge::{BridgeHandle, Command};
 use crate::dock::Dock;
 use crate::overlay::{self, FrameInfo};
 use crate::panel::{Context, Panel, TakeLibrary, ViewOptions};
@@ -158,20 +158,9 @@ impl ViewerApp {
                     }
                 }
                 Command::SetOverview(kind) => self.session.overview = kind,
-                Command::Motion(event) => self.motion(event),
+                Command::Motion(event) => event.apply(&mut self.session),
                 Command::Panic => panic!("test panic requested through window.physcam.__panicForTest()"),
             }
-        }
-    }
-
-    fn motion(&mut self, event: MotionEvent) {
-        match event {
-            MotionEvent::On(on) => self.session.set_motion(on),
-            MotionEvent::Reading(attitude, angle, time) => self.session.motion_reading(attitude, angle, time),
-            MotionEvent::Rate(rate) => self.session.live.motion.rate = Some(rate),
-            MotionEvent::Stop => self.session.live.motion.stop(),
-            MotionEvent::Recentre => self.session.live.motion.recentre(),
-            MotionEvent::Message(text) => self.session.post(Level::Error, text),
         }
     }
 
@@ -283,13 +272,7 @@ impl ViewerApp {
             self.session.select(id);
         }
         self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
-        // The first input of any kind (a press, a key, a push from a device) ends the hint.
-        let pressed = ui.ctx().input(|i| {
-            i.pointer.any_pressed() || i.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. } | egui::Event::Touch { .. }))
-        });
-        if pressed || self.session.live.last.wrench != physcam_dynamics::Wrench::ZERO || self.session.live.last.brake {
-            self.screen.flown = true;
-        }
+        self.screen.note_input(ui.ctx(), &self.session.live.last);
         if text {
             let info = FrameInfo {
                 frame_ms: self.times.median_ms(),
@@ -310,14 +293,7 @@ impl ViewerApp {
                     self.panel_visible = true;
                 }
                 if self.screen.compact && self.platform.motion_status().available {
-                    let on = self.session.live.motion_on;
-                    let (toggled, recentred) = screen::motion_buttons(ui, rect, on);
-                    if toggled {
-                        if on { self.platform.disable_motion() } else { self.platform.enable_motion() }
-                    }
-                    if recentred {
-                        self.session.live.motion.recentre();
-                    }
+                    screen::motion_buttons(ui, rect, &mut self.session, self.platform.as_ref());
                 }
             }
         }
@@ -385,24 +361,7 @@ impl eframe::App for ViewerApp {
         if self.panel_visible && text {
             let mut cx =
                 Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
-            let panel = &mut self.panel;
-            let (rect, (close, close_rect)) = if self.screen.compact {
-                // A drawer over the view's left side: the view keeps the whole screen.
-                let screen_rect = ctx.content_rect();
-                let width = Screen::drawer_width(&ctx);
-                let shown = egui::Area::new(egui::Id::unique("drawer")).fixed_pos(screen_rect.min).order(egui::Order::Foreground).show(&ctx, |ui| {
-                    egui::Frame::side_top_panel(ui.style()).show(ui, |ui| {
-                        ui.set_width(width);
-                        ui.set_height(screen_rect.height() - 12.0);
-                        panel.ui(ui, &mut cx)
-                    })
-                });
-                (shown.response.rect, shown.inner.inner)
-            } else {
-                // A fixed range, so opening a section never moves the click targets.
-                let shown = egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| panel.ui(ui, &mut cx));
-                (shown.response.rect, shown.inner)
-            };
+            let (rect, close, close_rect) = screen::panel(ui, self.screen.compact, &mut self.panel, &mut cx);
             self.screen.panel_at(&ctx, rect);
             self.screen.button_at(&ctx, close_rect);
             if close {

@@ -88,6 +88,20 @@ pub enum MotionEvent {
     Message(String),
 }
 
+impl MotionEvent {
+    /// Carries the event out on the session.
+    pub fn apply(self, session: &mut physcam_core::Session) {
+        match self {
+            MotionEvent::On(on) => session.set_motion(on),
+            MotionEvent::Reading(attitude, angle, time) => session.motion_reading(attitude, angle, time),
+            MotionEvent::Rate(rate) => session.live.motion.rate = Some(rate),
+            MotionEvent::Stop => session.live.motion.stop(),
+            MotionEvent::Recentre => session.live.motion.recentre(),
+            MotionEvent::Message(text) => session.post(physcam_core::Level::Error, text),
+        }
+    }
+}
+
 /// The app's state as the page reads it: JSON of the typed values in `physcam_core::page`, ready
 /// for `JSON.parse`.
 #[derive(Clone, Debug, Default)]

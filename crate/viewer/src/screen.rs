@@ -54,6 +54,16 @@ impl Screen {
         first && self.compact
     }
 
+    /// The first input of any kind (a press, a key, a push from a device) ends the hint.
+    pub fn note_input(&mut self, ctx: &egui::Context, drive: &physcam_dynamics::Drive) {
+        let pressed = ctx.input(|i| {
+            i.pointer.any_pressed() || i.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. } | egui::Event::Touch { .. }))
+        });
+        if pressed || drive.wrench != physcam_dynamics::Wrench::ZERO || drive.brake {
+            self.flown = true;
+        }
+    }
+
     /// The drawer's width on this screen, points: nearly all of a phone's, leaving a strip of the
     /// view to see what a change does.
     pub fn drawer_width(ctx: &egui::Context) -> f32 {
@@ -89,9 +99,35 @@ pub fn open_button(ui: &mut Ui, view: Rect) -> egui::Response {
     response
 }
 
+/// The panel: on a desktop a resizable side panel, on a phone a drawer over the view's left side
+/// (the view keeps the whole screen). Returns where it is, whether its close button was clicked,
+/// and where that is.
+pub fn panel(ui: &mut Ui, compact: bool, panel: &mut crate::panel::Panel, cx: &mut crate::panel::Context<'_>) -> (Rect, bool, Rect) {
+    let ctx = ui.ctx().clone();
+    if compact {
+        let screen = ctx.content_rect();
+        let width = Screen::drawer_width(&ctx);
+        let shown = egui::Area::new(egui::Id::unique("drawer")).fixed_pos(screen.min).order(egui::Order::Foreground).show(&ctx, |ui| {
+            egui::Frame::side_top_panel(ui.style()).show(ui, |ui| {
+                ui.set_width(width);
+                ui.set_height(screen.height() - 12.0);
+                panel.ui(ui, cx)
+            })
+        });
+        let (close, at) = shown.inner.inner;
+        (shown.response.rect, close, at)
+    } else {
+        // A fixed range, so opening a section never moves the click targets.
+        let shown = egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| panel.ui(ui, cx));
+        let (close, at) = shown.inner;
+        (shown.response.rect, close, at)
+    }
+}
+
 /// On a phone, the motion source's buttons under the panel's: *tilt* turns it on (off when on)
-/// and, while on, *re-centre*. Returns (toggle clicked, re-centre clicked).
-pub fn motion_buttons(ui: &mut Ui, view: Rect, on: bool) -> (bool, bool) {
+/// and, while on, *re-centre*.
+pub fn motion_buttons(ui: &mut Ui, view: Rect, session: &mut physcam_core::Session, platform: &dyn crate::platform::Platform) {
+    let on = session.live.motion_on;
     let at = view.left_top() + egui::vec2(8.0, 8.0 + BUTTON_PX + 8.0);
     let fill = if on { Color32::from_rgb(200, 225, 255) } else { Color32::from_white_alpha(225) };
     let toggle = egui::Button::new(if on { "tilt on" } else { "tilt" }).fill(fill).corner_radius(8.0);
@@ -100,7 +136,12 @@ pub fn motion_buttons(ui: &mut Ui, view: Rect, on: bool) -> (bool, bool) {
         && ui
             .put(Rect::from_min_size(at + egui::vec2(88.0, 0.0), egui::vec2(96.0, BUTTON_PX)), egui::Button::new("re-centre").fill(Color32::from_white_alpha(225)).corner_radius(8.0))
             .clicked();
-    (toggled, recentred)
+    if toggled {
+        if on { platform.disable_motion() } else { platform.enable_motion() }
+    }
+    if recentred {
+        session.live.motion.recentre();
+    }
 }
 
 /// The button in the panel's header that hides it: a drawn cross.
