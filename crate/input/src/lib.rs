@@ -46,7 +46,7 @@ pub struct Gains {
     pub key_ramp: f64,
     /// One-finger look torque per pixel-per-second of swipe, N·m·s/px. Larger than the mouse's:
     /// a phone's screen is a few hundred pixels across, and a swipe across it should turn the
-    /// default camera by a clearly visible amount (README, "Phones and tablets"). Default 1e-3.
+    /// default camera by a clearly visible amount (README, "Phones and tablets"). Default 5e-4.
     pub touch_torque: f64,
     /// Two-finger move force per pixel-per-second, N·s/px; a pinch pushes forward at twice it.
     /// Default 0.03.
@@ -55,7 +55,7 @@ pub struct Gains {
 
 impl Default for Gains {
     fn default() -> Self {
-        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06, key_ramp: 0.4, touch_torque: 1e-3, touch_force: 0.03 }
+        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06, key_ramp: 0.4, touch_torque: 5e-4, touch_force: 0.03 }
     }
 }
 
