@@ -29,8 +29,6 @@ export function capPixelRatio() {
   Object.defineProperty(window, 'devicePixelRatio', { configurable: true, enumerable: true, get: pixelRatio });
 }
 
-let sized = null;
-
 /** Keeps `canvas`'s buffer at its CSS size × the drawing ratio: on a resize, and on a change of
  *  the screen's ratio (a window dragged to another monitor, browser zoom), which need not resize
  *  it in CSS pixels. Called after eframe's runner started (so its observer runs first; eframe's own
@@ -46,7 +44,6 @@ export function keepBufferSized(canvas) {
       canvas.width = w;
       canvas.height = h;
     }
-    sized = { ratio: r, screenRatio: screenRatio(), css: [rect.width, rect.height], buffer: [canvas.width, canvas.height] };
   };
   new ResizeObserver(fit).observe(canvas, { box: 'content-box' });
   // A change of ratio is looked for each frame: a `(resolution: Ndppx)` media query's change event
@@ -67,7 +64,6 @@ export function keepBufferSized(canvas) {
 export function bufferInfo(canvas) {
   const rect = canvas.getBoundingClientRect();
   return {
-    ...(sized || {}),
     ratio: pixelRatio(),
     screenRatio: screenRatio(),
     css: [rect.width, rect.height],

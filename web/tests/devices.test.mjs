@@ -2,7 +2,7 @@
 // dispatches inputreport events), a mocked gamepad, and the mouse.
 import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, state, frames, preset, waitSim, forward, sub, dot, norm } from './helpers.mjs';
+import { launch, open, state, frames, preset, waitSim, forward, sub, dot, norm, touchscreen } from './helpers.mjs';
 
 // Installed before the page's scripts run. `setup` names the devices already granted.
 function hidMock(setup) {
@@ -286,8 +286,7 @@ for (const backend of ['webgl2']) {
       const context = await browser.newContext({ viewport: { width: 1200, height: 760 }, hasTouch: true });
       const page = await open(browser, backend, { context });
       await preset(page, 'velocity-control');
-      const cdp = await context.newCDPSession(page);
-      const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+      const touch = await touchscreen(page);
       const s0 = await state(page);
       await touch('touchStart', [[700, 400]]);
       for (let i = 1; i <= 20; i++) { await touch('touchMove', [[700 + i * 8, 400]]); await page.waitForTimeout(16); }

@@ -89,6 +89,13 @@ export async function hold(page, key, ms) {
   await frames(page, 2);
 }
 
+/** Multi-touch through CDP: `touch('touchStart' | 'touchMove' | 'touchEnd', [[x, y], …])`, one
+ *  point per finger (its index is its id). */
+export async function touchscreen(page) {
+  const cdp = await page.context().newCDPSession(page);
+  return (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+}
+
 export function rotate([w, x, y, z], v) {
   // v' = q v q*
   const [vx, vy, vz] = v;

@@ -3,7 +3,7 @@
 // `deviceorientation` events), each on both backends.
 import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, state, frames, preset, waitSim, forward, rotate, decodePng, saveArtifact } from './helpers.mjs';
+import { launch, open, state, frames, preset, waitSim, forward, rotate, decodePng, saveArtifact, touchscreen } from './helpers.mjs';
 
 /** The drawing ratio the page documents: the screen's, at most 2 (web/screen.js). */
 const drawn = (dpr) => Math.min(dpr, 2);
@@ -119,8 +119,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.waitForFunction(() => window.physcam.layout().panel === null, null, { timeout: 10000 });
 
       // One finger across most of the screen's width turns the camera right by a clearly visible amount.
-      const cdp = await context.newCDPSession(page);
-      const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+      const touch = await touchscreen(page);
       const s0 = await state(page);
       await touch('touchStart', [[45, 500]]);
       for (let i = 1; i <= 20; i++) { await touch('touchMove', [[45 + i * 15, 500]]); await page.waitForTimeout(16); }

@@ -87,9 +87,8 @@ pub struct LiveInput {
     pub motion_on: bool,
     /// Orientation readings taken while on.
     pub motion_readings: u64,
-    /// The page's clock now, s (the session's): how old the tilt's last reading is.
-    pub now_s: f64,
-    /// The last frame's length, s.
+    /// The last frame's length, s (the tilt's reading may be that much older: see
+    /// `Motion::live`).
     pub frame_s: f64,
     /// A device button held as the brake.
     brake_from_device: bool,
@@ -113,7 +112,6 @@ impl Default for LiveInput {
             motion_calibration: MotionCalibration::default(),
             motion_on: false,
             motion_readings: 0,
-            now_s: 0.0,
             frame_s: 0.0,
             brake_from_device: false,
             last: Drive::IDLE,
@@ -185,9 +183,10 @@ impl LiveInput {
         }
     }
 
-    /// Sums every source for a frame of `dt` seconds. `active`: the page is visible and focused
-    /// (device input is dropped otherwise, unless [`LiveInput::ignore_unfocused`] is off).
-    pub fn drive(&mut self, pads: &[PadInput], active: bool, dt: f64) -> Drive {
+    /// Sums every source for a frame of `dt` seconds ending at `now_s` on the page's clock (how
+    /// old the tilt's reading is). `active`: the page is visible and focused (device input is
+    /// dropped otherwise, unless [`LiveInput::ignore_unfocused`] is off).
+    pub fn drive(&mut self, pads: &[PadInput], active: bool, dt: f64, now_s: f64) -> Drive {
         let gains = self.gains;
         self.frame_s = dt;
         self.keyboard.advance(dt);
@@ -218,7 +217,7 @@ impl LiveInput {
         }
         // With no reading for half a second (a stopped sensor, a hidden page) the tilt pushes no more.
         if self.motion_on && active {
-            wrench = wrench.plus(self.motion.wrench(&self.motion_calibration, self.now_s, dt));
+            wrench = wrench.plus(self.motion.wrench(&self.motion_calibration, now_s, dt));
         }
         if !wrench.is_finite() {
             wrench = Wrench::ZERO;

@@ -334,7 +334,6 @@ impl Session {
     /// Sets the session's clock (the app's time, s): messages are stamped with it.
     pub fn set_clock(&mut self, now: f64) {
         self.clock = now;
-        self.live.now_s = now;
     }
 
     /// One displayed frame of `frame_dt` seconds: sums the live sources (`pads` this frame;
@@ -342,7 +341,7 @@ impl Session {
     /// live input under its drive and the others under none. Returns the live drive.
     pub fn advance(&mut self, pads: &[PadInput], active: bool, frame_dt: f64) -> Drive {
         let was_clamped = self.live.clamped();
-        let mut drive = self.live.drive(pads, active, frame_dt);
+        let mut drive = self.live.drive(pads, active, frame_dt, self.clock);
         if self.live.clamped() && !was_clamped {
             self.post(Level::Error, format!("The input is beyond the ±{MAX_DRIVE:e} N / N·m physcam applies; it is clamped to that."));
         }
@@ -796,8 +795,7 @@ impl Session {
     #[must_use]
     pub fn page_motion(&self) -> crate::page::PageMotion {
         let m = &self.live.motion;
-        let now = self.live.now_s;
-        let frame = self.live.frame_s;
+        let (now, frame) = (self.clock, self.live.frame_s);
         let wrench = if self.live.motion_on { m.wrench(&self.live.motion_calibration, now, frame) } else { physcam_dynamics::Wrench::ZERO };
         let angles = |a: physcam_input::motion::Attitude| [a.alpha, a.beta, a.gamma];
         let tilt = m.tilt();

@@ -35,25 +35,13 @@ pub struct Pointer {
 impl Pointer {
     /// Adds a drag of `delta` pixels (+x right, +y down) for `gesture`.
     pub fn drag(&mut self, gesture: Gesture, delta: DVec2) {
-        if !delta.is_finite() {
-            return;
-        }
-        match gesture {
-            Gesture::Look => self.look += delta,
-            Gesture::Move => self.moved += delta,
-        }
+        add(&mut self.look, &mut self.moved, gesture, delta);
     }
 
     /// Adds a finger drag of `delta` pixels for `gesture` (one finger looks, two move), at the
     /// touch gains.
     pub fn touch(&mut self, gesture: Gesture, delta: DVec2) {
-        if !delta.is_finite() {
-            return;
-        }
-        match gesture {
-            Gesture::Look => self.touch_look += delta,
-            Gesture::Move => self.touch_moved += delta,
-        }
+        add(&mut self.touch_look, &mut self.touch_moved, gesture, delta);
     }
 
     /// Adds a two-finger pinch: the change of finger distance in pixels (spreading is positive).
@@ -98,5 +86,16 @@ impl Pointer {
     /// Forgets everything (pointer left the canvas, focus lost).
     pub fn clear(&mut self) {
         *self = Self::default();
+    }
+}
+
+/// One source's drag into its look or move sum; a non-finite delta is dropped.
+fn add(look: &mut DVec2, moved: &mut DVec2, gesture: Gesture, delta: DVec2) {
+    if !delta.is_finite() {
+        return;
+    }
+    match gesture {
+        Gesture::Look => *look += delta,
+        Gesture::Move => *moved += delta,
     }
 }

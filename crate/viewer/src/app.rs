@@ -41,6 +41,8 @@ pub struct ViewerApp {
     messages_published: Option<u64>,
     dock: Dock,
     screen: Screen,
+    /// `motion()` as last published: serialised again only when it changes.
+    motion_published: Option<physcam_core::page::PageMotion>,
 }
 
 impl ViewerApp {
@@ -72,6 +74,7 @@ impl ViewerApp {
             messages_published: None,
             dock: Dock::default(),
             screen: Screen::default(),
+            motion_published: None,
         };
         install_fonts(&cc.egui_ctx);
         // Ctrl +/− are physcam's UI scale: the page maps them to `setUiScale` (1–2.5×), not egui's zoom.
@@ -238,7 +241,11 @@ impl ViewerApp {
         b.snapshot.lesson = to_json(&self.session.page_lesson());
         b.snapshot.ui_scale = self.view.ui_scale;
         b.snapshot.playback = to_json(&self.session.page_playback());
-        b.snapshot.motion = to_json(&self.session.page_motion());
+        let motion = self.session.page_motion();
+        if self.motion_published.as_ref() != Some(&motion) {
+            b.snapshot.motion = to_json(&motion);
+            self.motion_published = Some(motion);
+        }
         if b.snapshot.take_serial != self.session.take_serial() {
             b.snapshot.take = self.session.take().map(|t| t.to_json()).unwrap_or_default();
             b.snapshot.take_serial = self.session.take_serial();
@@ -292,7 +299,7 @@ impl ViewerApp {
                 if open.clicked() {
                     self.panel_visible = true;
                 }
-                if self.screen.compact && self.platform.motion_status().available {
+                if self.screen.compact && *self.screen.motion_available.get_or_insert_with(|| self.platform.motion_status().available) {
                     screen::motion_buttons(ui, rect, &mut self.session, self.platform.as_ref());
                 }
             }

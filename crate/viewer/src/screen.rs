@@ -38,6 +38,8 @@ pub struct Screen {
     pub flown: bool,
     /// This frame's places, for the page.
     pub layout: PageLayout,
+    /// Whether the browser has orientation events (asked once: it does not change).
+    pub motion_available: Option<bool>,
 }
 
 impl Screen {
