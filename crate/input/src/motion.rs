@@ -45,7 +45,10 @@ impl Attitude {
         for (name, value, range) in
             [("alpha", self.alpha, 0.0..=360.0), ("beta", self.beta, -180.0..=180.0), ("gamma", self.gamma, -90.0..=90.0)]
         {
-            if !value.is_finite() || !range.contains(&value) {
+            if !value.is_finite() {
+                return Err(format!("the phone's motion sensor sent a reading without {name}; such readings are ignored"));
+            }
+            if !range.contains(&value) {
                 return Err(format!(
                     "the phone's motion sensor sent {name} = {value}, not an angle from {} to {} degrees; such readings are ignored",
                     range.start(),

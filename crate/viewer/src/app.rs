@@ -286,6 +286,7 @@ impl ViewerApp {
                 backend: &self.backend,
                 panel_visible: self.panel_visible,
                 compact: self.screen.compact,
+                inset: if (shown.selected.left_top() - rect.left_top()).length() < 2.0 { options.label_inset } else { 0.0 },
             };
             overlay::hud(ui, shown.selected, &self.session, &info);
             overlay::take_badge(ui, rect, &self.session);

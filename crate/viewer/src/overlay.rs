@@ -13,6 +13,9 @@ pub struct FrameInfo<'a> {
     pub panel_visible: bool,
     /// A phone's layout: the HUD in one short line, without the frame figures.
     pub compact: bool,
+    /// Room kept at the pane's left for the panel's button, points (the HUD under the label
+    /// moves right of it).
+    pub inset: f32,
 }
 
 /// The heads-up display of the selected camera, top right of its pane: speed and turn rate in
@@ -42,7 +45,7 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
     // Top right; in a narrow pane, under the pane's label instead of over it (a phone's short
     // line fits beside it).
     let narrow = rect.width() < galley.size().x + if info.compact { 200.0 } else { 300.0 };
-    let at = if narrow { egui::pos2(rect.left() + 8.0, rect.top() + 44.0) } else { egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0) };
+    let at = if narrow { egui::pos2(rect.left() + 8.0 + info.inset, rect.top() + 44.0) } else { egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0) };
     let plate = egui::Rect::from_min_size(at, galley.size() + egui::vec2(12.0, 8.0));
     let painter = ui.painter().with_clip_rect(rect);
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(200));
@@ -73,7 +76,7 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
         ui.painter().text(
             ui.max_rect().right_bottom() + egui::vec2(-8.0, -24.0),
             egui::Align2::RIGHT_BOTTOM,
-            "the button top left or Shift+Tab: panel",
+            "Shift+Tab: panel",
             egui::FontId::proportional(14.0),
             Color32::from_gray(40),
         );
