@@ -369,7 +369,7 @@ impl eframe::App for ViewerApp {
         if self.panel_visible && text {
             let mut cx =
                 Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
-            let (rect, close, close_rect) = screen::panel(ui, self.screen.compact, &mut self.panel, &mut cx);
+            let (rect, close, close_rect) = self.panel.show(ui, self.screen.compact, &mut cx);
             self.screen.panel_at(&ctx, rect);
             self.screen.button_at(&ctx, close_rect);
             if close {

@@ -101,31 +101,6 @@ pub fn open_button(ui: &mut Ui, view: Rect) -> egui::Response {
     response
 }
 
-/// The panel: on a desktop a resizable side panel, on a phone a drawer over the view's left side
-/// (the view keeps the whole screen). Returns where it is, whether its close button was clicked,
-/// and where that is.
-pub fn panel(ui: &mut Ui, compact: bool, panel: &mut crate::panel::Panel, cx: &mut crate::panel::Context<'_>) -> (Rect, bool, Rect) {
-    let ctx = ui.ctx().clone();
-    if compact {
-        let screen = ctx.content_rect();
-        let width = Screen::drawer_width(&ctx);
-        let shown = egui::Area::new(egui::Id::unique("drawer")).fixed_pos(screen.min).order(egui::Order::Foreground).show(&ctx, |ui| {
-            egui::Frame::side_top_panel(ui.style()).show(ui, |ui| {
-                ui.set_width(width);
-                ui.set_height(screen.height() - 12.0);
-                panel.ui(ui, cx)
-            })
-        });
-        let (close, at) = shown.inner.inner;
-        (shown.response.rect, close, at)
-    } else {
-        // A fixed range, so opening a section never moves the click targets.
-        let shown = egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| panel.ui(ui, cx));
-        let (close, at) = shown.inner;
-        (shown.response.rect, close, at)
-    }
-}
-
 /// On a phone, the motion source's buttons under the panel's: *tilt* turns it on (off when on)
 /// and, while on, *re-centre*.
 pub fn motion_buttons(ui: &mut Ui, view: Rect, session: &mut physcam_core::Session, platform: &dyn crate::platform::Platform) {

@@ -107,8 +107,33 @@ impl Default for Panel {
 }
 
 impl Panel {
-    /// Draws the panel. Returns whether its close button was clicked, and where that is.
-    pub fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) -> (bool, egui::Rect) {
+    /// Shows the panel: on a desktop a resizable side panel, on a phone a drawer over the view's
+    /// left side (the view keeps the whole screen). Returns where it is, whether its close button
+    /// was clicked, and where that is.
+    pub fn show(&mut self, ui: &mut Ui, compact: bool, cx: &mut Context<'_>) -> (egui::Rect, bool, egui::Rect) {
+        let ctx = ui.ctx().clone();
+        if compact {
+            let screen = ctx.content_rect();
+            let width = crate::screen::Screen::drawer_width(&ctx);
+            let shown = egui::Area::new(egui::Id::unique("drawer")).fixed_pos(screen.min).order(egui::Order::Foreground).show(&ctx, |ui| {
+                egui::Frame::side_top_panel(ui.style()).show(ui, |ui| {
+                    ui.set_width(width);
+                    ui.set_height(screen.height() - 12.0);
+                    self.ui(ui, cx)
+                })
+            });
+            let (close, at) = shown.inner.inner;
+            (shown.response.rect, close, at)
+        } else {
+            // A fixed range, so opening a section never moves the click targets.
+            let shown = egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| self.ui(ui, cx));
+            let (close, at) = shown.inner;
+            (shown.response.rect, close, at)
+        }
+    }
+
+    /// Draws the panel's contents. Returns whether its close button was clicked, and where that is.
+    fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) -> (bool, egui::Rect) {
         // The header stays put above the scrolled sections: its button hides the panel (on a
         // phone, the only way to; Shift+Tab on a keyboard).
         let close = ui
