@@ -291,7 +291,7 @@ impl ViewerApp {
             overlay::hud(ui, shown.selected, &self.session, &info);
             overlay::take_badge(ui, rect, &self.session);
             overlay::messages(ui, rect, &self.session, time, shown.mount);
-            if !self.screen.flown {
+            if !self.screen.input_seen {
                 screen::hint(ui, shown.selected, self.screen.touch);
             }
             if button {
@@ -343,7 +343,7 @@ impl eframe::App for ViewerApp {
         let dt = self.last_time.map_or(0.0, |t| time - t);
         self.last_time = Some(time);
 
-        if self.screen.update(&ctx, self.platform.css_width(), self.platform.coarse_pointer()) {
+        if self.screen.update(&ctx, self.platform.css_width(), || self.platform.coarse_pointer()) {
             // A phone's screen is the view's: the panel, the plots and the mount diagram start
             // closed (the panel's button and its "Views" section open them).
             self.panel_visible = false;

@@ -35,7 +35,7 @@ pub struct Screen {
     pub touch: bool,
     started: bool,
     /// Input has arrived since the page opened: the hint is gone.
-    pub flown: bool,
+    pub input_seen: bool,
     /// This frame's places, for the page.
     pub layout: PageLayout,
     /// Whether the browser has orientation events (asked once: it does not change).
@@ -43,16 +43,19 @@ pub struct Screen {
 }
 
 impl Screen {
-    /// Reads the screen's width (CSS px: the host's, else points × zoom) and the pointer kind.
-    /// Returns true once, on the first frame, where the page starts compact (the caller then
-    /// hides what a phone has no room for: the panel, the plots, the mount diagram).
-    pub fn update(&mut self, ctx: &egui::Context, css_width: Option<f32>, coarse_pointer: bool) -> bool {
-        let css_width = css_width.unwrap_or_else(|| ctx.content_rect().width() * ctx.zoom_factor());
-        self.touch = coarse_pointer;
-        self.compact = css_width < COMPACT_BELOW_CSS_PX || coarse_pointer;
-        self.layout = PageLayout { compact: self.compact, hint: !self.flown, ..PageLayout::default() };
+    /// Reads the screen's width (CSS px: the host's, else points × zoom), and on the first frame
+    /// the pointer kind (`coarse_pointer`, asked once). Returns true once, on the first frame,
+    /// where the page starts compact (the caller then hides what a phone has no room for: the
+    /// panel, the plots, the mount diagram).
+    pub fn update(&mut self, ctx: &egui::Context, css_width: Option<f32>, coarse_pointer: impl FnOnce() -> bool) -> bool {
         let first = !self.started;
-        self.started = true;
+        if first {
+            self.touch = coarse_pointer();
+            self.started = true;
+        }
+        let css_width = css_width.unwrap_or_else(|| ctx.content_rect().width() * ctx.zoom_factor());
+        self.compact = css_width < COMPACT_BELOW_CSS_PX || self.touch;
+        self.layout = PageLayout { compact: self.compact, hint: !self.input_seen, ..PageLayout::default() };
         first && self.compact
     }
 
@@ -62,7 +65,7 @@ impl Screen {
             i.pointer.any_pressed() || i.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. } | egui::Event::Touch { .. }))
         });
         if pressed || drive.wrench != physcam_dynamics::Wrench::ZERO || drive.brake {
-            self.flown = true;
+            self.input_seen = true;
         }
     }
 
