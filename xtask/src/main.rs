@@ -68,7 +68,10 @@ fn dist() -> Result<PathBuf> {
     for (dir, features) in [("pkg", &["--no-default-features"][..]), ("pkg-webgl2", &[][..])] {
         step(&format!("building the viewer for {dir}/ (release wasm; a clean build takes a few minutes)"));
         let t = Instant::now();
-        run(Command::new(env!("CARGO")).current_dir(&root).args(["build", "-p", "physcam-viewer", "--target", "wasm32-unknown-unknown", "--profile", "wasm-release"]).args(features))?;
+        run(Command::new(env!("CARGO"))
+            .current_dir(&root)
+            .args(["build", "-p", "physcam-viewer", "--target", "wasm32-unknown-unknown", "--profile", "wasm-release"])
+            .args(features))?;
         step(&format!("wasm built in {:.0} s", t.elapsed().as_secs_f64()));
         let wasm = root.join("target/wasm32-unknown-unknown/wasm-release/physcam_viewer.wasm");
         let pkg = dist.join(dir);
@@ -77,7 +80,12 @@ fn dist() -> Result<PathBuf> {
         let mut b = wasm_bindgen_cli_support::Bindgen::new();
         // PHYSCAM_KEEP_NAMES=1 keeps the function names, for a browser profile that names them.
         let names = std::env::var_os("PHYSCAM_KEEP_NAMES").is_some_and(|v| v == "1");
-        b.input_path(&wasm).web(true).map_err(|e| e.to_string())?.remove_name_section(!names).remove_producers_section(true).typescript(false);
+        b.input_path(&wasm)
+            .web(true)
+            .map_err(|e| e.to_string())?
+            .remove_name_section(!names)
+            .remove_producers_section(true)
+            .typescript(false);
         b.generate(&pkg).map_err(|e| format!("wasm-bindgen: {e}"))?;
     }
     std::fs::create_dir_all(dist.join("decoders")).map_err(|e| format!("cannot create dist/decoders: {e}"))?;
@@ -113,7 +121,10 @@ fn dist() -> Result<PathBuf> {
 /// Writes `.br` and `.gz` beside each of `dist/`'s files over 1 KB that a browser fetches, as a
 /// real host serves them; returns the wasm's compressed sizes.
 fn precompress(dist: &Path) -> Result<(usize, usize)> {
-    let mut files = ["index.html", "physcam.js", "scenes.js", "screen.js", "motion.js", "scene-worker.js", "image-decode.js", "gltf-decode.js"].map(|f| dist.join(f)).to_vec();
+    let mut files =
+        ["index.html", "physcam.js", "scenes.js", "screen.js", "motion.js", "scene-worker.js", "image-decode.js", "gltf-decode.js"]
+            .map(|f| dist.join(f))
+            .to_vec();
     for dir in ["pkg", "pkg-webgl2", "decoders"] {
         for entry in std::fs::read_dir(dist.join(dir)).map_err(|e| e.to_string())?.flatten() {
             let p = entry.path();
@@ -217,7 +228,20 @@ fn test() -> Result {
     let dist = dist()?;
     browser_prerequisites()?;
     peer(&dist)?;
-    browser_tests(&dist, "tests/viewer.test.mjs", &["--test", "--test-concurrency=1", "tests/devices.test.mjs", "tests/takes.test.mjs", "tests/classroom.test.mjs", "tests/files.test.mjs", "tests/screens.test.mjs", "tests/big.test.mjs"])
+    browser_tests(
+        &dist,
+        "tests/viewer.test.mjs",
+        &[
+            "--test",
+            "--test-concurrency=1",
+            "tests/devices.test.mjs",
+            "tests/takes.test.mjs",
+            "tests/classroom.test.mjs",
+            "tests/files.test.mjs",
+            "tests/screens.test.mjs",
+            "tests/big.test.mjs",
+        ],
+    )
 }
 
 /// The three.js peer (`web/peer/`, bundled with esbuild) and the model both open, in `dist/`.
@@ -238,7 +262,10 @@ fn peer(dist: &Path) -> Result {
         ]))?;
     }
     let model = dist.join("measure/knot.glb");
-    run(Command::new(env!("CARGO")).current_dir(&root).args(["run", "--quiet", "-p", "physcam-scene", "--features", "writer", "--example", "write_measure_model", "--"]).arg(&model))
+    run(Command::new(env!("CARGO"))
+        .current_dir(&root)
+        .args(["run", "--quiet", "-p", "physcam-scene", "--features", "writer", "--example", "write_measure_model", "--"])
+        .arg(&model))
 }
 
 fn measure() -> Result {

@@ -43,16 +43,7 @@ impl Camera {
     #[must_use]
     pub fn new(id: CameraId, name: String, rig: Rig) -> Self {
         let preset = matching_preset(&rig.params);
-        Self {
-            id,
-            name,
-            rig,
-            preset,
-            live: true,
-            history: History::new(HISTORY_S),
-            last_drive: Drive::IDLE,
-            trail: Trail::default(),
-        }
+        Self { id, name, rig, preset, live: true, history: History::new(HISTORY_S), last_drive: Drive::IDLE, trail: Trail::default() }
     }
 
     /// Steps one displayed frame under `drive` and records a history sample and a trail point at

@@ -185,9 +185,17 @@ impl Lesson {
         match top.get("lesson").and_then(Value::as_u64) {
             Some(LESSON_VERSION) => {}
             Some(n) if n > LESSON_VERSION => {
-                return Err(fail("lesson", format!("this lesson is version {n}, made by a newer physcam; this one reads version {LESSON_VERSION}")));
+                return Err(fail(
+                    "lesson",
+                    format!("this lesson is version {n}, made by a newer physcam; this one reads version {LESSON_VERSION}"),
+                ));
             }
-            _ => return Err(fail("lesson", format!("missing or not {LESSON_VERSION}: a lesson document starts with \"lesson\": {LESSON_VERSION}"))),
+            _ => {
+                return Err(fail(
+                    "lesson",
+                    format!("missing or not {LESSON_VERSION}: a lesson document starts with \"lesson\": {LESSON_VERSION}"),
+                ));
+            }
         }
         let title = text(top, "title", "", false)?;
         let list = top.get("steps").and_then(Value::as_array).ok_or_else(|| fail("steps", "must be a list of steps"))?;
@@ -224,8 +232,9 @@ fn step(v: &Value, at: &str) -> Result<Step, LessonError> {
     };
     let overview = match o.get("overview") {
         None => Overview::Off,
-        Some(v) => serde_json::from_value(v.clone())
-            .map_err(|_| fail(&format!("{at}.overview"), "must be \"off\", \"top-down\" or \"chase\""))?,
+        Some(v) => {
+            serde_json::from_value(v.clone()).map_err(|_| fail(&format!("{at}.overview"), "must be \"off\", \"top-down\" or \"chase\""))?
+        }
     };
     let viewpoint = match o.get("viewpoint") {
         None | Some(Value::Null) => None,
@@ -463,7 +472,10 @@ pub fn builtin() -> Lesson {
         lesson_step(
             "Acceleration vs velocity control",
             "The same push moves both cameras. Without friction (left) the camera keeps its speed after the push ends: force sets acceleration. With viscous friction (right) it stops soon after: force sets speed. (§3.1–3.2)",
-            vec![view("acceleration control", p::acceleration_control, "acceleration-control"), view("velocity control", p::velocity_control, "velocity-control")],
+            vec![
+                view("acceleration control", p::acceleration_control, "acceleration-control"),
+                view("velocity control", p::velocity_control, "velocity-control"),
+            ],
             Overview::TopDown,
             "gallery doorway",
             vec![push(1.0, [0.0, 0.0, -0.6]), rest(3.0), push(0.8, [0.4, 0.0, 0.0]), rest(3.0)],
@@ -472,7 +484,10 @@ pub fn builtin() -> Lesson {
         lesson_step(
             "Static friction and position control",
             "A spring holds the position-control camera to where it rests: while pushed it moves a little, and when the push ends it springs back. The velocity-control camera moves on and stays where it stopped. (§3.3)",
-            vec![view("position control", p::position_control, "position-control"), view("velocity control", p::velocity_control, "velocity-control")],
+            vec![
+                view("position control", p::position_control, "position-control"),
+                view("velocity control", p::velocity_control, "velocity-control"),
+            ],
             Overview::TopDown,
             "gallery doorway",
             vec![push(2.0, [0.0, 0.0, -1.5]), rest(3.0), twist(1.5, [0.0, 0.0, 0.0], [0.0, 0.04, 0.0]), rest(3.0)],
@@ -528,15 +543,13 @@ pub fn builtin() -> Lesson {
         lesson_step(
             "The brake",
             "Holding the brake multiplies the friction: the coasting camera stops where the brake goes on (after the push, two seconds in). (§4)",
-            vec![view("acceleration control", p::acceleration_control, "acceleration-control"), view("flying vehicle", p::flying_vehicle, "flying-vehicle")],
+            vec![
+                view("acceleration control", p::acceleration_control, "acceleration-control"),
+                view("flying vehicle", p::flying_vehicle, "flying-vehicle"),
+            ],
             Overview::TopDown,
             "gallery doorway",
-            vec![
-                push(1.0, [0.0, 0.0, -0.6]),
-                rest(1.0),
-                Segment { seconds: 2.0, drive: Drive { brake: true, ..Drive::IDLE } },
-                rest(2.0),
-            ],
+            vec![push(1.0, [0.0, 0.0, -0.6]), rest(1.0), Segment { seconds: 2.0, drive: Drive { brake: true, ..Drive::IDLE } }, rest(2.0)],
             &["brake"],
         ),
         lesson_step(

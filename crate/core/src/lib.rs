@@ -2,8 +2,9 @@
 //!
 //! What the viewer does that needs no browser, so it is tested natively (the ruffle pattern: the web
 //! shell only maps browser events to these calls):
-//! - [`Session`]: the cameras, the live input and its routing, saved sets, presets and blend,
-//!   recording, the scene and the messages — every operation the panel and the page API offer.
+//! - [`Session`]: the cameras, the takes, the classroom, the viewpoints, the library and the live
+//!   input as sub-states, the scene and the messages; every change as a [`Command`], and the
+//!   [`Event`]s the shell carries out.
 //! - [`Rig`]: one camera in the loop: fixed steps, scene scaling, the home pose, recording.
 //! - [`live`]: the input sources and their sum; [`share`]: the share fragment; [`page`]: what
 //!   `window.physcam` returns; [`storage`]: what outlives a page load; [`History`]: the plots' data.
@@ -26,6 +27,6 @@ pub use camera::{Camera, CameraId, FOV_Y};
 pub use history::{History, Sample};
 pub use messages::{Level, Message};
 pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
-pub use session::{BlendState, MAX_CAMERAS, Routing, Session};
+pub use session::{BlendState, Cameras, Classroom, Command, Event, Library, MAX_CAMERAS, Routing, Session, Takes, Viewpoints};
 pub use share::{ShareError, Shared, SharedView};
 pub use views::{Overview, Pane, Trail, Viewpoint, grid};

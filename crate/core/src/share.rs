@@ -181,7 +181,10 @@ impl Shared {
         let mut overview = Overview::Off;
         let mut viewpoint = None;
         let params = if version == Some(2) {
-            let list = obj.get("views").and_then(Value::as_array).ok_or_else(|| ShareError("the link's `views` must be a list of views".into()))?;
+            let list = obj
+                .get("views")
+                .and_then(Value::as_array)
+                .ok_or_else(|| ShareError("the link's `views` must be a list of views".into()))?;
             if list.is_empty() || list.len() > MAX_CAMERAS {
                 return Err(ShareError(format!("the link has {} views; a comparison has 1 to {MAX_CAMERAS}", list.len())));
             }

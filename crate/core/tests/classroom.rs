@@ -66,55 +66,57 @@ fn two_cameras_under_one_keyboard_one_drifts_one_stops() {
     let mut s = with_scene();
     let views = vec![("accel".to_owned(), presets::acceleration_control()), ("velocity".to_owned(), presets::velocity_control())];
     s.compare(views).unwrap();
-    assert_eq!(s.cameras().len(), 2);
-    let start: Vec<_> = s.cameras().iter().map(|c| c.rig.state_world().position).collect();
+    assert_eq!(s.cameras.all().len(), 2);
+    let start: Vec<_> = s.cameras.all().iter().map(|c| c.rig.state_world().position).collect();
     assert_eq!(start[0], start[1], "both start from one place");
     s.live.keyboard.set(Key::Forward, true);
     frames(&mut s, 60);
     s.live.keyboard.set(Key::Forward, false);
     frames(&mut s, 120);
-    let speeds: Vec<f64> = s.cameras().iter().map(|c| c.rig.state_world().speed()).collect();
+    let speeds: Vec<f64> = s.cameras.all().iter().map(|c| c.rig.state_world().speed()).collect();
     assert!(speeds[0] > 1.0, "acceleration control drifts on: {speeds:?}");
     assert!(speeds[1] < speeds[0] * 1e-3, "velocity control stopped: {speeds:?}");
     // Their trails diverge.
-    assert!(s.cameras().iter().all(|c| c.trail.len() > 10));
+    assert!(s.cameras.all().iter().all(|c| c.trail.len() > 10));
 }
 
 #[test]
 fn a_comparison_link_round_trips_and_old_links_still_open() {
     let mut s = with_scene();
     s.compare(vec![("a".into(), presets::rail()), ("b".into(), presets::hand_held()), ("c".into(), presets::tripod())]).unwrap();
-    s.overview = Overview::TopDown;
+    s.viewpoints.overview = Overview::TopDown;
     s.go_to_viewpoint("colonnade").unwrap();
     let fragment = s.shared().to_fragment();
     let mut t = session();
     t.restore(&fragment, None);
-    let names: Vec<_> = t.cameras().iter().map(|c| (c.name.clone(), c.preset)).collect();
+    let names: Vec<_> = t.cameras.all().iter().map(|c| (c.name.clone(), c.preset)).collect();
     assert_eq!(
         names,
         [("a".to_owned(), Some("rail")), ("b".to_owned(), Some("hand-held")), ("c".to_owned(), Some("tripod"))],
         "exact presets arrive labelled"
     );
-    assert_eq!(t.overview, Overview::TopDown);
+    assert_eq!(t.viewpoints.overview, Overview::TopDown);
     assert_eq!(t.shared(), s.shared());
     // The viewpoint applies when the scene arrives.
     let scene = physcam_scene::load(include_bytes!("../../../web/assets/default.glb")).unwrap();
     t.show_scene(Arc::new(scene), "default scene".into(), None);
-    let p = t.selected().rig.state_world().position;
+    let p = t.cameras.selected().rig.state_world().position;
     assert!((p - glam::DVec3::new(15.0, 1.6, 15.0)).length() < 1e-6, "{p}");
     // A one-camera link is still version 1, and a version-1 link still opens.
     let one = Shared { params: presets::rail(), ..Shared::default() };
     assert!(one.to_value()["v"] == 1);
     let mut u = session();
     u.restore(&one.to_fragment(), None);
-    assert_eq!(u.selected().preset, Some("rail"));
+    assert_eq!(u.cameras.selected().preset, Some("rail"));
     // A damaged comparison says what is wrong.
     let bad = |json: &str| {
         let f = format!("p={}", base64::Engine::encode(&base64::engine::general_purpose::URL_SAFE_NO_PAD, json));
         Shared::from_fragment(&f).unwrap_err().to_string()
     };
     assert!(bad(r#"{"v": 2, "views": []}"#).contains("a comparison has 1 to 4"));
-    assert!(bad(r#"{"v": 2, "views": [{"name": "a", "params": {"version": 1, "mass": 0}}]}"#).contains("view 1's parameters are invalid: mass"));
+    assert!(
+        bad(r#"{"v": 2, "views": [{"name": "a", "params": {"version": 1, "mass": 0}}]}"#).contains("view 1's parameters are invalid: mass")
+    );
     assert!(bad(r#"{"v": 2, "views": [{"name": "a"}], "selected": 3}"#).contains("`selected` must be a view's index"));
     assert!(bad(r#"{"v": 2, "views": [{"name": "a"}], "overview": "sideways"}"#).contains("overview"));
 }
@@ -122,21 +124,21 @@ fn a_comparison_link_round_trips_and_old_links_still_open() {
 #[test]
 fn the_default_scene_starts_at_eye_height_and_viewpoints_are_kept() {
     let mut s = with_scene();
-    let p = s.selected().rig.state_world().position;
+    let p = s.cameras.selected().rig.state_world().position;
     assert!((p.y - 1.6).abs() < 1e-6 && (p.z - 13.0).abs() < 1e-6, "starts at the gallery doorway at eye height: {p}");
-    let names: Vec<_> = s.viewpoints().iter().map(|v| v.name.clone()).collect();
+    let names: Vec<_> = s.viewpoints.all().iter().map(|v| v.name.clone()).collect();
     assert!(names.contains(&"colonnade".to_owned()));
     // Save, jump elsewhere, jump back.
     s.live.keyboard.set(Key::Right, true);
     frames(&mut s, 30);
     s.live.keyboard.set(Key::Right, false);
     frames(&mut s, 60);
-    let here = s.selected().rig.state_world().position;
+    let here = s.cameras.selected().rig.state_world().position;
     s.save_viewpoint("my spot").unwrap();
     s.go_to_viewpoint("colonnade").unwrap();
-    assert!((s.selected().rig.state_world().position - here).length() > 1.0);
+    assert!((s.cameras.selected().rig.state_world().position - here).length() > 1.0);
     s.go_to_viewpoint("my spot").unwrap();
-    assert!((s.selected().rig.state_world().position - here).length() < 1e-9);
+    assert!((s.cameras.selected().rig.state_world().position - here).length() < 1e-9);
     assert!(s.save_viewpoint("colonnade").unwrap_err().contains("the scene's own"));
     assert!(s.go_to_viewpoint("nowhere").unwrap_err().starts_with("there is no viewpoint “nowhere”"));
     assert!(s.save_viewpoint("  ").is_err());
@@ -152,23 +154,23 @@ fn the_walkthrough_camera_stays_above_the_floor() {
     p.locks.linear = [false; 3];
     p.locks.horizon = false;
     p.linear.viscous = glam::DVec3::splat(0.5);
-    s.set_params(p);
-    let c = s.selected().rig.clone();
+    s.cameras.set_params(p);
+    let c = s.cameras.selected().rig.clone();
     let lowest = 0.1 * c.scale();
     s.live.keyboard.set(Key::Down, true);
     s.live.keyboard.set(Key::Forward, true);
     for _ in 0..600 {
         s.advance(&[], true, 1.0 / 60.0);
-        let y = s.selected().rig.state_world().position.y;
+        let y = s.cameras.selected().rig.state_world().position.y;
         assert!(y >= lowest - 1e-6, "below the floor: {y} < {lowest}");
     }
-    assert!((s.selected().rig.state_world().position.y - lowest).abs() < 1e-6, "it reached the floor and stays on it");
+    assert!((s.cameras.selected().rig.state_world().position.y - lowest).abs() < 1e-6, "it reached the floor and stays on it");
     // With the floor off (acceleration control), the same keys take it under the ground.
     let mut t = with_scene();
-    t.set_params(presets::acceleration_control());
+    t.cameras.set_params(presets::acceleration_control());
     t.live.keyboard.set(Key::Down, true);
     frames(&mut t, 300);
-    assert!(t.selected().rig.state_world().position.y < 0.0);
+    assert!(t.cameras.selected().rig.state_world().position.y < 0.0);
 }
 
 #[test]
@@ -182,15 +184,17 @@ fn lesson_documents_round_trip_and_bad_ones_change_nothing() {
     let err = |json: &str| {
         let mut s = with_scene();
         let e = s.open_lesson(json).unwrap_err();
-        assert!(s.lesson().is_none());
+        assert!(s.classroom.lesson().is_none());
         e
     };
     assert!(err("{").starts_with("This lesson cannot be opened: not a JSON document"));
     assert!(err(r#"{"lesson": 2, "steps": []}"#).contains("made by a newer physcam"));
     assert!(err(r#"{"lesson": 1, "steps": []}"#).contains("at least one step"));
     assert!(err(r#"{"lesson": 1, "steps": [{"text": "x"}]}"#).contains("steps[0]: `title` is missing"));
-    assert!(err(r#"{"lesson": 1, "steps": [{"title": "a", "views": [{"name": "x", "preset": "zoom"}]}]}"#)
-        .contains("steps[0].views[0].preset: there is no preset “zoom”"));
+    assert!(
+        err(r#"{"lesson": 1, "steps": [{"title": "a", "views": [{"name": "x", "preset": "zoom"}]}]}"#)
+            .contains("steps[0].views[0].preset: there is no preset “zoom”")
+    );
     assert!(err(r#"{"lesson": 1, "steps": [{"title": "a", "input": [{"for": -1}]}]}"#).contains("steps[0].input[0].for"));
     assert!(err(r#"{"lesson": 1, "steps": [{"title": "a", "highlight": ["mass", "speed"]}]}"#).contains("“speed” is not a parameter key"));
     assert!(err(r#"{"lesson": 1, "steps": [{"title": "a", "colour": 1}]}"#).contains("unknown key `colour`"));
@@ -211,21 +215,21 @@ fn the_builtin_lesson_steps_through_with_no_input_device() {
         let page = s.page_lesson().unwrap();
         assert_eq!(page.step, i);
         assert_eq!(page.step_title, step.title);
-        let names: Vec<_> = s.cameras().iter().map(|c| c.name.clone()).collect();
+        let names: Vec<_> = s.cameras.all().iter().map(|c| c.name.clone()).collect();
         let want: Vec<_> = step.views.iter().map(|w| w.name.clone()).collect();
         assert_eq!(names, want, "step {i}");
-        for (c, w) in s.cameras().iter().zip(&step.views) {
+        for (c, w) in s.cameras.all().iter().zip(&step.views) {
             assert_eq!(c.rig.params, w.params, "step {i} {}", w.name);
             assert_eq!(c.preset.map(str::to_owned), w.preset, "step {i} {}", w.name);
         }
-        assert_eq!(s.overview, step.overview);
-        assert_eq!(s.highlight, step.highlight);
-        assert_eq!(s.current_viewpoint().map(|v| v.name.clone()), step.viewpoint, "step {i}");
-        let start: Vec<_> = s.cameras().iter().map(|c| c.rig.state_world()).collect();
+        assert_eq!(s.viewpoints.overview, step.overview);
+        assert_eq!(s.classroom.highlight, step.highlight);
+        assert_eq!(s.viewpoints.current().map(|v| v.name.clone()), step.viewpoint, "step {i}");
+        let start: Vec<_> = s.cameras.all().iter().map(|c| c.rig.state_world()).collect();
         frames(&mut s, 90);
-        let (t, duration) = s.script_time().unwrap();
+        let (t, duration) = s.classroom.script_time().unwrap();
         assert!(t > 1.0 && duration > t, "step {i}: the input plays ({t} of {duration} s)");
-        let moved = s.cameras().iter().zip(&start).any(|(c, a)| {
+        let moved = s.cameras.all().iter().zip(&start).any(|(c, a)| {
             let b = c.rig.state_world();
             (b.position - a.position).length() > 1e-3 || b.orientation.angle_between(a.orientation) > 1e-3
         });
@@ -233,12 +237,12 @@ fn the_builtin_lesson_steps_through_with_no_input_device() {
     }
     // PageDown at the end and PageUp at the start stay put; in between they move one step.
     s.next_step();
-    assert_eq!(s.lesson().unwrap().1, lesson.steps.len() - 1);
+    assert_eq!(s.classroom.lesson().unwrap().1, lesson.steps.len() - 1);
     s.previous_step();
-    assert_eq!(s.lesson().unwrap().1, lesson.steps.len() - 2);
+    assert_eq!(s.classroom.lesson().unwrap().1, lesson.steps.len() - 2);
     s.lesson_step(0).unwrap();
     s.previous_step();
-    assert_eq!(s.lesson().unwrap().1, 0);
+    assert_eq!(s.classroom.lesson().unwrap().1, 0);
     assert!(s.lesson_step(99).is_err());
 }
 
@@ -252,14 +256,14 @@ fn a_scripted_input_starts_over_from_the_same_place() {
     )
     .unwrap();
     s.start_lesson(lesson);
-    let start = s.selected().rig.state_world().position;
+    let start = s.cameras.selected().rig.state_world().position;
     frames(&mut s, 59);
-    assert!((s.selected().rig.state_world().position - start).length() > 0.01);
+    assert!((s.cameras.selected().rig.state_world().position - start).length() > 0.01);
     frames(&mut s, 2);
-    let (t, _) = s.script_time().unwrap();
+    let (t, _) = s.classroom.script_time().unwrap();
     assert!(t < 0.1, "started over: {t}");
     // The step after the restart is the first frame of the script again.
-    assert!((s.selected().rig.state_world().position - start).length() < 0.05);
+    assert!((s.cameras.selected().rig.state_world().position - start).length() < 0.05);
     // Script from a take: each drive held as long as the take held it.
     let mut r = with_scene();
     r.start_recording().unwrap();
@@ -291,23 +295,23 @@ fn a_stalled_frame_plays_the_script_as_far_as_the_cameras_go() {
     exact.start_lesson(lesson());
     stalled.advance(&[], true, 5.0);
     exact.advance(&[], true, physcam_dynamics::MAX_FRAME);
-    let (t, duration) = stalled.script_time().unwrap();
+    let (t, duration) = stalled.classroom.script_time().unwrap();
     assert_eq!(t, physcam_dynamics::MAX_FRAME, "the script went as far as the cameras ({t} of {duration} s)");
-    assert_eq!(stalled.selected().rig.state_world(), exact.selected().rig.state_world());
+    assert_eq!(stalled.cameras.selected().rig.state_world(), exact.cameras.selected().rig.state_world());
     // And the push went on: a second stall is still inside it (0.5 s), and the camera speeds up.
-    let v1 = stalled.selected().rig.state_world().speed();
+    let v1 = stalled.cameras.selected().rig.state_world().speed();
     stalled.advance(&[], true, 5.0);
-    assert!(stalled.selected().rig.state_world().speed() > 1.5 * v1, "the push went on");
+    assert!(stalled.cameras.selected().rig.state_world().speed() > 1.5 * v1, "the push went on");
 }
 
 #[test]
 fn the_current_setup_becomes_a_lesson_step() {
     let mut s = with_scene();
     s.compare(vec![("one".into(), presets::dolly()), ("two".into(), Params { mass: 3.0, ..presets::velocity_control() })]).unwrap();
-    s.overview = Overview::Chase;
+    s.viewpoints.overview = Overview::Chase;
     s.go_to_viewpoint("inside the gallery").unwrap();
     s.add_step("My comparison", "Look at this.");
-    let doc = s.authoring().to_json();
+    let doc = s.classroom.authoring().to_json();
     let back = Lesson::from_json(&doc).unwrap();
     assert_eq!(back.steps.len(), 1);
     let step = &back.steps[0];
@@ -318,7 +322,7 @@ fn the_current_setup_becomes_a_lesson_step() {
     // Opening it shows it again.
     let mut t = with_scene();
     t.open_lesson(&doc).unwrap();
-    assert_eq!(t.cameras()[1].rig.params.mass, 3.0);
+    assert_eq!(t.cameras.all()[1].rig.params.mass, 3.0);
 }
 
 /// Reset camera keeps the plots (they run on the session's clock) and a preset change is marked.
@@ -326,13 +330,13 @@ fn the_current_setup_becomes_a_lesson_step() {
 fn plots_survive_a_reset_and_mark_parameter_changes() {
     let mut s = with_scene();
     frames(&mut s, 30);
-    s.apply_preset(0);
+    s.cameras.apply_preset(0);
     frames(&mut s, 30);
-    let before = s.selected().history.len();
-    s.reset_camera();
+    let before = s.cameras.selected().history.len();
+    s.cameras.reset_selected();
     frames(&mut s, 30);
-    assert!(s.selected().history.len() > before, "the history goes on");
-    let marks: Vec<_> = s.selected().history.markers().map(|(_, l)| l.clone()).collect();
+    assert!(s.cameras.selected().history.len() > before, "the history goes on");
+    let marks: Vec<_> = s.cameras.selected().history.markers().map(|(_, l)| l.clone()).collect();
     assert_eq!(marks, ["acceleration-control"]);
 }
 
@@ -348,10 +352,10 @@ fn a_take_drives_every_view() {
     frames(&mut s, 20);
     s.stop_recording().unwrap();
     s.compare(vec![("v".into(), presets::velocity_control()), ("a".into(), presets::acceleration_control())]).unwrap();
-    let start = s.cameras()[0].rig.state_world().position;
+    let start = s.cameras.all()[0].rig.state_world().position;
     s.drive_all_with_take().unwrap();
     frames(&mut s, 55);
-    let d: Vec<f64> = s.cameras().iter().map(|c| (c.rig.state_world().position - start).length()).collect();
+    let d: Vec<f64> = s.cameras.all().iter().map(|c| (c.rig.state_world().position - start).length()).collect();
     assert!(d[0] > 0.1 && d[1] > 2.0 * d[0], "both moved, acceleration control further: {d:?}");
-    assert!(s.script_time().is_some());
+    assert!(s.classroom.script_time().is_some());
 }

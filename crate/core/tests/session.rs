@@ -47,35 +47,35 @@ fn push_forward(s: &mut Session, frames: usize) {
 #[test]
 fn cameras_are_added_selected_renamed_and_removed() {
     let (mut s, _) = session();
-    assert_eq!(s.cameras().len(), 1);
-    let first = s.selected().id;
-    let b = s.add_camera(presets::acceleration_control()).unwrap();
-    assert_eq!(s.selected().id, b, "a new camera is selected");
-    assert_eq!(s.selected().preset, Some("acceleration-control"), "labelled with its preset");
+    assert_eq!(s.cameras.all().len(), 1);
+    let first = s.cameras.selected().id;
+    let b = s.cameras.add(presets::acceleration_control()).unwrap();
+    assert_eq!(s.cameras.selected().id, b, "a new camera is selected");
+    assert_eq!(s.cameras.selected().preset, Some("acceleration-control"), "labelled with its preset");
     assert_ne!(b, first);
     for _ in 2..MAX_CAMERAS {
-        s.add_camera(Params::default()).unwrap();
+        s.cameras.add(Params::default()).unwrap();
     }
-    let err = s.add_camera(Params::default()).unwrap_err();
+    let err = s.cameras.add(Params::default()).unwrap_err();
     assert!(err.contains("at most 4 cameras"), "{err}");
-    assert_eq!(s.cameras().len(), MAX_CAMERAS);
+    assert_eq!(s.cameras.all().len(), MAX_CAMERAS);
 
-    s.rename_camera(b, "  drifting  ").unwrap();
-    assert_eq!(s.camera(b).unwrap().name, "drifting");
-    assert!(s.rename_camera(b, "   ").unwrap_err().contains("blank"));
-    assert!(s.rename_camera(CameraId(99), "x").is_err());
+    s.cameras.rename(b, "  drifting  ").unwrap();
+    assert_eq!(s.cameras.get(b).unwrap().name, "drifting");
+    assert!(s.cameras.rename(b, "   ").unwrap_err().contains("blank"));
+    assert!(s.cameras.rename(CameraId(99), "x").is_err());
 
-    assert!(s.select(first));
-    assert!(!s.select(CameraId(99)), "selecting a missing camera changes nothing");
-    assert_eq!(s.selected().id, first);
+    assert!(s.cameras.select(first));
+    assert!(!s.cameras.select(CameraId(99)), "selecting a missing camera changes nothing");
+    assert_eq!(s.cameras.selected().id, first);
     s.remove_camera(first).unwrap();
-    assert_ne!(s.selected().id, first, "the selection moves off a removed camera");
-    assert!(s.camera(first).is_none());
-    while s.cameras().len() > 1 {
-        let id = s.cameras()[0].id;
+    assert_ne!(s.cameras.selected().id, first, "the selection moves off a removed camera");
+    assert!(s.cameras.get(first).is_none());
+    while s.cameras.all().len() > 1 {
+        let id = s.cameras.all()[0].id;
         s.remove_camera(id).unwrap();
     }
-    let last = s.cameras()[0].id;
+    let last = s.cameras.all()[0].id;
     assert!(s.remove_camera(last).unwrap_err().contains("last camera"));
     assert!(s.remove_camera(CameraId(99)).is_err());
 }
@@ -83,24 +83,24 @@ fn cameras_are_added_selected_renamed_and_removed() {
 #[test]
 fn live_input_drives_the_routed_cameras_only() {
     let (mut s, _) = session();
-    let a = s.selected().id;
-    let b = s.add_camera(presets::velocity_control()).unwrap();
-    let start = |s: &Session, id| s.camera(id).unwrap().rig.state().position;
+    let a = s.cameras.selected().id;
+    let b = s.cameras.add(presets::velocity_control()).unwrap();
+    let start = |s: &Session, id| s.cameras.get(id).unwrap().rig.state().position;
     let (a0, b0) = (start(&s, a), start(&s, b));
 
-    s.route(Routing::Only(a));
+    s.cameras.route(Routing::Only(a));
     push_forward(&mut s, 30);
     assert!((start(&s, a) - a0).length() > 1e-3, "the routed camera moved");
     assert_eq!(start(&s, b), b0, "the other camera received no force");
 
-    s.route(Routing::All);
+    s.cameras.route(Routing::All);
     let (a1, b1) = (start(&s, a), start(&s, b));
     push_forward(&mut s, 30);
     assert!((start(&s, a) - a1).length() > 1e-3);
     assert!((start(&s, b) - b1).length() > 1e-3, "routed to all, both move");
-    assert!(s.cameras().iter().all(|c| c.live));
+    assert!(s.cameras.all().iter().all(|c| c.live));
     // Every camera keeps its own history of what drove it.
-    assert!(s.camera(b).unwrap().history.iter().any(|h| h.force[2] < 0.0));
+    assert!(s.cameras.get(b).unwrap().history.iter().any(|h| h.force[2] < 0.0));
 }
 
 #[test]
@@ -108,14 +108,14 @@ fn two_metaphors_under_one_input_diverge() {
     // Acceleration control keeps the speed a push gave it; velocity control (time constant
     // m/k = 0.25 s) has lost all but e^-8 of it two seconds after release.
     let (mut s, _) = session();
-    let accel = s.add_camera(presets::acceleration_control()).unwrap();
-    let velocity = s.cameras()[0].id;
-    s.route(Routing::All);
+    let accel = s.cameras.add(presets::acceleration_control()).unwrap();
+    let velocity = s.cameras.all()[0].id;
+    s.cameras.route(Routing::All);
     push_forward(&mut s, 30);
     for _ in 0..120 {
         s.advance(&[], true, 1.0 / 60.0);
     }
-    let speed = |id| s.camera(id).unwrap().rig.state().speed();
+    let speed = |id| s.cameras.get(id).unwrap().rig.state().speed();
     assert!(speed(accel) > 1.0, "acceleration control drifts: {}", speed(accel));
     assert!(speed(velocity) < speed(accel) * 1e-3, "velocity control stopped: {}", speed(velocity));
 }
@@ -123,24 +123,26 @@ fn two_metaphors_under_one_input_diverge() {
 #[test]
 fn parameters_presets_and_blend_apply_to_the_selected_camera() {
     let (mut s, _) = session();
-    let a = s.selected().id;
-    let b = s.add_camera(Params::default()).unwrap();
-    s.apply_preset(PRESETS.iter().position(|p| p.name == "rail").unwrap());
-    assert_eq!(s.camera(b).unwrap().preset, Some("rail"));
-    assert_eq!(s.camera(a).unwrap().preset, Some("velocity-control"), "the other camera is untouched");
-    s.selected_mut().rig.params.mass = 7.0;
-    s.params_edited();
-    assert_eq!(s.selected().preset, None, "edited: custom");
-    s.set_params(presets::tripod());
-    assert_eq!(s.selected().preset, Some("tripod"), "a document equal to a preset is labelled with it");
+    let a = s.cameras.selected().id;
+    let b = s.cameras.add(Params::default()).unwrap();
+    s.cameras.apply_preset(PRESETS.iter().position(|p| p.name == "rail").unwrap());
+    assert_eq!(s.cameras.get(b).unwrap().preset, Some("rail"));
+    assert_eq!(s.cameras.get(a).unwrap().preset, Some("velocity-control"), "the other camera is untouched");
+    assert!(s.cameras.edit_params(|p| {
+        p.mass = 7.0;
+        true
+    }));
+    assert_eq!(s.cameras.selected().preset, None, "edited: custom");
+    s.cameras.set_params(presets::tripod());
+    assert_eq!(s.cameras.selected().preset, Some("tripod"), "a document equal to a preset is labelled with it");
     s.next_preset();
-    assert_eq!(s.selected().preset, Some("dolly"));
-    s.blend = physcam_core::BlendState { active: false, a: 0, b: 1, s: 1.0 };
-    s.apply_blend();
-    assert!(s.blend.active);
-    assert_eq!(*s.params(), presets::velocity_control(), "the blend's end is the preset itself");
+    assert_eq!(s.cameras.selected().preset, Some("dolly"));
+    s.cameras.blend = physcam_core::BlendState { active: false, a: 0, b: 1, s: 1.0 };
+    s.cameras.apply_blend();
+    assert!(s.cameras.blend.active);
+    assert_eq!(*s.cameras.params(), presets::velocity_control(), "the blend's end is the preset itself");
     s.import_params("{\"version\": 1, \"mass\": -1}");
-    assert_eq!(*s.params(), presets::velocity_control(), "a bad import changes nothing");
+    assert_eq!(*s.cameras.params(), presets::velocity_control(), "a bad import changes nothing");
     let last = s.messages().all().last().unwrap();
     assert_eq!(last.level, Level::Error);
     assert!(last.text.starts_with("import refused: mass"), "{}", last.text);
@@ -149,38 +151,43 @@ fn parameters_presets_and_blend_apply_to_the_selected_camera() {
 #[test]
 fn saved_sets_persist_and_refuse_bad_input() {
     let (mut s, store) = session();
-    s.set_params(presets::hand_held());
+    s.cameras.set_params(presets::hand_held());
     s.save_set(" bouncy ").unwrap();
     assert!(s.save_set("  ").unwrap_err().contains("needs a name"));
-    assert_eq!(s.saved_set_names().collect::<Vec<_>>(), ["bouncy"]);
+    assert_eq!(s.library.saved_set_names().collect::<Vec<_>>(), ["bouncy"]);
     assert!(store.get(keys::SETS).unwrap().contains("bouncy"));
 
     // A new session on the same storage finds the set; loading it sets the parameters.
     let mut again = Session::new(Box::new(store.clone()));
     again.restore("", None);
     again.load_set("bouncy").unwrap();
-    assert_eq!(*again.params(), presets::hand_held());
+    assert_eq!(*again.cameras.params(), presets::hand_held());
     assert!(again.load_set("missing").unwrap_err().contains("no saved set"));
 
     // A stored set that no longer validates is refused with its name; the parameters stay.
     store.set(keys::SETS, r#"{"broken": {"version": 1, "mass": 0}}"#);
     let mut third = Session::new(Box::new(store.clone()));
     third.restore("", None);
-    let before = third.params().clone();
+    let before = third.cameras.params().clone();
     let e = third.load_set("broken").unwrap_err();
     assert!(e.starts_with("saved set “broken” is invalid: mass"), "{e}");
-    assert_eq!(*third.params(), before);
-    third.delete_set("broken");
-    assert_eq!(third.saved_set_names().count(), 0);
+    assert_eq!(*third.cameras.params(), before);
+    third.library.delete_set("broken");
+    assert_eq!(third.library.saved_set_names().count(), 0);
     assert_eq!(store.get(keys::SETS).unwrap(), "{}");
 }
 
 #[test]
 fn restore_prefers_the_link_then_the_autosave_and_fetches_one_scene() {
     let (mut s, store) = session();
-    let link = Shared { params: presets::rail(), gains: Gains { key_force: 9.0, ..Gains::default() }, scene: Some("/a.glb".into()), ..Shared::default() };
+    let link = Shared {
+        params: presets::rail(),
+        gains: Gains { key_force: 9.0, ..Gains::default() },
+        scene: Some("/a.glb".into()),
+        ..Shared::default()
+    };
     assert_eq!(s.restore(&link.to_fragment(), None), Some("/a.glb".into()));
-    assert_eq!(s.selected().preset, Some("rail"), "an exact preset arrives labelled, not custom");
+    assert_eq!(s.cameras.selected().preset, Some("rail"), "an exact preset arrives labelled, not custom");
     assert_eq!(s.live.gains.key_force, 9.0);
     // `?scene=` wins over the link's scene: one fetch.
     let (mut q, _) = session();
@@ -190,19 +197,19 @@ fn restore_prefers_the_link_then_the_autosave_and_fetches_one_scene() {
     assert!(s.changed_fragment().is_some());
     assert!(s.changed_fragment().is_none(), "nothing changed");
     let saved = store.get(keys::LAST).unwrap();
-    s.set_params(presets::dolly());
+    s.cameras.set_params(presets::dolly());
     assert!(s.changed_fragment().is_some());
     assert_ne!(store.get(keys::LAST).unwrap(), saved);
 
     // No link: the autosave comes back.
     let mut next = Session::new(Box::new(store.clone()));
     next.restore("", None);
-    assert_eq!(*next.params(), presets::dolly());
+    assert_eq!(*next.cameras.params(), presets::dolly());
 
     // A damaged link: a message and the defaults.
     let (mut bad, _) = session();
     assert_eq!(bad.restore("#p=%%%", None), None);
-    assert_eq!(*bad.params(), Params::default());
+    assert_eq!(*bad.cameras.params(), Params::default());
     let m = bad.messages().all().next().unwrap();
     assert_eq!(m.level, Level::Error);
     assert!(m.text.contains("damaged") && m.text.ends_with("Using the default parameters."), "{}", m.text);
@@ -244,7 +251,7 @@ fn a_3d_mouse_pushes_until_it_is_unplugged_and_its_buttons_act() {
     assert_eq!(hidden.wrench.force, DVec3::ZERO, "ignored while the page is hidden");
     // Button 2 (next preset) pressed: report 3, bit 1.
     s.hid_report(7, 3, &[0b10, 0, 0, 0], 0.1);
-    assert_eq!(s.selected().preset, Some("position-control"));
+    assert_eq!(s.cameras.selected().preset, Some("position-control"));
     s.hid_disconnected(7);
     assert!(s.live.devices.is_empty());
     assert_eq!(s.advance(&[], true, 1.0 / 60.0).wrench.force, DVec3::ZERO, "its force is gone at once");
@@ -265,7 +272,7 @@ fn the_page_state_is_the_selected_camera_in_world_metres() {
     let (mut s, _) = session();
     push_forward(&mut s, 20);
     let p = s.page_state();
-    let world = s.selected().rig.state_world();
+    let world = s.cameras.selected().rig.state_world();
     assert_eq!(p.position, world.position.to_array());
     assert_eq!(p.camera, "camera 1");
     let json = serde_json::to_value(&p).unwrap();
@@ -279,11 +286,11 @@ fn a_camera_that_stops_being_finite_is_put_back_home_with_a_message() {
     // Parameters can only arrive through the document (validated), but the state is guarded
     // anyway: a NaN mass set directly makes the step produce NaN, and the session resets it.
     let (mut s, _) = session();
-    let home = s.selected().rig.state_world().position;
-    s.selected_mut().rig.params.mass = f64::NAN;
+    let home = s.cameras.selected().rig.state_world().position;
+    s.cameras.selected_mut().rig.params.mass = f64::NAN;
     push_forward(&mut s, 3);
-    assert!(s.selected().rig.state().is_finite());
-    assert_eq!(s.selected().rig.state_world().position, home);
+    assert!(s.cameras.selected().rig.state().is_finite());
+    assert_eq!(s.cameras.selected().rig.state_world().position, home);
     let m = s.messages().all().last().unwrap();
     assert_eq!(m.level, Level::Error);
     assert!(m.text.starts_with("camera 1's state stopped being finite numbers"), "{}", m.text);
@@ -306,7 +313,7 @@ fn extreme_gains_in_a_link_are_refused_and_the_summed_input_is_clamped() {
     let d = s.advance(&[], true, 1.0 / 60.0);
     assert_eq!(d.wrench.force.z, -physcam_dynamics::MAX_DRIVE);
     assert!(s.messages().all().any(|m| m.text.starts_with("The input is beyond")));
-    assert!(s.selected().rig.state().is_finite());
+    assert!(s.cameras.selected().rig.state().is_finite());
 }
 
 mod fragments {
@@ -382,9 +389,9 @@ fn the_phones_tilt_turns_the_camera_and_stops_when_readings_stop() {
         frame(&mut s, Some(Attitude { gamma: 20.0, ..upright }));
     }
     let m = s.page_motion();
-    let (tau, k) = (m.torque[1], s.params().angular.viscous.y);
+    let (tau, k) = (m.torque[1], s.cameras.params().angular.viscous.y);
     let w = s.page_state().angular_velocity;
-    let yaw = s.selected().rig.state().angular_velocity.y;
+    let yaw = s.cameras.selected().rig.state().angular_velocity.y;
     assert!(tau > 0.0 && yaw > 0.0 && yaw < tau / k, "yaw rate {yaw} within (0, τ/k = {})", tau / k);
     assert!(w.iter().any(|v| v.abs() > 1e-3), "the camera turns: {w:?}");
     assert!(s.page_state().devices.iter().any(|d| d.name == "phone motion"), "state().devices lists it");

@@ -37,7 +37,7 @@ fn every_preset_and_both_integrators_record_and_replay_to_the_bit_in_the_session
             let mut s = session();
             let mut params = (p.build)();
             params.integrator = integrator;
-            s.set_params(params);
+            s.cameras.set_params(params);
             fly(&mut s, 20); // moving when recording starts
             s.start_recording().unwrap();
             let mut live = Vec::new();
@@ -89,9 +89,9 @@ fn playback_follows_the_path_ignores_live_input_and_stops_on_esc() {
     s.seek(0.5);
     assert_eq!(s.page_state().position, a);
     // Speed and loop.
-    s.playback_mut().unwrap().set_speed(10.0);
+    s.takes.playback_mut().unwrap().set_speed(10.0);
     assert_eq!(s.page_playback().speed, 4.0, "clamped to 4×");
-    s.playback_mut().unwrap().looping = true;
+    s.takes.playback_mut().unwrap().looping = true;
     for _ in 0..60 {
         s.advance(&[], true, 1.0 / 30.0);
     }
@@ -132,7 +132,7 @@ fn re_recording_orientation_keeps_the_positions_to_the_bit_and_undo_restores_the
         assert!(frames < 1000);
     }
     s.live.keyboard.set(Key::PitchUp, false);
-    let new = s.take().unwrap().clone();
+    let new = s.takes.current().unwrap().clone();
     assert_eq!(new.layers.len(), 2);
     for (a, b) in take.path.iter().zip(&new.path) {
         assert_eq!(a.position.to_array().map(f64::to_bits), b.position.to_array().map(f64::to_bits));
@@ -140,7 +140,7 @@ fn re_recording_orientation_keeps_the_positions_to_the_bit_and_undo_restores_the
     assert_ne!(new.path.last().unwrap().orientation, take.path.last().unwrap().orientation, "pitched up on the second pass");
     Take::from_json(&new.to_json()).unwrap().verify(&EmptyScene).unwrap();
     s.undo_layer().unwrap();
-    assert_eq!(s.take().unwrap().path, take.path);
+    assert_eq!(s.takes.current().unwrap().path, take.path);
     assert!(s.undo_layer().is_err(), "nothing left to undo");
 }
 
@@ -154,7 +154,7 @@ fn esc_during_a_re_recording_keeps_what_was_recorded() {
         s.advance(&[], true, 1.0 / 60.0);
     }
     s.stop_playback();
-    let t = s.take().unwrap();
+    let t = s.takes.current().unwrap();
     assert_eq!(t.layers.len(), 2);
     assert_eq!(t.layers[1].drives.last().unwrap().drive, physcam_dynamics::Drive::IDLE);
     t.verify(&EmptyScene).unwrap();
@@ -164,7 +164,7 @@ fn esc_during_a_re_recording_keeps_what_was_recorded() {
 fn a_damaged_take_file_gives_a_message_and_changes_nothing() {
     let mut s = session();
     let take = recorded(&mut s, 60);
-    let before = s.take_serial();
+    let before = s.takes.serial();
     let text = take.to_json();
     for (bad, want) in [
         (text[..text.len() / 2].to_owned(), "This take cannot be opened: This is not a take: it is not valid JSON"),
@@ -174,7 +174,7 @@ fn a_damaged_take_file_gives_a_message_and_changes_nothing() {
     ] {
         let e = s.open_take(&bad).unwrap_err();
         assert!(e.contains(want), "{e}");
-        assert_eq!(s.take_serial(), before, "nothing changed");
+        assert_eq!(s.takes.serial(), before, "nothing changed");
         assert!(!s.page_playback().active);
     }
     s.open_take(&text).unwrap();

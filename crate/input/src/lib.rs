@@ -55,7 +55,18 @@ pub struct Gains {
 
 impl Default for Gains {
     fn default() -> Self {
-        Self { key_force: 4.0, key_torque: 0.05, drag_torque: 2e-4, drag_force: 0.01, wheel_force: 6.0, pad_force: 5.0, pad_torque: 0.06, key_ramp: 0.4, touch_torque: 5e-4, touch_force: 0.03 }
+        Self {
+            key_force: 4.0,
+            key_torque: 0.05,
+            drag_torque: 2e-4,
+            drag_force: 0.01,
+            wheel_force: 6.0,
+            pad_force: 5.0,
+            pad_torque: 0.06,
+            key_ramp: 0.4,
+            touch_torque: 5e-4,
+            touch_force: 0.03,
+        }
     }
 }
 

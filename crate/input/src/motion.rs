@@ -62,7 +62,9 @@ impl Attitude {
     /// The attitude as a rotation, device frame to the world's (W3C: R = Rz(α) Rx(β) Ry(γ)).
     #[must_use]
     pub fn rotation(&self) -> DQuat {
-        DQuat::from_rotation_z(self.alpha.to_radians()) * DQuat::from_rotation_x(self.beta.to_radians()) * DQuat::from_rotation_y(self.gamma.to_radians())
+        DQuat::from_rotation_z(self.alpha.to_radians())
+            * DQuat::from_rotation_x(self.beta.to_radians())
+            * DQuat::from_rotation_y(self.gamma.to_radians())
     }
 }
 
@@ -91,7 +93,15 @@ pub struct MotionCalibration {
 
 impl Default for MotionCalibration {
     fn default() -> Self {
-        Self { torque_per_rad: 0.25, full_tilt_deg: 30.0, deadzone_deg: 3.0, curve: 1.3, dominant: false, invert: [false; 3], gain: [1.0; 3] }
+        Self {
+            torque_per_rad: 0.25,
+            full_tilt_deg: 30.0,
+            deadzone_deg: 3.0,
+            curve: 1.3,
+            dominant: false,
+            invert: [false; 3],
+            gain: [1.0; 3],
+        }
     }
 }
 

@@ -13,7 +13,8 @@ use physcam_input::motion::{Attitude, Motion, MotionCalibration, STALE_AFTER_S};
 fn euler(q: DQuat) -> Attitude {
     let m = glam::DMat3::from_quat(q);
     let (r12, r22, r31, r32, r33) = (m.y_axis.x, m.y_axis.y, m.x_axis.z, m.y_axis.z, m.z_axis.z);
-    let (mut alpha, mut beta, mut gamma) = ((-r12).atan2(r22).to_degrees(), r32.clamp(-1.0, 1.0).asin().to_degrees(), (-r31).atan2(r33).to_degrees());
+    let (mut alpha, mut beta, mut gamma) =
+        ((-r12).atan2(r22).to_degrees(), r32.clamp(-1.0, 1.0).asin().to_degrees(), (-r31).atan2(r33).to_degrees());
     if gamma.abs() > 90.0 {
         alpha += 180.0;
         beta = 180.0 - beta;
@@ -110,7 +111,11 @@ fn readings_that_stop_stop_pushing() {
     m.reading(neutral(), 0.0, 0.0).unwrap();
     m.reading(tilted(DVec3::Y, 20.0), 0.0, 10.0).unwrap();
     assert!(m.wrench(&cal, 10.0 + STALE_AFTER_S * 0.6, 0.0).torque.y > 0.0, "still pushing shortly after the reading");
-    assert_eq!(m.wrench(&cal, 10.0 + STALE_AFTER_S * 1.2, 0.0).torque, DVec3::ZERO, "nothing more than {STALE_AFTER_S} s after the last reading");
+    assert_eq!(
+        m.wrench(&cal, 10.0 + STALE_AFTER_S * 1.2, 0.0).torque,
+        DVec3::ZERO,
+        "nothing more than {STALE_AFTER_S} s after the last reading"
+    );
     m.reading(tilted(DVec3::Y, 20.0), 0.0, 11.0).unwrap();
     assert!(m.wrench(&cal, 11.0, 0.0).torque.y > 0.0, "a new reading pushes again");
     // A slow page (a frame of 0.4 s) gets that much longer: events could not arrive meanwhile.

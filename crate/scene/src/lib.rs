@@ -8,9 +8,9 @@
 
 #[cfg(feature = "writer")]
 mod builder;
+mod bvh;
 #[cfg(feature = "writer")]
 mod direct;
-mod bvh;
 mod load;
 mod material;
 mod transfer;
@@ -19,15 +19,15 @@ mod transfer;
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 mod showcase;
 
-#[cfg(feature = "writer")]
-pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_decoder, grass_texture};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use builder::checker_png;
+#[cfg(feature = "writer")]
+pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_decoder, grass_texture};
+pub use bvh::Bvh;
+pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, load, load_decoded, load_with};
+pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use showcase::{materials_glb, rgba_png};
-pub use bvh::Bvh;
-pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
-pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, load, load_decoded, load_with};
 pub use transfer::TransferSource;
 
 use glam::{DVec3, Vec3};

@@ -14,7 +14,6 @@ use crate::{Bounds, Material, Mesh, Scene, SceneError, Texture};
 pub const READ_HERE: &[&str] =
     &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength", "EXT_texture_webp", "EXT_texture_avif"];
 
-
 /// Most triangles a scene may have (a browser tab has limited memory).
 const MAX_TRIANGLES: usize = 20_000_000;
 
@@ -90,7 +89,9 @@ fn give_textures_a_source(doc: &mut serde_json::Value) -> bool {
     let Some(textures) = doc.get_mut("textures").and_then(serde_json::Value::as_array_mut) else { return false };
     let mut changed = false;
     for texture in textures.iter_mut().filter(|t| t.get("source").is_none()) {
-        let own = crate::material::IMAGE_EXTENSIONS.iter().find_map(|e| texture.pointer(&format!("/extensions/{e}/source")).filter(|s| s.is_u64()).cloned());
+        let own = crate::material::IMAGE_EXTENSIONS
+            .iter()
+            .find_map(|e| texture.pointer(&format!("/extensions/{e}/source")).filter(|s| s.is_u64()).cloned());
         if let (Some(source), Some(t)) = (own, texture.as_object_mut()) {
             t.insert("source".into(), source);
             changed = true;
@@ -324,11 +325,7 @@ pub type ImageDecoder<'a> = dyn FnMut(usize, &[u8]) -> Result<Texture, String> +
 ///
 /// # Errors
 /// As [`load_with`].
-pub fn load_decoded(
-    bytes: &[u8],
-    external: &HashMap<String, Vec<u8>>,
-    decode: &mut ImageDecoder<'_>,
-) -> Result<Scene, SceneError> {
+pub fn load_decoded(bytes: &[u8], external: &HashMap<String, Vec<u8>>, decode: &mut ImageDecoder<'_>) -> Result<Scene, SceneError> {
     let (mut gltf, json) = parse(bytes)?;
     let buffers = buffers(&mut gltf, external)?;
     let doc = &gltf.document;
@@ -413,7 +410,11 @@ pub(crate) fn finish(mut scene: Scene, mut viewpoints: Vec<(usize, crate::Viewpo
 /// A camera node's viewpoint, where its world transform is usable.
 pub(crate) fn viewpoint(name: String, world: Mat4) -> Option<crate::Viewpoint> {
     let (_, rotation, position) = world.to_scale_rotation_translation();
-    (position.is_finite() && rotation.is_finite() && rotation.length() > 0.5).then(|| crate::Viewpoint { name, position, rotation: rotation.normalize() })
+    (position.is_finite() && rotation.is_finite() && rotation.length() > 0.5).then(|| crate::Viewpoint {
+        name,
+        position,
+        rotation: rotation.normalize(),
+    })
 }
 
 /// An accessor's element shape and component type.
@@ -441,8 +442,8 @@ fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: M
             .map_err(|e| format!("indices: {e}"))?;
     }
     let attribute = |s: Semantic| primitive.get(&s);
-    let positions: Vec<[f32; 3]> = read_f32(attribute(Semantic::Positions).ok_or("has no POSITION attribute")?, buffers)
-        .ok_or("its POSITION data cannot be read")?;
+    let positions: Vec<[f32; 3]> =
+        read_f32(attribute(Semantic::Positions).ok_or("has no POSITION attribute")?, buffers).ok_or("its POSITION data cannot be read")?;
     let n = positions.len();
     let indices: Vec<u32> = read_indices(primitive, buffers).unwrap_or_else(|| (0..n as u32).collect());
     if let Some(bad) = indices.iter().find(|&&i| i as usize >= n) {
@@ -514,17 +515,17 @@ fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Result<(), Str
 
 /// Whether accessor `a` has one of the `core` layouts, or of the `quantization` ones in a file that
 /// declares KHR_mesh_quantization (any layout when both are empty).
-fn check_layout(
-    a: &gltf::Accessor<'_>,
-    core: &[Layout],
-    quantization: &[Layout],
-    quantized: bool,
-) -> Result<(), String> {
+fn check_layout(a: &gltf::Accessor<'_>, core: &[Layout], quantization: &[Layout], quantized: bool) -> Result<(), String> {
     let layout = (a.dimensions(), a.data_type());
     if (core.is_empty() && quantization.is_empty()) || core.contains(&layout) || (quantized && quantization.contains(&layout)) {
         Ok(())
     } else if quantization.contains(&layout) {
-        Err(format!("accessor {} holds {:?} of {:?}, which glTF allows only with KHR_mesh_quantization (not declared)", a.index(), layout.0, layout.1))
+        Err(format!(
+            "accessor {} holds {:?} of {:?}, which glTF allows only with KHR_mesh_quantization (not declared)",
+            a.index(),
+            layout.0,
+            layout.1
+        ))
     } else {
         Err(format!("accessor {} holds {:?} of {:?}, which glTF does not allow here", a.index(), layout.0, layout.1))
     }

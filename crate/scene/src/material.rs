@@ -81,7 +81,13 @@ fn sampler(v: Option<&Value>) -> Sampler {
         Some(9986) => (false, Some(true)),
         _ => (true, Some(true)), // 9987 or unset
     };
-    Sampler { wrap_u: wrap("wrapS"), wrap_v: wrap("wrapT"), mag_linear: v.get("magFilter").and_then(Value::as_u64) != Some(9728), min_linear, mipmaps }
+    Sampler {
+        wrap_u: wrap("wrapS"),
+        wrap_v: wrap("wrapT"),
+        mag_linear: v.get("magFilter").and_then(Value::as_u64) != Some(9728),
+        min_linear,
+        mipmaps,
+    }
 }
 
 impl TextureRef {
@@ -169,9 +175,7 @@ fn texture(info: &Value, doc: &Value, slots: &HashMap<usize, usize>, what: &str,
     let own = IMAGE_EXTENSIONS.map(|e| doc.pointer(&format!("/textures/{index}/extensions/{e}/source")));
     let mut sources = own.into_iter().chain([doc.pointer(&format!("/textures/{index}/source"))]).flatten().filter_map(Value::as_u64);
     let sampler = sampler(
-        doc.pointer(&format!("/textures/{index}/sampler"))
-            .and_then(Value::as_u64)
-            .and_then(|i| doc.pointer(&format!("/samplers/{i}"))),
+        doc.pointer(&format!("/textures/{index}/sampler")).and_then(Value::as_u64).and_then(|i| doc.pointer(&format!("/samplers/{i}"))),
     );
     let texture = sources.find_map(|s| slots.get(&(s as usize)).copied())?;
     let t = info.pointer("/extensions/KHR_texture_transform");

@@ -42,14 +42,19 @@ impl Scene {
     #[must_use]
     pub fn to_transfer(&self) -> Vec<u8> {
         let header = Header {
-            meshes: self.meshes.iter().map(|m| MeshHeader { vertices: m.positions.len(), indices: m.indices.len(), material: m.material }).collect(),
+            meshes: self
+                .meshes
+                .iter()
+                .map(|m| MeshHeader { vertices: m.positions.len(), indices: m.indices.len(), material: m.material })
+                .collect(),
             textures: self.textures.iter().map(|t| (t.width, t.height)).collect(),
             materials: self.materials.clone(),
             viewpoints: self.viewpoints.clone(),
             warnings: self.warnings.clone(),
         };
         let json = serde_json::to_vec(&header).unwrap_or_default();
-        let mut out = Vec::with_capacity(16 + json.len() + self.meshes.iter().map(|m| m.positions.len() * 32 + m.indices.len() * 4).sum::<usize>());
+        let mut out =
+            Vec::with_capacity(16 + json.len() + self.meshes.iter().map(|m| m.positions.len() * 32 + m.indices.len() * 4).sum::<usize>());
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&(json.len() as u32).to_le_bytes());
         out.extend_from_slice(&json);
@@ -98,7 +103,12 @@ impl Scene {
             let positions: Vec<[f32; 3]> = reader.f32s(m.vertices).ok_or_else(cut)?;
             let normals = reader.f32s(m.vertices).ok_or_else(cut)?;
             let uvs = reader.f32s(m.vertices).ok_or_else(cut)?;
-            let indices: Vec<u32> = reader.take(m.indices.checked_mul(4).ok_or_else(cut)?).ok_or_else(cut)?.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+            let indices: Vec<u32> = reader
+                .take(m.indices.checked_mul(4).ok_or_else(cut)?)
+                .ok_or_else(cut)?
+                .chunks_exact(4)
+                .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect();
             if indices.iter().any(|&k| k as usize >= m.vertices) || !indices.len().is_multiple_of(3) {
                 return Err(fail(format!("mesh {i}'s indices do not fit its {} vertices", m.vertices)));
             }
@@ -108,14 +118,23 @@ impl Scene {
             scene.meshes.push(Mesh { positions, normals, uvs, indices, material: m.material });
         }
         for (i, &(width, height)) in header.textures.iter().enumerate() {
-            let n = (width as usize).checked_mul(height as usize).and_then(|p| p.checked_mul(4)).ok_or_else(|| fail(format!("texture {i} is too large")))?;
+            let n = (width as usize)
+                .checked_mul(height as usize)
+                .and_then(|p| p.checked_mul(4))
+                .ok_or_else(|| fail(format!("texture {i} is too large")))?;
             let rgba = reader.take(n).ok_or_else(|| fail(format!("texture {i} is cut short")))?;
             reader.at = reader.at.next_multiple_of(4);
             scene.textures.push(Texture { width, height, rgba });
         }
         let textures = scene.textures.len();
         for (i, material) in scene.materials.iter().enumerate() {
-            let maps = [&material.base_color_texture, &material.metallic_roughness_texture, &material.normal_texture, &material.occlusion_texture, &material.emissive_texture];
+            let maps = [
+                &material.base_color_texture,
+                &material.metallic_roughness_texture,
+                &material.normal_texture,
+                &material.occlusion_texture,
+                &material.emissive_texture,
+            ];
             if maps.iter().any(|t| t.is_some_and(|t| t.texture >= textures)) {
                 return Err(fail(format!("material {i} uses a texture it does not hold")));
             }
@@ -172,6 +191,10 @@ impl<S: TransferSource + ?Sized> Reader<'_, S> {
 
     fn f32s<const N: usize>(&mut self, count: usize) -> Option<Vec<[f32; N]>> {
         let raw = self.take(count.checked_mul(N * 4)?)?;
-        Some(raw.chunks_exact(N * 4).map(|v| std::array::from_fn(|k| f32::from_le_bytes([v[4 * k], v[4 * k + 1], v[4 * k + 2], v[4 * k + 3]]))).collect())
+        Some(
+            raw.chunks_exact(N * 4)
+                .map(|v| std::array::from_fn(|k| f32::from_le_bytes([v[4 * k], v[4 * k + 1], v[4 * k + 2], v[4 * k + 3]])))
+                .collect(),
+        )
     }
 }

@@ -322,19 +322,26 @@ fn quantized_attributes_load_as_their_float_values() {
             let offset = bin.len();
             bin.extend_from_slice(&bytes);
             let views = doc["bufferViews"].as_array_mut().unwrap();
-            views.push(serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "byteStride": stride, "target": 34962}));
+            views.push(
+                serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "byteStride": stride, "target": 34962}),
+            );
             let view = views.len() - 1;
             let accessors = doc["accessors"].as_array_mut().unwrap();
-            accessors.push(serde_json::json!({"bufferView": view, "componentType": component, "normalized": true, "type": kind, "count": count}));
+            accessors.push(
+                serde_json::json!({"bufferView": view, "componentType": component, "normalized": true, "type": kind, "count": count}),
+            );
             accessors.len() - 1
         };
         let count = positions.len() / 3;
         // i16 VEC3 padded to 8 bytes, i8 VEC3 padded to 4, u16 VEC2 (4): vertex elements are 4-byte aligned.
         let p: Vec<u8> = positions
             .chunks(3)
-            .flat_map(|v| v.iter().map(|c| ((c / scale) * 32767.0).round() as i16).chain([0]).flat_map(i16::to_le_bytes).collect::<Vec<_>>())
+            .flat_map(|v| {
+                v.iter().map(|c| ((c / scale) * 32767.0).round() as i16).chain([0]).flat_map(i16::to_le_bytes).collect::<Vec<_>>()
+            })
             .collect();
-        let nrm: Vec<u8> = normals.chunks(3).flat_map(|v| v.iter().map(|c| (c * 127.0).round() as i8 as u8).chain([0]).collect::<Vec<_>>()).collect();
+        let nrm: Vec<u8> =
+            normals.chunks(3).flat_map(|v| v.iter().map(|c| (c * 127.0).round() as i8 as u8).chain([0]).collect::<Vec<_>>()).collect();
         let uv: Vec<u8> = uvs.iter().flat_map(|c| ((c.clamp(0.0, 1.0) * 65535.0).round() as u16).to_le_bytes()).collect();
         let (pa, na, ua) = (add(p, 8, 5122, "VEC3", count), add(nrm, 4, 5120, "VEC3", count), add(uv, 4, 5123, "VEC2", count));
         // POSITION needs its bounds, in the stored (normalized) values.
@@ -388,7 +395,8 @@ fn packed_strided_sparse_and_narrow_index_layouts_load_the_same_arrays() {
     let prim = doc["meshes"][0]["primitives"][0].clone();
     let floats = |accessor: &serde_json::Value, comps: usize| stored_f32(&doc, &bin, accessor, comps);
     let attribute = |name: &str| doc["accessors"][prim["attributes"][name].as_u64().unwrap() as usize].clone();
-    let (positions, normals, uvs) = (floats(&attribute("POSITION"), 3), floats(&attribute("NORMAL"), 3), floats(&attribute("TEXCOORD_0"), 2));
+    let (positions, normals, uvs) =
+        (floats(&attribute("POSITION"), 3), floats(&attribute("NORMAL"), 3), floats(&attribute("TEXCOORD_0"), 2));
     let index_accessor = &doc["accessors"][prim["indices"].as_u64().unwrap() as usize];
     let indices: Vec<u32> = floats(index_accessor, 1).iter().map(|f| f.to_bits()).collect();
     let count = positions.len() / 3;
@@ -412,7 +420,8 @@ fn packed_strided_sparse_and_narrow_index_layouts_load_the_same_arrays() {
         out["meshes"][0]["primitives"][0]["attributes"] = attributes;
         out["meshes"][0]["primitives"][0]["indices"] = serde_json::json!(index);
         out["buffers"][0]["byteLength"] = serde_json::json!(data.len());
-        out["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&data)));
+        out["buffers"][0]["uri"] =
+            serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&data)));
         load(out.to_string().as_bytes()).unwrap()
     };
     let le = |v: &[f32]| -> Vec<u8> { v.iter().flat_map(|f| f.to_le_bytes()).collect() };
@@ -568,7 +577,11 @@ fn assert_same_scene(a: &physcam_scene::Scene, b: &physcam_scene::Scene, tol: f3
     assert_eq!(a.materials, b.materials);
     assert_eq!(a.textures, b.textures);
     assert_eq!(a.warnings, b.warnings);
-    close(&[a.bounds.min.to_array(), a.bounds.max.to_array()].concat(), &[b.bounds.min.to_array(), b.bounds.max.to_array()].concat(), "bounds");
+    close(
+        &[a.bounds.min.to_array(), a.bounds.max.to_array()].concat(),
+        &[b.bounds.min.to_array(), b.bounds.max.to_array()].concat(),
+        "bounds",
+    );
     assert_eq!(a.viewpoints.len(), b.viewpoints.len());
     for (v, w) in a.viewpoints.iter().zip(&b.viewpoints) {
         assert_eq!(v.name, w.name);
@@ -614,7 +627,15 @@ fn a_builder_document_is_the_same_scene_made_or_written_and_read() {
     let turned = b.node("turned", Some(ball), Place::at_yaw(Vec3::new(-3.0, 0.0, 1.0), 1.1), &[s, eye]);
     let roots = [m, turned];
     let mut decode = |_: usize, bytes: &[u8]| -> Result<physcam_scene::Texture, String> {
-        if bytes.starts_with(b"\x89PNG") { Ok(physcam_scene::Texture { width: 8, height: 8, rgba: image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8().into_raw() }) } else { Err("not a PNG".into()) }
+        if bytes.starts_with(b"\x89PNG") {
+            Ok(physcam_scene::Texture {
+                width: 8,
+                height: 8,
+                rgba: image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8().into_raw(),
+            })
+        } else {
+            Err("not a PNG".into())
+        }
     };
     let made = b.scene(&roots, &mut decode).unwrap();
     let read = physcam_scene::load_decoded(&b.finish(&roots), &HashMap::new(), &mut decode).unwrap();
@@ -653,7 +674,11 @@ fn images_can_be_listed_and_decoded_by_the_caller() {
     })
     .unwrap();
     assert!(wrong.textures.is_empty());
-    assert!(wrong.warnings.iter().any(|w| w.starts_with("image 0 skipped") && w.contains("3 bytes for 2×2 pixels")), "{:?}", wrong.warnings);
+    assert!(
+        wrong.warnings.iter().any(|w| w.starts_with("image 0 skipped") && w.contains("3 bytes for 2×2 pixels")),
+        "{:?}",
+        wrong.warnings
+    );
     assert!(wrong.warnings.iter().any(|w| w.starts_with("image 1 skipped") && w.contains("cannot decode this")), "{:?}", wrong.warnings);
 }
 
@@ -662,7 +687,9 @@ fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
     // A 2×1 WebP (lossless: the pixels come back exactly), one transparent pixel with a colour.
     let pixels = [10, 200, 30, 0, 250, 5, 60, 255];
     let mut webp = std::io::Cursor::new(Vec::new());
-    image::DynamicImage::ImageRgba8(image::RgbaImage::from_raw(2, 1, pixels.to_vec()).unwrap()).write_to(&mut webp, image::ImageFormat::WebP).unwrap();
+    image::DynamicImage::ImageRgba8(image::RgbaImage::from_raw(2, 1, pixels.to_vec()).unwrap())
+        .write_to(&mut webp, image::ImageFormat::WebP)
+        .unwrap();
     let mut b = GlbBuilder::new();
     let m = b.material("webp", [1.0; 4], Some(webp.get_ref()));
     let mesh = b.mesh("box", &Shape::cuboid(Vec3::ONE), m);
@@ -675,7 +702,10 @@ fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
     doc["extensionsRequired"] = serde_json::json!(["EXT_texture_webp"]);
     for file in [physcam_scene::glb(&doc, &b.bin()), {
         let mut d = doc.clone();
-        d["buffers"][0]["uri"] = serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
+        d["buffers"][0]["uri"] = serde_json::json!(format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(b.bin())
+        ));
         d.to_string().into_bytes()
     }] {
         let s = load(&file).unwrap();
@@ -706,7 +736,9 @@ fn webp_and_avif_textures_use_their_own_image_or_the_fallback() {
     assert_eq!(&s.textures[0].rgba[..4], &[0, 0, 255, 255]);
     assert!(s.warnings.iter().any(|w| w.starts_with(&format!("image {avif} skipped"))), "{:?}", s.warnings);
     let s = physcam_scene::load_decoded(&file, &HashMap::new(), &mut |i, bytes| {
-        if i == avif { Ok(physcam_scene::Texture { width: 1, height: 1, rgba: vec![9, 8, 7, 255] }) } else {
+        if i == avif {
+            Ok(physcam_scene::Texture { width: 1, height: 1, rgba: vec![9, 8, 7, 255] })
+        } else {
             let rgba = image::load_from_memory(bytes).map_err(|e| e.to_string())?.to_rgba8();
             Ok(physcam_scene::Texture { width: rgba.width(), height: rgba.height(), rgba: rgba.into_raw() })
         }

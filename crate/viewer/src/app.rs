@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use physcam_core::page::PageStats;
 use physcam_core::storage::Storage;
-use physcam_core::{Level, Session};
+use physcam_core::{Command as SessionCommand, Event, Level, Session};
 
 use crate::bridge::{BridgeHandle, Command};
 use crate::dock::Dock;
@@ -99,78 +99,24 @@ impl ViewerApp {
         let commands = std::mem::take(&mut self.bridge.borrow_mut().commands);
         for c in commands {
             match c {
-                Command::SetParams(p) => self.session.set_params(*p),
+                Command::Session(c) => self.session.apply(c),
                 Command::LoadScene { scene, name, url } => self.scenes.load(frame, &mut self.session, Pending { scene, name, url }),
                 Command::SceneError(e) => self.scenes.not_loaded(frame, &mut self.session, Level::Error, &e),
                 Command::SceneCancelled(e) => self.scenes.not_loaded(frame, &mut self.session, Level::Info, &e),
                 Command::CancelUpload => self.scenes.cancel_upload(),
-                Command::ImportParams(text) => self.session.import_params(&text),
-                Command::HidConnected(interface) => self.session.hid_connected(interface),
-                Command::HidReport { id, report_id, data, time_s } => self.session.hid_report(id, report_id, &data, time_s),
-                Command::HidDisconnected { id } => self.session.hid_disconnected(id),
-                Command::HidMessage(text) => self.session.post(Level::Error, text),
-                Command::ResetCamera => self.session.reset_camera(),
-                Command::OpenTake { take, play } => {
-                    self.session.open(*take, play.is_none());
-                    if let Some((speed, looping)) = play {
-                        self.session.play(speed, looping);
-                    }
-                }
-                Command::TakeError(text) => self.session.post(Level::Error, text),
-                Command::RecordStart => {
-                    if let Err(e) = self.session.start_recording() {
-                        self.session.post(Level::Error, e);
-                    }
-                }
-                Command::RecordStop => self.stop_recording(),
-                Command::Seek(t) => self.session.seek(t),
-                Command::Rerecord { take, channels } => {
-                    if let Some(take) = take {
-                        self.session.open(*take, true);
-                    }
-                    if let Err(e) = self.session.rerecord(channels) {
-                        self.session.post(Level::Error, e);
-                    }
-                }
-                Command::StopPlayback => self.session.stop_playback(),
                 Command::TakeList(list) => self.takes.entries = list,
-                Command::Compare(views) => {
-                    if let Err(e) = self.session.compare(views) {
-                        self.session.post(Level::Error, format!("comparison not set up: {e}"));
-                    }
-                }
-                Command::OpenLesson { lesson, step, source } => {
-                    self.session.start_lesson(*lesson);
-                    self.session.set_lesson_source(source);
-                    if step > 0
-                        && let Err(e) = self.session.lesson_step(step)
-                    {
-                        self.session.post(Level::Error, e);
-                    }
-                }
-                Command::LessonError(text) => self.session.post(Level::Error, text),
-                Command::LessonStep(i) => {
-                    if let Err(e) = self.session.lesson_step(i) {
-                        self.session.post(Level::Error, e);
-                    }
-                }
                 Command::SetUiScale(x) => self.view.ui_scale = x.clamp(*UI_SCALES.start(), *UI_SCALES.end()),
-                Command::GoToViewpoint(name) => {
-                    if let Err(e) = self.session.go_to_viewpoint(&name) {
-                        self.session.post(Level::Error, e);
-                    }
-                }
-                Command::SetOverview(kind) => self.session.overview = kind,
-                Command::Motion(event) => event.apply(&mut self.session),
                 Command::Panic => panic!("test panic requested through window.physcam.__panicForTest()"),
             }
         }
     }
 
-    /// Stops recording and keeps the take in the browser's list.
-    fn stop_recording(&mut self) {
-        if let Some(take) = self.session.stop_recording() {
-            self.platform.take_store("put", "", &take.to_json());
+    /// Carries out what the session asked of the browser: every take that finished is kept, once.
+    fn handle_events(&mut self) {
+        for event in self.session.drain_events() {
+            match event {
+                Event::TakeFinished(take) | Event::TakeKept(take) => self.platform.take_store("put", "", &take.to_json()),
+            }
         }
     }
 
@@ -181,18 +127,13 @@ impl ViewerApp {
             return;
         }
         if ctx.input_mut(|i| i.consume_key(egui::Modifiers::CTRL, egui::Key::R)) {
-            if self.session.is_recording() {
-                self.stop_recording();
-            } else if let Err(e) = self.session.start_recording() {
-                self.session.post(Level::Error, e);
-            }
+            self.session.apply(SessionCommand::ToggleRecording);
         }
-        if self.session.playback().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
-            self.session.stop_playback();
+        if self.session.takes.playback().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
+            self.session.apply(SessionCommand::StopPlayback);
         }
-        if self.session.script_time().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
-            self.session.stop_script();
-            self.session.post(Level::Info, "the lesson's input stopped: the keys and devices drive the cameras");
+        if self.session.classroom.script_time().is_some() && ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
+            self.session.apply(SessionCommand::StopScript);
         }
         // PageDown/PageUp step through a lesson (the arrows fly the camera).
         // Every press counts, also two in one frame.
@@ -226,7 +167,7 @@ impl ViewerApp {
         let messages_changed = self.messages_published != Some(self.session.messages().posted());
         let mut b = self.bridge.borrow_mut();
         if fragment.is_some() {
-            b.snapshot.params = self.session.params().to_value().to_string();
+            b.snapshot.params = self.session.cameras.params().to_value().to_string();
             b.snapshot.share_url = self.session.share_url(&self.platform.page_url());
         }
         b.snapshot.state = to_json(&self.session.page_state());
@@ -237,7 +178,7 @@ impl ViewerApp {
         }
         b.snapshot.frames = stats.frames;
         b.snapshot.cameras = to_json(&self.session.page_cameras());
-        b.snapshot.viewpoints = to_json(&self.session.viewpoints());
+        b.snapshot.viewpoints = to_json(&self.session.viewpoints.all());
         b.snapshot.lesson = to_json(&self.session.page_lesson());
         b.snapshot.ui_scale = self.view.ui_scale;
         b.snapshot.playback = to_json(&self.session.page_playback());
@@ -246,9 +187,9 @@ impl ViewerApp {
             b.snapshot.motion = to_json(&motion);
             self.motion_published = Some(motion);
         }
-        if b.snapshot.take_serial != self.session.take_serial() {
-            b.snapshot.take = self.session.take().map(|t| t.to_json()).unwrap_or_default();
-            b.snapshot.take_serial = self.session.take_serial();
+        if b.snapshot.take_serial != self.session.takes.serial() {
+            b.snapshot.take = self.session.takes.current().map(|t| t.to_json()).unwrap_or_default();
+            b.snapshot.take_serial = self.session.takes.serial();
         }
         if self.gpu_ready && self.session.scene().is_some() && b.snapshot.backend.is_none() {
             b.snapshot.backend = Some(self.backend.clone());
@@ -276,7 +217,7 @@ impl ViewerApp {
         let options = ViewOptions { label_inset: if button { screen::BUTTON_PX + 8.0 } else { 0.0 }, ..self.view };
         let shown = crate::views::show(ui, rect, &response, &self.session, &options, self.gpu_ready, text);
         if let Some(id) = shown.clicked {
-            self.session.select(id);
+            self.session.cameras.select(id);
         }
         self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
         self.screen.note_input(ui.ctx(), &self.session.live.last);
@@ -362,7 +303,7 @@ impl eframe::App for ViewerApp {
         if (ctx.zoom_factor() - self.view.ui_scale).abs() > 1e-3 {
             ctx.set_zoom_factor(self.view.ui_scale);
         }
-        crate::panel::set_highlight(&ctx, &self.session.highlight);
+        crate::panel::set_highlight(&ctx, &self.session.classroom.highlight);
         // The first frame with a scene shows it alone: laying out the panel's (and any) text the
         // first time takes a few hundred milliseconds in wasm, and the scene should not wait for it.
         let text = self.first_frame_shown();
@@ -376,7 +317,7 @@ impl eframe::App for ViewerApp {
                 self.panel_visible = false;
             }
         }
-        if self.session.lesson().is_some() {
+        if self.session.classroom.lesson().is_some() {
             egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session));
         }
         if self.view.dock && text {
@@ -385,6 +326,7 @@ impl eframe::App for ViewerApp {
             egui::Panel::bottom("plots").resizable(true).default_size(190.0).size_range(110.0..=700.0).show(ui, |ui| dock.ui(ui, session));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time, text));
+        self.handle_events();
         self.bridge.borrow_mut().snapshot.layout = to_json(&self.screen.layout);
         self.publish();
         self.times.push(now_ms() - started);

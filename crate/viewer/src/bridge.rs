@@ -6,16 +6,15 @@ use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::Arc;
 
-use physcam_core::live::HidInterface;
-use physcam_dynamics::Params;
-use physcam_dynamics::take::{Channels, Take};
+use physcam_core::Command as SessionCommand;
 use physcam_scene::Scene;
 
-/// A request from the page.
+/// A request from the page: a change of the session (applied by [`physcam_core::Session::apply`])
+/// or one of the shell's own (scenes, the kept takes' list, the UI scale).
 #[allow(missing_docs)] // variant fields are named for what they hold
 pub enum Command {
-    /// Replace the parameter document (already validated).
-    SetParams(Box<Params>),
+    /// A change of the session.
+    Session(SessionCommand),
     /// Show a parsed scene. `url` is where it came from, if a URL.
     LoadScene { scene: Arc<Scene>, name: String, url: Option<String> },
     /// A scene failed to load; show the message (the old scene stays).
@@ -24,81 +23,17 @@ pub enum Command {
     SceneCancelled(String),
     /// A load was cancelled while its scene went up to the GPU: drop that upload.
     CancelUpload,
-    /// Imported parameter JSON text from a file.
-    ImportParams(String),
-    /// A 3D mouse was opened.
-    HidConnected(HidInterface),
-    /// An input report from a 3D mouse (data without the report id byte).
-    HidReport { id: u32, report_id: u8, data: Vec<u8>, time_s: f64 },
-    /// A 3D mouse went away.
-    HidDisconnected { id: u32 },
-    /// A WebHID message to show (an `open()` failure, no WebHID).
-    HidMessage(String),
-    /// Reset the camera to the scene's home pose.
-    ResetCamera,
-    /// Open a take (already validated), paused at its start; `play` starts it.
-    OpenTake { take: Box<Take>, play: Option<(f64, bool)> },
-    /// A take file that could not be read: show the message.
-    TakeError(String),
-    /// Start recording a take.
-    RecordStart,
-    /// Stop recording a take.
-    RecordStop,
-    /// Go to this many seconds on the timeline.
-    Seek(f64),
-    /// Re-record these channels of the current take (or of `take`, opened first).
-    Rerecord { take: Option<Box<Take>>, channels: Channels },
-    /// Take the take off the timeline (Esc).
-    StopPlayback,
     /// The page's take list (IndexedDB) changed.
     TakeList(Vec<TakeEntry>),
-    /// Replace the cameras with these views (a comparison under one input).
-    Compare(Vec<(String, Params)>),
-    /// Open a lesson (already validated) at `step`; `source` is its URL (or `builtin`), for links.
-    OpenLesson { lesson: Box<physcam_core::lesson::Lesson>, step: usize, source: Option<String> },
-    /// A lesson that could not be read: show the message.
-    LessonError(String),
-    /// Go to a step of the open lesson.
-    LessonStep(usize),
     /// Set the UI scale (1..=2.5).
     SetUiScale(f32),
-    /// Put every camera at a viewpoint.
-    GoToViewpoint(String),
-    /// Show this overview.
-    SetOverview(physcam_core::Overview),
-    /// The phone's motion sensors.
-    Motion(MotionEvent),
     /// Test hook: panic inside the app, to check the panic overlay.
     Panic,
 }
 
-/// What the page's motion source reports.
-pub enum MotionEvent {
-    /// The source on or off.
-    On(bool),
-    /// A `deviceorientation` reading at the screen's angle (degrees), at a time (s, page clock).
-    Reading(physcam_input::motion::Attitude, f64, f64),
-    /// `devicemotion`'s rotation rate, °/s.
-    Rate([f64; 3]),
-    /// Readings stopped (the page was hidden).
-    Stop,
-    /// The current attitude becomes neutral.
-    Recentre,
-    /// A message to show.
-    Message(String),
-}
-
-impl MotionEvent {
-    /// Carries the event out on the session.
-    pub fn apply(self, session: &mut physcam_core::Session) {
-        match self {
-            MotionEvent::On(on) => session.set_motion(on),
-            MotionEvent::Reading(attitude, angle, time) => session.motion_reading(attitude, angle, time),
-            MotionEvent::Rate(rate) => session.live.motion.rate = Some(rate),
-            MotionEvent::Stop => session.live.motion.stop(),
-            MotionEvent::Recentre => session.live.motion.recentre(),
-            MotionEvent::Message(text) => session.post(physcam_core::Level::Error, text),
-        }
+impl From<SessionCommand> for Command {
+    fn from(c: SessionCommand) -> Self {
+        Command::Session(c)
     }
 }
 

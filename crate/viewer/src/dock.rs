@@ -29,8 +29,15 @@ pub enum Quantity {
 }
 
 impl Quantity {
-    const ALL: [Quantity; 7] =
-        [Quantity::Speed, Quantity::Velocity, Quantity::Force, Quantity::Spring, Quantity::Friction, Quantity::Deflection, Quantity::TurnRate];
+    const ALL: [Quantity; 7] = [
+        Quantity::Speed,
+        Quantity::Velocity,
+        Quantity::Force,
+        Quantity::Spring,
+        Quantity::Friction,
+        Quantity::Deflection,
+        Quantity::TurnRate,
+    ];
 
     fn label(self) -> &'static str {
         match self {
@@ -49,7 +56,9 @@ impl Quantity {
             Quantity::Speed => "How fast each camera moves, world metres per second.",
             Quantity::Velocity => "Velocity along one rail of the camera (right, up or back), world m/s.",
             Quantity::Force => "The push of the input on one rail, in newtons as the physics feels it (at the reference scene size).",
-            Quantity::Spring => "−(k x + c v) on a static rail (eq. 2): the spring pulling the camera back to where it came to rest. 0 while the rail is free.",
+            Quantity::Spring => {
+                "−(k x + c v) on a static rail (eq. 2): the spring pulling the camera back to where it came to rest. 0 while the rail is free."
+            }
             Quantity::Friction => "−k_vd v on a free rail (eq. 3; × the brake factor while braking). 0 while the rail is static.",
             Quantity::Deflection => "How far a static rail is from its rest point X₀, world metres. 0 while the rail is free.",
             Quantity::TurnRate => "How fast each camera turns, degrees per second.",
@@ -153,18 +162,25 @@ impl Dock {
             }
             // The legend, outside the data: one swatch per camera, kept with its name when the row wraps.
             ui.separator();
-            for (i, c) in session.cameras().iter().enumerate() {
+            for (i, c) in session.cameras.all().iter().enumerate() {
                 legend_entry(ui, camera_color(i), &c.name);
             }
         });
         let (q, axis, window) = (self.quantity, self.axis, self.window);
         // Only the window's samples are read each frame (a paused dock holds its copy).
         let (now, traces) = match &self.paused {
-            Some((t, traces)) => (*t, traces.iter().map(|tr| Self::points(tr.name.clone(), tr.color, tr.samples.iter(), &tr.marks, *t, q, axis, window)).collect::<Vec<_>>()),
+            Some((t, traces)) => (
+                *t,
+                traces
+                    .iter()
+                    .map(|tr| Self::points(tr.name.clone(), tr.color, tr.samples.iter(), &tr.marks, *t, q, axis, window))
+                    .collect::<Vec<_>>(),
+            ),
             None => {
-                let now = session.cameras().iter().filter_map(|c| c.history.iter().last().map(|s| s.t)).fold(0.0, f64::max);
+                let now = session.cameras.all().iter().filter_map(|c| c.history.iter().last().map(|s| s.t)).fold(0.0, f64::max);
                 let traces = session
-                    .cameras()
+                    .cameras
+                    .all()
                     .iter()
                     .enumerate()
                     .map(|(i, c)| {
@@ -216,7 +232,11 @@ impl Dock {
                 p.vline(VLine::new(format!("mark {i}"), t - now).color(color.gamma_multiply(0.8)).width(1.5));
                 // Right of its line in the older half of the window, left of it in the newer half,
                 // so that a long label runs into the plot rather than off its right edge.
-                let (text, anchor) = if t - now < -window / 2.0 { (format!(" {text}"), egui::Align2::LEFT_TOP) } else { (format!("{text} "), egui::Align2::RIGHT_TOP) };
+                let (text, anchor) = if t - now < -window / 2.0 {
+                    (format!(" {text}"), egui::Align2::LEFT_TOP)
+                } else {
+                    (format!("{text} "), egui::Align2::RIGHT_TOP)
+                };
                 p.text(
                     Text::new(format!("mark {i} label"), PlotPoint::new(t - now, min), RichText::new(text).size(13.0))
                         .color(*color)
@@ -248,7 +268,8 @@ impl Dock {
 
     fn capture(session: &Session) -> (f64, Vec<Trace>) {
         let traces: Vec<Trace> = session
-            .cameras()
+            .cameras
+            .all()
             .iter()
             .enumerate()
             .map(|(i, c)| Trace {

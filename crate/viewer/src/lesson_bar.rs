@@ -5,11 +5,10 @@ use physcam_core::Session;
 
 /// The lesson's step over the views: where we are, what to look at, previous and next.
 pub fn show(ui: &mut egui::Ui, session: &mut Session) {
-    let Some((lesson, at)) = session.lesson() else { return };
+    let Some((lesson, at)) = session.classroom.lesson() else { return };
     let step = &lesson.steps[at];
     let (count, title, text) = (lesson.steps.len(), step.title.clone(), step.text.clone());
-    let highlight: Vec<&'static str> =
-        step.highlight.iter().filter_map(|k| physcam_dynamics::schema::key(k)).map(|k| k.label).collect();
+    let highlight: Vec<&'static str> = step.highlight.iter().filter_map(|k| physcam_dynamics::schema::key(k)).map(|k| k.label).collect();
     let mut go: Option<isize> = None;
     let mut close = false;
     ui.horizontal_wrapped(|ui| {
@@ -29,9 +28,11 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session) {
     ui.label(egui::RichText::new(text).size(16.0));
     ui.horizontal_wrapped(|ui| {
         if !highlight.is_empty() {
-            ui.label(egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)));
+            ui.label(
+                egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)),
+            );
         }
-        if let Some((t, d)) = session.script_time() {
+        if let Some((t, d)) = session.classroom.script_time() {
             ui.label(egui::RichText::new(format!("· the step's input: {t:.1} of {d:.1} s (Esc: use your own)")).size(14.0));
         }
     });

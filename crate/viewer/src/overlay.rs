@@ -22,9 +22,9 @@ pub struct FrameInfo<'a> {
 /// world units, the preset, the input's force and torque (the keys ramp up), the brake, frame
 /// time, the field's strength.
 pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
-    let camera = session.selected();
+    let camera = session.cameras.selected();
     let s = camera.rig.state_world();
-    let mode = camera.preset.unwrap_or(if session.blend.active { "blend" } else { "custom" });
+    let mode = camera.preset.unwrap_or(if session.cameras.blend.active { "blend" } else { "custom" });
     let drive = camera.last_drive;
     // The preset is in the pane's label, unless a blend or an edit made the parameters custom.
     let mode = if camera.preset.is_some() { String::new() } else { format!("{mode}\n") };
@@ -32,20 +32,24 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
         format!("{:.2} m/s · {:.0}°/s{}", s.speed(), s.angular_velocity.length().to_degrees(), if drive.brake { " · BRAKE" } else { "" })
     } else {
         format!(
-        "{:.2} m/s · {:.0}°/s{}\n{mode}force {:.2} N · torque {:.3} N·m",
-        s.speed(),
-        s.angular_velocity.length().to_degrees(),
-        if drive.brake { " · BRAKE" } else { "" },
-        drive.wrench.force.length(),
-        drive.wrench.torque.length(),
-    )
+            "{:.2} m/s · {:.0}°/s{}\n{mode}force {:.2} N · torque {:.3} N·m",
+            s.speed(),
+            s.angular_velocity.length().to_degrees(),
+            if drive.brake { " · BRAKE" } else { "" },
+            drive.wrench.force.length(),
+            drive.wrench.torque.length(),
+        )
     };
     let size = if rect.width() < 600.0 { 12.5 } else { 14.0 };
     let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(size), Color32::from_gray(15));
     // Top right; in a narrow pane, under the pane's label instead of over it (a phone's short
     // line fits beside it).
     let narrow = rect.width() < galley.size().x + if info.compact { 200.0 } else { 300.0 };
-    let at = if narrow { egui::pos2(rect.left() + 8.0 + info.inset, rect.top() + 44.0) } else { egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0) };
+    let at = if narrow {
+        egui::pos2(rect.left() + 8.0 + info.inset, rect.top() + 44.0)
+    } else {
+        egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0)
+    };
     let plate = egui::Rect::from_min_size(at, galley.size() + egui::vec2(12.0, 8.0));
     let painter = ui.painter().with_clip_rect(rect);
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(200));
@@ -87,7 +91,7 @@ pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
 pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
     let text = if let Some(secs) = session.recording_seconds() {
         format!("● REC {secs:.1} s   Ctrl+R stops")
-    } else if let Some(p) = session.playback() {
+    } else if let Some(p) = session.takes.playback() {
         let what = match p.overdub_channels() {
             Some(ch) => format!("● re-recording {}", ch.names().join(" ")),
             None if p.paused => "paused: take".to_owned(),
@@ -97,7 +101,7 @@ pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
     } else {
         return;
     };
-    let red = session.recording_seconds().is_some() || session.playback().is_some_and(|p| p.overdub_channels().is_some());
+    let red = session.recording_seconds().is_some() || session.takes.playback().is_some_and(|p| p.overdub_channels().is_some());
     let color = if red { Color32::from_rgb(170, 20, 20) } else { Color32::from_rgb(30, 60, 120) };
     let galley = ui.painter().layout_no_wrap(text, egui::FontId::proportional(15.0), Color32::WHITE);
     let r = egui::Rect::from_center_size(egui::pos2(rect.center().x, rect.top() + 20.0), galley.size() + egui::vec2(20.0, 10.0));
@@ -113,7 +117,9 @@ pub fn messages(ui: &Ui, rect: egui::Rect, session: &Session, now: f64, mount: O
     const MIN_COLUMN: f32 = 260.0;
     // Only a diagram on the view's bottom edge is in the way (in a grid of views a top pane's is not).
     let (left, mut y, right) = match mount.filter(|m| m.bottom() > rect.bottom() - 40.0) {
-        Some(m) if rect.right() - LABEL_W - (m.right() + 12.0) >= MIN_COLUMN => (m.right() + 12.0, rect.bottom() - 12.0, rect.right() - LABEL_W),
+        Some(m) if rect.right() - LABEL_W - (m.right() + 12.0) >= MIN_COLUMN => {
+            (m.right() + 12.0, rect.bottom() - 12.0, rect.right() - LABEL_W)
+        }
         Some(m) => (rect.left() + 12.0, m.top() - 6.0, rect.right() - 12.0),
         None => (rect.left() + 12.0, rect.bottom() - 12.0, rect.right() - 12.0),
     };

@@ -62,7 +62,8 @@ impl Screen {
     /// The first input of any kind (a press, a key, a push from a device) ends the hint.
     pub fn note_input(&mut self, ctx: &egui::Context, drive: &physcam_dynamics::Drive) {
         let pressed = ctx.input(|i| {
-            i.pointer.any_pressed() || i.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. } | egui::Event::Touch { .. }))
+            i.pointer.any_pressed()
+                || i.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. } | egui::Event::Touch { .. }))
         });
         if pressed || drive.wrench != physcam_dynamics::Wrench::ZERO || drive.brake {
             self.input_seen = true;
@@ -95,7 +96,9 @@ fn css(ctx: &egui::Context, r: Rect) -> [f32; 4] {
 /// font has the glyph). Returns its response.
 pub fn open_button(ui: &mut Ui, view: Rect) -> egui::Response {
     let r = Rect::from_min_size(view.left_top() + egui::vec2(8.0, 8.0), egui::vec2(BUTTON_PX, BUTTON_PX));
-    let response = ui.put(r, egui::Button::new("").fill(Color32::from_white_alpha(225)).corner_radius(8.0)).on_hover_text("Open the panel (Shift+Tab)");
+    let response = ui
+        .put(r, egui::Button::new("").fill(Color32::from_white_alpha(225)).corner_radius(8.0))
+        .on_hover_text("Open the panel (Shift+Tab)");
     let stroke = egui::Stroke::new(3.0, Color32::from_gray(40));
     for dy in [-8.0, 0.0, 8.0] {
         let y = r.center().y + dy;
@@ -111,10 +114,14 @@ pub fn motion_buttons(ui: &mut Ui, view: Rect, session: &mut physcam_core::Sessi
     let at = view.left_top() + egui::vec2(8.0, 8.0 + BUTTON_PX + 8.0);
     let fill = if on { Color32::from_rgb(200, 225, 255) } else { Color32::from_white_alpha(225) };
     let toggle = egui::Button::new(if on { "tilt on" } else { "tilt" }).fill(fill).corner_radius(8.0);
-    let toggled = ui.put(Rect::from_min_size(at, egui::vec2(80.0, BUTTON_PX)), toggle).on_hover_text("Use the phone's tilt as a torque").clicked();
+    let toggled =
+        ui.put(Rect::from_min_size(at, egui::vec2(80.0, BUTTON_PX)), toggle).on_hover_text("Use the phone's tilt as a torque").clicked();
     let recentred = on
         && ui
-            .put(Rect::from_min_size(at + egui::vec2(88.0, 0.0), egui::vec2(96.0, BUTTON_PX)), egui::Button::new("re-centre").fill(Color32::from_white_alpha(225)).corner_radius(8.0))
+            .put(
+                Rect::from_min_size(at + egui::vec2(88.0, 0.0), egui::vec2(96.0, BUTTON_PX)),
+                egui::Button::new("re-centre").fill(Color32::from_white_alpha(225)).corner_radius(8.0),
+            )
             .clicked();
     if toggled {
         if on { platform.disable_motion() } else { platform.enable_motion() }
@@ -146,7 +153,8 @@ pub fn hint(ui: &Ui, pane: Rect, touch: bool) {
     };
     let width = (pane.width() - 40.0).max(120.0);
     let galley = ui.painter().layout(text.to_owned(), egui::FontId::proportional(15.0), Color32::WHITE, width);
-    let plate = Rect::from_center_size(egui::pos2(pane.center().x, pane.top() + pane.height() * 0.62), galley.size() + egui::vec2(24.0, 16.0));
+    let plate =
+        Rect::from_center_size(egui::pos2(pane.center().x, pane.top() + pane.height() * 0.62), galley.size() + egui::vec2(24.0, 16.0));
     ui.painter().rect_filled(plate, 8.0, Color32::from_black_alpha(170));
     ui.painter().galley(plate.min + egui::vec2(12.0, 8.0), galley, Color32::WHITE);
 }

@@ -8,12 +8,12 @@ pub const AXIS_NAMES: [&str; 6] = ["rail right", "rail up", "rail back", "gimbal
 
 /// A colour per axis, all six different: rails warm-to-cool primaries, gimbals their secondaries.
 pub const AXIS_COLORS: [Color32; 6] = [
-    Color32::from_rgb(220, 60, 60),   // rail right
-    Color32::from_rgb(40, 160, 60),   // rail up
-    Color32::from_rgb(50, 100, 230),  // rail back
-    Color32::from_rgb(235, 140, 20),  // gimbal pitch
-    Color32::from_rgb(150, 70, 200),  // gimbal yaw
-    Color32::from_rgb(20, 170, 170),  // gimbal roll
+    Color32::from_rgb(220, 60, 60),  // rail right
+    Color32::from_rgb(40, 160, 60),  // rail up
+    Color32::from_rgb(50, 100, 230), // rail back
+    Color32::from_rgb(235, 140, 20), // gimbal pitch
+    Color32::from_rgb(150, 70, 200), // gimbal yaw
+    Color32::from_rgb(20, 170, 170), // gimbal roll
 ];
 
 /// A colour per camera (view order), unlike the axes' and each other's.

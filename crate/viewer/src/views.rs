@@ -88,8 +88,16 @@ pub struct Shown {
 
 /// Draws every pane into `rect`; with `text` false, the scenes and frames only (the first frame:
 /// text laid out for the first time costs ~100 ms in wasm here, and the scene should not wait; #13).
-pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, options: &ViewOptions, gpu_ready: bool, text: bool) -> Shown {
-    let cameras = session.cameras();
+pub fn show(
+    ui: &Ui,
+    rect: Rect,
+    response: &egui::Response,
+    session: &Session,
+    options: &ViewOptions,
+    gpu_ready: bool,
+    text: bool,
+) -> Shown {
+    let cameras = session.cameras.all();
     let overview = session.overview_pose();
     let n = cameras.len() + usize::from(overview.is_some());
     let panes = grid(n, rect.width() / rect.height().max(1.0));
@@ -101,7 +109,7 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
         )
         .shrink(if n > 1 { 1.0 } else { 0.0 })
     };
-    let selected = session.selected().id;
+    let selected = session.cameras.selected().id;
     let mut clicked = None;
     let mut selected_rect = rect;
     let mut mount = None;
@@ -154,7 +162,7 @@ pub fn show(ui: &Ui, rect: Rect, response: &egui::Response, session: &Session, o
             let projector = Projector { view_proj: view.view_proj(), rect: r };
             let clipped = painter.with_clip_rect(r);
             overview_overlay(&clipped, &projector, session, eye);
-            let kind = session.overview.label();
+            let kind = session.viewpoints.overview.label();
             let inset = if r.left() - rect.left() < 2.0 && r.top() - rect.top() < 2.0 { options.label_inset } else { 0.0 };
             label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false, inset);
         }
@@ -193,9 +201,9 @@ fn label(painter: &egui::Painter, r: Rect, text: &str, color: Color32, framed: b
 /// Every camera's trail (fading with age) and frustum; the selected camera's input force,
 /// velocity and spring rest pose X₀ (a cross joined to the camera by its rail's colour).
 fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, eye: DVec3) {
-    let selected = session.selected().id;
-    let now = session.cameras().iter().filter_map(|c| c.trail.iter().last().map(|(t, _)| *t)).fold(0.0, f64::max);
-    for (i, c) in session.cameras().iter().enumerate() {
+    let selected = session.cameras.selected().id;
+    let now = session.cameras.all().iter().filter_map(|c| c.trail.iter().last().map(|(t, _)| *t)).fold(0.0, f64::max);
+    for (i, c) in session.cameras.all().iter().enumerate() {
         let color = camera_color(i);
         let window = c.trail.window().max(1.0);
         let points: Vec<_> = c.trail.iter().copied().collect();
@@ -270,7 +278,7 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
     if !options.physics {
         return None;
     }
-    let c = session.selected();
+    let c = session.cameras.selected();
     let s = c.rig.state();
     let states = axis_states(&c.rig.params, s.static_mask, c.last_drive.brake);
     // Full size where the pane has room for it in 40 % of its height, else compact (smaller

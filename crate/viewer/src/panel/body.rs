@@ -17,38 +17,37 @@ impl Section for Body {
         true
     }
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
-        let p = &mut cx.session.selected_mut().rig.params;
-        let mut changed = slider(ui, &schema::MASS, &mut p.mass, "mass");
-        ui.label(schema::SIZE.label).on_hover_text(schema::SIZE.hover());
-        ui.horizontal(|ui| {
-            for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-                changed |= ui
-                    .add(
-                        egui::DragValue::new(&mut p.size[i])
-                            .range(schema::SIZE.min..=schema::SIZE.max)
-                            .speed(0.01)
-                            .suffix(format!(" {}", schema::SIZE.unit))
-                            .prefix(format!("{axis} ")),
-                    )
-                    .on_hover_text(schema::SIZE.hover())
-                    .changed();
+        cx.session.cameras.edit_params(|p| {
+            let mut changed = slider(ui, &schema::MASS, &mut p.mass, "mass");
+            ui.label(schema::SIZE.label).on_hover_text(schema::SIZE.hover());
+            ui.horizontal(|ui| {
+                for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+                    changed |= ui
+                        .add(
+                            egui::DragValue::new(&mut p.size[i])
+                                .range(schema::SIZE.min..=schema::SIZE.max)
+                                .speed(0.01)
+                                .suffix(format!(" {}", schema::SIZE.unit))
+                                .prefix(format!("{axis} ")),
+                        )
+                        .on_hover_text(schema::SIZE.hover())
+                        .changed();
+                }
+            });
+            let mut explicit = p.inertia.is_some();
+            if ui.checkbox(&mut explicit, "give the inertia directly").on_hover_text(schema::INERTIA.hover()).changed() {
+                p.inertia = explicit.then(|| p.principal_inertia());
+                changed = true;
             }
+            if let Some(i) = p.inertia.as_mut() {
+                for (k, axis) in ["xx", "yy", "zz"].iter().enumerate() {
+                    changed |= slider(ui, &schema::INERTIA, &mut i[k], &format!("I_{axis}"));
+                }
+            } else {
+                let i = p.principal_inertia();
+                ui.label(format!("I = ({:.4}, {:.4}, {:.4}) {}", i.x, i.y, i.z, schema::INERTIA.unit));
+            }
+            changed
         });
-        let mut explicit = p.inertia.is_some();
-        if ui.checkbox(&mut explicit, "give the inertia directly").on_hover_text(schema::INERTIA.hover()).changed() {
-            p.inertia = explicit.then(|| p.principal_inertia());
-            changed = true;
-        }
-        if let Some(i) = p.inertia.as_mut() {
-            for (k, axis) in ["xx", "yy", "zz"].iter().enumerate() {
-                changed |= slider(ui, &schema::INERTIA, &mut i[k], &format!("I_{axis}"));
-            }
-        } else {
-            let i = p.principal_inertia();
-            ui.label(format!("I = ({:.4}, {:.4}, {:.4}) {}", i.x, i.y, i.z, schema::INERTIA.unit));
-        }
-        if changed {
-            cx.session.params_edited();
-        }
     }
 }

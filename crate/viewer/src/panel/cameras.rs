@@ -20,11 +20,11 @@ impl Section for Cameras {
     }
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let session = &mut *cx.session;
-        let selected = session.selected().id;
+        let selected = session.cameras.selected().id;
         let mut select = None;
         let mut remove = None;
         let mut follow = Vec::new();
-        for c in session.cameras() {
+        for c in session.cameras.all() {
             ui.horizontal(|ui| {
                 if ui.radio(c.id == selected, "").on_hover_text("edit this camera and show its view").clicked() {
                     select = Some(c.id);
@@ -51,10 +51,10 @@ impl Section for Cameras {
             });
         }
         if let Some(id) = select {
-            session.select(id);
+            session.cameras.select(id);
         }
         for (id, live) in follow {
-            if let Some(c) = session.camera_mut(id) {
+            if let Some(c) = session.cameras.get_mut(id) {
                 c.live = live;
             }
         }
@@ -66,17 +66,17 @@ impl Section for Cameras {
         if let Some((id, text)) = &self.renaming
             && ui.button("rename").clicked()
         {
-            if let Err(e) = session.rename_camera(*id, text) {
+            if let Err(e) = session.cameras.rename(*id, text) {
                 session.post(Level::Error, format!("camera not renamed: {e}"));
             }
             self.renaming = None;
         }
         ui.horizontal(|ui| {
             if ui.button("input to all").clicked() {
-                session.route(Routing::All);
+                session.cameras.route(Routing::All);
             }
             if ui.button("input to this one only").clicked() {
-                session.route(Routing::Only(selected));
+                session.cameras.route(Routing::Only(selected));
             }
         });
         ui.horizontal(|ui| {
@@ -85,12 +85,12 @@ impl Section for Cameras {
                     ui.selectable_value(&mut self.new_preset, i, p.name);
                 }
             });
-            let can_add = session.cameras().len() < MAX_CAMERAS;
+            let can_add = session.cameras.all().len() < MAX_CAMERAS;
             if ui
                 .add_enabled(can_add, egui::Button::new("add camera"))
                 .on_disabled_hover_text(format!("at most {MAX_CAMERAS} cameras"))
                 .clicked()
-                && let Err(e) = session.add_camera((PRESETS[self.new_preset].build)())
+                && let Err(e) = session.cameras.add((PRESETS[self.new_preset].build)())
             {
                 session.post(Level::Error, e);
             }

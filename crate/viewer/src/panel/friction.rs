@@ -48,19 +48,18 @@ impl Section for Friction {
         self.title
     }
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
-        let p = &mut cx.session.selected_mut().rig.params;
-        let f = if self.rotational { &mut p.angular } else { &mut p.linear };
-        let mut changed = false;
-        let [viscous, threshold, speed, spring, damping] = self.keys;
-        egui::Grid::new(self.title).num_columns(2).show(ui, |ui| {
-            changed |= triple(ui, viscous, &mut f.viscous, self.axes);
-            changed |= triple(ui, threshold, &mut f.static_threshold, self.axes);
-            changed |= triple(ui, speed, &mut f.static_speed, self.axes);
-            changed |= triple(ui, spring, &mut f.spring, self.axes);
-            changed |= triple(ui, damping, &mut f.damping, self.axes);
+        cx.session.cameras.edit_params(|p| {
+            let f = if self.rotational { &mut p.angular } else { &mut p.linear };
+            let mut changed = false;
+            let [viscous, threshold, speed, spring, damping] = self.keys;
+            egui::Grid::new(self.title).num_columns(2).show(ui, |ui| {
+                changed |= triple(ui, viscous, &mut f.viscous, self.axes);
+                changed |= triple(ui, threshold, &mut f.static_threshold, self.axes);
+                changed |= triple(ui, speed, &mut f.static_speed, self.axes);
+                changed |= triple(ui, spring, &mut f.spring, self.axes);
+                changed |= triple(ui, damping, &mut f.damping, self.axes);
+            });
+            changed
         });
-        if changed {
-            cx.session.params_edited();
-        }
     }
 }

@@ -23,16 +23,20 @@ impl Section for Lessons {
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let session = &mut *cx.session;
         ui.horizontal(|ui| {
-            if ui.button("the paper's metaphors").on_hover_text("The built-in lesson: eight steps, each with its own input, so it runs with no device.").clicked() {
+            if ui
+                .button("the paper's metaphors")
+                .on_hover_text("The built-in lesson: eight steps, each with its own input, so it runs with no device.")
+                .clicked()
+            {
                 session.start_lesson(builtin());
-                session.set_lesson_source(Some("builtin".into()));
+                session.classroom.set_source(Some("builtin".into()));
             }
             if ui.button("open a lesson file…").clicked() {
                 cx.platform.pick_file("lesson");
             }
         });
         let mut go = None;
-        if let Some((lesson, at)) = session.lesson() {
+        if let Some((lesson, at)) = session.classroom.lesson() {
             ui.label(egui::RichText::new(&lesson.title).strong());
             for (i, step) in lesson.steps.iter().enumerate() {
                 if ui.selectable_label(i == at, format!("{}. {}", i + 1, step.title)).clicked() {
@@ -61,7 +65,12 @@ impl Section for Lessons {
         ui.separator();
         ui.label("Build a lesson: set up the views, then add them as a step.");
         ui.add(egui::TextEdit::singleline(&mut self.title).hint_text("step title").desired_width(f32::INFINITY));
-        ui.add(egui::TextEdit::multiline(&mut self.text).hint_text("what to look at, in a few sentences").desired_rows(2).desired_width(f32::INFINITY));
+        ui.add(
+            egui::TextEdit::multiline(&mut self.text)
+                .hint_text("what to look at, in a few sentences")
+                .desired_rows(2)
+                .desired_width(f32::INFINITY),
+        );
         ui.horizontal(|ui| {
             if ui.button("add the current setup as a step").clicked() {
                 session.add_step(&self.title, &self.text);
@@ -69,20 +78,20 @@ impl Section for Lessons {
                 self.text.clear();
             }
         });
-        let built = session.authoring().steps.len();
+        let built = session.classroom.authoring().steps.len();
         if built > 0 {
-            let json = session.authoring().to_json();
+            let json = session.classroom.authoring().to_json();
             ui.horizontal(|ui| {
                 ui.label(format!("{built} step{}", if built == 1 { "" } else { "s" }));
                 if ui.button("export").clicked() {
                     cx.platform.download("physcam-lesson.json", "application/json", &json);
                 }
                 if ui.button("present it").clicked() {
-                    let lesson = session.authoring().clone();
+                    let lesson = session.classroom.authoring().clone();
                     session.start_lesson(lesson);
                 }
                 if ui.button("start over").clicked() {
-                    session.clear_authoring();
+                    session.classroom.clear_authoring();
                 }
             });
         }

@@ -17,13 +17,13 @@ impl Section for Locks {
         true
     }
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
-        let l = &mut cx.session.selected_mut().rig.params.locks;
-        let mut changed = flags(ui, &schema::LOCKS_LINEAR, &mut l.linear, ["right", "up", "back"]);
-        changed |= flags(ui, &schema::LOCKS_ANGULAR, &mut l.angular, ["pitch", "yaw", "roll"]);
-        changed |= flag(ui, &schema::LOCKS_HORIZON, &mut l.horizon);
-        changed |= flag(ui, &schema::FLOOR, &mut cx.session.selected_mut().rig.params.floor);
-        if changed {
-            cx.session.params_edited();
-        }
+        cx.session.cameras.edit_params(|p| {
+            let l = &mut p.locks;
+            let mut changed = flags(ui, &schema::LOCKS_LINEAR, &mut l.linear, ["right", "up", "back"]);
+            changed |= flags(ui, &schema::LOCKS_ANGULAR, &mut l.angular, ["pitch", "yaw", "roll"]);
+            changed |= flag(ui, &schema::LOCKS_HORIZON, &mut l.horizon);
+            changed |= flag(ui, &schema::FLOOR, &mut p.floor);
+            changed
+        });
     }
 }

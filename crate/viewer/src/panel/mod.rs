@@ -126,7 +126,8 @@ impl Panel {
             (shown.response.rect, close, at)
         } else {
             // A fixed range, so opening a section never moves the click targets.
-            let shown = egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| self.ui(ui, cx));
+            let shown =
+                egui::Panel::left("panel").resizable(true).default_size(340.0).size_range(340.0..=640.0).show(ui, |ui| self.ui(ui, cx));
             let (close, at) = shown.inner;
             (shown.response.rect, close, at)
         }

@@ -50,15 +50,27 @@ impl Section for Motion {
         let m = cx.session.page_motion();
         if m.active {
             let text = match m.attitude {
-                Some(a) if m.live => format!("α {:.1}° β {:.1}° γ {:.1}°  ·  tilt {:+.1}° {:+.1}° {:+.1}°", a[0], a[1], a[2], m.tilt[0], m.tilt[1], m.tilt[2]),
+                Some(a) if m.live => format!(
+                    "α {:.1}° β {:.1}° γ {:.1}°  ·  tilt {:+.1}° {:+.1}° {:+.1}°",
+                    a[0], a[1], a[2], m.tilt[0], m.tilt[1], m.tilt[2]
+                ),
                 Some(_) => "no reading for half a second: no torque".to_owned(),
                 None => "waiting for the first reading (a device without motion sensors sends none)".to_owned(),
             };
             ui.label(text);
-            ui.label(format!("torque {:+.3} {:+.3} {:+.3} N·m · {} readings, {} ignored", m.torque[0], m.torque[1], m.torque[2], m.readings, m.ignored));
+            ui.label(format!(
+                "torque {:+.3} {:+.3} {:+.3} N·m · {} readings, {} ignored",
+                m.torque[0], m.torque[1], m.torque[2], m.readings, m.ignored
+            ));
         }
         let mut c = cx.session.live.motion_calibration.clone();
-        ui.add(egui::Slider::new(&mut c.torque_per_rad, 0.0..=5.0).logarithmic(true).smallest_positive(1e-3).text("torque per radian").suffix(" N·m/rad"));
+        ui.add(
+            egui::Slider::new(&mut c.torque_per_rad, 0.0..=5.0)
+                .logarithmic(true)
+                .smallest_positive(1e-3)
+                .text("torque per radian")
+                .suffix(" N·m/rad"),
+        );
         ui.add(egui::Slider::new(&mut c.full_tilt_deg, 5.0..=90.0).text("full tilt").suffix("°"));
         ui.add(egui::Slider::new(&mut c.deadzone_deg, 0.0..=15.0).text("dead zone").suffix("°"));
         ui.add(egui::Slider::new(&mut c.curve, 1.0..=3.0).text("curve"));

@@ -27,7 +27,7 @@ impl Section for Plots {
         "Plots of the selected camera (last 10 s)"
     }
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
-        let history = &cx.session.selected().history;
+        let history = &cx.session.cameras.selected().history;
         let now = history.iter().last().map_or(0.0, |s| s.t);
         let recent: Vec<&Sample> = history.iter().filter(|s| s.t >= now - 10.0).collect();
         let series = |f: &dyn Fn(&Sample) -> f64| -> PlotPoints<'static> { recent.iter().map(|s| [s.t - now, f(s)]).collect() };

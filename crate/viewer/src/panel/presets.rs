@@ -18,23 +18,23 @@ impl Section for Presets {
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let session = &mut *cx.session;
         ui.horizontal(|ui| {
-            let current = session.selected().preset;
-            let shown = current.unwrap_or(if session.blend.active { "blend" } else { "custom" });
+            let current = session.cameras.selected().preset;
+            let shown = current.unwrap_or(if session.cameras.blend.active { "blend" } else { "custom" });
             egui::ComboBox::from_label("preset").selected_text(shown).show_ui(ui, |ui| {
                 for (i, p) in PRESETS.iter().enumerate() {
                     if ui.selectable_label(current == Some(p.name), p.name).on_hover_text(p.comment).clicked() {
-                        session.apply_preset(i);
+                        session.cameras.apply_preset(i);
                     }
                 }
             });
             if ui.button("reset camera").on_hover_text("Back to where the scene started the camera, at rest.").clicked() {
-                session.reset_camera();
+                session.cameras.reset_selected();
             }
         });
         egui::CollapsingHeader::new("Blend two presets").show(ui, |ui| {
             ui.label(egui::RichText::new("One slider between two behaviours (§4).").small());
             let mut changed = false;
-            let blend = &mut session.blend;
+            let blend = &mut session.cameras.blend;
             for (label, idx) in [("from", &mut blend.a), ("to", &mut blend.b)] {
                 egui::ComboBox::from_label(label).selected_text(PRESETS[*idx].name).show_ui(ui, |ui| {
                     for (i, p) in PRESETS.iter().enumerate() {
@@ -49,10 +49,10 @@ impl Section for Presets {
                 .on_hover_text("§4: \"a continuously variable set of behaviors\". The slider moves evenly in how long a push coasts (the forward time constant m/k_vd, in its logarithm); positive values blend geometrically.")
                 .changed();
             if changed {
-                session.apply_blend();
+                session.cameras.apply_blend();
             }
-            if session.blend.active {
-                let p = session.params();
+            if session.cameras.blend.active {
+                let p = session.cameras.params();
                 let tau = p.mass / p.linear.viscous.z;
                 let text = if tau >= physcam_dynamics::FELT_TIME_CONSTANT_MAX {
                     "a push coasts on (acceleration control)".to_owned()

@@ -36,7 +36,7 @@ impl Section for Sharing {
         });
         let mut load = None;
         let mut delete = None;
-        for name in session.saved_set_names() {
+        for name in session.library.saved_set_names() {
             ui.horizontal(|ui| {
                 ui.label(name);
                 if ui.small_button("load").clicked() {
@@ -53,12 +53,12 @@ impl Section for Sharing {
             session.post(Level::Error, e);
         }
         if let Some(name) = delete {
-            session.delete_set(&name);
+            session.library.delete_set(&name);
         }
         ui.separator();
         ui.horizontal(|ui| {
             if ui.button("export JSON").clicked() {
-                cx.platform.download("physcam-params.json", "application/json", &session.params().to_json());
+                cx.platform.download("physcam-params.json", "application/json", &session.cameras.params().to_json());
             }
             if ui.button("import JSON…").clicked() {
                 cx.platform.pick_file("params");

@@ -2,8 +2,8 @@
 //! browser, and export the path (glTF for Blender and three.js, CSV).
 
 use egui::{RichText, Ui};
-use physcam_core::Level;
 use physcam_core::export::take_glb;
+use physcam_core::{Command, Level};
 use physcam_dynamics::take::Channels;
 
 use super::{Context, Section};
@@ -47,14 +47,12 @@ impl Section for Takes {
         if let Some(secs) = session.recording_seconds() {
             ui.horizontal(|ui| {
                 ui.label(RichText::new(format!("● recording {secs:.1} s")).color(egui::Color32::from_rgb(200, 30, 30)).strong());
-                if ui.button("■ stop (Ctrl+R)").clicked()
-                    && let Some(take) = session.stop_recording()
-                {
-                    cx.platform.take_store("put", "", &take.to_json());
+                if ui.button("■ stop (Ctrl+R)").on_hover_text("The take is kept in the list below.").clicked() {
+                    session.apply(Command::RecordStop);
                 }
             });
         } else if ui
-            .add_enabled(session.playback().is_none(), egui::Button::new("● record a take (Ctrl+R)"))
+            .add_enabled(session.takes.playback().is_none(), egui::Button::new("● record a take (Ctrl+R)"))
             .on_hover_text("Records every physics step's input from every source (keys, mouse, gamepad, 3D mouse, the brake) so the flight replays exactly. Changing the parameters ends the take.")
             .clicked()
             && let Err(e) = session.start_recording()
@@ -62,11 +60,11 @@ impl Section for Takes {
             session.post(Level::Error, e);
         }
         // The current take on its timeline.
-        if let Some(take) = session.take() {
+        if let Some(take) = session.takes.current() {
             let (name, layers, duration) = (take.name.clone(), take.layers.len(), take.duration());
             ui.label(format!("{name}: {duration:.1} s, {} pass{}", layers, if layers == 1 { "" } else { "es" }));
         }
-        if session.take().is_some() {
+        if session.takes.current().is_some() {
             self.timeline(ui, cx);
         }
         self.library(ui, cx);
@@ -76,8 +74,8 @@ impl Section for Takes {
 impl Takes {
     fn timeline(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let session = &mut *cx.session;
-        let overdub = session.playback().and_then(|p| p.overdub_channels());
-        ui.horizontal(|ui| match session.playback().map(|p| p.paused) {
+        let overdub = session.takes.playback().and_then(|p| p.overdub_channels());
+        ui.horizontal(|ui| match session.takes.playback().map(|p| p.paused) {
             None => {
                 if ui.button("▶ play").clicked() {
                     session.play(1.0, false);
@@ -97,7 +95,7 @@ impl Takes {
                 }
                 if overdub.is_none()
                     && ui.button(if paused { "▶ play" } else { "pause" }).on_hover_text("play / pause").clicked()
-                    && let Some(p) = session.playback_mut()
+                    && let Some(p) = session.takes.playback_mut()
                 {
                     if paused && p.time >= p.duration() {
                         p.time = 0.0;
@@ -112,7 +110,7 @@ impl Takes {
                 }
             }
         });
-        if let Some(p) = session.playback() {
+        if let Some(p) = session.takes.playback() {
             let (mut t, duration, mut speed, mut looping) = (p.time, p.duration(), p.speed, p.looping);
             let scrub = ui.add_enabled(overdub.is_none(), egui::Slider::new(&mut t, 0.0..=duration.max(1e-6)).suffix(" s").text("time"));
             if scrub.changed() {
@@ -120,12 +118,12 @@ impl Takes {
             }
             ui.horizontal(|ui| {
                 if ui.add(egui::Slider::new(&mut speed, 0.25..=4.0).logarithmic(true).suffix("×").text("speed")).changed()
-                    && let Some(p) = session.playback_mut()
+                    && let Some(p) = session.takes.playback_mut()
                 {
                     p.set_speed(speed);
                 }
                 if ui.checkbox(&mut looping, "loop").changed()
-                    && let Some(p) = session.playback_mut()
+                    && let Some(p) = session.takes.playback_mut()
                 {
                     p.looping = looping;
                 }
@@ -165,7 +163,7 @@ impl Takes {
                 {
                     session.post(Level::Error, e);
                 }
-                let layers = session.take().map_or(0, |t| t.layers.len());
+                let layers = session.takes.current().map_or(0, |t| t.layers.len());
                 if ui.add_enabled(layers > 1, egui::Button::new("undo last pass")).clicked()
                     && let Err(e) = session.undo_layer()
                 {
@@ -174,7 +172,9 @@ impl Takes {
             });
         }
         // Exports.
-        if let Some(take) = session.take() {
+        let kept = session.takes.current_is_kept();
+        let mut keep = false;
+        if let Some(take) = session.takes.current() {
             ui.horizontal(|ui| {
                 if ui
                     .button("take .json")
@@ -189,10 +189,18 @@ impl Takes {
                 if ui.button("path .csv").on_hover_text("t,px,py,pz,qw,qx,qy,qz in world metres.").clicked() {
                     cx.platform.download(&file_name(&take.name, "csv"), "text/csv", &take.path_csv());
                 }
-                if ui.button("keep").on_hover_text("Adds this take to the list below (kept in this browser).").clicked() {
-                    cx.platform.take_store("put", "", &take.to_json());
+                if ui
+                    .add_enabled(!kept, egui::Button::new(if kept { "kept" } else { "keep" }))
+                    .on_hover_text("Adds this take to the list below (kept in this browser). Every take recorded or re-recorded here is kept on its own.")
+                    .on_disabled_hover_text("This take is in the list below: every take recorded or re-recorded here is kept on its own.")
+                    .clicked()
+                {
+                    keep = true;
                 }
             });
+        }
+        if keep {
+            session.apply(Command::KeepTake);
         }
     }
 

@@ -20,8 +20,8 @@ impl Section for Viewpoints {
         let session = &mut *cx.session;
         let mut go = None;
         let mut delete = None;
-        let current = session.current_viewpoint().map(|v| v.name.clone());
-        for v in session.viewpoints() {
+        let current = session.viewpoints.current().map(|v| v.name.clone());
+        for v in session.viewpoints.all() {
             ui.horizontal(|ui| {
                 let text = if current.as_deref() == Some(v.name.as_str()) { format!("▸ {}", v.name) } else { v.name.clone() };
                 if ui.button(text).on_hover_text("every camera goes here, at rest").clicked() {
@@ -34,7 +34,7 @@ impl Section for Viewpoints {
                 }
             });
         }
-        if session.viewpoints().is_empty() {
+        if session.viewpoints.all().is_empty() {
             ui.label("This scene has no viewpoints of its own; save one below.");
         }
         if let Some(name) = go

@@ -19,15 +19,17 @@ impl Section for Views {
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let session = &mut *cx.session;
         ui.horizontal(|ui| {
-            ui.label("overview").on_hover_text("An extra view with every camera drawn as a small frustum and its trail, from above or following the selected camera.");
+            ui.label("overview").on_hover_text(
+                "An extra view with every camera drawn as a small frustum and its trail, from above or following the selected camera.",
+            );
             for kind in Overview::ALL {
-                ui.selectable_value(&mut session.overview, kind, kind.label());
+                ui.selectable_value(&mut session.viewpoints.overview, kind, kind.label());
             }
         });
-        let mut trail = session.cameras().first().map_or(20.0, |c| c.trail.window());
+        let mut trail = session.cameras.all().first().map_or(20.0, |c| c.trail.window());
         if ui.add(egui::Slider::new(&mut trail, 2.0..=120.0).logarithmic(true).suffix(" s").text("trail")).changed() {
-            for id in session.cameras().iter().map(|c| c.id).collect::<Vec<_>>() {
-                if let Some(c) = session.camera_mut(id) {
+            for id in session.cameras.all().iter().map(|c| c.id).collect::<Vec<_>>() {
+                if let Some(c) = session.cameras.get_mut(id) {
                     c.trail.set_window(trail);
                 }
             }

@@ -5,6 +5,7 @@ use wasm_bindgen::prelude::*;
 
 use super::{bridge, push};
 use crate::bridge::Command;
+use physcam_core::Command as SessionCommand;
 
 /// `physcam.cameras()` as JSON: each camera's state and parameter document.
 #[wasm_bindgen]
@@ -22,11 +23,12 @@ pub fn api_cameras() -> String {
 pub fn api_compare(json: &str) -> Result<(), JsError> {
     let value: serde_json::Value =
         serde_json::from_str(json).map_err(|e| JsError::new(&format!("compare takes a list of views: not JSON ({e})")))?;
-    let views = physcam_core::lesson::parse_views(&value, "views").map_err(|e| JsError::new(&format!("The comparison cannot be set up: {e}.")))?;
+    let views =
+        physcam_core::lesson::parse_views(&value, "views").map_err(|e| JsError::new(&format!("The comparison cannot be set up: {e}.")))?;
     if views.is_empty() {
         return Err(JsError::new("The comparison cannot be set up: it needs 1 to 4 views."));
     }
-    push(Command::Compare(views.into_iter().map(|v| (v.name, v.params)).collect()));
+    push(SessionCommand::Compare(views.into_iter().map(|v| (v.name, v.params)).collect()));
     Ok(())
 }
 
@@ -45,27 +47,27 @@ pub fn api_lesson(json: &str, step: u32, source: Option<String>) -> Result<(), J
             Ok(l) => l,
             Err(e) => {
                 let message = format!("This lesson cannot be opened: {e}.");
-                push(Command::LessonError(message.clone()));
+                push(SessionCommand::Error(message.clone()));
                 return Err(JsError::new(&message));
             }
         }
     };
     let step = (step as usize).min(lesson.steps.len() - 1);
     let source = source.or_else(|| (json.trim() == "builtin").then(|| "builtin".to_owned()));
-    push(Command::OpenLesson { lesson: Box::new(lesson), step, source });
+    push(SessionCommand::OpenLesson { lesson: Box::new(lesson), step, source });
     Ok(())
 }
 
 /// A lesson file or URL that could not be read: shown over the view.
 #[wasm_bindgen]
 pub fn api_lesson_error(message: String) {
-    push(Command::LessonError(message));
+    push(SessionCommand::Error(message));
 }
 
 /// `physcam.lessonStep(i)`.
 #[wasm_bindgen]
 pub fn api_lesson_step(i: u32) {
-    push(Command::LessonStep(i as usize));
+    push(SessionCommand::LessonStep(i as usize));
 }
 
 /// `physcam.lessonState()` as JSON (`null` without a lesson).
@@ -92,7 +94,7 @@ pub fn api_viewpoints() -> String {
 /// `physcam.goToViewpoint(name)`.
 #[wasm_bindgen]
 pub fn api_go_to_viewpoint(name: String) {
-    push(Command::GoToViewpoint(name));
+    push(SessionCommand::GoToViewpoint(name));
 }
 
 /// `physcam.setOverview(kind)`: `"off"`, `"top-down"` or `"chase"`.
@@ -103,7 +105,7 @@ pub fn api_go_to_viewpoint(name: String) {
 pub fn api_set_overview(kind: &str) -> Result<(), JsError> {
     let kind: physcam_core::Overview = serde_json::from_value(serde_json::Value::String(kind.to_owned()))
         .map_err(|_| JsError::new(&format!("setOverview takes \"off\", \"top-down\" or \"chase\", not {kind:?}")))?;
-    push(Command::SetOverview(kind));
+    push(SessionCommand::SetOverview(kind));
     Ok(())
 }
 

@@ -8,6 +8,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::ViewerApp;
 use crate::bridge::{Bridge, BridgeHandle, Command};
+use physcam_core::Command as SessionCommand;
 use physcam_core::live::HidInterface;
 use physcam_dynamics::Params;
 
@@ -31,8 +32,8 @@ fn bridge() -> BridgeHandle {
     BRIDGE.with(Rc::clone)
 }
 
-fn push(c: Command) {
-    bridge().borrow_mut().commands.push(c);
+fn push(c: impl Into<Command>) {
+    bridge().borrow_mut().commands.push(c.into());
 }
 
 /// Starts the viewer on the canvas with id `canvas_id`. `force_webgl2` skips WebGPU; `scene` is
@@ -164,20 +165,20 @@ pub fn api_set_params(json: &str) -> Result<(), JsError> {
     let b = bridge();
     let mut b = b.borrow_mut();
     b.snapshot.params = p.to_value().to_string(); // params() reflects it at once
-    b.commands.push(Command::SetParams(Box::new(p)));
+    b.commands.push(SessionCommand::SetParams(Box::new(p)).into());
     Ok(())
 }
 
 /// Imported parameter file text.
 #[wasm_bindgen]
 pub fn api_import_params(text: String) {
-    push(Command::ImportParams(text));
+    push(SessionCommand::ImportParams(text));
 }
 
 /// Puts the camera back home.
 #[wasm_bindgen]
 pub fn api_reset_camera() {
-    push(Command::ResetCamera);
+    push(SessionCommand::ResetCamera);
 }
 
 /// Test hook: makes the app panic on its next frame.
@@ -191,25 +192,25 @@ pub fn api_test_panic() {
 #[wasm_bindgen]
 pub fn hid_connected(id: u32, vendor: u16, product: u16, name: String, bits: u8, full_scale: i32, collections: &str) {
     let collections = serde_json::from_str(collections).unwrap_or_default();
-    push(Command::HidConnected(HidInterface { id, vendor, product, name, bits, full_scale, collections }));
+    push(SessionCommand::HidConnected(HidInterface { id, vendor, product, name, bits, full_scale, collections }));
 }
 
 /// WebHID: an input report (`data` without the id byte), at `time_ms` (event timeStamp).
 #[wasm_bindgen]
 pub fn hid_report(id: u32, report_id: u8, data: &[u8], time_ms: f64) {
-    push(Command::HidReport { id, report_id, data: data.to_vec(), time_s: time_ms / 1000.0 });
+    push(SessionCommand::HidReport { id, report_id, data: data.to_vec(), time_s: time_ms / 1000.0 });
 }
 
 /// WebHID: the device went away.
 #[wasm_bindgen]
 pub fn hid_disconnected(id: u32) {
-    push(Command::HidDisconnected { id });
+    push(SessionCommand::HidDisconnected { id });
 }
 
 /// WebHID: a message to show (open() failed, permission denied).
 #[wasm_bindgen]
 pub fn hid_message(text: String) {
-    push(Command::HidMessage(text));
+    push(SessionCommand::Error(text));
 }
 
 // ---- takes ----------------------------------------------------------------------------------
@@ -221,13 +222,13 @@ fn take_of(json: &str) -> Result<physcam_dynamics::take::Take, JsError> {
 /// `physcam.record.start()`.
 #[wasm_bindgen]
 pub fn api_record_start() {
-    push(Command::RecordStart);
+    push(SessionCommand::RecordStart);
 }
 
 /// `physcam.record.stop()`: the take arrives in [`api_take`] once its serial changes.
 #[wasm_bindgen]
 pub fn api_record_stop() {
-    push(Command::RecordStop);
+    push(SessionCommand::RecordStop);
 }
 
 /// The current take's document (empty when there is none).
@@ -253,7 +254,7 @@ pub fn api_playback() -> String {
 pub fn api_open_take(json: &str, play: bool, speed: f64, looping: bool) -> Result<(), JsError> {
     match take_of(json) {
         Ok(take) => {
-            push(Command::OpenTake { take: Box::new(take), play: play.then_some((speed, looping)) });
+            push(SessionCommand::OpenTake { take: Box::new(take), play: play.then_some((speed, looping)) });
             Ok(())
         }
         Err(e) => Err(e),
@@ -263,19 +264,19 @@ pub fn api_open_take(json: &str, play: bool, speed: f64, looping: bool) -> Resul
 /// A take file dropped or picked that could not be read: shown over the view, nothing changes.
 #[wasm_bindgen]
 pub fn api_take_error(message: String) {
-    push(Command::TakeError(message));
+    push(SessionCommand::Error(message));
 }
 
 /// `physcam.seek(t)`.
 #[wasm_bindgen]
 pub fn api_seek(t: f64) {
-    push(Command::Seek(t));
+    push(SessionCommand::Seek(t));
 }
 
 /// Takes the take off the timeline (as Esc).
 #[wasm_bindgen]
 pub fn api_stop_playback() {
-    push(Command::StopPlayback);
+    push(SessionCommand::StopPlayback);
 }
 
 /// `physcam.rerecord(take, {channels})`: `json` may be empty (the current take); `channels`
@@ -288,7 +289,7 @@ pub fn api_rerecord(json: &str, channels: &str) -> Result<(), JsError> {
     let take = if json.is_empty() { None } else { Some(Box::new(take_of(json)?)) };
     let channels = physcam_dynamics::take::Channels::parse(channels.split(',').map(str::trim).filter(|c| !c.is_empty()))
         .map_err(|m| JsError::new(&format!("The channels cannot be re-recorded: the list {m}.")))?;
-    push(Command::Rerecord { take, channels });
+    push(SessionCommand::Rerecord { take, channels });
     Ok(())
 }
 
