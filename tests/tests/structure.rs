@@ -1,5 +1,6 @@
 //! The code's shape: no two files of a crate refer to each other (dependencies point one way), and
-//! no viewer file grows past 400 lines without saying why in its module doc.
+//! no source file — of any crate, the xtask or the page's scripts — grows past 400 lines without
+//! saying why in its module doc.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -98,20 +99,49 @@ fn the_checker_finds_a_cycle() {
     assert!(references("// use crate::app;", "panel", &modules).is_empty());
 }
 
-#[test]
-fn viewer_files_stay_short_or_say_why() {
-    let src = root().join("crate/viewer/src");
+/// The source files of every crate, the xtask and the page's own scripts (`web/*.js`; tests,
+/// vendored decoders and generated files aside) that are over 400 lines without saying why in
+/// their module doc (`//!` in Rust, the leading `//` comment in JavaScript).
+fn long_files() -> Vec<String> {
     let mut files = Vec::new();
-    rust_files(&src, &mut files);
+    for src in crate_sources() {
+        rust_files(&src, &mut files);
+    }
+    for entry in std::fs::read_dir(root().join("web")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "js") {
+            files.push(path);
+        }
+    }
     let mut long = Vec::new();
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
         let lines = text.lines().count();
-        if lines > 400 && !text.lines().take_while(|l| l.starts_with("//!")).any(|l| l.contains("longer than 400 lines because")) {
+        let doc = if f.extension().is_some_and(|e| e == "rs") { "//!" } else { "//" };
+        if lines > 400 && !text.lines().take_while(|l| l.starts_with(doc)).any(|l| l.contains("longer than 400 lines because")) {
             long.push(format!("{} ({lines} lines)", f.display()));
         }
     }
-    assert!(long.is_empty(), "viewer files over 400 lines without a reason in the module doc: {long:?}");
+    long
+}
+
+#[test]
+fn source_files_stay_short_or_say_why() {
+    let long = long_files();
+    assert!(long.is_empty(), "source files over 400 lines without a reason in the module doc: {long:?}");
+}
+
+#[test]
+fn the_length_rule_sees_every_crate_and_the_page() {
+    // The rule above would pass vacuously if it looked at no files: it must see each place.
+    let mut files = Vec::new();
+    for src in crate_sources() {
+        rust_files(&src, &mut files);
+    }
+    for place in ["crate/core/src", "crate/dynamics/src", "crate/scene/src", "crate/input/src", "crate/viewer/src", "crate/camsim/src", "xtask/src"] {
+        assert!(files.iter().any(|f| f.starts_with(root().join(place))), "{place} is checked");
+    }
+    assert!(root().join("web/physcam.js").exists(), "the page's script is where the rule looks");
 }
 
 /// The physics' transcendental calls in `text` outside its tests: `std`'s, which differ between

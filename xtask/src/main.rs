@@ -92,10 +92,6 @@ fn dist() -> Result<PathBuf> {
     // The mesh decoders and their glue load only for compressed files (web/decoders/README.md).
     for (from, to) in [
         ("index.html", "index.html"),
-        ("web/physcam.js", "physcam.js"),
-        ("web/scenes.js", "scenes.js"),
-        ("web/screen.js", "screen.js"),
-        ("web/motion.js", "motion.js"),
         ("web/scene-worker.js", "scene-worker.js"),
         ("web/image-decode.js", "image-decode.js"),
         ("web/gltf-decode.js", "gltf-decode.js"),
@@ -105,6 +101,7 @@ fn dist() -> Result<PathBuf> {
     ] {
         std::fs::copy(root.join(from), dist.join(to)).map_err(|e| format!("copying {from}: {e}"))?;
     }
+    bundle_page(&root, &dist)?;
     let size = std::fs::metadata(dist.join("pkg/physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
     let t = Instant::now();
     let (br, gz) = precompress(&dist)?;
@@ -118,15 +115,58 @@ fn dist() -> Result<PathBuf> {
     Ok(dist)
 }
 
+/// The page's modules (`web/physcam.js` and what it imports) as one `dist/physcam.js`, bundled by
+/// the esbuild of `web/package.json`: no request before the first frame waits on another. The
+/// decoders a file may need load on demand and stay apart. Without npm (a machine with only Rust),
+/// the modules are copied as they are: the same page, with a few more requests.
+fn bundle_page(root: &Path, dist: &Path) -> Result {
+    let web = root.join("web");
+    let esbuild = web.join("node_modules/.bin/esbuild");
+    if !esbuild.exists() && have("npm") {
+        step("installing the web packages (npm ci in web/; esbuild bundles the page)");
+        run(Command::new("npm").current_dir(&web).args(["ci", "--no-audit", "--no-fund"]))?;
+    }
+    if esbuild.exists() {
+        step("bundling the page's modules into dist/physcam.js (esbuild)");
+        // What an unbundled copy left: not served, not compressed.
+        for stale in ["scenes.js", "screen.js", "motion.js"] {
+            for ext in ["", ".br", ".gz"] {
+                let _ = std::fs::remove_file(dist.join(format!("{stale}{ext}")));
+            }
+        }
+        let _ = std::fs::remove_dir_all(dist.join("page"));
+        return run(Command::new(&esbuild).current_dir(&web).args([
+            "physcam.js".into(),
+            "--bundle".into(),
+            "--format=esm".into(),
+            "--minify-syntax".into(),
+            "--minify-whitespace".into(),
+            "--external:./gltf-decode.js".into(),
+            "--external:./image-decode.js".into(),
+            "--log-level=warning".into(),
+            format!("--outfile={}", dist.join("physcam.js").display()),
+        ]));
+    }
+    step("npm is not installed: the page's modules are copied unbundled (a few more requests before the first frame)");
+    std::fs::create_dir_all(dist.join("page")).map_err(|e| format!("cannot create dist/page: {e}"))?;
+    let mut modules: Vec<PathBuf> = ["physcam.js", "scenes.js", "screen.js", "motion.js"].iter().map(PathBuf::from).collect();
+    for entry in std::fs::read_dir(web.join("page")).map_err(|e| format!("web/page: {e}"))?.flatten() {
+        modules.push(Path::new("page").join(entry.file_name()));
+    }
+    for m in modules {
+        std::fs::copy(web.join(&m), dist.join(&m)).map_err(|e| format!("copying web/{}: {e}", m.display()))?;
+    }
+    Ok(())
+}
+
 /// Writes `.br` and `.gz` beside each of `dist/`'s files over 1 KB that a browser fetches, as a
 /// real host serves them; returns the wasm's compressed sizes.
 fn precompress(dist: &Path) -> Result<(usize, usize)> {
-    let mut files =
-        ["index.html", "physcam.js", "scenes.js", "screen.js", "motion.js", "scene-worker.js", "image-decode.js", "gltf-decode.js"]
-            .map(|f| dist.join(f))
-            .to_vec();
-    for dir in ["pkg", "pkg-webgl2", "decoders"] {
-        for entry in std::fs::read_dir(dist.join(dir)).map_err(|e| e.to_string())?.flatten() {
+    let mut files: Vec<PathBuf> = ["index.html", "physcam.d.ts"].iter().map(|f| dist.join(f)).filter(|f| f.exists()).collect();
+    // The page's scripts (bundled, or the modules of an unbundled copy), the builds, the decoders.
+    for dir in [".", "page", "pkg", "pkg-webgl2", "decoders"] {
+        let Ok(entries) = std::fs::read_dir(dist.join(dir)) else { continue };
+        for entry in entries.flatten() {
             let p = entry.path();
             if p.extension().is_some_and(|e| e == "wasm" || e == "js") {
                 files.push(p);
@@ -277,7 +317,7 @@ fn measure() -> Result {
         out.stdout.len() as f64 / 1e6
     };
     // What a WebGPU browser fetches before the first frame of the default scene.
-    let first = ["index.html", "physcam.js", "scenes.js", "screen.js", "motion.js", "pkg/physcam_viewer.js", "pkg/physcam_viewer_bg.wasm"];
+    let first = ["index.html", "physcam.js", "pkg/physcam_viewer.js", "pkg/physcam_viewer_bg.wasm"];
     let total = |ext: &str| first.iter().map(|f| size(&format!("{f}{ext}"))).sum::<Result<f64>>();
     println!(
         "WebGPU wasm: raw {:.2} MB, served as brotli {:.2} MB or gzip {:.2} MB (zopfli; gzip -9 gives {gzip9:.2} MB); \

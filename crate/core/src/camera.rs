@@ -5,7 +5,7 @@ use physcam_dynamics::{DistanceField, Drive, PRESETS, Params};
 
 use crate::history::{History, Sample};
 use crate::rig::Rig;
-use crate::views::Trail;
+use crate::overview::Trail;
 
 /// Seconds of history kept for the plots (their longest window).
 pub const HISTORY_S: f64 = 60.0;

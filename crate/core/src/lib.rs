@@ -21,7 +21,9 @@ pub mod rig;
 pub mod session;
 pub mod share;
 pub mod storage;
-pub mod views;
+pub mod overview;
+pub mod panes;
+pub mod viewpoint;
 
 pub use camera::{Camera, CameraId, FOV_Y};
 pub use history::{History, Sample};
@@ -29,4 +31,6 @@ pub use messages::{Level, Message};
 pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
 pub use session::{BlendState, Cameras, Classroom, Command, Event, Library, MAX_CAMERAS, Routing, Session, Takes, Viewpoints};
 pub use share::{ShareError, Shared, SharedView};
-pub use views::{Overview, Pane, Trail, Viewpoint, grid};
+pub use overview::{Overview, Trail};
+pub use panes::{Pane, grid};
+pub use viewpoint::Viewpoint;

@@ -1,7 +1,7 @@
 //! What `window.physcam` returns, as typed values: the web shell serialises these (JSON with the
 //! page's camelCase names), so the page boundary has one definition.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// `state()`: the selected camera in world metres.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -187,4 +187,24 @@ pub struct PageCamera {
     pub trail: usize,
     /// Its parameter document.
     pub params: serde_json::Value,
+}
+
+/// Where a lesson stands, for the page.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PageLesson {
+    /// The lesson's title.
+    pub title: String,
+    /// The step shown, from 0.
+    pub step: usize,
+    /// Number of steps.
+    pub steps: usize,
+    /// The step's title.
+    pub step_title: String,
+    /// Seconds into the step's input (it loops), if it has one.
+    pub input_t: Option<f64>,
+    /// The input's length, s.
+    pub input_duration: Option<f64>,
+    /// Highlighted parameter keys.
+    pub highlight: Vec<String>,
 }

@@ -16,7 +16,8 @@ use physcam_input::Gains;
 use serde_json::{Map, Value, json};
 
 use crate::MAX_CAMERAS;
-use crate::views::{Overview, Viewpoint};
+use crate::overview::Overview;
+use crate::viewpoint::Viewpoint;
 
 /// The newest fragment format this build reads and writes (it also reads version 1).
 pub const FRAGMENT_VERSION: u64 = 2;

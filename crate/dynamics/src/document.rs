@@ -75,8 +75,8 @@ impl<'a> Obj<'a> {
         if let Some(k) = map.keys().find(|k| !known.contains(&k.as_str())) {
             let place = if path.is_empty() { "the document".to_owned() } else { format!("`{path}`") };
             // A key that is not a plain name is quoted: escaped and shortened.
-            let plain = k.len() <= crate::text::QUOTED_CHARS && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-            let shown = if plain { k.clone() } else { crate::text::quote(k) };
+            let plain = k.len() <= crate::quote::QUOTED_CHARS && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+            let shown = if plain { k.clone() } else { crate::quote::quote(k) };
             return Err(err(&join(&path, &shown), format!("unknown key in {place}; known keys: {}", known.join(", "))));
         }
         Ok(Self { path, map, known })
@@ -209,7 +209,7 @@ impl Params {
                         format!("this document is version {n}, from a newer physcam; this one reads version {VERSION}"),
                     ));
                 }
-                _ => return Err(err(&path, format!("must be {VERSION}, got {}", crate::text::quote(&v.to_string())))),
+                _ => return Err(err(&path, format!("must be {VERSION}, got {}", crate::quote::quote(&v.to_string())))),
             },
         }
         let d = Params::default();
@@ -220,7 +220,7 @@ impl Params {
                 Some("paper") => Integrator::Paper,
                 _ => {
                     let options = schema::INTEGRATOR.options().iter().map(|o| format!("\"{o}\"")).collect::<Vec<_>>().join(" or ");
-                    return Err(err(&path, format!("must be {options}, got {}", crate::text::quote(&v.to_string()))));
+                    return Err(err(&path, format!("must be {options}, got {}", crate::quote::quote(&v.to_string()))));
                 }
             },
         };

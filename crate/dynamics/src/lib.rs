@@ -30,6 +30,7 @@
 mod axis;
 #[cfg(feature = "serde")]
 pub mod document;
+mod field;
 pub mod math;
 mod params;
 pub mod presets;
@@ -41,12 +42,13 @@ mod step;
 mod stepper;
 #[cfg(feature = "serde")]
 pub mod take;
-pub mod text;
+pub mod quote;
 
+pub use field::{DistanceField, EmptyScene, ScaledField};
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};
 pub use presets::{FELT_TIME_CONSTANT_MAX, PRESETS, Preset, blend, felt_fraction, preset};
 pub use state::{CameraState, Drive, MAX_DRIVE, Wrench};
-pub use step::{DistanceField, EmptyScene, PreparedStep, ScaledField, step, step_in};
+pub use step::{PreparedStep, step, step_in};
 pub use stepper::{DEFAULT_STEP, FixedStepper, MAX_FRAME};
 
 /// Kinetic energy of the camera, J: `½ m v² + ½ ωᵀ I ω`.

@@ -11,9 +11,10 @@ use std::fmt;
 
 use glam::DVec3;
 
+use crate::field::DistanceField;
 use crate::params::Params;
 use crate::state::{CameraState, Drive};
-use crate::step::{DistanceField, PreparedStep};
+use crate::step::PreparedStep;
 
 /// One row of an input stream: the drive that holds from `t` on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,7 +67,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
         _ => {
             return Err(StreamError {
                 line: 1,
-                message: format!("expected the header `{HEADER}` (optionally `,brake`), got {}", crate::text::quote(&header)),
+                message: format!("expected the header `{HEADER}` (optionally `,brake`), got {}", crate::quote::quote(&header)),
             });
         }
     };
@@ -82,7 +83,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
             let name = HEADER_WITH_BRAKE.split(',').nth(i).unwrap_or("?");
             v[i] = field.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| StreamError {
                 line: line_no,
-                message: format!("`{name}` is not a finite number: {}", crate::text::quote(field)),
+                message: format!("`{name}` is not a finite number: {}", crate::quote::quote(field)),
             })?;
         }
         if let Some(i) = (1..7).find(|&i| v[i].abs() > crate::MAX_DRIVE) {

@@ -1,8 +1,9 @@
 //! Fixed physics steps driven by the display's frame times, with interpolated poses for display.
 
+use crate::field::DistanceField;
 use crate::params::{Integrator, Params};
 use crate::state::{CameraState, Drive};
-use crate::step::{DistanceField, PreparedStep, step_in};
+use crate::step::{PreparedStep, step_in};
 
 /// The viewer's physics step, s (120 Hz).
 pub const DEFAULT_STEP: f64 = 1.0 / 120.0;

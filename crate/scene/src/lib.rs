@@ -10,24 +10,32 @@
 mod builder;
 mod bvh;
 #[cfg(feature = "writer")]
-mod direct;
+mod builder_to_scene;
+#[cfg(feature = "writer")]
+mod default_scene;
+#[cfg(feature = "writer")]
+mod shape;
 mod load;
 mod material;
 mod transfer;
 
 // The materials scene and the PNG checkerboard encode PNGs: native only (no codecs in the wasm).
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
-mod showcase;
+mod materials_scene;
 
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use builder::checker_png;
 #[cfg(feature = "writer")]
-pub use builder::{GRASS_PNG, GlbBuilder, Place, Shape, default_scene, default_scene_glb, grass_decoder, grass_texture};
+pub use builder::GlbBuilder;
+#[cfg(feature = "writer")]
+pub use default_scene::{GRASS_PNG, default_scene, default_scene_glb, grass_decoder, grass_texture};
+#[cfg(feature = "writer")]
+pub use shape::{Place, Shape};
 pub use bvh::Bvh;
 pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, load, load_decoded, load_with};
 pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
-pub use showcase::{materials_glb, rgba_png};
+pub use materials_scene::{materials_glb, rgba_png};
 pub use transfer::TransferSource;
 
 use glam::{DVec3, Vec3};

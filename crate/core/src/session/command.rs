@@ -13,7 +13,7 @@ use crate::camera::CameraId;
 use crate::lesson::Lesson;
 use crate::live::HidInterface;
 use crate::messages::Level;
-use crate::views::Overview;
+use crate::overview::Overview;
 
 /// What the phone's motion source reports.
 #[derive(Clone, Debug)]

@@ -6,7 +6,8 @@ use physcam_dynamics::Drive;
 use super::Session;
 use super::cameras::Routing;
 use super::classroom::ScriptRun;
-use crate::lesson::{Lesson, LessonView, PageLesson, Script, Step};
+use crate::lesson::{Lesson, LessonView, Script, Step};
+use crate::page::PageLesson;
 use crate::messages::Level;
 
 impl Session {

@@ -8,7 +8,7 @@ use serde_json::Value;
 
 use crate::share::Shared;
 use crate::storage::{Storage, keys};
-use crate::views::Viewpoint;
+use crate::viewpoint::Viewpoint;
 
 /// What a session keeps across page loads.
 pub struct Library {

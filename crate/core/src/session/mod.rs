@@ -37,7 +37,7 @@ use crate::live::{LiveInput, PadInput};
 use crate::messages::{Level, Messages};
 use crate::share::Shared;
 use crate::storage::{Storage, keys};
-use crate::views::Viewpoint;
+use crate::viewpoint::Viewpoint;
 
 /// The scene shown: its geometry (the distance field the physics feels), its name and its URL.
 #[derive(Default)]

@@ -3,7 +3,7 @@
 
 use super::Session;
 use crate::messages::Level;
-use crate::views::Viewpoint;
+use crate::viewpoint::Viewpoint;
 
 impl Session {
     /// Bookmarks the selected camera's pose as `name` (replacing the user's bookmark of that

@@ -5,7 +5,8 @@ use glam::{DQuat, DVec3};
 
 use crate::camera::FOV_Y;
 use crate::session::cameras::Cameras;
-use crate::views::{Overview, Viewpoint};
+use crate::overview::Overview;
+use crate::viewpoint::Viewpoint;
 
 /// The viewpoints of a session.
 #[derive(Default)]

@@ -7,7 +7,8 @@ use std::f32::consts::FRAC_PI_2;
 use glam::{Quat, Vec3};
 use serde_json::json;
 
-use crate::builder::{GlbBuilder, Place, Shape};
+use crate::builder::GlbBuilder;
+use crate::shape::{Place, Shape};
 
 /// An RGBA PNG of `size × size` pixels from `pixel(x, y)`.
 #[must_use]

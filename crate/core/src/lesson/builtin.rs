@@ -1,0 +1,157 @@
+//! The built-in lesson: the paper's metaphors one step at a time, with the prose a lecturer reads.
+
+use super::*;
+
+fn view(name: &str, preset: fn() -> Params, preset_name: &str) -> LessonView {
+    LessonView { name: name.to_owned(), params: preset(), preset: Some(preset_name.to_owned()) }
+}
+
+fn push(seconds: f64, force: [f64; 3]) -> Segment {
+    Segment { seconds, drive: Drive::new(glam::DVec3::from_array(force), glam::DVec3::ZERO) }
+}
+
+fn twist(seconds: f64, force: [f64; 3], torque: [f64; 3]) -> Segment {
+    Segment { seconds, drive: Drive::new(glam::DVec3::from_array(force), glam::DVec3::from_array(torque)) }
+}
+
+fn rest(seconds: f64) -> Segment {
+    Segment { seconds, drive: Drive::IDLE }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn lesson_step(
+    title: &str,
+    text: &str,
+    views: Vec<LessonView>,
+    overview: Overview,
+    viewpoint: &str,
+    segments: Vec<Segment>,
+    highlight: &[&str],
+) -> Step {
+    Step {
+        title: title.to_owned(),
+        text: text.to_owned(),
+        views,
+        overview,
+        viewpoint: Some(viewpoint.to_owned()),
+        input: Some(Script { segments }),
+        take: None,
+        highlight: highlight.iter().map(|s| (*s).to_owned()).collect(),
+    }
+}
+
+/// The built-in lesson: the paper's metaphors, one step each, every step with its input (forces
+/// in rig newtons, felt at the reference scene size), so it runs with no input device. The
+/// forces are chosen from the presets' own thresholds, so "below" and "above" stay true if a
+/// preset is retuned.
+#[must_use]
+pub fn builtin() -> Lesson {
+    use presets as p;
+    let hand = p::hand_held();
+    let (below, above) = (hand.linear.static_threshold.z * 0.5, hand.linear.static_threshold.z * 2.0);
+    let steps = vec![
+        lesson_step(
+            "Acceleration vs velocity control",
+            "The same push moves both cameras. Without friction (left) the camera keeps its speed after the push ends: force sets acceleration. With viscous friction (right) it stops soon after: force sets speed. (§3.1–3.2)",
+            vec![
+                view("acceleration control", p::acceleration_control, "acceleration-control"),
+                view("velocity control", p::velocity_control, "velocity-control"),
+            ],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![push(1.0, [0.0, 0.0, -0.6]), rest(3.0), push(0.8, [0.4, 0.0, 0.0]), rest(3.0)],
+            &["mass", "linear.viscous"],
+        ),
+        lesson_step(
+            "Static friction and position control",
+            "A spring holds the position-control camera to where it rests: while pushed it moves a little, and when the push ends it springs back. The velocity-control camera moves on and stays where it stopped. (§3.3)",
+            vec![
+                view("position control", p::position_control, "position-control"),
+                view("velocity control", p::velocity_control, "velocity-control"),
+            ],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![push(2.0, [0.0, 0.0, -1.5]), rest(3.0), twist(1.5, [0.0, 0.0, 0.0], [0.0, 0.04, 0.0]), rest(3.0)],
+            &["linear.static_force", "linear.spring", "linear.damping"],
+        ),
+        lesson_step(
+            "Flying vehicle and walkthrough",
+            "The flying vehicle moves only forward and back and turns to go elsewhere, like a plane. The walkthrough camera stays at eye height with a level horizon, like a person walking. (§3.4)",
+            vec![view("flying vehicle", p::flying_vehicle, "flying-vehicle"), view("walkthrough", p::walkthrough, "walkthrough")],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![twist(3.0, [0.0, 0.0, -0.8], [0.01, 0.03, 0.0]), rest(3.0)],
+            &["locks.linear", "locks.angular", "locks.horizon"],
+        ),
+        lesson_step(
+            "Tripod, dolly and rail",
+            "Locks make the mounts of film cameras: the tripod only turns, the dolly rolls on the ground and turns, the rail only slides along one line. The same push and twist drive all three. (§2)",
+            vec![view("tripod", p::tripod, "tripod"), view("dolly", p::dolly, "dolly"), view("rail", p::rail, "rail")],
+            Overview::TopDown,
+            "colonnade",
+            vec![twist(3.0, [0.6, 0.0, -1.2], [0.0, 0.03, 0.0]), rest(3.0)],
+            &["locks.linear", "locks.angular"],
+        ),
+        lesson_step(
+            "Hand-held",
+            "Static friction and a soft spring: a small push (first) stays below the threshold, so the camera wobbles and returns, like a steady hand. A large push (second) breaks away and moves it. (§3.3)",
+            vec![view("hand-held", p::hand_held, "hand-held"), view("velocity control", p::velocity_control, "velocity-control")],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![push(1.5, [below, 0.0, 0.0]), rest(2.5), push(0.8, [above, 0.0, 0.0]), rest(2.5)],
+            &["linear.static_force", "linear.static_speed", "linear.spring"],
+        ),
+        lesson_step(
+            "The blend",
+            "One slider moves between two presets (§4: a continuously variable set of behaviours). Here: acceleration control, the middle of the blend, and velocity control, under one push. The middle coasts a few seconds.",
+            vec![
+                view("acceleration control", p::acceleration_control, "acceleration-control"),
+                LessonView {
+                    name: "halfway".into(),
+                    params: {
+                        let (a, b) = (p::acceleration_control(), p::velocity_control());
+                        physcam_dynamics::blend(&a, &b, physcam_dynamics::felt_fraction(&a, &b, 0.5))
+                    },
+                    preset: None,
+                },
+                view("velocity control", p::velocity_control, "velocity-control"),
+            ],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![push(1.0, [0.0, 0.0, -0.6]), rest(5.0)],
+            &["linear.viscous"],
+        ),
+        lesson_step(
+            "The brake",
+            "Holding the brake multiplies the friction: the coasting camera stops where the brake goes on (after the push, two seconds in). (§4)",
+            vec![
+                view("acceleration control", p::acceleration_control, "acceleration-control"),
+                view("flying vehicle", p::flying_vehicle, "flying-vehicle"),
+            ],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![push(1.0, [0.0, 0.0, -0.6]), rest(1.0), Segment { seconds: 2.0, drive: Drive { brake: true, ..Drive::IDLE } }, rest(2.0)],
+            &["brake"],
+        ),
+        lesson_step(
+            "The viscosity field",
+            "Near the scene's surfaces extra friction slows the camera (right), so it can fly fast in open space and still stop before it hits the wall. Without the field (left) it keeps its speed. (§4)",
+            vec![
+                view("velocity control", p::velocity_control, "velocity-control"),
+                LessonView {
+                    name: "with the field".into(),
+                    params: physcam_dynamics::Params {
+                        field: physcam_dynamics::ViscosityField { enabled: true, ..Default::default() },
+                        ..p::velocity_control()
+                    },
+                    preset: None,
+                },
+            ],
+            Overview::TopDown,
+            "gallery doorway",
+            vec![push(4.0, [0.0, 0.0, -2.0]), rest(3.0)],
+            &["field.enabled", "field.near", "field.far", "field.linear"],
+        ),
+    ];
+    Lesson { title: "The physical camera (Turner et al. 1991)".into(), steps }
+}
