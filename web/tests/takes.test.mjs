@@ -143,3 +143,40 @@ for (const backend of ['webgl2', 'webgpu']) {
     });
   });
 }
+
+// Every take that ends is kept once, however it ended (the backend does not matter: one is run).
+describe('every finished take is kept, once', () => {
+  let browser;
+  before(async () => { browser = await launch('webgl2'); });
+  after(async () => { await browser?.close(); });
+
+  test('a take ended by a parameter change, by a comparison, by play and by stop: each in the list once', async () => {
+    const page = await open(browser, 'webgl2');
+    const takeNames = async () => (await page.evaluate(() => window.physcam.takes())).map((k) => k.name).sort();
+    const recordFor = async (seconds) => {
+      await page.evaluate(() => window.physcam.record.start());
+      await frames(page, 2);
+      await holdSim(page, 'KeyW', seconds);
+    };
+    // Ended by a parameter change (a take has one parameter set).
+    await recordFor(0.3);
+    await page.evaluate(() => window.physcam.setParams({ version: 1, mass: 2 }));
+    await frames(page, 4);
+    // Ended by a comparison.
+    await recordFor(0.3);
+    await page.evaluate(() => window.physcam.compare(['velocity-control', 'tripod']));
+    // Ended by playing (the take just finished plays).
+    await recordFor(0.3);
+    await page.evaluate(() => window.physcam.replay(window.physcam.take(), { speed: 4 }));
+    await page.evaluate(() => window.physcam.stop());
+    // Ended by hand.
+    await recordFor(0.3);
+    const last = await page.evaluate(() => window.physcam.record.stop());
+    for (let i = 0; i < 20 && (await takeNames()).length < 4; i++) await frames(page, 5);
+    assert.deepEqual(await takeNames(), ['take 1', 'take 2', 'take 3', 'take 4'], 'each take once');
+    assert.equal(last.name, 'take 4');
+    const texts = (await page.evaluate(() => window.physcam.messages())).map((m) => m.text);
+    assert.ok(texts.some((t) => t.startsWith('The take ended where the parameters changed')), texts.join(' | '));
+    assert.deepEqual(page.errors, []);
+  });
+});

@@ -1,4 +1,4 @@
-//! Prints the README's parameter table from the schema: `cargo run -p physcam-dynamics --features
+//! Prints docs/parameters.md's parameter table from the schema: `cargo run -p physcam-dynamics --features
 //! serde --example parameter_table`.
 
 fn main() {

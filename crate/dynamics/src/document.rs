@@ -308,8 +308,8 @@ impl Params {
     }
 }
 
-/// The README's parameter table (markdown), from [`schema::KEYS`] and the default document: key,
-/// unit, range, default, meaning. `tests/document.rs` fails when the README's copy differs.
+/// The parameter table of docs/parameters.md (markdown), from [`schema::KEYS`] and the default document: key,
+/// unit, range, default, meaning. `tests/document.rs` fails when that copy differs.
 #[must_use]
 pub fn parameter_table() -> String {
     let defaults = Params::default().to_value();

@@ -1,6 +1,6 @@
 //! One description of every key of the parameter document: its unit, range, slider scale and
 //! meaning (with the paper's equation). Document validation, the viewer's sliders and hover text,
-//! and the README's parameter table are all read from here, so they cannot disagree.
+//! and the parameter table of docs/parameters.md are all read from here, so they cannot disagree.
 //!
 //! Defaults are not repeated here: they are [`crate::Params::default`]'s values (the table reads
 //! them from the default document).
@@ -277,7 +277,7 @@ pub const FLOOR: Key = Key {
     default_text: "",
 };
 
-/// Every key, in the order of the document and of the README's table.
+/// Every key, in the order of the document and of the documented table.
 pub const KEYS: [&Key; 24] = [
     &INTEGRATOR,
     &MASS,
@@ -311,7 +311,7 @@ pub fn key(path: &str) -> Option<&'static Key> {
     KEYS.iter().copied().find(|k| k.path == path)
 }
 
-/// A number as the README and messages write it: plain from 0.01 to 9999, else as a power of ten
+/// A number as the docs and messages write it: plain from 0.01 to 9999, else as a power of ten
 /// (`1e6`, `1e-6`) when it is one.
 #[must_use]
 pub fn short_number(x: f64) -> String {

@@ -107,14 +107,14 @@ proptest! {
 }
 
 #[test]
-fn the_readme_parameter_table_is_the_schema() {
-    // The README's table is a copy of `parameter_table()`; regenerate it with
+fn the_documented_parameter_table_is_the_schema() {
+    // docs/parameters.md's table is a copy of `parameter_table()`; regenerate it with
     // `cargo run -p physcam-dynamics --features serde --example parameter_table`.
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/parameters.md")).unwrap();
     let table = physcam_dynamics::document::parameter_table();
-    let start = readme.find("| key | unit | range | default | meaning |").expect("the README has the parameter table");
+    let start = readme.find("| key | unit | range | default | meaning |").expect("docs/parameters.md has the parameter table");
     let end = readme[start..].find("\n\n").map_or(readme.len(), |n| start + n + 1);
-    assert_eq!(&readme[start..end], table, "README's parameter table differs from the schema");
+    assert_eq!(&readme[start..end], table, "docs/parameters.md's parameter table differs from the schema");
 }
 
 #[test]
