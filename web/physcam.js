@@ -57,7 +57,7 @@ async function main() {
   let build = fetchBuild(hasWebgpu ? 'pkg' : 'pkg-webgl2');
   onFirstFrame = (backend) => {
     window.physcamTimings.firstFrame = performance.now();
-    window.physcamTimings.firstFrameTriangles = JSON.parse(wasm.api_stats()).triangles;
+    window.physcamTimings.firstFrameTriangles = wasm.api_stats().triangles;
     $('loading').style.display = 'none';
     publishTakes();
     const takeUrl = new URLSearchParams(location.search).get('take');

@@ -255,7 +255,7 @@ async function run(load, src) {
     check(load);
     const stats = wasm.api_stats(); // empty until the app has drawn a frame (an early load)
     if (!stats) { await nextFrame(); continue; }
-    const up = JSON.parse(stats).uploading;
+    const up = stats.uploading;
     if (!up) { finish(load); break; } // shown: from here on a Cancel has nothing to stop
     progress({ name, text: `uploading to the GPU (${up[0]} of ${up[1]} parts)`, fraction: 0.8 + 0.2 * (up[0] / up[1]) });
     await nextFrame();

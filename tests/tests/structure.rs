@@ -138,7 +138,9 @@ fn the_length_rule_sees_every_crate_and_the_page() {
     for src in crate_sources() {
         rust_files(&src, &mut files);
     }
-    for place in ["crate/core/src", "crate/dynamics/src", "crate/scene/src", "crate/input/src", "crate/viewer/src", "crate/camsim/src", "xtask/src"] {
+    for place in
+        ["crate/core/src", "crate/dynamics/src", "crate/scene/src", "crate/input/src", "crate/viewer/src", "crate/camsim/src", "xtask/src"]
+    {
         assert!(files.iter().any(|f| f.starts_with(root().join(place))), "{place} is checked");
     }
     assert!(root().join("web/physcam.js").exists(), "the page's script is where the rule looks");

@@ -43,7 +43,7 @@ async function getTake(id) {
 }
 
 export async function putTake(doc) {
-  const summary = JSON.parse(wasm.api_take_summary(doc)); // throws for a bad take
+  const summary = wasm.api_take_summary(doc); // throws for a bad take
   const id = `${Date.now().toString(36)}-${Math.random().toString(36).slice(2, 8)}`;
   await takeTx('readwrite', (store) => store.put({ id, ...summary, created: Date.now(), doc }));
   await publishTakes();

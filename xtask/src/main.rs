@@ -92,6 +92,7 @@ fn dist() -> Result<PathBuf> {
     // The mesh decoders and their glue load only for compressed files (web/decoders/README.md).
     for (from, to) in [
         ("index.html", "index.html"),
+        ("web/physcam.d.ts", "physcam.d.ts"),
         ("web/scene-worker.js", "scene-worker.js"),
         ("web/image-decode.js", "image-decode.js"),
         ("web/gltf-decode.js", "gltf-decode.js"),
@@ -245,7 +246,7 @@ fn browser_prerequisites() -> Result {
         run(Command::new("apt-get").arg("update"))?;
         run(Command::new("apt-get").args(["install", "-y", "chromium", "chromium-driver"]))?;
     }
-    let packages = ["playwright-core", "gltf-validator", "three", "esbuild", "gltfpack", "@gltf-transform/cli"];
+    let packages = ["playwright-core", "gltf-validator", "three", "esbuild", "gltfpack", "@gltf-transform/cli", "typescript"];
     if packages.iter().any(|p| !root.join("web/node_modules").join(p).exists()) {
         step("installing the npm test packages (web/)");
         run(Command::new("npm").current_dir(root.join("web")).args(["ci", "--no-audit", "--no-fund"]))?;
@@ -267,6 +268,8 @@ fn test() -> Result {
     run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
     let dist = dist()?;
     browser_prerequisites()?;
+    step("type-checking the page API's example against web/physcam.d.ts, what dist ships (tsc)");
+    run(Command::new(root.join("web/node_modules/.bin/tsc")).current_dir(root.join("web")).args(["-p", "tests/tsconfig.json"]))?;
     peer(&dist)?;
     browser_tests(
         &dist,
@@ -279,6 +282,7 @@ fn test() -> Result {
             "tests/classroom.test.mjs",
             "tests/files.test.mjs",
             "tests/screens.test.mjs",
+            "tests/api.test.mjs",
             "tests/big.test.mjs",
         ],
     )

@@ -16,8 +16,8 @@
 use std::io::{self, Write};
 use std::process::ExitCode;
 
-use physcam_dynamics::take::{Player, Take};
 use physcam_dynamics::quote::{quote, shown};
+use physcam_dynamics::take::{Player, Take};
 use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, EmptyScene, PRESETS, Params, ScaledField, preset, replay};
 
 const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start P,Q[,V,W]]

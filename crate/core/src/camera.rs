@@ -4,8 +4,8 @@
 use physcam_dynamics::{DistanceField, Drive, PRESETS, Params};
 
 use crate::history::{History, Sample};
-use crate::rig::Rig;
 use crate::overview::Trail;
+use crate::rig::Rig;
 
 /// Seconds of history kept for the plots (their longest window).
 pub const HISTORY_S: f64 = 60.0;

@@ -1,10 +1,12 @@
-//! What `window.physcam` returns, as typed values: the web shell serialises these (JSON with the
-//! page's camelCase names), so the page boundary has one definition.
+//! What `window.physcam` returns, as typed values: the web shell hands these to the page as
+//! JavaScript values (the page's camelCase names), and `web/physcam.d.ts` declares them from these
+//! very types ([`crate::typescript`]), so the page boundary has one definition.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 /// `state()`: the selected camera in world metres.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 #[serde(rename_all = "camelCase")]
 pub struct PageState {
     /// Simulated time, s.
@@ -32,7 +34,7 @@ pub struct PageState {
 }
 
 /// An interface in `state().ignoredInterfaces`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 pub struct PageInterface {
     /// The device's name.
     pub name: String,
@@ -41,7 +43,7 @@ pub struct PageInterface {
 }
 
 /// A connected 3D mouse in `state().devices`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 pub struct PageDevice {
     /// Display name.
     pub name: String,
@@ -57,7 +59,7 @@ pub struct PageDevice {
 
 /// The Rust half of `motion()` (the page adds whether the browser has the sensors, whether the
 /// page is secure and the permission): degrees, N·m, N.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 pub struct PageMotion {
     /// The phone's motion is a source.
     pub active: bool,
@@ -84,7 +86,7 @@ pub struct PageMotion {
 }
 
 /// `stats()`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 #[serde(rename_all = "camelCase")]
 pub struct PageStats {
     /// Median CPU time of the app's frame over the last 120 frames, ms.
@@ -110,7 +112,7 @@ pub struct PageStats {
 }
 
 /// One of `messages()`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 pub struct PageMessage {
     /// Text.
     pub text: String,
@@ -119,7 +121,7 @@ pub struct PageMessage {
 }
 
 /// One of `presets()`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 pub struct PagePreset {
     /// Name (kebab-case).
     pub name: &'static str,
@@ -136,7 +138,7 @@ pub fn presets() -> Vec<PagePreset> {
 }
 
 /// `playback()`: the timeline and the take.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 #[serde(rename_all = "camelCase")]
 pub struct PagePlayback {
     /// A take is on the timeline.
@@ -162,7 +164,7 @@ pub struct PagePlayback {
 }
 
 /// One of `cameras()`: a view's camera, its state in world metres and its parameter document.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
 #[serde(rename_all = "camelCase")]
 pub struct PageCamera {
     /// Its label.
@@ -190,7 +192,7 @@ pub struct PageCamera {
 }
 
 /// Where a lesson stands, for the page.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "camelCase")]
 pub struct PageLesson {
     /// The lesson's title.
@@ -207,4 +209,29 @@ pub struct PageLesson {
     pub input_duration: Option<f64>,
     /// Highlighted parameter keys.
     pub highlight: Vec<String>,
+}
+
+/// Where each pane is this frame: `[x, y, w, h]` with what it shows, for `panes()`.
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
+pub struct PanePlace {
+    /// The camera's name, or `overview`.
+    pub shows: String,
+    /// `[x, y, width, height]`, CSS pixels.
+    pub rect: [f32; 4],
+    /// Where the mount diagram is drawn in it, the same way; only the selected camera's pane has one.
+    pub mount: Option<[f32; 4]>,
+}
+
+/// Where the panel and its button are this frame, CSS pixels, for `layout()`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PageLayout {
+    /// The panel's `[x, y, w, h]`, or `null` while it is hidden.
+    pub panel: Option<[f32; 4]>,
+    /// The button that opens the panel (over the view) or closes it (in its header).
+    pub panel_button: Option<[f32; 4]>,
+    /// Laid out as on a phone: the view on the whole screen, the panel a drawer over it.
+    pub compact: bool,
+    /// The first screen's hint how to fly is shown (until the first input).
+    pub hint: bool,
 }

@@ -34,6 +34,7 @@ mod field;
 pub mod math;
 mod params;
 pub mod presets;
+pub mod quote;
 pub mod replay;
 mod rotation;
 pub mod schema;
@@ -42,7 +43,6 @@ mod step;
 mod stepper;
 #[cfg(feature = "serde")]
 pub mod take;
-pub mod quote;
 
 pub use field::{DistanceField, EmptyScene, ScaledField};
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};

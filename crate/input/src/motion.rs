@@ -72,6 +72,7 @@ impl Attitude {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 pub struct MotionCalibration {
     /// Torque per radian of tilt at full tilt (with the linear curve, per radian throughout),
     /// N·m/rad. Default 0.25: a 20° tilt turns the default (velocity-control) camera at about

@@ -8,34 +8,34 @@
 
 #[cfg(feature = "writer")]
 mod builder;
-mod bvh;
 #[cfg(feature = "writer")]
 mod builder_to_scene;
+mod bvh;
 #[cfg(feature = "writer")]
 mod default_scene;
-#[cfg(feature = "writer")]
-mod shape;
 mod load;
 mod material;
+#[cfg(feature = "writer")]
+mod shape;
 mod transfer;
 
 // The materials scene and the PNG checkerboard encode PNGs: native only (no codecs in the wasm).
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 mod materials_scene;
 
-#[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
-pub use builder::checker_png;
 #[cfg(feature = "writer")]
 pub use builder::GlbBuilder;
+#[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
+pub use builder::checker_png;
+pub use bvh::Bvh;
 #[cfg(feature = "writer")]
 pub use default_scene::{GRASS_PNG, default_scene, default_scene_glb, grass_decoder, grass_texture};
-#[cfg(feature = "writer")]
-pub use shape::{Place, Shape};
-pub use bvh::Bvh;
 pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, load, load_decoded, load_with};
 pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use materials_scene::{materials_glb, rgba_png};
+#[cfg(feature = "writer")]
+pub use shape::{Place, Shape};
 pub use transfer::TransferSource;
 
 use glam::{DVec3, Vec3};

@@ -41,8 +41,6 @@ pub struct ViewerApp {
     messages_published: Option<u64>,
     dock: Dock,
     screen: Screen,
-    /// `motion()` as last published: serialised again only when it changes.
-    motion_published: Option<physcam_core::page::PageMotion>,
 }
 
 impl ViewerApp {
@@ -74,7 +72,6 @@ impl ViewerApp {
             messages_published: None,
             dock: Dock::default(),
             screen: Screen::default(),
-            motion_published: None,
         };
         install_fonts(&cc.egui_ctx);
         // Ctrl +/− are physcam's UI scale: the page maps them to `setUiScale` (1–2.5×), not egui's zoom.
@@ -167,26 +164,24 @@ impl ViewerApp {
         let messages_changed = self.messages_published != Some(self.session.messages().posted());
         let mut b = self.bridge.borrow_mut();
         if fragment.is_some() {
-            b.snapshot.params = self.session.cameras.params().to_value().to_string();
+            b.snapshot.params = self.session.cameras.params().to_value();
             b.snapshot.share_url = self.session.share_url(&self.platform.page_url());
         }
-        b.snapshot.state = to_json(&self.session.page_state());
-        b.snapshot.stats = to_json(&stats);
+        b.snapshot.state = Some(self.session.page_state());
+        b.snapshot.frames = stats.frames;
+        b.snapshot.stats = Some(stats);
         if messages_changed {
-            b.snapshot.messages = to_json(&self.session.page_messages());
+            b.snapshot.messages = self.session.page_messages();
             self.messages_published = Some(self.session.messages().posted());
         }
-        b.snapshot.frames = stats.frames;
-        b.snapshot.cameras = to_json(&self.session.page_cameras());
-        b.snapshot.viewpoints = to_json(&self.session.viewpoints.all());
-        b.snapshot.lesson = to_json(&self.session.page_lesson());
-        b.snapshot.ui_scale = self.view.ui_scale;
-        b.snapshot.playback = to_json(&self.session.page_playback());
-        let motion = self.session.page_motion();
-        if self.motion_published.as_ref() != Some(&motion) {
-            b.snapshot.motion = to_json(&motion);
-            self.motion_published = Some(motion);
+        b.snapshot.cameras = self.session.page_cameras();
+        if b.snapshot.viewpoints != self.session.viewpoints.all() {
+            b.snapshot.viewpoints = self.session.viewpoints.all().to_vec();
         }
+        b.snapshot.lesson = self.session.page_lesson();
+        b.snapshot.ui_scale = self.view.ui_scale;
+        b.snapshot.playback = Some(self.session.page_playback());
+        b.snapshot.motion = Some(self.session.page_motion());
         if b.snapshot.take_serial != self.session.takes.serial() {
             b.snapshot.take = self.session.takes.current().map(|t| t.to_json()).unwrap_or_default();
             b.snapshot.take_serial = self.session.takes.serial();
@@ -219,7 +214,7 @@ impl ViewerApp {
         if let Some(id) = shown.clicked {
             self.session.cameras.select(id);
         }
-        self.bridge.borrow_mut().snapshot.panes = to_json(&shown.panes);
+        self.bridge.borrow_mut().snapshot.panes = shown.panes;
         self.screen.note_input(ui.ctx(), &self.session.live.last);
         if text {
             let info = FrameInfo {
@@ -247,10 +242,6 @@ impl ViewerApp {
             }
         }
     }
-}
-
-fn to_json<T: serde::Serialize>(value: &T) -> String {
-    serde_json::to_string(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
 /// Ubuntu Light (a subset: `assets/README.md`) for both proportional and monospace text, then the
@@ -327,7 +318,7 @@ impl eframe::App for ViewerApp {
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time, text));
         self.handle_events();
-        self.bridge.borrow_mut().snapshot.layout = to_json(&self.screen.layout);
+        self.bridge.borrow_mut().snapshot.layout = self.screen.layout.clone();
         self.publish();
         self.times.push(now_ms() - started);
         if self.session.scene().is_some() {

@@ -7,6 +7,8 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use physcam_core::Command as SessionCommand;
+use physcam_core::Viewpoint;
+use physcam_core::page::{PageCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PageState, PageStats, PanePlace};
 use physcam_scene::Scene;
 
 /// A request from the page: a change of the session (applied by [`physcam_core::Session::apply`])
@@ -37,44 +39,44 @@ impl From<SessionCommand> for Command {
     }
 }
 
-/// The app's state as the page reads it: JSON of the typed values in `physcam_core::page`, ready
-/// for `JSON.parse`.
+/// The app's state as the page reads it: the typed values of `physcam_core::page`, handed to the
+/// page as JavaScript values only when it asks (`web/mod.rs`'s `to_js`), not serialised each frame.
 #[derive(Clone, Debug, Default)]
 pub struct Snapshot {
-    /// `state()`: a `PageState`.
-    pub state: String,
+    /// `state()`.
+    pub state: Option<PageState>,
     /// `params()`: the parameter document.
-    pub params: String,
+    pub params: serde_json::Value,
     /// `shareUrl()`: the whole link, built by the session.
     pub share_url: String,
-    /// `stats()`: a `PageStats`.
-    pub stats: String,
-    /// `messages()`: `PageMessage`s, newest last.
-    pub messages: String,
+    /// `stats()`.
+    pub stats: Option<PageStats>,
+    /// `messages()`, newest last.
+    pub messages: Vec<PageMessage>,
     /// The rendering backend once known: `webgpu` or `webgl2`.
     pub backend: Option<String>,
     /// Frames rendered.
     pub frames: u64,
-    /// `playback()`: a `PagePlayback`.
-    pub playback: String,
+    /// `playback()`.
+    pub playback: Option<PagePlayback>,
     /// The current take's document, refreshed when it changes.
     pub take: String,
     /// Which take `take` holds (the session's serial).
     pub take_serial: u64,
-    /// `cameras()`: `PageCamera`s.
-    pub cameras: String,
+    /// `cameras()`.
+    pub cameras: Vec<PageCamera>,
     /// `viewpoints()`: the session's viewpoints.
-    pub viewpoints: String,
-    /// `lessonState()`: a `PageLesson`, or `null`.
-    pub lesson: String,
+    pub viewpoints: Vec<Viewpoint>,
+    /// `lessonState()`, or `None`.
+    pub lesson: Option<PageLesson>,
     /// The UI scale in use.
     pub ui_scale: f32,
-    /// `panes()`: where each view is, `PanePlace`s.
-    pub panes: String,
-    /// `layout()`: where the panel and its button are, a `PageLayout`.
-    pub layout: String,
-    /// `motion()`'s Rust half: a `PageMotion`.
-    pub motion: String,
+    /// `panes()`: where each view is.
+    pub panes: Vec<PanePlace>,
+    /// `layout()`: where the panel and its button are.
+    pub layout: PageLayout,
+    /// `motion()`'s Rust half.
+    pub motion: Option<PageMotion>,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.

@@ -3,6 +3,7 @@
 //! drawer that a button opens. Also the panel's button and the first screen's flying hint.
 
 use egui::{Color32, Rect, Ui};
+pub use physcam_core::page::PageLayout;
 
 /// Below this width (CSS pixels) the page is laid out as on a phone.
 pub const COMPACT_BELOW_CSS_PX: f32 = 700.0;
@@ -10,20 +11,6 @@ pub const COMPACT_BELOW_CSS_PX: f32 = 700.0;
 pub const BUTTON_PX: f32 = 48.0;
 /// The drawer's widest, points.
 const DRAWER_MAX: f32 = 380.0;
-
-/// Where the panel and its button are this frame, CSS pixels, for `physcam.layout()`.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct PageLayout {
-    /// The panel's `[x, y, w, h]`, or `None` while it is hidden.
-    pub panel: Option<[f32; 4]>,
-    /// The button that opens the panel (over the view) or closes it (in its header).
-    pub panel_button: Option<[f32; 4]>,
-    /// Laid out as on a phone: the view on the whole screen, the panel a drawer over it.
-    pub compact: bool,
-    /// The first screen's hint how to fly is shown (until the first input).
-    pub hint: bool,
-}
 
 /// The layout's state: decided once at the start from the screen, then kept (a rotation or a
 /// resize keeps what the user opened and closed).

@@ -5,6 +5,7 @@
 
 use egui::{Color32, Pos2, Rect, Stroke, Ui};
 use glam::{DQuat, DVec3, Mat4, Vec4};
+use physcam_core::page::PanePlace;
 use physcam_core::{CameraId, FOV_Y, Session, grid};
 
 use crate::panel::ViewOptions;
@@ -59,18 +60,6 @@ fn view_of(session: &Session, eye: DVec3, orientation: DQuat, rect: Rect, option
         floor: floor - size * 2e-3, // below the scene: the ground mesh must win the depth test
         field: if options.field_tint { field } else { [field[0], field[1], 0.0] },
     }
-}
-
-/// Where each pane is this frame, in screen points: `[x, y, w, h]` with what it shows (a
-/// camera's name or `overview`), for the page API.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct PanePlace {
-    /// The camera's name, or `overview`.
-    pub shows: String,
-    /// `[x, y, width, height]`, CSS pixels.
-    pub rect: [f32; 4],
-    /// Where the mount diagram is drawn in it, the same way; only the selected camera's pane has one.
-    pub mount: Option<[f32; 4]>,
 }
 
 /// What [`show`] reports: the camera whose pane was clicked, the selected camera's pane (where

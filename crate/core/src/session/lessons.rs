@@ -7,8 +7,8 @@ use super::Session;
 use super::cameras::Routing;
 use super::classroom::ScriptRun;
 use crate::lesson::{Lesson, LessonView, Script, Step};
-use crate::page::PageLesson;
 use crate::messages::Level;
+use crate::page::PageLesson;
 
 impl Session {
     /// The scripted input's drive for this frame, advancing it; at its end it starts over, with

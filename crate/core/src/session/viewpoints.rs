@@ -4,8 +4,8 @@
 use glam::{DQuat, DVec3};
 
 use crate::camera::FOV_Y;
-use crate::session::cameras::Cameras;
 use crate::overview::Overview;
+use crate::session::cameras::Cameras;
 use crate::viewpoint::Viewpoint;
 
 /// The viewpoints of a session.

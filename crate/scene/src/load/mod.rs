@@ -10,9 +10,9 @@ use crate::{Bounds, Material, Mesh, Scene, SceneError, Texture};
 mod accessor;
 mod preflight;
 
-use self::accessor::*;
 #[cfg(feature = "writer")]
 pub(crate) use self::accessor::world_mesh;
+use self::accessor::*;
 use self::preflight::*;
 
 /// Required extensions this reader handles: quantized attributes ([`read_f32`]) and the two

@@ -3,15 +3,15 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{bridge, push};
+use super::{bridge, push, to_js};
 use crate::bridge::Command;
 use physcam_core::Command as SessionCommand;
 
-/// `physcam.cameras()` as JSON: each camera's state and parameter document.
+/// `physcam.cameras()`: each camera's state and parameter document.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_cameras() -> String {
-    bridge().borrow().snapshot.cameras.clone()
+pub fn api_cameras() -> JsValue {
+    to_js(&bridge().borrow().snapshot.cameras)
 }
 
 /// `physcam.compare(docs)`: `json` is a list of views (preset names, parameter documents, or
@@ -70,25 +70,25 @@ pub fn api_lesson_step(i: u32) {
     push(SessionCommand::LessonStep(i as usize));
 }
 
-/// `physcam.lessonState()` as JSON (`null` without a lesson).
+/// `physcam.lessonState()` (`null` without a lesson).
 #[wasm_bindgen]
 #[must_use]
-pub fn api_lesson_state() -> String {
-    bridge().borrow().snapshot.lesson.clone()
+pub fn api_lesson_state() -> JsValue {
+    to_js(&bridge().borrow().snapshot.lesson)
 }
 
 /// The built-in lesson's document.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_builtin_lesson() -> String {
-    physcam_core::lesson::builtin().to_json()
+pub fn api_builtin_lesson() -> JsValue {
+    to_js(&physcam_core::lesson::builtin().to_value())
 }
 
-/// `physcam.viewpoints()` as JSON.
+/// `physcam.viewpoints()`.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_viewpoints() -> String {
-    bridge().borrow().snapshot.viewpoints.clone()
+pub fn api_viewpoints() -> JsValue {
+    to_js(&bridge().borrow().snapshot.viewpoints)
 }
 
 /// `physcam.goToViewpoint(name)`.
@@ -129,9 +129,9 @@ pub fn api_ui_scale() -> f32 {
     bridge().borrow().snapshot.ui_scale
 }
 
-/// `physcam.panes()` as JSON: each view's place on the page (CSS pixels) and what it shows.
+/// `physcam.panes()`: each view's place on the page (CSS pixels) and what it shows.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_panes() -> String {
-    bridge().borrow().snapshot.panes.clone()
+pub fn api_panes() -> JsValue {
+    to_js(&bridge().borrow().snapshot.panes)
 }

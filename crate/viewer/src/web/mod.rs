@@ -36,6 +36,12 @@ fn push(c: impl Into<Command>) {
     bridge().borrow_mut().commands.push(c.into());
 }
 
+/// `value` as the JavaScript value `JSON.parse` of its JSON would give (objects for maps, `null`
+/// for `None`), made when the page asks rather than serialised every frame.
+fn to_js<T: serde::Serialize + ?Sized>(value: &T) -> JsValue {
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).unwrap_or_else(|e| JsValue::from_str(&format!("physcam: {e}")))
+}
+
 /// Starts the viewer on the canvas with id `canvas_id`. `force_webgl2` skips WebGPU; `scene` is
 /// the page's `?scene=` URL, if any (the one scene the app fetches, instead of the link's).
 ///
@@ -99,46 +105,46 @@ fn console_log() -> Result<(), log::SetLoggerError> {
     log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Info))
 }
 
-/// `physcam.state()` as JSON.
+/// `physcam.state()`.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_state() -> String {
-    bridge().borrow().snapshot.state.clone()
+pub fn api_state() -> JsValue {
+    to_js(&bridge().borrow().snapshot.state)
 }
 
-/// `physcam.layout()` as JSON: where the panel and its button are (the page adds the canvas's sizes).
+/// `physcam.layout()`: where the panel and its button are (the page adds the canvas's sizes).
 #[wasm_bindgen]
 #[must_use]
-pub fn api_layout() -> String {
-    bridge().borrow().snapshot.layout.clone()
+pub fn api_layout() -> JsValue {
+    to_js(&bridge().borrow().snapshot.layout)
 }
 
-/// `physcam.params()` as JSON.
+/// `physcam.params()`.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_params() -> String {
-    bridge().borrow().snapshot.params.clone()
+pub fn api_params() -> JsValue {
+    to_js(&bridge().borrow().snapshot.params)
 }
 
-/// `physcam.presets()`: every preset with its comment and document, as JSON.
+/// `physcam.presets()`: every preset with its comment and document.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_presets() -> String {
-    serde_json::to_string(&physcam_core::page::presets()).unwrap_or_default()
+pub fn api_presets() -> JsValue {
+    to_js(&physcam_core::page::presets())
 }
 
-/// `physcam.messages()`: the messages shown over the view recently, as JSON.
+/// `physcam.messages()`: the messages shown over the view recently.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_messages() -> String {
-    bridge().borrow().snapshot.messages.clone()
+pub fn api_messages() -> JsValue {
+    to_js(&bridge().borrow().snapshot.messages)
 }
 
-/// `physcam.stats()` as JSON.
+/// `physcam.stats()`.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_stats() -> String {
-    bridge().borrow().snapshot.stats.clone()
+pub fn api_stats() -> JsValue {
+    to_js(&bridge().borrow().snapshot.stats)
 }
 
 /// `physcam.shareUrl()`: the share link, built by the session.
@@ -164,7 +170,7 @@ pub fn api_set_params(json: &str) -> Result<(), JsError> {
     let p = Params::from_json(json).map_err(|e| JsError::new(&e.to_string()))?;
     let b = bridge();
     let mut b = b.borrow_mut();
-    b.snapshot.params = p.to_value().to_string(); // params() reflects it at once
+    b.snapshot.params = p.to_value(); // params() reflects it at once
     b.commands.push(SessionCommand::SetParams(Box::new(p)).into());
     Ok(())
 }
@@ -238,11 +244,11 @@ pub fn api_take() -> String {
     bridge().borrow().snapshot.take.clone()
 }
 
-/// `physcam.playback()` as JSON.
+/// `physcam.playback()`.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_playback() -> String {
-    bridge().borrow().snapshot.playback.clone()
+pub fn api_playback() -> JsValue {
+    to_js(&bridge().borrow().snapshot.playback)
 }
 
 /// Opens a take (validated now: throws with the message and changes nothing), paused at its
@@ -313,9 +319,9 @@ pub fn api_export_take(json: &str, format: &str) -> Result<JsValue, JsError> {
 /// # Errors
 /// A bad take.
 #[wasm_bindgen]
-pub fn api_take_summary(json: &str) -> Result<String, JsError> {
+pub fn api_take_summary(json: &str) -> Result<JsValue, JsError> {
     let t = take_of(json)?;
-    Ok(serde_json::json!({ "name": t.name, "duration": t.duration(), "layers": t.layers.len() }).to_string())
+    Ok(to_js(&serde_json::json!({ "name": t.name, "duration": t.duration(), "layers": t.layers.len() })))
 }
 
 /// The page's take list changed: `[{id, name, duration, layers}]`.

@@ -3,7 +3,7 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{bridge, push};
+use super::{bridge, push, to_js};
 use physcam_core::Command as SessionCommand;
 use physcam_core::session::MotionEvent;
 use physcam_input::motion::Attitude;
@@ -47,9 +47,9 @@ pub fn motion_message(text: String) {
     push(SessionCommand::Motion(MotionEvent::Message(text)));
 }
 
-/// `motion()`'s Rust half as JSON: on, live, attitudes, tilt, torque, force, calibration.
+/// `motion()`'s Rust half: on, live, attitudes, tilt, torque, force, calibration.
 #[wasm_bindgen]
 #[must_use]
-pub fn api_motion() -> String {
-    bridge().borrow().snapshot.motion.clone()
+pub fn api_motion() -> JsValue {
+    to_js(&bridge().borrow().snapshot.motion)
 }
