@@ -1,6 +1,5 @@
 // Decodes a scene's images with the browser's own decoders (PNG, JPEG, WebP, AVIF) for the wasm,
-// which carries none (#13: ~75 KB gzip less to download, and the browser decodes faster and off
-// the main thread). Runs on the page and in the scene worker (web/scene-worker.js).
+// which carries none (less to download, and the browser decodes faster and off the main thread). Runs on the page and in the scene worker (web/scene-worker.js).
 //
 // In: api_scene_images' array, per image `{mime, bytes}` or the reason its bytes are missing.
 // Out: `{sizes, pixels, errors}` (width and height per image, RGBA, '' where decoded) for

@@ -77,7 +77,7 @@ async function main() {
     window.physcamTimings.build = pkg;
     setWasm(await build.glue);
     // Compiled here rather than by the glue, so that the scene worker is handed the compiled module
-    // (a second download and compile of the wasm cost it 0.2–0.5 s here; #13).
+    // (instead of a second download and compile of its own).
     const response = await build.wasm;
     if (!response.ok) throw new Error(`the viewer's wasm could not be fetched: the server answered ${response.status} ${response.statusText}`);
     const compiled = response.headers.get('Content-Type')?.startsWith('application/wasm')
@@ -97,8 +97,8 @@ async function main() {
     window.physcamTimings.started = performance.now();
   } catch (e) {
     const msg = (e && e.message) || String(e);
-    // Asked only now: creating a WebGL2 context to see whether there is one costs 30–300 ms here
-    // (the GPU process sets up ANGLE), and the renderer's own context is the answer where it works.
+    // Asked only now: creating a WebGL2 context to see whether there is one is slow (the GPU
+    // process sets up ANGLE), and the renderer's own context is the answer where it works.
     if (!hasWebgpu && !webgl2Available()) {
       showFatal('physcam needs WebGPU or WebGL2', 'This browser offers neither. Try a current Chrome, Edge, Firefox or Safari, and check that hardware acceleration is on.');
       return;

@@ -1,4 +1,4 @@
-// The scene worker: parses a big glTF off the page's main thread (#13), so the view keeps flying
+// The scene worker: parses a big glTF off the page's main thread, so the view keeps flying
 // while it loads. It runs the page's own wasm build (the same reader; the app is never started
 // here) and answers with the parsed scene as one transferable buffer, which the page only copies
 // into its scene (`physcam_scene::Scene::to_transfer`). One worker per load: the page terminates

@@ -37,7 +37,7 @@ export function prefetchScene(src) {
 
 /** `?scene=`'s load, begun by `main` as soon as the wasm is ready, before the app starts: its parse
  *  then runs while the browser sets up the GPU device (it ran after, on the first frame's critical
- *  path; #13). The app's request for that URL (`loadSceneUrl`) joins it instead of loading again. */
+ *  path). The app's request for that URL (`loadSceneUrl`) joins it instead of loading again. */
 let early = null;
 export function loadSceneEarly(src) {
   const promise = loadScene(src);
@@ -204,7 +204,7 @@ async function run(load, src) {
   let external = [];
   const json = jsonText(bytes);
   // A file with no "uri" at all has no external files: no need for the wasm's full parse (a .glb's
-  // usual case; it cost ~10–25 ms of a ?scene= first frame, #13).
+  // usual case, and a cost on a ?scene= first frame).
   if (json.includes('"uri"')) {
     try { external = wasm.api_external_uris(bytes); } catch (_) { /* the load below reports it */ }
   }

@@ -2,11 +2,13 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use glam::{DQuat, DVec3};
-use physcam_dynamics::replay::{InputRow, replay};
+use physcam_dynamics::replay::{InputRow, InputStream, replay};
 use physcam_dynamics::{CameraState, Drive, EmptyScene, presets};
 
-fn rows(spec: &[(f64, [f64; 6])]) -> Vec<InputRow> {
-    spec.iter().map(|(t, w)| InputRow { t: *t, drive: Drive::new(DVec3::new(w[0], w[1], w[2]), DVec3::new(w[3], w[4], w[5])) }).collect()
+fn rows(spec: &[(f64, [f64; 6])]) -> InputStream {
+    let changes =
+        spec.iter().map(|(t, w)| InputRow { at: *t, drive: Drive::new(DVec3::new(w[0], w[1], w[2]), DVec3::new(w[3], w[4], w[5])) });
+    InputStream { changes: changes.collect() }
 }
 
 #[test]

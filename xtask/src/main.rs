@@ -10,6 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
+mod compress;
 mod server;
 use std::process::{Command, ExitCode};
 use std::time::Instant;
@@ -64,7 +65,7 @@ fn dist() -> Result<PathBuf> {
     }
     let dist = root.join("dist");
     // Two builds: WebGPU only (what a WebGPU browser fetches), and with the WebGL2 backend too,
-    // fetched only where WebGPU is missing (#13: the first frame's download).
+    // fetched only where WebGPU is missing (the first frame's download is the WebGPU build alone).
     for (dir, features) in [("pkg", &["--no-default-features"][..]), ("pkg-webgl2", &[][..])] {
         step(&format!("building the viewer for {dir}/ (release wasm; a clean build takes a few minutes)"));
         let t = Instant::now();
@@ -105,7 +106,7 @@ fn dist() -> Result<PathBuf> {
     bundle_page(&root, &dist)?;
     let size = std::fs::metadata(dist.join("pkg/physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
     let t = Instant::now();
-    let (br, gz) = precompress(&dist)?;
+    let (br, gz) = compress::precompress(&dist)?;
     step(&format!(
         "dist/ written: wasm {:.2} MB ({:.2} MB as .br, {:.2} MB as .gz; precompressed in {:.0} s)",
         size as f64 / 1e6,
@@ -158,76 +159,6 @@ fn bundle_page(root: &Path, dist: &Path) -> Result {
         std::fs::copy(web.join(&m), dist.join(&m)).map_err(|e| format!("copying web/{}: {e}", m.display()))?;
     }
     Ok(())
-}
-
-/// Writes `.br` and `.gz` beside each of `dist/`'s files over 1 KB that a browser fetches, as a
-/// real host serves them; returns the wasm's compressed sizes.
-fn precompress(dist: &Path) -> Result<(usize, usize)> {
-    let mut files: Vec<PathBuf> = ["index.html", "physcam.d.ts"].iter().map(|f| dist.join(f)).filter(|f| f.exists()).collect();
-    // The page's scripts (bundled, or the modules of an unbundled copy), the builds, the decoders.
-    for dir in [".", "page", "pkg", "pkg-webgl2", "decoders"] {
-        let Ok(entries) = std::fs::read_dir(dist.join(dir)) else { continue };
-        for entry in entries.flatten() {
-            let p = entry.path();
-            if p.extension().is_some_and(|e| e == "wasm" || e == "js") {
-                files.push(p);
-            }
-        }
-    }
-    // One thread a file: the two wasm builds' zopfli passes dominate, and run side by side.
-    let sizes = std::thread::scope(|scope| {
-        let jobs: Vec<_> = files.iter().map(|file| scope.spawn(move || compress_beside(file))).collect();
-        jobs.into_iter().map(|j| j.join().unwrap_or_else(|_| Err("a compression thread panicked".into()))).collect::<Result<Vec<_>>>()
-    })?;
-    let wasm = files.iter().zip(sizes).find(|(f, _)| f.ends_with("pkg/physcam_viewer_bg.wasm")).map_or((0, 0), |(_, s)| s);
-    Ok(wasm)
-}
-
-/// Writes `file.br` and `file.gz` (files under 1 KB are left as they are); returns (br, gz) sizes.
-fn compress_beside(file: &Path) -> Result<(usize, usize)> {
-    use std::io::Write as _;
-    let bytes = std::fs::read(file).map_err(|e| format!("reading {}: {e}", file.display()))?;
-    if bytes.len() < 1024 {
-        return Ok((bytes.len(), bytes.len()));
-    }
-    let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let (gz_path, br_path) = (file.with_file_name(format!("{name}.gz")), file.with_file_name(format!("{name}.br")));
-    // Unchanged since the last dist (the build is deterministic): the slow passes are skipped.
-    if let (Ok(old_gz), Ok(old_br)) = (std::fs::read(&gz_path), std::fs::metadata(&br_path)) {
-        let mut unpacked = Vec::new();
-        if std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(old_gz.as_slice()), &mut unpacked).is_ok() && unpacked == bytes {
-            return Ok((old_br.len() as usize, old_gz.len()));
-        }
-    }
-    let gz = if bytes.len() > 1 << 20 {
-        // The wasm builds: zopfli, 4 % smaller than flate2's best (one iteration: ~9 s for the
-        // WebGPU build; five gain 0.1 % more in 40 % more time).
-        let options = zopfli::Options { iteration_count: std::num::NonZeroU64::MIN, ..Default::default() };
-        let mut gz = Vec::new();
-        zopfli::compress(options, zopfli::Format::Gzip, bytes.as_slice(), &mut gz).map_err(|e| e.to_string())?;
-        gz
-    } else {
-        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-        gz.write_all(&bytes).map_err(|e| e.to_string())?;
-        gz.finish().map_err(|e| e.to_string())?
-    };
-    let mut br = Vec::new();
-    // The WebGPU build, the first frame's download, at brotli's best (quality 11: 11 % smaller than
-    // 9, ~50 s); the WebGL2 build at 10 (7 % smaller than 9, a third of 11's time); the small
-    // files at 9, a few per cent larger in a fraction of the time.
-    let quality = if file.ends_with("pkg/physcam_viewer_bg.wasm") {
-        11
-    } else if bytes.len() > 1 << 20 {
-        10
-    } else {
-        9
-    };
-    let params = brotli::enc::BrotliEncoderParams { quality, lgwin: 24, ..Default::default() };
-    brotli::BrotliCompress(&mut bytes.as_slice(), &mut br, &params).map_err(|e| e.to_string())?;
-    // The .br first: a .gz is the sign that both are written.
-    std::fs::write(&br_path, &br).map_err(|e| e.to_string())?;
-    std::fs::write(&gz_path, &gz).map_err(|e| e.to_string())?;
-    Ok((br.len(), gz.len()))
 }
 
 fn serve(dist: &Path, port: u16) -> Result {

@@ -233,7 +233,7 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
     let params = Params::from_json(&read(params_path)?).map_err(|e| format!("{}: {}", shown(params_path), first_line(&e.to_string())))?;
     let rows = replay::parse_csv(&read(input_path)?).map_err(|e| format!("{}: {}", shown(input_path), first_line(&e.to_string())))?;
     let (steps, outputs) = replay::size(&params, &rows, dt, every);
-    let end = rows.last().map_or(0.0, |r| r.t);
+    let end = rows.last().map_or(0.0, |r| r.at);
     if steps > max_steps {
         return Err(format!(
             "the run needs about {steps:.3e} physics steps ({end} s at --dt {dt}), more than the limit of {max_steps:.0}; use a larger --dt or raise --max-steps"

@@ -43,6 +43,7 @@ mod step;
 mod stepper;
 #[cfg(feature = "serde")]
 pub mod take;
+pub mod timeline;
 
 pub use field::{DistanceField, EmptyScene, ScaledField};
 pub use params::{AxisFriction, Integrator, Locks, Params, ViscosityField, box_inertia};

@@ -15,15 +15,13 @@ use crate::field::DistanceField;
 use crate::params::Params;
 use crate::state::{CameraState, Drive};
 use crate::step::PreparedStep;
+use crate::timeline::{DriveChange, DriveTimeline};
 
-/// One row of an input stream: the drive that holds from `t` on.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct InputRow {
-    /// Start time, s.
-    pub t: f64,
-    /// What the user does from `t` until the next row.
-    pub drive: Drive,
-}
+/// One row of an input stream: the drive that holds from `at` (s) until the next row.
+pub type InputRow = DriveChange<f64>;
+
+/// An input stream: its rows, the last row's time the end of the run.
+pub type InputStream = DriveTimeline<f64>;
 
 /// A CSV input stream that could not be read.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -52,7 +50,7 @@ pub const HEADER_WITH_BRAKE: &str = "t,fx,fy,fz,tx,ty,tz,brake";
 /// # Errors
 /// A missing or wrong header, a row with the wrong number of fields, a field that is not a finite
 /// number, a negative time, times that go backwards, or no rows at all.
-pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
+pub fn parse_csv(text: &str) -> Result<InputStream, StreamError> {
     // Lone CR line ends (old Mac files) count as line ends too.
     let text: std::borrow::Cow<'_, str> =
         if text.contains('\r') { text.replace("\r\n", "\n").replace('\r', "\n").into() } else { text.into() };
@@ -71,7 +69,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
             });
         }
     };
-    let mut rows: Vec<InputRow> = Vec::new();
+    let mut rows = InputStream::new();
     for (index, line) in lines {
         let line_no = index + 1;
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
@@ -98,12 +96,12 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
             return Err(StreamError { line: line_no, message: format!("time must not be negative, got {}", v[0]) });
         }
         if let Some(prev) = rows.last()
-            && v[0] < prev.t
+            && v[0] < prev.at
         {
-            return Err(StreamError { line: line_no, message: format!("time goes backwards: {} after {}", v[0], prev.t) });
+            return Err(StreamError { line: line_no, message: format!("time goes backwards: {} after {}", v[0], prev.at) });
         }
         let drive = Drive::new(DVec3::new(v[1], v[2], v[3]), DVec3::new(v[4], v[5], v[6]));
-        rows.push(InputRow { t: v[0], drive: Drive { brake: v[7] != 0.0, ..drive } });
+        rows.push(v[0], Drive { brake: v[7] != 0.0, ..drive });
     }
     if rows.is_empty() {
         return Err(StreamError { line: 0, message: "no input rows after the header; the last row's t is the end of the run".into() });
@@ -113,23 +111,14 @@ pub fn parse_csv(text: &str) -> Result<Vec<InputRow>, StreamError> {
 
 /// Writes an input stream as CSV (with the brake column).
 #[must_use]
-pub fn to_csv(rows: &[InputRow]) -> String {
+pub fn to_csv(rows: &InputStream) -> String {
     let mut out = String::from(HEADER_WITH_BRAKE);
     out.push('\n');
     for r in rows {
         let (f, t) = (r.drive.wrench.force, r.drive.wrench.torque);
-        out.push_str(&format!("{},{},{},{},{},{},{},{}\n", r.t, f.x, f.y, f.z, t.x, t.y, t.z, u8::from(r.drive.brake)));
+        out.push_str(&format!("{},{},{},{},{},{},{},{}\n", r.at, f.x, f.y, f.z, t.x, t.y, t.z, u8::from(r.drive.brake)));
     }
     out
-}
-
-/// The drive in force at time `t` (zero before the first row).
-#[must_use]
-pub fn drive_at(rows: &[InputRow], t: f64) -> Drive {
-    match rows.partition_point(|r| r.t <= t) {
-        0 => Drive::IDLE,
-        n => rows[n - 1].drive,
-    }
 }
 
 /// Replays `rows` from `start` with physics steps of at most `dt` seconds, calling `output` at
@@ -145,7 +134,7 @@ pub fn drive_at(rows: &[InputRow], t: f64) -> Drive {
 /// at the first step end at or after the last row's time.
 pub fn replay(
     params: &Params,
-    rows: &[InputRow],
+    rows: &InputStream,
     start: CameraState,
     dt: f64,
     every: Option<f64>,
@@ -155,7 +144,7 @@ pub fn replay(
     if params.integrator == crate::params::Integrator::Paper {
         return replay_fixed(params, rows, start, dt, every, scene, output);
     }
-    let end = rows.last().map_or(0.0, |r| r.t);
+    let end = rows.last().map_or(0.0, |r| r.at);
     // Event times closer than this are one event.
     let tol = 1e-12 * end.max(1.0);
     let mut state = start;
@@ -167,10 +156,10 @@ pub fn replay(
     // with many outputs needs no memory for them.
     let mut next_row = 0;
     while t < end - tol {
-        while next_row < rows.len() && rows[next_row].t <= t + tol {
+        while next_row < rows.len() && rows.changes[next_row].at <= t + tol {
             next_row += 1;
         }
-        let row_time = rows.get(next_row).map_or(end, |r| r.t).min(end);
+        let row_time = rows.changes.get(next_row).map_or(end, |r| r.at).min(end);
         let output_time = every.map_or(end, |e| ((((t + tol) / e).floor() + 1.0) * e).min(end));
         let event = if end - row_time.min(output_time) <= tol { end } else { row_time.min(output_time) };
         let span = event - t;
@@ -181,7 +170,7 @@ pub fn replay(
         }
         for k in 0..n as u64 {
             let t0 = t + k as f64 * h;
-            prepared.step_in_place(&mut state, &drive_at(rows, t0 + 1e-12 * h), scene);
+            prepared.step_in_place(&mut state, &rows.drive_at(t0 + 1e-12 * h), scene);
             if every.is_none() && (k + 1) < n as u64 {
                 output(&state);
             }
@@ -199,8 +188,8 @@ pub fn replay(
 /// How many physics steps and output rows [`replay`] of `rows` with `dt` and `every` takes, about
 /// (within the number of rows): for refusing runs beyond a limit before starting them.
 #[must_use]
-pub fn size(params: &Params, rows: &[InputRow], dt: f64, every: Option<f64>) -> (f64, f64) {
-    let end = rows.last().map_or(0.0, |r| r.t);
+pub fn size(params: &Params, rows: &InputStream, dt: f64, every: Option<f64>) -> (f64, f64) {
+    let end = rows.last().map_or(0.0, |r| r.at);
     let splits = if params.integrator == crate::params::Integrator::Paper { 0.0 } else { rows.len() as f64 };
     let steps = (end / dt).ceil() + splits;
     let outputs = every.map_or(steps, |e| (end / e).ceil()) + 2.0;
@@ -210,14 +199,14 @@ pub fn size(params: &Params, rows: &[InputRow], dt: f64, every: Option<f64>) -> 
 /// [`replay`] in steps of exactly `dt` (the paper's integrator).
 fn replay_fixed(
     params: &Params,
-    rows: &[InputRow],
+    rows: &InputStream,
     start: CameraState,
     dt: f64,
     every: Option<f64>,
     scene: &dyn DistanceField,
     mut output: impl FnMut(&CameraState),
 ) -> CameraState {
-    let end = rows.last().map_or(0.0, |r| r.t);
+    let end = rows.last().map_or(0.0, |r| r.at);
     // Step times are k·dt; a row or output time within a billionth of a step of one counts as on it.
     let slack = 1e-9 * dt;
     let steps = ((end - slack) / dt).ceil().max(0.0) as u64;
@@ -228,7 +217,7 @@ fn replay_fixed(
     let mut next_output = every.unwrap_or(0.0);
     for k in 0..steps {
         let t0 = k as f64 * dt;
-        prepared.step_in_place(&mut state, &drive_at(rows, t0 + slack), scene);
+        prepared.step_in_place(&mut state, &rows.drive_at(t0 + slack), scene);
         state.time = (k + 1) as f64 * dt;
         let due = match every {
             None => true,

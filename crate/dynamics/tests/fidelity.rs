@@ -181,16 +181,18 @@ fn the_paper_integrator_replays_in_steps_of_exactly_dt() {
     // Eq. B3's result depends on Δt, so a replay must not split steps at row or output times: it
     // equals stepping `step()` at exactly dt, each row taking effect at the first step that
     // starts at or after it.
-    use physcam_dynamics::replay::{InputRow, replay};
+    use physcam_dynamics::replay::{InputRow, InputStream, replay};
     let mut p = presets::hand_held();
     p.integrator = Integrator::Paper;
     let dt = 0.01;
-    let rows = [
-        InputRow { t: 0.0, drive: push(DVec3::new(1.0, 0.0, -3.0), DVec3::new(0.0, 0.06, 0.0)) },
-        InputRow { t: 0.123, drive: push(DVec3::new(-1.0, 0.5, 0.0), DVec3::ZERO) },
-        InputRow { t: 0.3, drive: Drive::IDLE },
-        InputRow { t: 0.4567, drive: Drive::IDLE },
-    ];
+    let rows = InputStream {
+        changes: vec![
+            InputRow { at: 0.0, drive: push(DVec3::new(1.0, 0.0, -3.0), DVec3::new(0.0, 0.06, 0.0)) },
+            InputRow { at: 0.123, drive: push(DVec3::new(-1.0, 0.5, 0.0), DVec3::ZERO) },
+            InputRow { at: 0.3, drive: Drive::IDLE },
+            InputRow { at: 0.4567, drive: Drive::IDLE },
+        ],
+    };
     let mut times = Vec::new();
     let end = replay(&p, &rows, CameraState::default(), dt, Some(0.05), &physcam_dynamics::EmptyScene, |s| times.push(s.time));
     let mut s = CameraState::default();
@@ -198,9 +200,9 @@ fn the_paper_integrator_replays_in_steps_of_exactly_dt() {
         let t0 = f64::from(k) * dt;
         // Row 0.123 first acts on the step starting at 0.13; row 0.3 on the step starting at 0.3.
         let drive = if t0 < 0.125 {
-            rows[0].drive
+            rows.changes[0].drive
         } else if t0 < 0.295 {
-            rows[1].drive
+            rows.changes[1].drive
         } else {
             Drive::IDLE
         };

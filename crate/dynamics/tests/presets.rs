@@ -4,7 +4,7 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use glam::{DQuat, DVec3};
-use physcam_dynamics::replay::{InputRow, replay};
+use physcam_dynamics::replay::{InputRow, InputStream, replay};
 use physcam_dynamics::{AxisFriction, CameraState, DEFAULT_STEP, Drive, EmptyScene, PRESETS, Params, preset};
 
 fn params(name: &str) -> Params {
@@ -14,7 +14,7 @@ fn params(name: &str) -> Params {
 /// The states of a camsim-style run of `rows` (each drive holds until the next row's time; the
 /// last row's time is the end) from `start`, one per physics step.
 fn run(p: &Params, rows: &[(f64, Drive)], start: CameraState) -> Vec<CameraState> {
-    let rows: Vec<InputRow> = rows.iter().map(|&(t, drive)| InputRow { t, drive }).collect();
+    let rows = InputStream { changes: rows.iter().map(|&(at, drive)| InputRow { at, drive }).collect() };
     let mut out = Vec::new();
     replay(p, &rows, start, DEFAULT_STEP, None, &EmptyScene, |s| out.push(*s));
     out

@@ -152,7 +152,7 @@ fn a_re_recording_stopped_early_goes_idle_and_still_replays() {
     }
     let new = dub.finish(&EmptyScene);
     assert_eq!(new.layers[1].drives.last().unwrap().drive, Drive::IDLE, "idle from where it stopped");
-    assert_eq!(new.layers[1].drives.last().unwrap().step, 100);
+    assert_eq!(new.layers[1].drives.last().unwrap().at, 100);
     new.verify(&EmptyScene).unwrap();
 }
 

@@ -8,8 +8,8 @@ use crate::shape::{Place, Shape};
 /// Builds a `.glb`: meshes, materials (with optional PNG textures) and a node tree.
 ///
 /// It keeps what it is given and writes the document ([`GlbBuilder::json`], [`GlbBuilder::bin`])
-/// only when asked: the viewer makes its default scene from the builder directly (`direct.rs`), and
-/// writing the JSON and binary chunk it never reads took ~25 ms of the start in wasm (#13).
+/// only when asked: the viewer makes its default scene from the builder directly
+/// (`builder_to_scene.rs`) and never reads a JSON or binary chunk written for it.
 #[derive(Debug, Default)]
 pub struct GlbBuilder {
     materials: Vec<Value>,

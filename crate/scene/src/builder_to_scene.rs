@@ -1,7 +1,7 @@
 //! [`GlbBuilder::scene`]: a builder's document as a [`Scene`] without writing the `.glb` and
-//! reading it back. The viewer makes its default scene this way at start: writing the JSON, parsing
-//! it again and compiling the reader's code on first use took 40–120 ms of the first frame in wasm
-//! (#13). The reader is the reference: a test checks that both give the same scene.
+//! reading it back. The viewer makes its default scene this way at start, because writing the JSON,
+//! parsing it again and compiling the reader's code on first use would all sit on the first frame's
+//! path in wasm. The reader is the reference: a test checks that both give the same scene.
 
 use std::collections::HashMap;
 

@@ -208,7 +208,7 @@ pub struct Scene {
     /// Bounds of all vertices.
     pub bounds: Bounds,
     /// Triangles for distance queries, built on the first query: most loads never need it (the
-    /// viscosity field is off in most presets), and it is a large part of a big file's load (#13).
+    /// viscosity field is off in most presets), and it is a large part of a big file's load.
     bvh: std::sync::OnceLock<Bvh>,
     /// Problems that did not stop the load (an image that failed to decode, a skipped primitive).
     pub warnings: Vec<String>,

@@ -1,5 +1,5 @@
 //! A parsed [`Scene`] as one byte buffer, for a scene read in a Web Worker and handed to the page
-//! (#13: a big file is parsed off the main thread). The page's side only copies arrays: no glTF,
+//! (a big file is parsed off the main thread). The page's side only copies arrays: no glTF,
 //! no image decoding, no normals.
 //!
 //! Layout: `PCS1`, the header's length (u32 LE), the header (JSON: meshes' counts and materials,
@@ -83,7 +83,7 @@ impl Scene {
 
     /// [`Scene::from_transfer`] from bytes the reader copies out a piece at a time: the page reads
     /// the worker's buffer straight from JS into the scene's arrays, so the wasm heap never holds
-    /// the whole buffer beside the scene made from it (#13: a big model's peak memory).
+    /// the whole buffer beside the scene made from it (a big model's peak memory).
     ///
     /// # Errors
     /// As [`Scene::from_transfer`].

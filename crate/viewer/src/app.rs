@@ -249,8 +249,8 @@ impl ViewerApp {
 fn install_fonts(ctx: &egui::Context) {
     let mut fonts = egui::FontDefinitions::empty();
     // No hinting: the subset has no TrueType instructions, so egui would run skrifa's autohinter,
-    // whose set-up and per-glyph fitting cost ~35 ms of the first frame (of ~170; #13) for text
-    // that looks the same at 1× (compared in screenshots) and on any high-DPI screen.
+    // whose set-up and per-glyph fitting are a sizeable part of the first frame, for text that looks
+    // the same at 1× (compared in screenshots) and on any high-DPI screen.
     let tweak = egui::FontTweak { hinting: Some(false), ..Default::default() };
     let font = |bytes: &'static [u8]| Arc::new(egui::FontData::from_static(bytes).tweak(tweak.clone()));
     fonts.font_data.insert("ubuntu".into(), font(include_bytes!("../assets/Ubuntu-Light-subset.ttf")));

@@ -18,7 +18,7 @@ use crate::stats::now_ms;
 const REQUESTED_SCENE_WAIT_MS: f64 = 4000.0;
 
 /// How much of a frame uploading a scene's meshes may take, ms (one mesh at least: a loaded mesh
-/// has at most `physcam_scene::MAX_MESH_TRIANGLES` triangles, ~10 ms to upload on a software GPU).
+/// has at most `physcam_scene::MAX_MESH_TRIANGLES` triangles, well within it on a software GPU).
 const UPLOAD_BUDGET_MS: f64 = 25.0;
 
 thread_local! {
@@ -34,7 +34,7 @@ enum Early {
 }
 
 /// Makes the default scene before the app asks for it: the page calls this while the browser sets
-/// up the GPU device, time this thread would otherwise wait (#13: ~25 ms off a WebGPU start). Does
+/// up the GPU device, time this thread would otherwise wait. Does
 /// nothing once the app has asked for the scene.
 pub fn make_default_scene_early() {
     EARLY.with_borrow_mut(|early| {
@@ -78,7 +78,7 @@ impl Scenes {
 
     /// The default scene, built here rather than embedded: the generator is a fraction of its
     /// 287 KB .glb, and its texture is made rather than decoded; it is made from its builder,
-    /// without writing and reading the file (#13).
+    /// without writing and reading the file.
     fn default_scene(&mut self, session: &mut Session) -> Option<Pending> {
         self.default_due = None;
         let made = EARLY.with_borrow_mut(|early| match std::mem::replace(early, Early::Taken) {

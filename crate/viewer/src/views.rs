@@ -76,7 +76,7 @@ pub struct Shown {
 }
 
 /// Draws every pane into `rect`; with `text` false, the scenes and frames only (the first frame:
-/// text laid out for the first time costs ~100 ms in wasm here, and the scene should not wait; #13).
+/// text laid out for the first time is slow in wasm, and the scene should not wait for it).
 pub fn show(
     ui: &Ui,
     rect: Rect,

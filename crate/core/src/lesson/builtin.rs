@@ -6,16 +6,19 @@ fn view(name: &str, preset: fn() -> Params, preset_name: &str) -> LessonView {
     LessonView { name: name.to_owned(), params: preset(), preset: Some(preset_name.to_owned()) }
 }
 
+/// A segment of a scripted input: a drive held for some seconds.
+type Segment = (f64, Drive);
+
 fn push(seconds: f64, force: [f64; 3]) -> Segment {
-    Segment { seconds, drive: Drive::new(glam::DVec3::from_array(force), glam::DVec3::ZERO) }
+    (seconds, Drive::new(glam::DVec3::from_array(force), glam::DVec3::ZERO))
 }
 
 fn twist(seconds: f64, force: [f64; 3], torque: [f64; 3]) -> Segment {
-    Segment { seconds, drive: Drive::new(glam::DVec3::from_array(force), glam::DVec3::from_array(torque)) }
+    (seconds, Drive::new(glam::DVec3::from_array(force), glam::DVec3::from_array(torque)))
 }
 
 fn rest(seconds: f64) -> Segment {
-    Segment { seconds, drive: Drive::IDLE }
+    (seconds, Drive::IDLE)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -34,7 +37,7 @@ fn lesson_step(
         views,
         overview,
         viewpoint: Some(viewpoint.to_owned()),
-        input: Some(Script { segments }),
+        input: Some(Script::from_segments(segments)),
         take: None,
         highlight: highlight.iter().map(|s| (*s).to_owned()).collect(),
     }
@@ -130,7 +133,7 @@ pub fn builtin() -> Lesson {
             ],
             Overview::TopDown,
             "gallery doorway",
-            vec![push(1.0, [0.0, 0.0, -0.6]), rest(1.0), Segment { seconds: 2.0, drive: Drive { brake: true, ..Drive::IDLE } }, rest(2.0)],
+            vec![push(1.0, [0.0, 0.0, -0.6]), rest(1.0), (2.0, Drive { brake: true, ..Drive::IDLE }), rest(2.0)],
             &["brake"],
         ),
         lesson_step(

@@ -143,12 +143,12 @@ fn step(v: &Value, at: &str) -> Result<Step, LessonError> {
                     Some(Value::Bool(b)) => *b,
                     Some(_) => return Err(fail(&format!("{sat}.brake"), "must be true or false")),
                 };
-                segments.push(Segment { seconds, drive: Drive { brake, ..Drive::new(force, torque) } });
+                segments.push((seconds, Drive { brake, ..Drive::new(force, torque) }));
             }
             if segments.is_empty() {
                 return Err(fail(&format!("{at}.input"), "needs at least one segment"));
             }
-            Some(Script { segments })
+            Some(Script::from_segments(segments))
         }
     };
     let take = match o.get("take") {

@@ -14,6 +14,7 @@
 //! ```
 
 use physcam_dynamics::take::Take;
+use physcam_dynamics::timeline::DriveTimeline;
 use physcam_dynamics::{Drive, Params, presets, schema};
 use serde_json::{Map, Value, json};
 
@@ -40,40 +41,45 @@ pub struct LessonView {
     pub preset: Option<String>,
 }
 
-/// A held input for some seconds: part of a scripted input.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Segment {
-    /// How long, s.
-    pub seconds: f64,
-    /// What it pushes with (body frame).
-    pub drive: Drive,
-}
-
-/// An input that plays by itself: segments one after another, then again from the start.
+/// An input that plays by itself, then again from the start: drives over its seconds (the
+/// document writes them as segments, each `for` some seconds).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Script {
-    /// The segments, in order.
-    pub segments: Vec<Segment>,
+    /// The drives, by the second they start.
+    pub drives: DriveTimeline<f64>,
+    /// Its length, s: idle from the last change's end to here, then it starts over.
+    pub duration: f64,
 }
 
 impl Script {
+    /// Segments one after another: `(seconds, drive)`, each held that long.
+    #[must_use]
+    pub fn from_segments(segments: impl IntoIterator<Item = (f64, Drive)>) -> Self {
+        let mut script = Self::default();
+        for (seconds, drive) in segments {
+            script.drives.push(script.duration, drive);
+            script.duration += seconds;
+        }
+        script
+    }
+
+    /// The segments again: `(seconds, drive)` for each change, held until the next (or the end).
+    #[must_use]
+    pub fn segments(&self) -> Vec<(f64, Drive)> {
+        let changes = &self.drives.changes;
+        changes.iter().enumerate().map(|(i, c)| (changes.get(i + 1).map_or(self.duration, |n| n.at) - c.at, c.drive)).collect()
+    }
+
     /// Its length, s.
     #[must_use]
     pub fn duration(&self) -> f64 {
-        self.segments.iter().map(|s| s.seconds).sum()
+        self.duration
     }
 
     /// The drive `t` seconds from its start (idle past the end).
     #[must_use]
     pub fn drive_at(&self, t: f64) -> Drive {
-        let mut start = 0.0;
-        for s in &self.segments {
-            if t < start + s.seconds {
-                return s.drive;
-            }
-            start += s.seconds;
-        }
-        Drive::IDLE
+        if t < self.duration { self.drives.drive_at(t) } else { Drive::IDLE }
     }
 
     /// The drives of a take's first pass, each held as long as the take held it: the same input
@@ -82,16 +88,11 @@ impl Script {
     pub fn from_take(take: &Take) -> Self {
         let Some(layer) = take.layers.first() else { return Self::default() };
         let time_of = |step: u64| -> f64 { (0..step.min(take.steps.count())).map(|k| take.steps.dt(k)).sum() };
-        let mut segments = Vec::new();
-        let first = layer.drives.first().map_or(take.steps.count(), |d| d.step);
-        if first > 0 {
-            segments.push(Segment { seconds: time_of(first), drive: Drive::IDLE });
+        let mut drives = DriveTimeline::new();
+        for d in &layer.drives {
+            drives.push(time_of(d.at), d.drive);
         }
-        for (i, d) in layer.drives.iter().enumerate() {
-            let end = layer.drives.get(i + 1).map_or(take.steps.count(), |n| n.step);
-            segments.push(Segment { seconds: time_of(end) - time_of(d.step), drive: d.drive });
-        }
-        Self { segments }
+        Self { drives, duration: time_of(take.steps.count()) }
     }
 }
 
@@ -149,17 +150,17 @@ impl Step {
         }
         if let Some(s) = &self.input {
             v["input"] = json!(
-                s.segments
-                    .iter()
-                    .map(|s| {
-                        let mut o = json!({ "for": s.seconds });
-                        if s.drive.wrench.force != glam::DVec3::ZERO {
-                            o["force"] = json!(s.drive.wrench.force.to_array());
+                s.segments()
+                    .into_iter()
+                    .map(|(seconds, drive)| {
+                        let mut o = json!({ "for": seconds });
+                        if drive.wrench.force != glam::DVec3::ZERO {
+                            o["force"] = json!(drive.wrench.force.to_array());
                         }
-                        if s.drive.wrench.torque != glam::DVec3::ZERO {
-                            o["torque"] = json!(s.drive.wrench.torque.to_array());
+                        if drive.wrench.torque != glam::DVec3::ZERO {
+                            o["torque"] = json!(drive.wrench.torque.to_array());
                         }
-                        if s.drive.brake {
+                        if drive.brake {
                             o["brake"] = json!(true);
                         }
                         o

@@ -126,7 +126,7 @@ impl Mount<'_> {
     /// Axis `i` (`rail` picks the side) of mass or moment `moment` moved one step in `motion` from
     /// `(x0, v0)` under `force`: [`AxisStep::apply`] of the prepared step, or of one computed here.
     /// Plain methods rather than a closure handed the step: wasm's inliner left such closures as
-    /// calls, with their arrays in memory (the step ran 1.8× native in Chromium; #13).
+    /// calls, with their arrays in memory.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn apply(

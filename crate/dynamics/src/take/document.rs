@@ -15,12 +15,12 @@ fn quat_value(q: DQuat) -> Value {
     json!([num(q.w), num(q.x), num(q.y), num(q.z)])
 }
 
-fn drives_value(drives: &[DriveChange]) -> Value {
+fn drives_value(drives: &DriveTimeline<u64>) -> Value {
     drives
         .iter()
         .map(|d| {
             let (f, t) = (d.drive.wrench.force, d.drive.wrench.torque);
-            json!([d.step, num(f.x), num(f.y), num(f.z), num(t.x), num(t.y), num(t.z), u8::from(d.drive.brake)])
+            json!([d.at, num(f.x), num(f.y), num(f.z), num(t.x), num(t.y), num(t.z), u8::from(d.drive.brake)])
         })
         .collect()
 }
@@ -297,9 +297,9 @@ fn read_steps(v: &Value) -> Result<Steps, TakeError> {
     Ok(Steps::Constant { dt, count })
 }
 
-fn read_drives(v: &Value, at: &str, count: u64) -> Result<Vec<DriveChange>, TakeError> {
+fn read_drives(v: &Value, at: &str, count: u64) -> Result<DriveTimeline<u64>, TakeError> {
     let list = v.as_array().ok_or_else(|| err(at, "must be an array of [step, fx, fy, fz, tx, ty, tz, brake]"))?;
-    let mut drives: Vec<DriveChange> = Vec::with_capacity(list.len());
+    let mut drives = DriveTimeline { changes: Vec::with_capacity(list.len()) };
     for (i, d) in list.iter().enumerate() {
         let here = format!("{at}[{i}]");
         let a = d.as_array().filter(|a| a.len() == 8).ok_or_else(|| err(&here, "must be [step, fx, fy, fz, tx, ty, tz, brake]"))?;
@@ -308,9 +308,9 @@ fn read_drives(v: &Value, at: &str, count: u64) -> Result<Vec<DriveChange>, Take
             return Err(err(format!("{here}[0]"), format!("is step {step}, but the take has {count} steps")));
         }
         if let Some(prev) = drives.last()
-            && step <= prev.step
+            && step <= prev.at
         {
-            return Err(err(format!("{here}[0]"), format!("is step {step}, not after the previous change's {}", prev.step)));
+            return Err(err(format!("{here}[0]"), format!("is step {step}, not after the previous change's {}", prev.at)));
         }
         let x: Vec<f64> = (1..7).map(|j| number(&a[j], &format!("{here}[{j}]"), -MAX_DRIVE, MAX_DRIVE)).collect::<Result<_, _>>()?;
         let brake = match &a[7] {
@@ -321,7 +321,7 @@ fn read_drives(v: &Value, at: &str, count: u64) -> Result<Vec<DriveChange>, Take
         };
         let mut drive = Drive::new(DVec3::new(x[0], x[1], x[2]), DVec3::new(x[3], x[4], x[5]));
         drive.brake = brake;
-        drives.push(DriveChange { step, drive });
+        drives.push(step, drive);
     }
     Ok(drives)
 }

@@ -36,6 +36,7 @@ use crate::field::DistanceField;
 use crate::params::Params;
 use crate::state::{CameraState, Drive, MAX_DRIVE};
 use crate::step::PreparedStep;
+use crate::timeline::DriveTimeline;
 
 mod compose;
 mod document;
@@ -172,14 +173,8 @@ impl Steps {
     }
 }
 
-/// A drive that holds from step `step` on.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DriveChange {
-    /// The first step it drives.
-    pub step: u64,
-    /// Force, torque and brake.
-    pub drive: Drive,
-}
+/// A drive that holds from step `at` on.
+pub type DriveChange = crate::timeline::DriveChange<u64>;
 
 /// One pass of recording.
 #[derive(Clone, Debug, PartialEq)]
@@ -189,17 +184,14 @@ pub struct Layer {
     /// The parameter set its camera ran with.
     pub params: Params,
     /// Its drives, by strictly increasing step (idle before the first).
-    pub drives: Vec<DriveChange>,
+    pub drives: DriveTimeline<u64>,
 }
 
 impl Layer {
     /// The drive at step `k`.
     #[must_use]
     pub fn drive_at(&self, k: u64) -> Drive {
-        match self.drives.partition_point(|d| d.step <= k) {
-            0 => Drive::IDLE,
-            n => self.drives[n - 1].drive,
-        }
+        self.drives.drive_at(k)
     }
 }
 

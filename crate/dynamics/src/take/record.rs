@@ -9,7 +9,7 @@ pub struct Recorder {
     start: CameraState,
     params: Params,
     dts: Vec<f64>,
-    drives: Vec<DriveChange>,
+    drives: DriveTimeline<u64>,
 }
 
 impl Recorder {
@@ -17,7 +17,7 @@ impl Recorder {
     /// with `params`.
     #[must_use]
     pub fn new(start: &CameraState, params: &Params) -> Self {
-        Self { start: plus_zero_state(start), params: params.clone(), dts: Vec::new(), drives: Vec::new() }
+        Self { start: plus_zero_state(start), params: params.clone(), dts: Vec::new(), drives: DriveTimeline::new() }
     }
 
     /// The state it starts from.
@@ -49,9 +49,7 @@ impl Recorder {
     pub fn step(&mut self, dt: f64, drive: &Drive) {
         let drive = plus_zero_drive(drive);
         let k = self.dts.len() as u64;
-        if self.drives.last().map_or(drive != Drive::IDLE, |d| d.drive != drive) {
-            self.drives.push(DriveChange { step: k, drive });
-        }
+        self.drives.record(k, drive);
         self.dts.push(dt);
     }
 
@@ -87,7 +85,7 @@ impl Overdub {
     #[must_use]
     pub fn new(take: &Take, channels: Channels, params: &Params) -> Self {
         let mut take = take.clone();
-        take.layers.push(Layer { channels, params: params.clone(), drives: Vec::new() });
+        take.layers.push(Layer { channels, params: params.clone(), drives: DriveTimeline::new() });
         // Not prepared: the new layer's drives arrive as it plays, so states kept now would be stale.
         let player = Player::new(&take);
         Self { take, player }
@@ -107,9 +105,7 @@ impl Overdub {
         let drive = plus_zero_drive(drive);
         let k = self.player.step();
         let layer = self.take.layers.last_mut().expect("the new layer");
-        if layer.drives.last().map_or(drive != Drive::IDLE, |d| d.drive != drive) {
-            layer.drives.push(DriveChange { step: k, drive });
-        }
+        layer.drives.record(k, drive);
         self.player.advance(&self.take, scene, None);
     }
 
@@ -118,8 +114,8 @@ impl Overdub {
     pub fn finish(mut self, scene: &dyn DistanceField) -> Take {
         let k = self.player.step();
         let layer = self.take.layers.last_mut().expect("the new layer");
-        if k < self.take.steps.count() && layer.drives.last().is_some_and(|d| d.drive != Drive::IDLE) {
-            layer.drives.push(DriveChange { step: k, drive: Drive::IDLE });
+        if k < self.take.steps.count() {
+            layer.drives.record(k, Drive::IDLE);
         }
         self.take.recompute_path(scene);
         self.take

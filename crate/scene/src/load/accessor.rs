@@ -155,8 +155,8 @@ where
 }
 
 /// A dense accessor's bytes where its elements lie back to back, on a little-endian machine (the
-/// usual layout): read with one copy. Iterating element by element was most of a model's parse in
-/// the page (~10× native: wasm's baseline tier runs the iterator's calls; #13). `None` otherwise
+/// usual layout): read with one copy, as iterating element by element is slow in the page (wasm's
+/// baseline tier runs each of the iterator's calls). `None` otherwise
 /// (strided, sparse, without a view): the iterator, the reference this fast path is tested against.
 pub(super) fn packed<'b>(a: &gltf::Accessor<'_>, buffers: &'b [Vec<u8>]) -> Option<&'b [u8]> {
     let view = a.view()?;
