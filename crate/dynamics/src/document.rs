@@ -14,52 +14,21 @@
 //! Every key but `version` is optional and takes its default ([`Params::default`]). An unknown
 //! key, a wrong type or a value out of range is an error that names the key and the allowed range.
 
-use std::fmt;
-
 use glam::DVec3;
 use serde_json::{Map, Value, json};
 
 use crate::params::{AxisFriction, Integrator, Locks, Params, ViscosityField};
+use crate::reader::{DocError, DocKind, child, value_kind as kind};
 use crate::schema::{self, Key};
 
 /// The document version this build reads and writes.
 pub const VERSION: u64 = 1;
 
-/// Why a parameter document was refused.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct DocumentError {
-    /// The key path, e.g. `linear.viscous[1]`; empty for the document as a whole.
-    pub path: String,
-    /// What is wrong and what is allowed.
-    pub message: String,
-}
-
-impl fmt::Display for DocumentError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.path.is_empty() { write!(f, "{}", self.message) } else { write!(f, "{}: {}", self.path, self.message) }
-    }
-}
-
-impl std::error::Error for DocumentError {}
+/// Why a parameter document was refused: where and why (the one error type of every document).
+pub type DocumentError = DocError;
 
 fn err(path: &str, message: impl Into<String>) -> DocumentError {
-    DocumentError { path: path.to_owned(), message: message.into() }
-}
-
-fn join(parent: &str, key: &str) -> String {
-    if parent.is_empty() { key.to_owned() } else { format!("{parent}.{key}") }
-}
-
-/// What kind of JSON value `v` is, for messages.
-pub(crate) fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
+    DocError::new(DocKind::Parameters, path, message)
 }
 
 /// A JSON object being read, which checks that every key it holds was asked for.
@@ -77,14 +46,14 @@ impl<'a> Obj<'a> {
             // A key that is not a plain name is quoted: escaped and shortened.
             let plain = k.len() <= crate::quote::QUOTED_CHARS && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
             let shown = if plain { k.clone() } else { crate::quote::quote(k) };
-            return Err(err(&join(&path, &shown), format!("unknown key in {place}; known keys: {}", known.join(", "))));
+            return Err(err(&child(&path, &shown), format!("unknown key in {place}; known keys: {}", known.join(", "))));
         }
         Ok(Self { path, map, known })
     }
 
     fn get(&self, key: &str) -> Option<(String, &'a Value)> {
         debug_assert!(self.known.contains(&key));
-        self.map.get(key).map(|v| (join(&self.path, key), v))
+        self.map.get(key).map(|v| (child(&self.path, key), v))
     }
 
     fn number(&self, key: &Key, default: f64) -> Result<f64, DocumentError> {
@@ -119,16 +88,8 @@ impl<'a> Obj<'a> {
     }
 }
 
-fn range_text(min: f64, max: f64) -> String {
-    format!("must be a number from {min} to {max}")
-}
-
 fn number(path: &str, v: &Value, min: f64, max: f64) -> Result<f64, DocumentError> {
-    let x = v.as_f64().ok_or_else(|| err(path, format!("{}, got {}", range_text(min, max), kind(v))))?;
-    if !(min..=max).contains(&x) {
-        return Err(err(path, format!("{} (got {x})", range_text(min, max))));
-    }
-    Ok(x)
+    crate::reader::number(DocKind::Parameters, v, path, min, max)
 }
 
 fn triple<'a>(path: &str, v: &'a Value) -> Result<&'a [Value], DocumentError> {
@@ -258,7 +219,7 @@ impl Params {
                 };
                 if !field.is_ordered() {
                     return Err(err(
-                        &join(&path, "far"),
+                        &child(&path, "far"),
                         format!("must be greater than near ({}) by at least 0.01 %, got {}", field.near, field.far),
                     ));
                 }

@@ -35,6 +35,8 @@ pub mod math;
 mod params;
 pub mod presets;
 pub mod quote;
+#[cfg(feature = "serde")]
+pub mod reader;
 pub mod replay;
 mod rotation;
 pub mod schema;

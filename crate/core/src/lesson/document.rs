@@ -1,24 +1,20 @@
 //! Reading a lesson document: every key checked, the first problem named by its place.
 
+use physcam_dynamics::reader::{DocError, DocKind, unknown_key};
+
 use super::*;
 
-/// What is wrong with a lesson document: the place (`steps[2].views[0].preset`) and why.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LessonError(pub String);
-
-impl std::fmt::Display for LessonError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
+/// What is wrong with a lesson document: the place (`steps[2].views[0].preset`) and why (the one
+/// error type of every document).
+pub type LessonError = DocError;
 
 fn fail(at: &str, why: impl std::fmt::Display) -> LessonError {
-    LessonError(if at.is_empty() { why.to_string() } else { format!("{at}: {why}") })
+    DocError::new(DocKind::Lesson, at, why.to_string())
 }
 
 fn object<'a>(v: &'a Value, at: &str, keys: &[&str]) -> Result<&'a Map<String, Value>, LessonError> {
     let o = v.as_object().ok_or_else(|| fail(at, "must be an object"))?;
-    if let Some(k) = o.keys().find(|k| !keys.contains(&k.as_str())) {
+    if let Some(k) = unknown_key(o, keys) {
         return Err(fail(at, format!("unknown key `{k}` (allowed: {})", keys.join(", "))));
     }
     Ok(o)
@@ -153,7 +149,7 @@ fn step(v: &Value, at: &str) -> Result<Step, LessonError> {
     };
     let take = match o.get("take") {
         None => None,
-        Some(t) => Some(Box::new(Take::from_json(&t.to_string()).map_err(|e| fail(&format!("{at}.take"), e))?)),
+        Some(t) => Some(Box::new(Take::from_value(t).map_err(|e| fail(&format!("{at}.take"), e))?)),
     };
     let highlight = match o.get("highlight") {
         None => Vec::new(),

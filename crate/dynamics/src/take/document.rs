@@ -103,7 +103,7 @@ impl Take {
             None => String::new(),
             Some(v) => v.as_str().ok_or_else(|| err("name", "must be a string"))?.to_owned(),
         };
-        let params = Params::from_value(field(top, "", "params")?).map_err(|e| err(key("params", &e.path), e.message))?;
+        let params = Params::from_value(field(top, "", "params")?).map_err(|e| e.under(DocKind::Take, "params"))?;
         let gains = match top.get("gains") {
             None => BTreeMap::new(),
             Some(v) => {
@@ -136,8 +136,7 @@ impl Take {
                     .map(|n| n.as_str().ok_or_else(|| err(format!("{at}.channels"), "must hold names (strings)")))
                     .collect::<Result<_, _>>()?;
                 let channels = Channels::parse(names).map_err(|m| err(format!("{at}.channels"), m))?;
-                let params =
-                    Params::from_value(field(obj, &at, "params")?).map_err(|e| err(key(&format!("{at}.params"), &e.path), e.message))?;
+                let params = Params::from_value(field(obj, &at, "params")?).map_err(|e| e.under(DocKind::Take, &format!("{at}.params")))?;
                 let drives = read_drives(field(obj, &at, "drives")?, &format!("{at}.drives"), count)?;
                 layers.push(Layer { channels, params, drives });
             }
@@ -173,16 +172,12 @@ impl Take {
     }
 }
 
-fn key(parent: &str, child: &str) -> String {
-    match (parent.is_empty(), child.is_empty()) {
-        (_, true) => parent.to_owned(),
-        (true, false) => child.to_owned(),
-        (false, false) => format!("{parent}.{child}"),
-    }
+fn key(parent: &str, key: &str) -> String {
+    crate::reader::child(parent, key)
 }
 
 fn known(map: &Map<String, Value>, at: &str, keys: &[&str]) -> Result<(), TakeError> {
-    match map.keys().find(|k| !keys.contains(&k.as_str())) {
+    match crate::reader::unknown_key(map, keys) {
         None => Ok(()),
         Some(k) => Err(err(key(at, k), format!("is not a take key; known here: {}", keys.join(", ")))),
     }
@@ -193,14 +188,7 @@ fn field<'a>(map: &'a Map<String, Value>, at: &str, name: &str) -> Result<&'a Va
 }
 
 fn number(v: &Value, at: &str, min: f64, max: f64) -> Result<f64, TakeError> {
-    let x = v.as_f64().ok_or_else(|| err(at, format!("must be a number, got {}", kind(v))))?;
-    if !x.is_finite() {
-        return Err(err(at, "must be a finite number"));
-    }
-    if !(min..=max).contains(&x) {
-        return Err(err(at, format!("must be within {min}…{max}, got {x}")));
-    }
-    Ok(x)
+    crate::reader::number(DocKind::Take, v, at, min, max)
 }
 
 fn numbers(v: &Value, at: &str, n: usize) -> Result<Vec<f64>, TakeError> {

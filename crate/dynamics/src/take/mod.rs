@@ -31,9 +31,9 @@ use std::fmt;
 use glam::{DQuat, DVec3};
 use serde_json::{Map, Value, json};
 
-use crate::document::kind;
 use crate::field::DistanceField;
 use crate::params::Params;
+use crate::reader::{DocError, DocKind};
 use crate::state::{CameraState, Drive, MAX_DRIVE};
 use crate::step::PreparedStep;
 use crate::timeline::DriveTimeline;
@@ -59,25 +59,11 @@ pub const MAX_STEPS: u64 = 10_368_000;
 /// Most layers (the first pass and its re-recordings).
 pub const MAX_LAYERS: usize = 16;
 
-/// Why a take document was refused.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TakeError {
-    /// The key path, e.g. `path.samples[3]`; empty for the document as a whole.
-    pub key: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for TakeError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.key.is_empty() { write!(f, "{}", self.message) } else { write!(f, "`{}` {}", self.key, self.message) }
-    }
-}
-
-impl std::error::Error for TakeError {}
+/// Why a take document was refused: where and why (the one error type of every document).
+pub type TakeError = DocError;
 
 fn err(key: impl Into<String>, message: impl Into<String>) -> TakeError {
-    TakeError { key: key.into(), message: message.into() }
+    DocError::new(DocKind::Take, key, message)
 }
 
 /// Which channels a layer drives: bits 0–2 world x, y, z of the position; bits 3–5 yaw (about
