@@ -99,7 +99,8 @@ fn the_checker_finds_a_cycle() {
     assert!(references("// use crate::app;", "panel", &modules).is_empty());
 }
 
-/// The source files of every crate, the xtask and the page's own scripts (`web/*.js`; tests,
+/// The source files of every crate, the xtask and the page's own scripts (`web/*.js`,
+/// `web/page/*.js`; tests,
 /// vendored decoders and generated files aside) that are over 400 lines without saying why in
 /// their module doc (`//!` in Rust, the leading `//` comment in JavaScript).
 fn long_files() -> Vec<String> {
@@ -107,10 +108,12 @@ fn long_files() -> Vec<String> {
     for src in crate_sources() {
         rust_files(&src, &mut files);
     }
-    for entry in std::fs::read_dir(root().join("web")).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "js") {
-            files.push(path);
+    for dir in ["web", "web/page"] {
+        for entry in std::fs::read_dir(root().join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "js") {
+                files.push(path);
+            }
         }
     }
     let mut long = Vec::new();
@@ -143,7 +146,7 @@ fn the_length_rule_sees_every_crate_and_the_page() {
     {
         assert!(files.iter().any(|f| f.starts_with(root().join(place))), "{place} is checked");
     }
-    assert!(root().join("web/physcam.js").exists(), "the page's script is where the rule looks");
+    assert!(root().join("web/physcam.js").exists() && root().join("web/page/api.js").exists(), "the page's scripts are where the rule looks");
 }
 
 /// The physics' transcendental calls in `text` outside its tests: `std`'s, which differ between
