@@ -209,12 +209,25 @@ async function run(load, src) {
     try { external = wasm.api_external_uris(bytes); } catch (_) { /* the load below reports it */ }
   }
   if (external.length && url) {
+    const failed = new Map(); // uri -> what the server (or the network) said
     for (const uri of external) {
       try {
         const r = await fetch(new URL(uri, url), { signal: load.abort.signal });
         if (r.ok) { names.push(uri); files.push(new Uint8Array(await r.arrayBuffer())); }
-      } catch (_) { /* missing files are named by the loader */ }
+        else failed.set(uri, `the server answered ${r.status}${r.statusText ? ` ${r.statusText}` : ''}`);
+      } catch (e) {
+        if (load.abort.signal.aborted) check(load);
+        failed.set(uri, `it could not be reached (${e.message})`);
+      }
       check(load);
+    }
+    // A buffer is the geometry itself: without it there is no scene, and the reason is the fetch's.
+    // (A missing image only leaves its texture out; the loader says which.)
+    const buffers = new Set(bufferUris(json));
+    for (const [uri, why] of failed) {
+      if (buffers.has(uri)) {
+        reject(`${name}: its data file ${uri} could not be fetched from ${new URL(uri, url).href}: ${why}. The scene shown stays.`);
+      }
     }
   }
   const compressed = usesMeshCompression(json);
@@ -299,6 +312,15 @@ function jsonText(bytes) {
     json = bytes.subarray(20, 20 + new DataView(bytes.buffer, bytes.byteOffset + 12, 4).getUint32(0, true));
   }
   return new TextDecoder().decode(json);
+}
+
+/** The URIs of a glTF's buffers (its geometry), from its JSON text; none when it does not parse. */
+function bufferUris(json) {
+  try {
+    return (JSON.parse(json).buffers || []).map((b) => b.uri).filter((u) => typeof u === 'string' && !u.startsWith('data:'));
+  } catch (_) {
+    return [];
+  }
 }
 
 /** Whether a file's JSON names a mesh-compression extension: only such files load the decoders. */

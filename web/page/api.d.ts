@@ -24,6 +24,8 @@ interface Physcam {
   presets(): PagePreset[];
   /** Puts the selected camera back where the scene started it. */
   resetCamera(): void;
+  /** Puts every camera back where the scene started it, at rest (a take on the timeline leaves it). */
+  resetCameras(): Promise<PageCamera[]>;
   /** The share link of what is shown now. */
   shareUrl(): string;
 
@@ -93,6 +95,8 @@ interface Physcam {
   lessonStep(i: number): Promise<PageLesson | null>;
   /** The open lesson and its step, or null. */
   lessonState(): PageLesson | null;
+  /** Closes the lesson: the cameras (names, parameters, poses), the selection and the overview from before it opened come back. */
+  closeLesson(): Promise<PageCamera[]>;
   /** The built-in lesson's document. */
   builtinLesson(): LessonDocument;
   /** The scene's viewpoints, then the user's bookmarks for it. */

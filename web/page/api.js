@@ -26,6 +26,7 @@ const api = {
   messages: () => wasm.api_messages(),
   connect3dMouse: () => hidRequest(),
   resetCamera: () => wasm.api_reset_camera(),
+  resetCameras: async () => { wasm.api_reset_cameras(); await frames(2); return wasm.api_cameras(); },
   record: {
     start: () => wasm.api_record_start(),
     // Resolves with the take (a parsed document) once the app has finished it.
@@ -87,6 +88,7 @@ const api = {
   },
   lessonStep: async (i) => { wasm.api_lesson_step(i); await frames(2); return wasm.api_lesson_state(); },
   lessonState: () => wasm.api_lesson_state(),
+  closeLesson: async () => { wasm.api_close_lesson(); await frames(2); return wasm.api_cameras(); },
   builtinLesson: () => wasm.api_builtin_lesson(),
   viewpoints: () => wasm.api_viewpoints(),
   goToViewpoint: async (name) => { wasm.api_go_to_viewpoint(name); await frames(2); },

@@ -203,6 +203,35 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual([...page.errors, ...served.errors, ...missing.errors], []);
     });
 
+    test('resetCameras() puts every camera home; closeLesson() brings back the setup from before the lesson', async () => {
+      const page = await open(browser, backend);
+      await page.evaluate(() => window.physcam.compare([{ name: 'slow', preset: 'velocity-control' }, { name: 'walks', preset: 'walkthrough' }]));
+      await page.evaluate(() => window.physcam.setOverview('top-down'));
+      const home = (await cameras(page)).map((c) => c.position);
+      await holdSim(page, 'KeyW', 0.6);
+      await holdSim(page, 'ArrowLeft', 0.3);
+      assert.ok((await cameras(page)).every((c, i) => Math.hypot(...c.position.map((x, k) => x - home[i][k])) > 0.05), 'both moved');
+      const reset = await page.evaluate(() => window.physcam.resetCameras());
+      for (const [i, c] of reset.entries()) {
+        assert.ok(Math.hypot(...c.position.map((x, k) => x - home[i][k])) < 1e-6, `${c.name} is home: ${c.position} vs ${home[i]}`);
+        assert.equal(c.speed, 0, `${c.name} at rest`);
+      }
+      // A lesson replaces the cameras; closing it brings back these two, where they are now.
+      await holdSim(page, 'KeyW', 0.4);
+      await waitSim(page, 2);
+      const before = await cameras(page);
+      await page.evaluate(() => window.physcam.lesson('builtin', { step: 3 }));
+      assert.notDeepEqual((await cameras(page)).map((c) => c.name), before.map((c) => c.name), 'the lesson has its own views');
+      const after = await page.evaluate(() => window.physcam.closeLesson());
+      assert.equal(await page.evaluate(() => window.physcam.lessonState()), null);
+      assert.deepEqual(after.map((c) => [c.name, c.params]), before.map((c) => [c.name, c.params]), 'the same cameras, the same parameters');
+      for (const [i, c] of after.entries()) {
+        assert.ok(Math.hypot(...c.position.map((x, k) => x - before[i].position[k])) < 0.05, `${c.name} back where it was`);
+      }
+      assert.match(await page.evaluate(() => window.physcam.shareUrl()), /#p=/);
+      assert.deepEqual(page.errors, []);
+    });
+
     test('the walkthrough camera stays above the floor, and the UI scale changes text size', async () => {
       const page = await open(browser, backend);
       // Walkthrough with the vertical rail freed: only the floor stops it going down.

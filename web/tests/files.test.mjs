@@ -308,3 +308,37 @@ for (const backend of ['webgl2', 'webgpu']) {
     });
   });
 }
+
+// A .gltf whose data file the server does not have: the message says which file, where and what the
+// server answered (not advice to load it from its URL, which the user did). One backend: the page's
+// fetch is the same on both.
+describe('a .gltf whose .bin is missing', () => {
+  let browser;
+  before(async () => { browser = await launch('webgl2'); });
+  after(async () => { await browser?.close(); });
+
+  test('names the file and the server\'s answer, and keeps the scene shown', async () => {
+    const page = await open(browser, 'webgl2');
+    const gltf = {
+      asset: { version: '2.0' },
+      buffers: [{ uri: 'missing-geometry.bin', byteLength: 36 }],
+      bufferViews: [{ buffer: 0, byteLength: 36 }],
+      accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] }],
+      meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }],
+      nodes: [{ mesh: 0 }],
+      scenes: [{ nodes: [0] }],
+    };
+    await page.route('**/virtual/missing.gltf', (route) => route.fulfill({ status: 200, contentType: 'model/gltf+json', body: JSON.stringify(gltf) }));
+    await page.route('**/virtual/missing-geometry.bin', (route) => route.fulfill({ status: 404, body: 'not here' }));
+    const before = await page.evaluate(() => window.physcam.stats().triangles);
+    const error = await page.evaluate(() => window.physcam.loadScene('virtual/missing.gltf').then(() => null, (e) => e.message));
+    assert.ok(error, 'the load is refused');
+    assert.match(error, /^missing\.gltf: its data file missing-geometry\.bin could not be fetched from http:\/\/[^ ]+\/virtual\/missing-geometry\.bin: the server answered 404/, error);
+    assert.doesNotMatch(error, /load the scene from its URL/);
+    await frames(page, 3);
+    const texts = (await page.evaluate(() => window.physcam.messages())).map((m) => m.text);
+    assert.ok(texts.some((t) => t.startsWith('missing.gltf: its data file missing-geometry.bin could not be fetched')), texts.join(' | '));
+    assert.equal(await page.evaluate(() => window.physcam.stats().triangles), before, 'the scene shown stays');
+    assert.deepEqual(page.errors, []);
+  });
+});

@@ -359,3 +359,64 @@ fn a_take_drives_every_view() {
     assert!(d[0] > 0.1 && d[1] > 2.0 * d[0], "both moved, acceleration control further: {d:?}");
     assert!(s.classroom.script_time().is_some());
 }
+
+#[test]
+fn closing_a_lesson_puts_back_the_setup_from_before_it() {
+    let mut s = with_scene();
+    s.cameras.set_params(Params { mass: 3.0, ..presets::velocity_control() });
+    let second = s.cameras.add(presets::tripod()).unwrap();
+    s.cameras.rename(second, "on the tripod").unwrap();
+    s.viewpoints.overview = Overview::Chase;
+    s.live.keyboard.set(Key::Forward, true);
+    frames(&mut s, 30);
+    s.live.keyboard.set(Key::Forward, false);
+    frames(&mut s, 120); // at rest again (velocity control stops; the tripod never moved)
+    let before: Vec<_> = s.cameras.all().iter().map(|c| (c.name.clone(), c.rig.params.clone(), c.rig.state_world().position)).collect();
+    let selected = s.cameras.selected_index();
+
+    s.start_lesson(builtin());
+    s.lesson_step(2).unwrap();
+    frames(&mut s, 20);
+    assert_ne!(s.cameras.all()[0].name, before[0].0, "the lesson set up its own views");
+    // A second lesson over the first keeps the setup from before the first.
+    s.start_lesson(builtin());
+    s.close_lesson();
+
+    assert!(s.classroom.lesson().is_none());
+    let after: Vec<_> = s.cameras.all().iter().map(|c| (c.name.clone(), c.rig.params.clone(), c.rig.state_world().position)).collect();
+    assert_eq!(after.len(), 2);
+    for (a, b) in after.iter().zip(&before) {
+        assert_eq!(a.0, b.0, "names");
+        assert_eq!(a.1, b.1, "parameters");
+        assert!((a.2 - b.2).length() < 1e-9, "{}: at {:?}, was {:?}", a.0, a.2, b.2);
+    }
+    assert_eq!(s.cameras.selected_index(), selected);
+    assert_eq!(s.viewpoints.overview, Overview::Chase);
+    assert!(s.classroom.script_time().is_none(), "the lesson's input stopped");
+    // Closing with no lesson open changes nothing.
+    s.close_lesson();
+    assert_eq!(s.cameras.all().len(), 2);
+}
+
+#[test]
+fn reset_all_puts_every_camera_where_the_scene_started_it() {
+    let mut s = with_scene();
+    s.compare(vec![("a".into(), presets::velocity_control()), ("b".into(), presets::acceleration_control())]).unwrap();
+    // Where the scene starts a camera: one put back by itself.
+    let home = {
+        let mut t = with_scene();
+        t.cameras.reset_selected();
+        t.cameras.selected().rig.state_world().position
+    };
+    s.live.keyboard.set(Key::Forward, true);
+    s.live.keyboard.set(Key::YawLeft, true);
+    frames(&mut s, 40);
+    assert!(s.cameras.all().iter().all(|c| (c.rig.state_world().position - home).length() > 0.1), "both moved");
+    s.apply(physcam_core::Command::ResetCameras);
+    for c in s.cameras.all() {
+        let w = c.rig.state_world();
+        assert!((w.position - home).length() < 1e-9, "{} at {:?}, home {home:?}", c.name, w.position);
+        assert_eq!(w.speed(), 0.0, "{} at rest", c.name);
+        assert_eq!(c.trail.len(), 0);
+    }
+}

@@ -14,6 +14,15 @@ pub(crate) struct ScriptRun {
     pub starts: Vec<(CameraId, DVec3, DQuat)>,
 }
 
+/// What a lesson replaces, kept to put back when it closes: each camera's name, parameters,
+/// pose and input routing, the selection and the overview.
+#[derive(Clone, Debug)]
+pub(crate) struct Setup {
+    pub cameras: Vec<(String, physcam_dynamics::Params, DVec3, DQuat, bool)>,
+    pub selected: usize,
+    pub overview: crate::overview::Overview,
+}
+
 /// The classroom of a session.
 pub struct Classroom {
     /// The lesson open and the step shown.
@@ -26,6 +35,8 @@ pub struct Classroom {
     pub highlight: Vec<String>,
     /// Where the open lesson came from (a URL, or `builtin`), for share links.
     source: Option<String>,
+    /// The setup from before the lesson opened.
+    pub(crate) before: Option<Setup>,
 }
 
 impl Default for Classroom {
@@ -36,6 +47,7 @@ impl Default for Classroom {
             script: None,
             highlight: Vec::new(),
             source: None,
+            before: None,
         }
     }
 }
@@ -91,11 +103,13 @@ impl Classroom {
         self.script = None;
     }
 
-    /// Closes the lesson (the views stay as they are; the scripted input stops).
-    pub fn close(&mut self) {
+    /// Closes the lesson: the scripted input stops; the setup from before it opened, if any, is
+    /// handed back to be put back.
+    pub(crate) fn close(&mut self) -> Option<Setup> {
         self.lesson = None;
         self.source = None;
         self.script = None;
         self.highlight.clear();
+        self.before.take()
     }
 }

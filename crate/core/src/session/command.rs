@@ -58,6 +58,8 @@ pub enum Command {
     Route(Routing),
     /// Put the selected camera back where the scene started it.
     ResetCamera,
+    /// Put every camera back where the scene started it (a take on the timeline leaves it).
+    ResetCameras,
     // ---- takes
     RecordStart,
     RecordStop,
@@ -175,6 +177,10 @@ impl Session {
             }
             Command::Route(routing) => self.cameras.route(routing),
             Command::ResetCamera => self.cameras.reset_selected(),
+            Command::ResetCameras => {
+                self.stop_playback();
+                self.cameras.reset_all();
+            }
             Command::RecordStart => self.start_recording()?,
             Command::RecordStop => {
                 let _ = self.stop_recording();

@@ -61,16 +61,45 @@ impl Session {
         Ok(())
     }
 
-    /// Shows `lesson` from its first step.
+    /// Shows `lesson` from its first step. The setup it replaces is kept (the first lesson's, when
+    /// one opens over another) and comes back when the lesson closes.
     pub fn start_lesson(&mut self, lesson: Lesson) {
+        if self.classroom.before.is_none() {
+            self.classroom.before = Some(self.setup());
+        }
         self.classroom.lesson = Some((lesson, 0));
         self.classroom.set_source(None);
         self.apply_step(0);
     }
 
-    /// Closes the lesson (the views stay as they are; the scripted input stops).
+    /// Closes the lesson: the scripted input stops, and the cameras (names, parameters, poses,
+    /// routing), the selection and the overview from before it opened come back.
     pub fn close_lesson(&mut self) {
-        self.classroom.close();
+        let Some(before) = self.classroom.close() else { return };
+        self.stop_playback();
+        let views = before.cameras.iter().map(|(name, params, ..)| (name.clone(), params.clone())).collect();
+        if self.compare(views).is_ok() {
+            for (c, (_, _, position, orientation, live)) in self.cameras.all_mut().iter_mut().zip(&before.cameras) {
+                c.rig.place(*position, *orientation);
+                c.live = *live;
+            }
+            self.cameras.select_index(before.selected);
+        }
+        self.viewpoints.overview = before.overview;
+    }
+
+    /// What a lesson replaces (see [`Session::close_lesson`]).
+    fn setup(&self) -> super::classroom::Setup {
+        let cameras = self
+            .cameras
+            .all()
+            .iter()
+            .map(|c| {
+                let w = c.rig.state_world();
+                (c.name.clone(), c.rig.params.clone(), w.position, w.orientation, c.live)
+            })
+            .collect();
+        super::classroom::Setup { cameras, selected: self.cameras.selected_index(), overview: self.viewpoints.overview }
     }
 
     /// Shows step `i` of the lesson: its views, overview, viewpoint, input and highlights.

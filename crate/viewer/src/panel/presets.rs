@@ -27,8 +27,13 @@ impl Section for Presets {
                     }
                 }
             });
-            if ui.button("reset camera").on_hover_text("Back to where the scene started the camera, at rest.").clicked() {
-                session.cameras.reset_selected();
+            let several = session.cameras.all().len() > 1;
+            let this = if several { format!("reset {}", session.cameras.selected().name) } else { "reset camera".into() };
+            if ui.button(this).on_hover_text("The selected camera back to where the scene started it, at rest.").clicked() {
+                session.apply(physcam_core::Command::ResetCamera);
+            }
+            if several && ui.button("reset all").on_hover_text("Every camera back to where the scene started it, at rest.").clicked() {
+                session.apply(physcam_core::Command::ResetCameras);
             }
         });
         egui::CollapsingHeader::new("Blend two presets").show(ui, |ui| {

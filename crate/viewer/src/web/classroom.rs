@@ -70,6 +70,12 @@ pub fn api_lesson_step(i: u32) {
     push(SessionCommand::LessonStep(i as usize));
 }
 
+/// `physcam.closeLesson()`: the setup from before the lesson comes back.
+#[wasm_bindgen]
+pub fn api_close_lesson() {
+    push(SessionCommand::CloseLesson);
+}
+
 /// `physcam.lessonState()` (`null` without a lesson).
 #[wasm_bindgen]
 #[must_use]

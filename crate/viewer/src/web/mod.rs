@@ -187,6 +187,12 @@ pub fn api_reset_camera() {
     push(SessionCommand::ResetCamera);
 }
 
+/// Puts every camera back home.
+#[wasm_bindgen]
+pub fn api_reset_cameras() {
+    push(SessionCommand::ResetCameras);
+}
+
 /// Test hook: makes the app panic on its next frame.
 #[wasm_bindgen]
 pub fn api_test_panic() {
