@@ -146,7 +146,10 @@ fn the_length_rule_sees_every_crate_and_the_page() {
     {
         assert!(files.iter().any(|f| f.starts_with(root().join(place))), "{place} is checked");
     }
-    assert!(root().join("web/physcam.js").exists() && root().join("web/page/api.js").exists(), "the page's scripts are where the rule looks");
+    assert!(
+        root().join("web/physcam.js").exists() && root().join("web/page/api.js").exists(),
+        "the page's scripts are where the rule looks"
+    );
 }
 
 /// The physics' transcendental calls in `text` outside its tests: `std`'s, which differ between

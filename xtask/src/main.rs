@@ -126,7 +126,9 @@ fn bundle_page(root: &Path, dist: &Path) -> Result {
     let esbuild = web.join("node_modules/.bin/esbuild");
     if !esbuild.exists() && have("npm") {
         step("installing the web packages (npm ci in web/; esbuild bundles the page)");
-        run(Command::new("npm").current_dir(&web).args(["ci", "--no-audit", "--no-fund"]))?;
+        if let Err(e) = run(Command::new("npm").current_dir(&web).args(["ci", "--no-audit", "--no-fund"])) {
+            step(&format!("{e}: the page's modules are copied unbundled instead"));
+        }
     }
     if esbuild.exists() {
         step("bundling the page's modules into dist/physcam.js (esbuild)");
