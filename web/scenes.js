@@ -226,7 +226,7 @@ async function run(load, src) {
     const buffers = new Set(bufferUris(json));
     for (const [uri, why] of failed) {
       if (buffers.has(uri)) {
-        reject(`${name}: its data file ${uri} could not be fetched from ${new URL(uri, url).href}: ${why}. The scene shown stays.`);
+        reject(`${name}: its data file ${uri} could not be fetched from ${new URL(uri, url).href}: ${why}.`);
       }
     }
   }

@@ -337,7 +337,7 @@ describe('a .gltf whose .bin is missing', () => {
     assert.doesNotMatch(error, /load the scene from its URL/);
     await frames(page, 3);
     const texts = (await page.evaluate(() => window.physcam.messages())).map((m) => m.text);
-    assert.ok(texts.some((t) => t.startsWith('missing.gltf: its data file missing-geometry.bin could not be fetched')), texts.join(' | '));
+    assert.ok(texts.some((t) => t.startsWith('scene not loaded: missing.gltf: its data file missing-geometry.bin could not be fetched') && t.includes('404')), texts.join(' | '));
     assert.equal(await page.evaluate(() => window.physcam.stats().triangles), before, 'the scene shown stays');
     assert.deepEqual(page.errors, []);
   });
