@@ -288,3 +288,35 @@ for (const backend of ['webgl2', 'webgpu']) {
     });
   });
 }
+
+// The panel stays put (#28): opening *Blend two presets* and dragging its slider leave the panel's
+// width as it was (the slider's row used to be wider than the panel, which widened itself to fit,
+// frame after frame). Where the header is: the desktop layout at UI scale 1 (a screenshot shows it).
+// The backend does not matter: one is run.
+describe('the panel stays put', () => {
+  let browser;
+  before(async () => { browser = await launch('webgl2'); });
+  after(async () => { await browser?.close(); });
+
+  test('opening the blend and dragging it keep the panel\'s width; the value and the time constant show', async () => {
+    const page = await open(browser, 'webgl2');
+    await frames(page, 5);
+    const width = async () => (await page.evaluate(() => window.physcam.layout().panel))[2];
+    const before = await width();
+    await page.mouse.click(90, 141); // "Blend two presets"
+    const widths = [];
+    for (let i = 0; i < 8; i++) { await frames(page, 2); widths.push(await width()); }
+    assert.ok(widths.every((w) => Math.abs(w - before) < 1), `the panel kept its width ${before}: ${widths}`);
+    // Drag the blend's rail from its left end: the blend applies, the panel still does not move.
+    await page.mouse.move(50, 241);
+    await page.mouse.down();
+    for (let x = 50; x <= 150; x += 10) { await page.mouse.move(x, 241); await frames(page, 1); }
+    await page.mouse.up();
+    await frames(page, 3);
+    assert.ok(Math.abs((await width()) - before) < 1, 'still the same width after the drag');
+    const cam = (await cameras(page))[0];
+    assert.equal(cam.preset, null, 'the blend set the parameters (between two presets)');
+    saveArtifact('webgl2-panel-blend-open.png', await page.screenshot());
+    assert.deepEqual(page.errors, []);
+  });
+});

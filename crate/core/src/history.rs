@@ -35,13 +35,15 @@ pub struct History {
     window_s: f64,
     samples: VecDeque<Sample>,
     markers: VecDeque<(f64, String)>,
+    /// The last edit [`History::mark_once`] saw, marked or not: when and to what.
+    last_edit: Option<(f64, String)>,
 }
 
 impl History {
     /// An empty history keeping `window_s` seconds.
     #[must_use]
     pub fn new(window_s: f64) -> Self {
-        Self { window_s, samples: VecDeque::new(), markers: VecDeque::new() }
+        Self { window_s, samples: VecDeque::new(), markers: VecDeque::new(), last_edit: None }
     }
 
     /// Adds a sample; drops the ones older than the window; a time going backwards (a reset)
@@ -64,12 +66,14 @@ impl History {
         self.markers.push_back((t, label.into()));
     }
 
-    /// Marks `t` with `label` unless the last mark is the same label under a second old (a slider
-    /// drag edits every frame: one mark for it).
+    /// Marks `t` with `label` once per edit: a slider drag edits every frame, for as long as it
+    /// lasts, and is one mark where it began; an edit to the same label after a second without
+    /// any is a new one.
     pub fn mark_once(&mut self, t: f64, label: &str) {
-        if self.markers.back().is_none_or(|(last, l)| t - last >= 1.0 || l != label) {
+        if self.last_edit.as_ref().is_none_or(|(last, l)| t - last >= 1.0 || l != label) {
             self.mark(t, label);
         }
+        self.last_edit = Some((t, label.to_owned()));
     }
 
     /// The marks still in the window, oldest first.

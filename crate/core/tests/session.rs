@@ -413,3 +413,26 @@ fn the_phones_tilt_turns_the_camera_and_stops_when_readings_stop() {
     again.restore("", None);
     assert_eq!(again.live.motion_calibration, cal, "the calibration is kept");
 }
+
+#[test]
+fn a_slider_drag_is_one_plot_marker_however_long_it_lasts() {
+    // The panel edits the blend every frame of a drag: frames of ¼ s (a software GPU) for 6 s are
+    // one edit, so one mark; a second drag after a pause of 2 s is a second mark.
+    let (mut s, _) = session();
+    s.cameras.blend = physcam_core::BlendState { active: false, a: 0, b: 1, s: 0.0 };
+    let mut drag = |s: &mut Session, frames: usize| {
+        for i in 0..frames {
+            s.cameras.blend.s = (i as f64 / frames as f64).min(1.0);
+            s.cameras.apply_blend();
+            s.advance(&[], true, 0.25);
+        }
+    };
+    drag(&mut s, 24);
+    let blends = |s: &Session| s.cameras.selected().history.markers().filter(|(_, l)| l == "blend").count();
+    assert_eq!(blends(&s), 1, "one drag, one marker");
+    for _ in 0..8 {
+        s.advance(&[], true, 0.25);
+    }
+    drag(&mut s, 8);
+    assert_eq!(blends(&s), 2, "a second drag after a pause");
+}

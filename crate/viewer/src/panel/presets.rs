@@ -8,6 +8,9 @@ use super::{Context, Section};
 /// The preset picker and the blend.
 pub struct Presets;
 
+/// Room the blend slider leaves for its value box and the spacing before it, points.
+const BLEND_VALUE_BOX: f32 = 80.0;
+
 impl Section for Presets {
     fn title(&self) -> &'static str {
         "Preset"
@@ -47,10 +50,13 @@ impl Section for Presets {
                     }
                 });
             }
-            // Wide enough to drag in front of a class: the whole panel's width.
-            ui.spacing_mut().slider_width = (ui.available_width() - 50.0).max(120.0);
+            // Wide enough to drag in front of a class: the panel's width less the value box beside
+            // it. The label goes above: beside the rail it made the row wider than the panel, which
+            // then widened itself to fit, frame after frame.
+            ui.label("blend");
+            ui.spacing_mut().slider_width = (ui.available_width() - BLEND_VALUE_BOX).max(80.0);
             changed |= ui
-                .add(egui::Slider::new(&mut blend.s, 0.0..=1.0).text("blend"))
+                .add(egui::Slider::new(&mut blend.s, 0.0..=1.0))
                 .on_hover_text("§4: \"a continuously variable set of behaviors\". The slider moves evenly in how long a push coasts (the forward time constant m/k_vd, in its logarithm); positive values blend geometrically.")
                 .changed();
             if changed {
