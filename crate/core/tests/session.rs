@@ -420,7 +420,7 @@ fn a_slider_drag_is_one_plot_marker_however_long_it_lasts() {
     // one edit, so one mark; a second drag after a pause of 2 s is a second mark.
     let (mut s, _) = session();
     s.cameras.blend = physcam_core::BlendState { active: false, a: 0, b: 1, s: 0.0 };
-    let mut drag = |s: &mut Session, frames: usize| {
+    let drag = |s: &mut Session, frames: usize| {
         for i in 0..frames {
             s.cameras.blend.s = (i as f64 / frames as f64).min(1.0);
             s.cameras.apply_blend();
