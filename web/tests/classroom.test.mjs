@@ -320,3 +320,36 @@ describe('the panel stays put', () => {
     assert.deepEqual(page.errors, []);
   });
 });
+
+// Sliders with the resolution of their range (#28): a log-scale value (the mass: 0.01 kg to 1e6 kg)
+// changes by at most ×1.5 for a 10 px drag, and Shift drags finer. Where the mass slider is: the
+// desktop layout at UI scale 1 (the rail's left half, "Mass and inertia" open by default).
+describe('log sliders', () => {
+  let browser;
+  before(async () => { browser = await launch('webgl2'); });
+  after(async () => { await browser?.close(); });
+
+  test('10 px of the mass slider is at most ×1.5, and Shift is finer still', async () => {
+    const page = await open(browser, 'webgl2');
+    await frames(page, 5);
+    const mass = () => page.evaluate(() => window.physcam.params().mass ?? 1);
+    const drag = async (from, px, shift = false) => {
+      if (shift) await page.keyboard.down('Shift');
+      await page.mouse.move(from, 597);
+      await page.mouse.down();
+      for (let i = 1; i <= px; i++) { await page.mouse.move(from + i, 597); await frames(page, 1); }
+      await page.mouse.up();
+      if (shift) await page.keyboard.up('Shift');
+      await frames(page, 3);
+    };
+    const m0 = await mass();
+    await drag(60, 10);
+    const m1 = await mass();
+    assert.ok(m1 > m0 && m1 / m0 <= 1.5, `10 px: ${m0} → ${m1} kg (×${(m1 / m0).toFixed(3)})`);
+    await drag(60, 10, true);
+    const m2 = await mass();
+    assert.ok(m2 > m1 && m2 / m1 <= 1.05, `10 px with Shift: ${m1} → ${m2} kg (×${(m2 / m1).toFixed(4)})`);
+    saveArtifact('webgl2-log-slider.png', await page.screenshot());
+    assert.deepEqual(page.errors, []);
+  });
+});

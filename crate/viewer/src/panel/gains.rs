@@ -14,13 +14,7 @@ impl Section for Gains {
     fn ui(&mut self, ui: &mut Ui, cx: &mut Context<'_>) {
         let g = &mut cx.session.live.gains;
         for (range, value) in physcam_input::Gains::RANGES.iter().zip(g.values_mut()) {
-            ui.add(
-                egui::Slider::new(value, 0.0..=range.max)
-                    .logarithmic(true)
-                    .smallest_positive(1e-5)
-                    .text(range.label)
-                    .suffix(format!(" {}", range.unit)),
-            );
+            super::log_slider::log_slider(ui, value, 0.0, range.max, 1e-5, range.unit, egui::RichText::new(range.label));
         }
         if ui.button("default gains").clicked() {
             *g = physcam_input::Gains::default();

@@ -9,6 +9,7 @@ mod gains;
 mod integrator;
 mod lessons;
 mod locks;
+mod log_slider;
 pub mod motion;
 mod plots;
 mod presets;

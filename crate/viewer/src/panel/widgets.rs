@@ -26,10 +26,14 @@ fn key_label(ui: &Ui, key: &Key, text: &str) -> egui::RichText {
 
 /// A slider for one number of the document: `key`'s range, scale, unit and meaning.
 pub fn slider(ui: &mut Ui, key: &Key, value: &mut f64, text: &str) -> bool {
-    let mut s = egui::Slider::new(value, key.min..=key.max).logarithmic(key.log).max_decimals(4);
-    if key.min == 0.0 && key.log {
-        s = s.smallest_positive(SMALLEST_POSITIVE.min(key.max));
+    if key.log {
+        // Eight decades on a rail: a drag multiplies (see `log_slider`), as fine in each decade.
+        let label = if text.is_empty() { egui::RichText::new("") } else { key_label(ui, key, text) };
+        return super::log_slider::log_slider(ui, value, key.min, key.max, SMALLEST_POSITIVE, key.unit, label)
+            .on_hover_text(key.hover())
+            .changed();
     }
+    let mut s = egui::Slider::new(value, key.min..=key.max).max_decimals(4);
     if !key.unit.is_empty() {
         s = s.suffix(format!(" {}", key.unit));
     }
