@@ -303,14 +303,14 @@ describe('the panel stays put', () => {
     await frames(page, 5);
     const width = async () => (await page.evaluate(() => window.physcam.layout().panel))[2];
     const before = await width();
-    await page.mouse.click(90, 141); // "Blend two presets"
+    await page.mouse.click(90, 164); // "Blend two presets"
     const widths = [];
     for (let i = 0; i < 8; i++) { await frames(page, 2); widths.push(await width()); }
     assert.ok(widths.every((w) => Math.abs(w - before) < 1), `the panel kept its width ${before}: ${widths}`);
     // Drag the blend's rail from its left end: the blend applies, the panel still does not move.
-    await page.mouse.move(50, 241);
+    await page.mouse.move(50, 264);
     await page.mouse.down();
-    for (let x = 50; x <= 150; x += 10) { await page.mouse.move(x, 241); await frames(page, 1); }
+    for (let x = 50; x <= 150; x += 10) { await page.mouse.move(x, 264); await frames(page, 1); }
     await page.mouse.up();
     await frames(page, 3);
     assert.ok(Math.abs((await width()) - before) < 1, 'still the same width after the drag');
@@ -335,9 +335,9 @@ describe('log sliders', () => {
     const mass = () => page.evaluate(() => window.physcam.params().mass ?? 1);
     const drag = async (from, px, shift = false) => {
       if (shift) await page.keyboard.down('Shift');
-      await page.mouse.move(from, 597);
+      await page.mouse.move(from, 620);
       await page.mouse.down();
-      for (let i = 1; i <= px; i++) { await page.mouse.move(from + i, 597); await frames(page, 1); }
+      for (let i = 1; i <= px; i++) { await page.mouse.move(from + i, 620); await frames(page, 1); }
       await page.mouse.up();
       if (shift) await page.keyboard.up('Shift');
       await frames(page, 3);

@@ -36,7 +36,7 @@ pub struct History {
     samples: VecDeque<Sample>,
     markers: VecDeque<(f64, String)>,
     /// The last edit [`History::mark_once`] saw, marked or not: when and to what.
-    last_edit: Option<(f64, String)>,
+    last_edit: Option<(f64, String, Option<u64>)>,
 }
 
 impl History {
@@ -67,13 +67,22 @@ impl History {
     }
 
     /// Marks `t` with `label` once per edit: a slider drag edits every frame, for as long as it
-    /// lasts, and is one mark where it began; an edit to the same label after a second without
-    /// any is a new one.
-    pub fn mark_once(&mut self, t: f64, label: &str) {
-        if self.last_edit.as_ref().is_none_or(|(last, l)| t - last >= 1.0 || l != label) {
+    /// lasts, and is one mark where it began. `drag`: which press of the pointer this edit belongs
+    /// to while it is held (the shell counts presses), so one drag is one mark however slow its
+    /// frames; without one, an edit to the same label within a second of the last (keys, typed
+    /// values) continues it.
+    pub fn mark_once(&mut self, t: f64, label: &str, drag: Option<u64>) {
+        let continues = self.last_edit.as_ref().is_some_and(|(last, l, last_drag)| {
+            l == label
+                && match drag {
+                    Some(press) => *last_drag == Some(press),
+                    None => t - last < 1.0,
+                }
+        });
+        if !continues {
             self.mark(t, label);
         }
-        self.last_edit = Some((t, label.to_owned()));
+        self.last_edit = Some((t, label.to_owned(), drag));
     }
 
     /// The marks still in the window, oldest first.

@@ -417,7 +417,8 @@ fn the_phones_tilt_turns_the_camera_and_stops_when_readings_stop() {
 #[test]
 fn a_slider_drag_is_one_plot_marker_however_long_it_lasts() {
     // The panel edits the blend every frame of a drag: frames of ¼ s (a software GPU) for 6 s are
-    // one edit, so one mark; a second drag after a pause of 2 s is a second mark.
+    // one edit, so one mark; a second drag after a pause of 2 s is a second mark. While the pointer
+    // is held (the shell says) even edits a second apart are one drag.
     let (mut s, _) = session();
     s.cameras.blend = physcam_core::BlendState { active: false, a: 0, b: 1, s: 0.0 };
     let drag = |s: &mut Session, frames: usize| {
@@ -435,4 +436,14 @@ fn a_slider_drag_is_one_plot_marker_however_long_it_lasts() {
     }
     drag(&mut s, 8);
     assert_eq!(blends(&s), 2, "a second drag after a pause");
+    s.cameras.drag = Some(7);
+    for i in 0..6 {
+        s.cameras.blend.s = f64::from(i) / 6.0;
+        s.cameras.apply_blend();
+        s.advance(&[], true, 1.5); // frames slower than a second, the pointer held throughout
+    }
+    assert_eq!(blends(&s), 3, "one held drag, one marker, however slow its frames");
+    s.cameras.drag = Some(8); // the next press: a new drag
+    s.cameras.apply_blend();
+    assert_eq!(blends(&s), 4, "the next press is the next marker");
 }

@@ -41,6 +41,8 @@ pub struct ViewerApp {
     messages_published: Option<u64>,
     dock: Dock,
     screen: Screen,
+    /// Presses of the pointer so far (which drag an edit belongs to).
+    presses: u64,
 }
 
 impl ViewerApp {
@@ -72,6 +74,7 @@ impl ViewerApp {
             messages_published: None,
             dock: Dock::default(),
             screen: Screen::default(),
+            presses: 0,
         };
         install_fonts(&cc.egui_ctx);
         // Ctrl +/− are physcam's UI scale: the page maps them to `setUiScale` (1–2.5×), not egui's zoom.
@@ -295,6 +298,10 @@ impl eframe::App for ViewerApp {
             ctx.set_zoom_factor(self.view.ui_scale);
         }
         crate::panel::set_highlight(&ctx, &self.session.classroom.highlight);
+        // Each press of the pointer is one drag: the panel's edits while it is held, one plot marker.
+        let (pressed, down) = ctx.input(|i| (i.pointer.any_pressed(), i.pointer.any_down()));
+        self.presses += u64::from(pressed);
+        self.session.cameras.drag = down.then_some(self.presses);
         // The first frame with a scene shows it alone: laying out the panel's (and any) text the
         // first time takes a few hundred milliseconds in wasm, and the scene should not wait for it.
         let text = self.first_frame_shown();

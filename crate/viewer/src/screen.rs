@@ -130,14 +130,15 @@ pub fn close_button(ui: &mut Ui) -> egui::Response {
     response
 }
 
+/// How to fly with keys and a mouse, in two lines (the first screen's hint, the panel's help).
+pub const FLY_KEYS: &str = "How to fly: W A S D move · R F up and down · arrows turn · Q E roll · Space brakes\nmouse: drag to look · right-drag to move · wheel forward";
+/// How to fly on a touch screen.
+pub const FLY_TOUCH: &str = "How to fly: one finger looks around · two fingers move · spread them to go forward\nthe button top left opens the panel; tilt makes the phone's tilt turn the camera";
+
 /// How to fly, over the middle of `pane` until the first input: the keys and the mouse on a
 /// desktop, the fingers on a touch screen.
 pub fn hint(ui: &Ui, pane: Rect, touch: bool) {
-    let text = if touch {
-        "How to fly: one finger looks around · two fingers move · spread them to go forward\nthe button top left opens the panel; tilt makes the phone's tilt turn the camera"
-    } else {
-        "How to fly: W A S D move · R F up and down · arrows turn · Q E roll · Space brakes\nmouse: drag to look · right-drag to move · wheel forward"
-    };
+    let text = if touch { FLY_TOUCH } else { FLY_KEYS };
     let width = (pane.width() - 40.0).max(120.0);
     let galley = ui.painter().layout(text.to_owned(), egui::FontId::proportional(15.0), Color32::WHITE, width);
     let plate =

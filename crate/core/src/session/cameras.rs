@@ -42,6 +42,9 @@ pub struct Cameras {
     pub blend: BlendState,
     /// Seconds of frames since the session began: the plots' and trails' clock.
     elapsed: f64,
+    /// Which press of the pointer is held now, if one is (the shell counts presses): edits
+    /// meanwhile are one drag, one plot marker.
+    pub drag: Option<u64>,
 }
 
 impl Default for Cameras {
@@ -52,6 +55,7 @@ impl Default for Cameras {
             next_id: 2,
             blend: BlendState { active: false, a: 0, b: 1, s: 0.0 },
             elapsed: 0.0,
+            drag: None,
         }
     }
 }
@@ -257,10 +261,10 @@ impl Cameras {
         let changed = edit(&mut self.selected_mut().rig.params);
         if changed {
             let preset = matching_preset(self.params());
-            let now = self.elapsed;
+            let (now, held) = (self.elapsed, self.drag);
             let camera = self.selected_mut();
             camera.preset = preset;
-            camera.history.mark_once(now, preset.unwrap_or("custom"));
+            camera.history.mark_once(now, preset.unwrap_or("custom"), held);
             self.blend.active = false;
         }
         changed
@@ -290,11 +294,11 @@ impl Cameras {
             let (a, b) = ((a.build)(), (b.build)());
             let params = blend(&a, &b, physcam_dynamics::felt_fraction(&a, &b, self.blend.s));
             let preset = matching_preset(&params);
-            let now = self.elapsed;
+            let (now, held) = (self.elapsed, self.drag);
             let camera = self.selected_mut();
             camera.rig.params = params;
             camera.preset = preset;
-            camera.history.mark_once(now, "blend");
+            camera.history.mark_once(now, "blend", held);
             self.blend.active = true;
         }
     }

@@ -29,6 +29,20 @@ pub fn dragged(value: f64, dx: f64, fine: bool, min: f64, lo: f64, max: f64) -> 
     if next < lo { if min <= 0.0 { 0.0 } else { lo } } else { next.min(max) }
 }
 
+/// `v` with four significant digits at most, without trailing zeros (`1`, `0.0257`, `1.2e5`).
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor();
+    if !(-3.0..6.0).contains(&magnitude) {
+        return format!("{v:.3e}").replace(".000e", "e").replace("00e", "e").replace("0e", "e");
+    }
+    let decimals = (3.0 - magnitude).max(0.0) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
+}
+
 /// Where `value` lies on the rail, 0..=1, in its logarithm from `lo` to `max`.
 fn position(value: f64, lo: f64, max: f64) -> f32 {
     if value <= lo || max <= lo { 0.0 } else { ((value / lo).ln() / (max / lo).ln()).clamp(0.0, 1.0) as f32 }
@@ -66,11 +80,8 @@ pub fn log_slider(
             let x = egui::lerp(rect.left() + 6.0..=rect.right() - 6.0, position(*value, lo, max));
             ui.painter().circle(egui::pos2(x, y), 6.0, visuals.bg_fill, visuals.fg_stroke);
         }
-        let typed = ui.add(egui::DragValue::new(value).range(min..=max).speed(0.0).max_decimals(4).suffix(if unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {unit}")
-        }));
+        let suffix = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+        let typed = ui.add(egui::DragValue::new(value).range(min..=max).speed(0.0).custom_formatter(|v, _| significant(v)).suffix(suffix));
         changed |= typed.changed();
         ui.label(label);
         rail.union(typed)

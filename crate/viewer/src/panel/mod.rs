@@ -144,6 +144,12 @@ impl Panel {
                 ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), crate::screen::close_button).inner
             })
             .inner;
+        // The keys stay a click away above the scrolled sections, once the first screen's hint is gone.
+        egui::CollapsingHeader::new("How to fly").id_salt("how to fly").show(ui, |ui| {
+            ui.label(RichText::new(crate::screen::FLY_KEYS.trim_start_matches("How to fly: ")).small());
+            ui.label(RichText::new(crate::screen::FLY_TOUCH.trim_start_matches("How to fly: ")).small());
+            ui.label(RichText::new("Shift+Tab hides the panel · PageDown / PageUp step a lesson · Ctrl+R records · Esc stops").small());
+        });
         egui::ScrollArea::vertical().auto_shrink([false; 2]).show(ui, |ui| {
             ui.label(RichText::new("The camera is a rigid body on a mount with friction and springs (Turner et al. 1991).").small());
             ui.separator();
