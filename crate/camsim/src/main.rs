@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start …]
-//!            [--max-steps N] [--max-rows N]
+//!            [--max-steps N] [--max-rows N] [--scene FILE.glb]
 //! camsim replay TAKE.json [--every SECONDS] [--scene FILE.glb]
 //! camsim verify TAKE.json [--scene FILE.glb]
 //! camsim presets
@@ -21,7 +21,7 @@ use physcam_dynamics::take::{Player, Take};
 use physcam_dynamics::{CameraState, DEFAULT_STEP, DistanceField, EmptyScene, PRESETS, Params, ScaledField, preset, replay};
 
 const USAGE: &str = "usage: camsim run --params P.json --input I.csv [--dt SECONDS] [--every SECONDS] [--start P,Q[,V,W]]
-                  [--max-steps N] [--max-rows N]
+                  [--max-steps N] [--max-rows N] [--scene FILE.glb]
        camsim replay TAKE.json [--every SECONDS] [--scene FILE.glb]
        camsim verify TAKE.json [--scene FILE.glb]
        camsim presets
@@ -41,7 +41,10 @@ replay   recomputes a take (the viewer's Takes panel saves them) from its start 
          samples, or with --every the first step at or after each multiple of SECONDS
 verify   exits 0 when the take's stored path equals its recomputation to the bit, else 1 and
          the first differing sample
---scene  the glTF scene the take was recorded in, for takes that use the viscosity field";
+--scene  the glTF scene (world metres): with run, the scene flown in (the viscosity field reads
+         its distances, the floor stands on its ground; without it, empty space: nothing to stand
+         on); with replay and verify, the scene the take was recorded in, for takes that use the
+         field or the floor (a take on the viewer's default scene needs none)";
 
 /// One line saying where the usage is, for errors.
 const SEE_HELP: &str = "see `camsim --help`";
@@ -152,9 +155,18 @@ fn take_command(args: &[String], verify: bool, out: &mut impl Write) -> Result<(
             let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {}", shown(p), first_line(&e.to_string())))?;
             Some(physcam_scene::load(&bytes).map_err(|e| format!("{}: {}", shown(p), first_line(&e.to_string())))?)
         }
+        // A take on the built-in scene replays against it: camsim has it too.
+        None if take.needs_scene() && take.scene.name == physcam_scene::DEFAULT_SCENE_NAME && take.scene.url.is_none() => {
+            Some(physcam_scene::default_scene().map_err(|e| format!("the built-in default scene: {e}"))?)
+        }
         None if take.needs_scene() => {
+            let uses = match (take.layers.iter().any(|l| l.params.field.enabled), take.layers.iter().any(|l| l.params.floor)) {
+                (true, true) => "the viscosity field and the floor, which read",
+                (true, false) => "the viscosity field, which reads distances to",
+                _ => "the floor, which stands on the ground of",
+            };
             return Err(format!(
-                "{}: the take uses the viscosity field, which reads distances to its scene ({}); pass it with --scene FILE.glb",
+                "{}: the take uses {uses} its scene ({}); pass it with --scene FILE.glb",
                 shown(path),
                 quote(&take.scene.name)
             )
@@ -213,6 +225,7 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
     let (mut params_path, mut input_path, mut dt, mut every) = (None, None, DEFAULT_STEP, None);
     let (mut max_steps, mut max_rows) = (MAX_STEPS, MAX_ROWS);
     let mut start = CameraState::default();
+    let mut scene_path: Option<&String> = None;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         match flag.as_str() {
@@ -223,6 +236,7 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
             "--start" => start = start_state(it.next())?,
             "--max-steps" => max_steps = count("--max-steps", it.next())?,
             "--max-rows" => max_rows = count("--max-rows", it.next())?,
+            "--scene" => scene_path = Some(it.next().ok_or("--scene needs a .glb or .gltf file")?),
             other => return Err(format!("unknown argument {}; {SEE_HELP}", quote(other))),
         }
     }
@@ -245,8 +259,19 @@ fn simulate(args: &[String], out: &mut impl Write) -> Result<(), String> {
             every.unwrap_or(dt)
         ));
     }
+    let loaded = match scene_path {
+        Some(p) => {
+            let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {}", shown(p), first_line(&e.to_string())))?;
+            Some(physcam_scene::load(&bytes).map_err(|e| format!("{}: {}", shown(p), first_line(&e.to_string())))?)
+        }
+        None => None,
+    };
+    let scene: &dyn DistanceField = match &loaded {
+        Some(s) => s,
+        None => &EmptyScene,
+    };
     let mut result = writeln!(out, "{OUTPUT_HEADER}");
-    replay::replay(&params, &rows, start, dt, every, &EmptyScene, |s| {
+    replay::replay(&params, &rows, start, dt, every, scene, |s| {
         if result.is_ok() {
             result = write_row(out, s);
         }

@@ -53,6 +53,44 @@ fn acceleration_control_trajectory_is_closed_form() {
     }
 }
 
+/// The ground holds by default in camsim too, given the scene: acceleration control pushed down
+/// from `h` = 2 m above the ground at 5 N reaches it at `t* = √(2 m h / F)` ≈ 0.89 s and stays
+/// with its centre half the box's height above it (and no vertical speed); without the scene
+/// (empty space) or with `"floor": false` it falls as `y₀ − F t²/(2m)`, 22.5 m in 3 s.
+#[test]
+fn the_floor_holds_in_a_scene_and_is_off_when_the_document_says_so() {
+    use physcam_dynamics::DistanceField;
+    let glb = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/assets/default.glb");
+    let ground = physcam_scene::load(&std::fs::read(glb).unwrap()).unwrap().ground().unwrap();
+    let preset = camsim(&["preset", "acceleration-control"]);
+    let on = temp("floor-on.json", std::str::from_utf8(&preset.stdout).unwrap());
+    let mut doc: serde_json::Value = serde_json::from_slice(&preset.stdout).unwrap();
+    assert_eq!(doc["floor"], serde_json::json!(true));
+    doc["floor"] = serde_json::json!(false);
+    let off = temp("floor-off.json", &doc.to_string());
+    let input = temp("down.csv", "t,fx,fy,fz,tx,ty,tz\n0,0,-5,0,0,0,0\n3,0,-5,0,0,0,0\n");
+    let start = format!("30,{},30,1,0,0,0", ground + 0.1 + 2.0);
+    let run = |params: &PathBuf, scene: bool| {
+        let mut args =
+            vec!["run", "--params", params.to_str().unwrap(), "--input", input.to_str().unwrap(), "--every", "0.5", "--start", &start];
+        if scene {
+            args.extend(["--scene", glb]);
+        }
+        let out = camsim(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        rows(&out)
+    };
+    let held = run(&on, true);
+    let last = held.last().unwrap();
+    assert_eq!(last[0], 3.0);
+    assert!((last[2] - (ground + 0.1)).abs() < 1e-9 && last[9] == 0.0, "on the ground: {last:?}");
+    assert!(held.iter().all(|r| r[2] >= ground + 0.1 - 1e-9));
+    for fell in [run(&on, false), run(&off, true)] {
+        let y = fell.last().unwrap()[2];
+        assert!((y - (ground + 2.1 - 22.5)).abs() < 1e-9, "falls through: {y}");
+    }
+}
+
 #[test]
 fn start_sets_the_initial_pose_and_motion() {
     let params = temp("accel2.json", r#"{"version": 1, "linear": {"viscous": [0, 0, 0]}, "angular": {"viscous": [0, 0, 0]}}"#);
@@ -297,9 +335,11 @@ mod takes {
     use glam::DVec3;
     use physcam_dynamics::take::{Recorder, SceneRef, Take};
     use physcam_dynamics::{CameraState, Drive, EmptyScene, FixedStepper, presets};
+    use physcam_scene::DEFAULT_SCENE_NAME;
 
-    /// Two seconds flown live under a push and a twist, recorded as the viewer records.
-    fn take(field: bool) -> Take {
+    /// Two seconds flown live under a push and a twist, recorded as the viewer records, on the
+    /// scene named `scene` (it stays well above its ground: the floor never acts).
+    fn take(field: bool, scene: &str) -> Take {
         let mut params = presets::velocity_control();
         params.field.enabled = field;
         let mut recorder = Recorder::new(&CameraState::at_rest(DVec3::new(1.0, 2.0, 3.0), glam::DQuat::IDENTITY), &params);
@@ -308,12 +348,12 @@ mod takes {
             let d = Drive::new(DVec3::new(0.0, 0.0, if i < 60 { -2.0 } else { 0.0 }), DVec3::new(0.0, 0.02, 0.0));
             live.advance(&params, &d, 1.0 / 60.0, &EmptyScene, |h, _| recorder.step(h, &d));
         }
-        recorder.finish("t".into(), Default::default(), SceneRef { name: "gallery".into(), url: None, scale: 2.5 }, &EmptyScene)
+        recorder.finish("t".into(), Default::default(), SceneRef { name: scene.into(), url: None, scale: 2.5 }, &EmptyScene)
     }
 
     #[test]
     fn verify_accepts_a_take_to_the_bit_and_finds_the_first_changed_sample() {
-        let t = take(false);
+        let t = take(false, DEFAULT_SCENE_NAME);
         let good = temp("take.json", &t.to_json());
         let out = camsim(&["verify", good.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
@@ -330,7 +370,7 @@ mod takes {
 
     #[test]
     fn replay_prints_the_takes_samples_in_world_metres() {
-        let t = take(false);
+        let t = take(false, DEFAULT_SCENE_NAME);
         let path = temp("take-replay.json", &t.to_json());
         let out = camsim(&["replay", path.to_str().unwrap()]);
         assert!(out.status.success());
@@ -369,7 +409,7 @@ mod takes {
 
     #[test]
     fn bad_takes_exit_2_with_one_line() {
-        let t = take(false);
+        let t = take(false, DEFAULT_SCENE_NAME);
         fails_with(&["verify"], "verify needs a take file");
         fails_with(&["verify", "/no/such/take.json"], "cannot read");
         let broken = temp("take-broken.json", &t.to_json()[..500]);
@@ -379,8 +419,11 @@ mod takes {
         for args in [["verify", broken.to_str().unwrap()], ["replay", newer.to_str().unwrap()]] {
             assert_eq!(camsim(&args).status.code(), Some(2));
         }
-        let field = temp("take-field.json", &take(true).to_json());
+        let field = temp("take-field.json", &take(true, "gallery").to_json());
         fails_with(&["verify", field.to_str().unwrap()], "pass it with --scene FILE.glb");
+        // The ground holds by default, so a take on a scene camsim does not have needs it too.
+        let floor = temp("take-floor.json", &take(false, "gallery").to_json());
+        fails_with(&["verify", floor.to_str().unwrap()], "the take uses the floor, which stands on the ground of its scene");
         fails_with(&["replay", field.to_str().unwrap(), "--scene", "/no/scene.glb"], "cannot read");
     }
 }

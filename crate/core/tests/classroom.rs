@@ -165,12 +165,40 @@ fn the_walkthrough_camera_stays_above_the_floor() {
         assert!(y >= lowest - 1e-6, "below the floor: {y} < {lowest}");
     }
     assert!((s.cameras.selected().rig.state_world().position.y - lowest).abs() < 1e-6, "it reached the floor and stays on it");
-    // With the floor off (acceleration control), the same keys take it under the ground.
+    // With the floor off (`"floor": false`, the paper's dynamics), the same keys take it under
+    // the ground.
     let mut t = with_scene();
-    t.cameras.set_params(presets::acceleration_control());
+    t.cameras.set_params(Params { floor: false, ..presets::acceleration_control() });
     t.live.keyboard.set(Key::Down, true);
     frames(&mut t, 300);
     assert!(t.cameras.selected().rig.state_world().position.y < 0.0);
+}
+
+/// The ground holds by default (#28): every preset, from every viewpoint of the default scene,
+/// held forward and pitched down (W and the down arrow, then W and F) for 5 s, never has its
+/// centre below the ground plus half the box's height — the comparison's acceleration-control
+/// camera included, which used to dive to y = −6 from the doorway.
+#[test]
+fn no_preset_under_the_keys_goes_below_the_ground() {
+    let viewpoints: Vec<String> = with_scene().viewpoints.all().iter().map(|v| v.name.clone()).collect();
+    assert!(viewpoints.len() >= 3);
+    for preset in presets::PRESETS {
+        for viewpoint in &viewpoints {
+            for second in [Key::PitchDown, Key::Down] {
+                let mut s = with_scene();
+                s.cameras.set_params((preset.build)());
+                s.go_to_viewpoint(viewpoint).unwrap();
+                let lowest = s.cameras.selected().rig.params.size.y * 0.5 * s.cameras.selected().rig.scale();
+                s.live.keyboard.set(Key::Forward, true);
+                s.live.keyboard.set(second, true);
+                for k in 0..300 {
+                    s.advance(&[], true, 1.0 / 60.0);
+                    let y = s.cameras.selected().rig.state_world().position.y;
+                    assert!(y >= lowest - 1e-6, "{} from {viewpoint} with {second:?}, frame {k}: y {y} below {lowest}", preset.name);
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -167,8 +167,9 @@ pub struct Params {
     /// The viscosity field (§4).
     pub field: ViscosityField,
     /// Ground contact (not in the paper): the camera's box cannot pass below the scene's ground, so
-    /// its centre stays at least half its height (`size` y) above it. Default off: the paper's
-    /// dynamics as written; on in the walkthrough-like presets.
+    /// its centre stays at least half its height (`size` y) above it. On in every preset and by
+    /// default (a document without the key gets it); off: the paper's dynamics as written. A take's
+    /// parameters without the key read as off, as they were recorded.
     pub floor: bool,
 }
 

@@ -83,7 +83,7 @@ fn base() -> Params {
         locks: Locks::default(),
         brake: 10.0,
         field: ViscosityField::default(),
-        floor: false,
+        floor: true,
     }
 }
 
@@ -150,7 +150,6 @@ pub fn walkthrough() -> Params {
         linear: AxisFriction::viscous(6.0),
         angular: AxisFriction::viscous(0.12),
         locks: Locks { linear: [false, true, false], angular: [false, false, true], horizon: true },
-        floor: true,
         ..base()
     }
 }
@@ -182,7 +181,6 @@ pub fn dolly() -> Params {
         linear: AxisFriction::viscous(5.0),
         angular: AxisFriction::viscous(0.6),
         locks: Locks { linear: [false, true, false], angular: [false, false, true], horizon: true },
-        floor: true,
         ..base()
     }
 }
@@ -223,7 +221,6 @@ pub fn hand_held() -> Params {
             spring: DVec3::splat(k_rot),
             damping: (inertia * k_rot).map(f64::sqrt) * (2.0 * ratio),
         },
-        floor: true,
         ..p
     }
 }

@@ -273,7 +273,7 @@ pub const FLOOR: Key = Key {
     max: 0.0,
     log: false,
     label: "stay above the ground",
-    meaning: "not in the paper: the camera's box cannot go below the scene's ground (its lowest point); its centre stays half its height above it, and a downward speed there stops. Off: the paper's dynamics as written",
+    meaning: "not in the paper: the camera's box cannot go below the scene's ground (its lowest point); its centre stays half its height above it, and a downward speed there stops (the sliding along it keeps its friction). On by default; `false`: the paper's dynamics as written",
     default_text: "",
 };
 

@@ -68,14 +68,13 @@ fn the_floor_does_not_hold_a_camera_that_rises() {
     assert!((end.position.y - lowest - rise).abs() < 1e-9, "{}", end.position.y);
 }
 
-/// Off (the default), or with no ground to stand on, the paper's dynamics as written: the camera
-/// goes through.
+/// Off (`"floor": false`), or with no ground to stand on, the paper's dynamics as written: the
+/// camera goes through.
 #[test]
 fn without_the_floor_or_a_ground_the_camera_passes_below() {
     let start = CameraState::at_rest(DVec3::new(0.0, 1.0, 0.0), DQuat::IDENTITY);
     let drive = Drive::new(DVec3::new(0.0, -4.0, 0.0), DVec3::ZERO);
-    let off = presets::acceleration_control();
-    assert!(!off.floor);
+    let off = Params { floor: false, ..presets::acceleration_control() };
     assert!(fly(&off, &drive, 240, &Ground(0.0), start).position.y < -1.0);
     let on = Params { floor: true, ..off };
     assert!(fly(&on, &drive, 240, &EmptyScene, start).position.y < -1.0);
@@ -100,15 +99,14 @@ fn the_floor_is_the_same_in_every_step_and_at_every_scale() {
     assert_eq!(ScaledField { scene: &world, scale: 10.0 }.ground(), Some(0.5));
 }
 
-/// The walkthrough-like presets stand on the ground; the flying ones do not.
+/// Every preset and the default stand on the ground (a camera flown into it stops there); a
+/// document turns it off.
 #[test]
-fn walkthrough_like_presets_have_the_floor_on() {
-    for p in [presets::walkthrough(), presets::dolly(), presets::hand_held()] {
-        assert!(p.floor);
+fn every_preset_and_the_default_have_the_floor_on() {
+    for p in presets::PRESETS {
+        assert!((p.build)().floor, "{}", p.name);
     }
-    for p in [presets::acceleration_control(), presets::velocity_control(), presets::flying_vehicle()] {
-        assert!(!p.floor);
-    }
+    assert!(Params::default().floor);
 }
 
 /// The document writes and reads the key.
@@ -118,4 +116,10 @@ fn the_document_carries_the_floor() {
     let doc = presets::walkthrough().to_value();
     assert_eq!(doc["floor"], serde_json::json!(true));
     assert_eq!(Params::from_value(&doc).unwrap(), presets::walkthrough());
+    // A document from before the default changed (no key) gets the ground; `false` stays off.
+    let mut old = presets::acceleration_control().to_value();
+    old.as_object_mut().unwrap().remove("floor");
+    assert!(Params::from_value(&old).unwrap().floor);
+    old["floor"] = serde_json::json!(false);
+    assert!(!Params::from_value(&old).unwrap().floor);
 }

@@ -252,3 +252,21 @@ fn a_ten_minute_take_is_under_ten_megabytes_with_a_hand_on_the_device_all_the_ti
     assert!(bytes < 10_000_000, "{bytes} bytes");
     assert!((take.duration() - 600.0).abs() < 1e-6);
 }
+
+/// A take recorded before the ground held by default has no `floor` key in its parameters: it
+/// reads as off (as it was flown), while a parameter document without the key gets the ground.
+/// One with the key keeps it.
+#[test]
+fn a_take_without_the_floor_key_replays_without_the_floor() {
+    let off = Params { floor: false, ..PRESETS[0].build.clone()() };
+    let (take, _) = record(&off);
+    let mut doc: serde_json::Value = serde_json::from_str(&take.to_json()).unwrap();
+    doc["params"].as_object_mut().unwrap().remove("floor");
+    let old = Take::from_json(&doc.to_string()).unwrap();
+    assert!(!old.layers[0].params.floor);
+    assert_eq!(old.to_json(), take.to_json(), "the same take once read");
+    old.verify(&EmptyScene).unwrap();
+    assert!(Params::from_value(&doc["params"]).unwrap().floor, "a parameter document without the key");
+    let (on, _) = record(&Params { floor: true, ..off });
+    assert!(Take::from_json(&on.to_json()).unwrap().layers[0].params.floor);
+}

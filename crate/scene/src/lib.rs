@@ -38,6 +38,10 @@ pub use materials_scene::{materials_glb, rgba_png};
 pub use shape::{Place, Shape};
 pub use transfer::TransferSource;
 
+/// The name the viewer gives its default scene (a take records it; camsim replays such a take
+/// against the built-in scene without being given the file).
+pub const DEFAULT_SCENE_NAME: &str = "default scene";
+
 use glam::{DVec3, Vec3};
 use std::fmt;
 

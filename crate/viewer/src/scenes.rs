@@ -86,7 +86,7 @@ impl Scenes {
             Early::NotMade | Early::Taken => None,
         });
         match made.unwrap_or_else(physcam_scene::default_scene) {
-            Ok(scene) => Some(Pending { scene: Arc::new(scene), name: "default scene".into(), url: None }),
+            Ok(scene) => Some(Pending { scene: Arc::new(scene), name: physcam_scene::DEFAULT_SCENE_NAME.into(), url: None }),
             Err(e) => {
                 session.post(Level::Error, format!("the embedded scene failed to load: {e}"));
                 None

@@ -289,7 +289,7 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
     let font = egui::FontId::proportional(font_px);
     let dark = Color32::from_gray(20);
     let title_y = r.top() + 14.0;
-    painter.text(Pos2::new(r.left() + 8.0, title_y), egui::Align2::LEFT_CENTER, "the mount", font.clone(), dark);
+    painter.text(Pos2::new(r.left() + 8.0, title_y), egui::Align2::LEFT_CENTER, ground_title(session), font.clone(), dark);
     if bars {
         painter.text(Pos2::new(r.left() + bar_x, title_y), egui::Align2::CENTER_CENTER, "input", font.clone(), dark);
     }
@@ -338,6 +338,22 @@ fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options
         lx += 26.0 + width;
     }
     Some(r)
+}
+
+/// The diagram's title, with the ground contact (not in the paper): whether the floor holds the
+/// selected camera, and whether it stands on it now.
+fn ground_title(session: &Session) -> &'static str {
+    use physcam_dynamics::DistanceField;
+    let c = session.cameras.selected();
+    let ground = session.scene().and_then(|sc| sc.ground());
+    match (c.rig.params.floor, ground) {
+        (false, _) => "the mount · no ground",
+        (true, None) => "the mount",
+        (true, Some(g)) => {
+            let lowest = g / c.rig.scale() + c.rig.params.size.y * 0.5;
+            if c.rig.state().position.y <= lowest + 1e-9 { "the mount · on the ground" } else { "the mount" }
+        }
+    }
 }
 
 /// A state's glyph: free hollow, static filled, locked crossed, braked doubled.

@@ -103,7 +103,7 @@ impl Take {
             None => String::new(),
             Some(v) => v.as_str().ok_or_else(|| err("name", "must be a string"))?.to_owned(),
         };
-        let params = Params::from_value(field(top, "", "params")?).map_err(|e| e.under(DocKind::Take, "params"))?;
+        let params = take_params(field(top, "", "params")?).map_err(|e| e.under(DocKind::Take, "params"))?;
         let gains = match top.get("gains") {
             None => BTreeMap::new(),
             Some(v) => {
@@ -136,7 +136,7 @@ impl Take {
                     .map(|n| n.as_str().ok_or_else(|| err(format!("{at}.channels"), "must hold names (strings)")))
                     .collect::<Result<_, _>>()?;
                 let channels = Channels::parse(names).map_err(|m| err(format!("{at}.channels"), m))?;
-                let params = Params::from_value(field(obj, &at, "params")?).map_err(|e| e.under(DocKind::Take, &format!("{at}.params")))?;
+                let params = take_params(field(obj, &at, "params")?).map_err(|e| e.under(DocKind::Take, &format!("{at}.params")))?;
                 let drives = read_drives(field(obj, &at, "drives")?, &format!("{at}.drives"), count)?;
                 layers.push(Layer { channels, params, drives });
             }
@@ -170,6 +170,16 @@ impl Take {
         }
         Ok(Self { name, gains, scene, start, steps, layers, every, path: list })
     }
+}
+
+/// A take's parameters: as a parameter document, except that a take without the `floor` key was
+/// recorded before the ground held by default, so it reads as off and replays as it was recorded.
+fn take_params(v: &Value) -> Result<Params, crate::document::DocumentError> {
+    let mut params = Params::from_value(v)?;
+    if v.get("floor").is_none() {
+        params.floor = false;
+    }
+    Ok(params)
 }
 
 fn key(parent: &str, key: &str) -> String {
