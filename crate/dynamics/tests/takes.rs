@@ -258,7 +258,7 @@ fn a_ten_minute_take_is_under_ten_megabytes_with_a_hand_on_the_device_all_the_ti
 /// One with the key keeps it.
 #[test]
 fn a_take_without_the_floor_key_replays_without_the_floor() {
-    let off = Params { floor: false, ..PRESETS[0].build.clone()() };
+    let off = Params { floor: false, ..(PRESETS[0].build)() };
     let (take, _) = record(&off);
     let mut doc: serde_json::Value = serde_json::from_str(&take.to_json()).unwrap();
     doc["params"].as_object_mut().unwrap().remove("floor");
