@@ -68,12 +68,15 @@ fn default_scene_document() -> (GlbBuilder, Vec<usize>) {
     let tower_m: Vec<usize> = tower_colors.iter().enumerate().map(|(i, c)| b.material(&format!("tower {i}"), *c, None)).collect();
     let marker = b.material("marker", [0.9, 0.9, 0.2, 1.0], None);
 
-    // Viewpoints at eye height (1.6 m), the first where the view starts: the gallery's doorway
+    // Viewpoints at eye height (1.6 m) but one, the first where the view starts: the gallery's doorway
     // with the sculpture inside and the colonnade around, at the scale a visitor sees it.
     let mut roots = vec![
         b.camera("gallery doorway", Vec3::new(0.0, 1.6, 13.0), Vec3::new(0.0, 1.3, 0.0)),
         b.camera("inside the gallery", Vec3::new(3.5, 1.6, 4.0), Vec3::new(0.0, 1.1, 0.0)),
         b.camera("colonnade", Vec3::new(15.0, 1.6, 15.0), Vec3::new(0.0, 2.0, 0.0)),
+        // Level, 6 m up, 19 m of open air from the nearest tower's face: room to fly fast and
+        // stop (the lesson's viscosity-field step).
+        b.camera("before a tower", Vec3::new(33.94, 6.0, 12.0), Vec3::new(33.94, 6.0, 33.94)),
         b.camera("overview", Vec3::new(0.0, 30.0, 62.0), Vec3::new(0.0, 0.0, 0.0)),
     ];
     let g = b.mesh("ground", &Shape::ground(120.0, 30.0), ground_m);

@@ -273,7 +273,7 @@ fn refusals_say_the_reason_first() {
 fn camera_nodes_are_the_scenes_viewpoints() {
     let scene = load(&default_scene_glb()).unwrap();
     let names: Vec<&str> = scene.viewpoints.iter().map(|v| v.name.as_str()).collect();
-    assert_eq!(names, ["gallery doorway", "inside the gallery", "colonnade", "overview"]);
+    assert_eq!(names, ["gallery doorway", "inside the gallery", "colonnade", "before a tower", "overview"]);
     let first = &scene.viewpoints[0];
     assert!((first.position - glam::Vec3::new(0.0, 1.6, 13.0)).length() < 1e-5);
     // Body −z toward the sculpture (0, 1.3, 0), +x to the right (the horizon level).
@@ -601,7 +601,7 @@ fn the_default_scene_is_made_as_loading_its_file_gives_it() {
     let made = physcam_scene::default_scene().unwrap();
     assert_eq!((made.textures[0].width, made.textures[0].height), (64, 64));
     assert!(made.warnings.is_empty(), "{:?}", made.warnings);
-    assert!(made.triangle_count() > 10_000 && made.viewpoints.len() == 4);
+    assert!(made.triangle_count() > 10_000 && made.viewpoints.len() == 5);
     assert_same_scene(&made, &loaded, 1e-6);
 }
 

@@ -43,6 +43,30 @@ fn lesson_step(
     }
 }
 
+/// World metres per rig metre in the default scene, for which the lesson is made (its diagonal ÷
+/// [`crate::REFERENCE_SCENE_SIZE_M`]; a test checks it).
+pub const DEFAULT_SCENE_SCALE: f64 = 8.67;
+
+/// Linear friction (N·s/m) of the step's camera without the field: about the field camera's
+/// within its `near` distance, so both are as slow close to a surface.
+const FIELD_SLOW: f64 = 64.0;
+
+/// The field step's camera: velocity control with a field from 3 m to 0.5 m (world, in the default
+/// scene; rig units here): the ground 6 m below the viewpoint is outside it, the tower ahead not.
+fn field_camera() -> Params {
+    let metre = 1.0 / DEFAULT_SCENE_SCALE;
+    Params {
+        field: physcam_dynamics::ViscosityField {
+            enabled: true,
+            near: 0.5 * metre,
+            far: 3.0 * metre,
+            linear: FIELD_SLOW - 4.0,
+            angular: 0.2,
+        },
+        ..presets::velocity_control()
+    }
+}
+
 /// The built-in lesson: the paper's metaphors, one step each, every step with its input (forces
 /// in rig newtons, felt at the reference scene size), so it runs with no input device. The
 /// forces are chosen from the presets' own thresholds, so "below" and "above" stay true if a
@@ -55,14 +79,14 @@ pub fn builtin() -> Lesson {
     let steps = vec![
         lesson_step(
             "Acceleration vs velocity control",
-            "The same push moves both cameras. Without friction (left) the camera keeps its speed after the push ends: force sets acceleration. With viscous friction (right) it stops soon after: force sets speed. (§3.1–3.2)",
+            "The same pushes move both cameras: forward, then as long back. Without friction (left) the camera keeps its speed after the push ends, until the push back stops it: force sets acceleration. With viscous friction (right) it stops soon after each push: force sets speed. (§3.1–3.2)",
             vec![
                 view("acceleration control", p::acceleration_control, "acceleration-control"),
                 view("velocity control", p::velocity_control, "velocity-control"),
             ],
             Overview::TopDown,
             "gallery doorway",
-            vec![push(1.0, [0.0, 0.0, -0.6]), rest(3.0), push(0.8, [0.4, 0.0, 0.0]), rest(3.0)],
+            vec![push(1.0, [0.0, 0.0, -0.4]), rest(1.5), push(1.0, [0.0, 0.0, 0.4]), rest(2.5)],
             &["mass", "linear.viscous"],
         ),
         lesson_step(
@@ -83,7 +107,7 @@ pub fn builtin() -> Lesson {
             vec![view("flying vehicle", p::flying_vehicle, "flying-vehicle"), view("walkthrough", p::walkthrough, "walkthrough")],
             Overview::TopDown,
             "gallery doorway",
-            vec![twist(3.0, [0.0, 0.0, -0.8], [0.01, 0.03, 0.0]), rest(3.0)],
+            vec![twist(3.0, [0.0, 0.0, -0.5], [0.06, 0.03, 0.0]), rest(3.0)],
             &["locks.linear", "locks.angular", "locks.horizon"],
         ),
         lesson_step(
@@ -92,7 +116,7 @@ pub fn builtin() -> Lesson {
             vec![view("tripod", p::tripod, "tripod"), view("dolly", p::dolly, "dolly"), view("rail", p::rail, "rail")],
             Overview::TopDown,
             "colonnade",
-            vec![twist(3.0, [0.6, 0.0, -1.2], [0.0, 0.03, 0.0]), rest(3.0)],
+            vec![twist(2.0, [0.3, 0.0, -0.6], [0.0, 0.03, 0.0]), rest(4.0)],
             &["locks.linear", "locks.angular"],
         ),
         lesson_step(
@@ -106,7 +130,7 @@ pub fn builtin() -> Lesson {
         ),
         lesson_step(
             "The blend",
-            "One slider moves between two presets (§4: a continuously variable set of behaviours). Here: acceleration control, the middle of the blend, and velocity control, under one push. The middle coasts a few seconds.",
+            "One slider moves between two presets (§4: a continuously variable set of behaviours). Here: acceleration control, the middle of the blend, and velocity control, under a push forward and, later, one as long back. The middle coasts a few seconds after each.",
             vec![
                 view("acceleration control", p::acceleration_control, "acceleration-control"),
                 LessonView {
@@ -121,7 +145,7 @@ pub fn builtin() -> Lesson {
             ],
             Overview::TopDown,
             "gallery doorway",
-            vec![push(1.0, [0.0, 0.0, -0.6]), rest(5.0)],
+            vec![push(1.0, [0.0, 0.0, -0.3]), rest(2.5), push(1.0, [0.0, 0.0, 0.3]), rest(2.5)],
             &["linear.viscous"],
         ),
         lesson_step(
@@ -138,21 +162,21 @@ pub fn builtin() -> Lesson {
         ),
         lesson_step(
             "The viscosity field",
-            "Near the scene's surfaces extra friction slows the camera (right), so it can fly fast in open space and still stop before it hits the wall. Without the field (left) it keeps its speed. (§4)",
+            "Extra friction near the scene's surfaces: with the field (right) the camera flies fast through open space and slows as it nears the tower, stopping before it. Without the field (left), a camera slow enough to stop safely near surfaces is that slow everywhere. The blue tint shows where the field acts: the deeper the blue, the more friction. (§4)",
             vec![
-                view("velocity control", p::velocity_control, "velocity-control"),
                 LessonView {
-                    name: "with the field".into(),
+                    name: "without the field".into(),
                     params: physcam_dynamics::Params {
-                        field: physcam_dynamics::ViscosityField { enabled: true, ..Default::default() },
+                        linear: physcam_dynamics::AxisFriction::viscous(FIELD_SLOW),
                         ..p::velocity_control()
                     },
                     preset: None,
                 },
+                LessonView { name: "with the field".into(), params: field_camera(), preset: None },
             ],
             Overview::TopDown,
-            "gallery doorway",
-            vec![push(4.0, [0.0, 0.0, -2.0]), rest(3.0)],
+            "before a tower",
+            vec![push(6.5, [0.0, 0.0, -2.0]), rest(1.5)],
             &["field.enabled", "field.near", "field.far", "field.linear"],
         ),
     ];

@@ -24,7 +24,7 @@ use crate::overview::Overview;
 mod builtin;
 mod document;
 
-pub use self::builtin::builtin;
+pub use self::builtin::{DEFAULT_SCENE_SCALE, builtin};
 pub use self::document::{LessonError, parse_views};
 
 /// The lesson format this build reads and writes.
