@@ -94,12 +94,15 @@ const NONE = { sizes: [], pixels: [], errors: [] };
 
 /** A scene's images decoded, as api_load_scene / api_parse_scene take them; `wasm` lists them.
  *  A file with no images, or one the reader cannot read (its load says why), has none. */
-export async function sceneImages(wasm, bytes, names, files) {
+export async function sceneImages(wasm, bytes, names, files, unfetched = []) {
   let images;
   try {
     images = wasm.api_scene_images(bytes, names, files);
   } catch (_) {
     return NONE;
   }
+  // An image whose file the page could not fetch: what the server said, not the reader's advice
+  // to load from a URL (which the user did).
+  images = images.map((image, i) => (typeof image === 'string' && unfetched[i] ? unfetched[i] : image));
   return images.length ? decodeImages(images) : NONE;
 }

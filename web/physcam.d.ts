@@ -582,6 +582,22 @@ type PanePlace = {
    * Where the mount diagram is drawn in it, the same way; only the selected camera's pane has one.
    */
   mount: [number, number, number, number] | null,
+  /**
+   * The pane's label (its camera's name and preset, or the overview's kind).
+   */
+  label: [number, number, number, number] | null,
+  /**
+   * The heads-up display (the selected camera's) or the speed (another camera's).
+   */
+  hud: [number, number, number, number] | null,
+  /**
+   * The overview's legend, where it has room for one.
+   */
+  legend: [number, number, number, number] | null,
+  /**
+   * In the overview: each camera's name beside its frustum, in view order.
+   */
+  names: Array<[number, number, number, number]>,
 };
 
 /**

@@ -6,7 +6,8 @@
 //
 // In:  { pkg, module, bytes, names, files, decode, images }  (`module`: the page's compiled wasm,
 //      instantiated here without a second download or compile; `decode`: the file names a
-//      mesh-compression extension; `images`: it has images, which the browser's decoders read here)
+//      mesh-compression extension; `images`: false, or, as it has images, which the browser's decoders
+//      read here, per image why its external file could not be fetched (null where it was))
 // Out: { stage } while it works, then { parsed } or { error }.
 
 self.onmessage = async ({ data }) => {
@@ -25,7 +26,7 @@ self.onmessage = async ({ data }) => {
     if (images) {
       self.postMessage({ stage: 'decoding images' });
       const { sceneImages } = await import('./image-decode.js');
-      decoded = await sceneImages(wasm, glb, names, files);
+      decoded = await sceneImages(wasm, glb, names, files, images);
     }
     self.postMessage({ stage: 'reading meshes' });
     const parsed = wasm.api_parse_scene(glb, names, files, decoded.sizes, decoded.pixels, decoded.errors);

@@ -201,6 +201,7 @@ async function run(load, src) {
   const name = load.name;
   const names = [];
   const files = [];
+  let unfetched = []; // per image: why its external file could not be had (the loader's own reason is generic)
   let external = [];
   const json = jsonText(bytes);
   // A file with no "uri" at all has no external files: no need for the wasm's full parse (a .glb's
@@ -229,6 +230,7 @@ async function run(load, src) {
         reject(`${name}: its data file ${uri} could not be fetched from ${new URL(uri, url).href}: ${why}.`);
       }
     }
+    unfetched = imageUris(json).map((uri) => (failed.has(uri) ? `${uri} could not be fetched from ${new URL(uri, url).href}: ${failed.get(uri)}` : null));
   }
   const compressed = usesMeshCompression(json);
   const size = bytes.length + files.reduce((n, f) => n + f.length, 0);
@@ -236,7 +238,7 @@ async function run(load, src) {
   t.sceneFetched = performance.now();
   let info;
   if (size > WORKER_BYTES) {
-    const parsed = await inWorker(load, owned ? bytes : bytes.slice(), names, files, compressed, json.includes('"images"'));
+    const parsed = await inWorker(load, owned ? bytes : bytes.slice(), names, files, compressed, json.includes('"images"') && unfetched);
     check(load);
     info = JSON.parse(wasm.api_load_parsed(parsed, name, url ?? undefined));
   } else {
@@ -255,7 +257,7 @@ async function run(load, src) {
     if (json.includes('"images"')) {
       if (bar) progress({ name, text: 'decoding images', fraction: 0.6 }); // said where a bar is up already
       const { sceneImages } = await import('./image-decode.js');
-      images = await sceneImages(wasm, bytes, names, files);
+      images = await sceneImages(wasm, bytes, names, files, unfetched);
       check(load);
     }
     info = JSON.parse(wasm.api_load_scene(bytes, name, url ?? undefined, names, files, images.sizes, images.pixels, images.errors)); // throws Error(message)
@@ -318,6 +320,15 @@ function jsonText(bytes) {
 function bufferUris(json) {
   try {
     return (JSON.parse(json).buffers || []).map((b) => b.uri).filter((u) => typeof u === 'string' && !u.startsWith('data:'));
+  } catch (_) {
+    return [];
+  }
+}
+
+/** Each image's URI in image order (null for one in a buffer view or a data URI). */
+function imageUris(json) {
+  try {
+    return (JSON.parse(json).images || []).map((i) => (typeof i.uri === 'string' && !i.uri.startsWith('data:') ? i.uri : null));
   } catch (_) {
     return [];
   }

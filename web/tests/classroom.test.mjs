@@ -33,6 +33,47 @@ function textHeight(img, [x0, y0, x1, y1]) {
   return bottom - top;
 }
 
+
+/** Shows or hides the panel with Shift+Tab (the page's key for it), as a user would. */
+async function showPanel(page, shown) {
+  for (let i = 0; i < 5; i++) {
+    await frames(page, 3);
+    if (Boolean(await page.evaluate(() => window.physcam.layout().panel)) === shown) return;
+    await page.keyboard.press('Shift+Tab');
+  }
+  assert.fail(`the panel would not ${shown ? 'show' : 'hide'}`);
+}
+
+/** Whether two `[x, y, w, h]` rects overlap by more than a pixel each way. */
+const overlaps = (a, b) => a[0] + 1 < b[0] + b[2] && b[0] + 1 < a[0] + a[2] && a[1] + 1 < b[1] + b[3] && b[1] + 1 < a[1] + a[3];
+
+/**
+ * The projector layout's rules (#28) over `panes()`: every overlay (mount diagram, HUD, legend)
+ * covers at most a quarter of its pane and lies inside it, a pane's label, HUD, diagram and legend
+ * do not overlap, and the overview's camera names overlap neither each other nor its label or
+ * legend. Returns a line per pane for the failure message.
+ */
+function checkOverlays(placed, what) {
+  const lines = [];
+  for (const p of placed) {
+    const [x, y, w, h] = p.rect;
+    const parts = Object.entries({ label: p.label, hud: p.hud, mount: p.mount, legend: p.legend }).filter(([, r]) => r);
+    lines.push(`${p.shows} ${p.rect.map(Math.round)}: ${parts.map(([k, r]) => `${k} ${r.map(Math.round)}`).join(', ')}`);
+    for (const [k, r] of parts) {
+      assert.ok(r[0] >= x - 1 && r[1] >= y - 1 && r[0] + r[2] <= x + w + 1 && r[1] + r[3] <= y + h + 1, `${what}: ${p.shows}'s ${k} is inside its pane\n${lines.join('\n')}`);
+      if (k !== 'label') assert.ok(r[2] * r[3] <= 0.25 * w * h + 1, `${what}: ${p.shows}'s ${k} covers ${(100 * r[2] * r[3] / (w * h)).toFixed(0)} % of its pane`);
+    }
+    for (const [i, [k, r]] of parts.entries()) {
+      for (const [k2, r2] of parts.slice(i + 1)) assert.ok(!overlaps(r, r2), `${what}: ${p.shows}'s ${k} and ${k2} overlap\n${lines.join('\n')}`);
+    }
+    for (const [i, n] of p.names.entries()) {
+      for (const m of p.names.slice(i + 1)) assert.ok(!overlaps(n, m), `${what}: two camera names overlap in the overview`);
+      for (const [k, r] of parts) assert.ok(!overlaps(n, r), `${what}: a camera name covers the overview's ${k}`);
+    }
+  }
+  return lines;
+}
+
 for (const backend of ['webgl2', 'webgpu']) {
   describe(`classroom on ${backend}`, () => {
     let browser;
@@ -270,9 +311,19 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.setViewportSize({ width: 1280, height: 720 });
       await page.evaluate(() => window.physcam.setUiScale(1.75));
       await page.evaluate(() => window.physcam.lesson('builtin', { step: 4 }));
-      await page.keyboard.press('Shift+Tab'); // the panel hides, as in presenter mode
+      await showPanel(page, false); // hidden, as in presenter mode
       await page.waitForTimeout(1500);
       saveArtifact(`classroom-projector-1280x720-${backend}.png`, await page.screenshot());
+      const projector = await panes(page);
+      assert.equal(projector.length, 3, 'two cameras and the overview');
+      checkOverlays(projector, '1280×720 presenter');
+      assert.equal(projector[2].names.length, 2, 'both cameras named in the overview (they start at one spot)');
+      assert.ok(projector[2].legend, 'the overview keeps a legend');
+      // UI scale 2 with the panel shown: the same rules.
+      await page.evaluate(() => window.physcam.setUiScale(2));
+      await showPanel(page, true);
+      saveArtifact(`classroom-ui-scale-2-lesson-${backend}.png`, await page.screenshot());
+      checkOverlays(await panes(page), 'UI scale 2 with the panel');
       assert.match(await page.evaluate(() => window.physcam.setUiScale(9).then(() => '', (e) => e.message)), /from 1 to 2.5/);
       // Ctrl − and Ctrl + step physcam's scale down and up (not the browser's page zoom), in 1–2.5.
       await page.click('#physcam_canvas', { position: { x: 900, y: 300 } });

@@ -312,7 +312,7 @@ for (const backend of ['webgl2', 'webgpu']) {
 // A .gltf whose data file the server does not have: the message says which file, where and what the
 // server answered (not advice to load it from its URL, which the user did). One backend: the page's
 // fetch is the same on both.
-describe('a .gltf whose .bin is missing', () => {
+describe('a .gltf whose .bin or texture is missing', () => {
   let browser;
   before(async () => { browser = await launch('webgl2'); });
   after(async () => { await browser?.close(); });
@@ -339,6 +339,38 @@ describe('a .gltf whose .bin is missing', () => {
     const texts = (await page.evaluate(() => window.physcam.messages())).map((m) => m.text);
     assert.ok(texts.some((t) => t.startsWith('scene not loaded: missing.gltf: its data file missing-geometry.bin could not be fetched') && t.includes('404')), texts.join(' | '));
     assert.equal(await page.evaluate(() => window.physcam.stats().triangles), before, 'the scene shown stays');
+    assert.deepEqual(page.errors, []);
+  });
+
+  test('a missing texture: the scene loads untextured and the warning names the file and the answer', async () => {
+    const page = await open(browser, 'webgl2');
+    // One triangle (positions, then texture coordinates) in a data URI; its texture a file that is not there.
+    const data = Buffer.alloc(60);
+    [0, 0, 0, 1, 0, 0, 0, 1, 0].forEach((v, i) => data.writeFloatLE(v, 4 * i));
+    [0, 0, 1, 0, 0, 1].forEach((v, i) => data.writeFloatLE(v, 36 + 4 * i));
+    const gltf = {
+      asset: { version: '2.0' },
+      buffers: [{ uri: `data:application/octet-stream;base64,${data.toString('base64')}`, byteLength: 60 }],
+      bufferViews: [{ buffer: 0, byteLength: 36 }, { buffer: 0, byteOffset: 36, byteLength: 24 }],
+      accessors: [
+        { bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] },
+        { bufferView: 1, componentType: 5126, count: 3, type: 'VEC2' },
+      ],
+      images: [{ uri: 'missing-texture.png' }],
+      textures: [{ source: 0 }],
+      materials: [{ pbrMetallicRoughness: { baseColorTexture: { index: 0 } } }],
+      meshes: [{ primitives: [{ attributes: { POSITION: 0, TEXCOORD_0: 1 }, material: 0 }] }],
+      nodes: [{ mesh: 0 }],
+      scenes: [{ nodes: [0] }],
+    };
+    await page.route('**/virtual/untextured.gltf', (route) => route.fulfill({ status: 200, contentType: 'model/gltf+json', body: JSON.stringify(gltf) }));
+    await page.route('**/virtual/missing-texture.png', (route) => route.fulfill({ status: 404, body: 'not here' }));
+    const info = await page.evaluate(() => window.physcam.loadScene('virtual/untextured.gltf'));
+    assert.equal(info.triangles, 1, 'the geometry loads');
+    const warning = info.warnings.find((w) => w.includes('missing-texture.png'));
+    assert.ok(warning, info.warnings.join(' | '));
+    assert.match(warning, /missing-texture\.png could not be fetched from http:\/\/[^ ]+\/virtual\/missing-texture\.png: the server answered 404/, warning);
+    assert.doesNotMatch(warning, /load the scene from its URL/);
     assert.deepEqual(page.errors, []);
   });
 });

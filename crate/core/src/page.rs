@@ -212,7 +212,7 @@ pub struct PageLesson {
 }
 
 /// Where each pane is this frame: `[x, y, w, h]` with what it shows, for `panes()`.
-#[derive(Clone, Debug, PartialEq, Serialize, TS)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, TS)]
 pub struct PanePlace {
     /// The camera's name, or `overview`.
     pub shows: String,
@@ -220,6 +220,14 @@ pub struct PanePlace {
     pub rect: [f32; 4],
     /// Where the mount diagram is drawn in it, the same way; only the selected camera's pane has one.
     pub mount: Option<[f32; 4]>,
+    /// The pane's label (its camera's name and preset, or the overview's kind).
+    pub label: Option<[f32; 4]>,
+    /// The heads-up display (the selected camera's) or the speed (another camera's).
+    pub hud: Option<[f32; 4]>,
+    /// The overview's legend, where it has room for one.
+    pub legend: Option<[f32; 4]>,
+    /// In the overview: each camera's name beside its frustum, in view order.
+    pub names: Vec<[f32; 4]>,
 }
 
 /// Where the panel and its button are this frame, CSS pixels, for `layout()`.

@@ -213,21 +213,20 @@ impl ViewerApp {
         // The panel's button sits top left while the panel is hidden: the pane labels make room.
         let button = text && !self.panel_visible;
         let options = ViewOptions { label_inset: if button { screen::BUTTON_PX + 8.0 } else { 0.0 }, ..self.view };
-        let shown = crate::views::show(ui, rect, &response, &self.session, &options, self.gpu_ready, text);
+        let info = FrameInfo {
+            frame_ms: self.times.median_ms(),
+            backend: &self.backend,
+            panel_visible: self.panel_visible,
+            compact: self.screen.compact,
+        };
+        let shown = crate::views::show(ui, rect, &response, &self.session, &options, self.gpu_ready, text.then_some(&info));
         if let Some(id) = shown.clicked {
             self.session.cameras.select(id);
         }
         self.bridge.borrow_mut().snapshot.panes = shown.panes;
         self.screen.note_input(ui.ctx(), &self.session.live.last);
         if text {
-            let info = FrameInfo {
-                frame_ms: self.times.median_ms(),
-                backend: &self.backend,
-                panel_visible: self.panel_visible,
-                compact: self.screen.compact,
-                inset: if (shown.selected.left_top() - rect.left_top()).length() < 2.0 { options.label_inset } else { 0.0 },
-            };
-            overlay::hud(ui, shown.selected, &self.session, &info);
+            overlay::frame_time(ui, &info);
             overlay::take_badge(ui, rect, &self.session);
             overlay::messages(ui, rect, &self.session, time, shown.mount);
             if !self.screen.input_seen {
@@ -315,13 +314,21 @@ impl eframe::App for ViewerApp {
                 self.panel_visible = false;
             }
         }
+        // The views keep at least half the height beside the panel: the lesson's text scrolls
+        // within a quarter of it, the plots take at most a third (as dragged, or as they start).
+        let height = ui.available_rect_before_wrap().height();
         if self.session.classroom.lesson().is_some() {
-            egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session));
+            egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session, height * 0.25));
         }
         if self.view.dock && text {
             let session = &self.session;
             let dock = &mut self.dock;
-            egui::Panel::bottom("plots").resizable(true).default_size(190.0).size_range(110.0..=700.0).show(ui, |ui| dock.ui(ui, session));
+            let most = (height * 0.3).max(60.0);
+            egui::Panel::bottom("plots")
+                .resizable(true)
+                .default_size(190.0f32.min(most))
+                .size_range(60.0..=most)
+                .show(ui, |ui| dock.ui(ui, session));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time, text));
         self.handle_events();

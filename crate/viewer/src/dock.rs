@@ -200,8 +200,18 @@ impl Dock {
             .default_x_bounds(-window, 0.0)
             .auto_bounds([false, true])
             .include_y(min)
-            .x_axis_label("seconds ago")
-            .y_axis_label(q.label())
+            // The quantity and its unit are in the selector above: no rotated y label to collide
+            // with the heading. A tick every fifth of the window at most, labelled where there
+            // is room for it (`label_spacing`), so a narrow or zoomed plot still reads its times.
+            .custom_x_axes(vec![egui_plot::AxisHints::new_x().label("seconds ago").label_spacing(28.0..=40.0).formatter(move |mark, _| {
+                // Only the two coarser steps are labelled; whole seconds without decimals.
+                if mark.step_size < window / 10.0 - 1e-9 {
+                    return String::new();
+                }
+                let v = if mark.value.abs() < 1e-9 { 0.0 } else { mark.value };
+                if (v - v.round()).abs() < 1e-9 { format!("{v:.0}") } else { format!("{v:.1}") }
+            })])
+            .x_grid_spacer(egui_plot::uniform_grid_spacer(move |_| [window / 20.0, window / 10.0, window / 5.0]))
             .height((ui.available_height() - 4.0).max(60.0));
         if q.per_axis() {
             plot = plot.include_y(-min);

@@ -3,8 +3,9 @@
 
 use physcam_core::Session;
 
-/// The lesson's step over the views: where we are, what to look at, previous and next.
-pub fn show(ui: &mut egui::Ui, session: &mut Session) {
+/// The lesson's step over the views: where we are, what to look at, previous and next; the text
+/// and what to look at scroll within `text_height` (points) where they need more.
+pub fn show(ui: &mut egui::Ui, session: &mut Session, text_height: f32) {
     let Some((lesson, at)) = session.classroom.lesson() else { return };
     let step = &lesson.steps[at];
     let (count, title, text) = (lesson.steps.len(), step.title.clone(), step.text.clone());
@@ -25,16 +26,20 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session) {
         ui.separator();
         ui.label(egui::RichText::new(title).size(20.0).strong());
     });
-    ui.label(egui::RichText::new(text).size(16.0));
-    ui.horizontal_wrapped(|ui| {
-        if !highlight.is_empty() {
-            ui.label(
-                egui::RichText::new(format!("Look at: {}", highlight.join(", "))).size(14.0).color(egui::Color32::from_rgb(150, 100, 0)),
-            );
-        }
-        if let Some((t, d)) = session.classroom.script_time() {
-            ui.label(egui::RichText::new(format!("· the step's input: {t:.1} of {d:.1} s (Esc: use your own)")).size(14.0));
-        }
+    egui::ScrollArea::vertical().max_height(text_height.max(40.0)).auto_shrink([false, true]).show(ui, |ui| {
+        ui.label(egui::RichText::new(text).size(16.0));
+        ui.horizontal_wrapped(|ui| {
+            if !highlight.is_empty() {
+                ui.label(
+                    egui::RichText::new(format!("Look at: {}", highlight.join(", ")))
+                        .size(14.0)
+                        .color(egui::Color32::from_rgb(150, 100, 0)),
+                );
+            }
+            if let Some((t, d)) = session.classroom.script_time() {
+                ui.label(egui::RichText::new(format!("· the step's input: {t:.1} of {d:.1} s (Esc: use your own)")).size(14.0));
+            }
+        });
     });
     match go {
         Some(1) => session.next_step(),

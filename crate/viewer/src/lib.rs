@@ -13,6 +13,7 @@ mod dock;
 mod input;
 mod lesson_bar;
 mod materials;
+mod mount;
 mod overlay;
 pub mod panel;
 pub mod platform;

@@ -13,58 +13,52 @@ pub struct FrameInfo<'a> {
     pub panel_visible: bool,
     /// A phone's layout: the HUD in one short line, without the frame figures.
     pub compact: bool,
-    /// Room kept at the pane's left for the panel's button, points (the HUD under the label
-    /// moves right of it).
-    pub inset: f32,
 }
 
-/// The heads-up display of the selected camera, top right of its pane: speed and turn rate in
-/// world units, the preset, the input's force and torque (the keys ramp up), the brake, frame
-/// time, the field's strength.
-pub fn hud(ui: &Ui, rect: egui::Rect, session: &Session, info: &FrameInfo<'_>) {
+/// The heads-up display of the selected camera, top right of its pane (under its `label` where
+/// the pane is too narrow): speed and turn rate in world units, the preset, the input's force and
+/// torque (the keys ramp up), the brake, the field's strength. In one short line on a phone and
+/// wherever the full one would cover more than a tenth of the pane. Returns where it is drawn.
+pub fn hud(painter: &egui::Painter, rect: egui::Rect, label: egui::Rect, session: &Session, info: &FrameInfo<'_>) -> egui::Rect {
     let camera = session.cameras.selected();
     let s = camera.rig.state_world();
     let mode = camera.preset.unwrap_or(if session.cameras.blend.active { "blend" } else { "custom" });
     let drive = camera.last_drive;
+    let brake = if drive.brake { " · BRAKE" } else { "" };
+    let short = format!("{:.2} m/s · {:.0}°/s{brake}", s.speed(), s.angular_velocity.length().to_degrees());
     // The preset is in the pane's label, unless a blend or an edit made the parameters custom.
-    let mode = if camera.preset.is_some() { String::new() } else { format!("{mode}\n") };
-    let text = if info.compact {
-        format!("{:.2} m/s · {:.0}°/s{}", s.speed(), s.angular_velocity.length().to_degrees(), if drive.brake { " · BRAKE" } else { "" })
-    } else {
-        format!(
-            "{:.2} m/s · {:.0}°/s{}\n{mode}force {:.2} N · torque {:.3} N·m",
-            s.speed(),
-            s.angular_velocity.length().to_degrees(),
-            if drive.brake { " · BRAKE" } else { "" },
-            drive.wrench.force.length(),
-            drive.wrench.torque.length(),
-        )
-    };
-    let size = if rect.width() < 600.0 { 12.5 } else { 14.0 };
-    let galley = ui.painter().layout_no_wrap(text, egui::FontId::monospace(size), Color32::from_gray(15));
-    // Top right; in a narrow pane, under the pane's label instead of over it (a phone's short
-    // line fits beside it).
-    let narrow = rect.width() < galley.size().x + if info.compact { 200.0 } else { 300.0 };
-    let at = if narrow {
-        egui::pos2(rect.left() + 8.0 + info.inset, rect.top() + 44.0)
-    } else {
-        egui::pos2(rect.right() - galley.size().x - 20.0, rect.top() + 8.0)
-    };
-    let plate = egui::Rect::from_min_size(at, galley.size() + egui::vec2(12.0, 8.0));
-    let painter = ui.painter().with_clip_rect(rect);
+    let mode = if camera.preset.is_some() { String::new() } else { format!("\n{mode}") };
+    let long = format!("{short}{mode}\nforce {:.2} N · torque {:.3} N·m", drive.wrench.force.length(), drive.wrench.torque.length());
+    let font = egui::FontId::monospace(if rect.width() < 600.0 { 12.5 } else { 14.0 });
+    let mut galley = painter.layout_no_wrap(if info.compact { short.clone() } else { long }, font.clone(), Color32::from_gray(15));
+    if !info.compact && (galley.size().x + 12.0) * (galley.size().y + 8.0) > 0.1 * rect.area() {
+        galley = painter.layout_no_wrap(short, font, Color32::from_gray(15));
+    }
+    let size = galley.size() + egui::vec2(12.0, 8.0);
+    // Top right, right of the label where there is room; else under the label.
+    let right = egui::pos2(rect.right() - size.x - 8.0, rect.top() + 8.0);
+    let at = if right.x >= label.right() + 8.0 { right } else { egui::pos2(label.left(), label.bottom() + 6.0) };
+    let plate = egui::Rect::from_min_size(at, size);
+    let painter = painter.with_clip_rect(rect);
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(200));
     painter.galley(plate.min + egui::vec2(6.0, 4.0), galley, Color32::from_gray(15));
     let weight = session.field_weight(camera.id);
-    if weight > 0.0 {
-        let pos = egui::pos2(rect.right() - 8.0, plate.bottom() + 6.0);
-        ui.painter().text(
-            pos,
-            egui::Align2::RIGHT_TOP,
-            format!("field {:.0} %", weight * 100.0),
-            egui::FontId::monospace(14.0),
-            Color32::from_rgb(40, 90, 200),
-        );
+    if weight <= 0.0 {
+        return plate;
     }
+    let field = painter.text(
+        egui::pos2(plate.right(), plate.bottom() + 4.0),
+        egui::Align2::RIGHT_TOP,
+        format!("field {:.0} %", weight * 100.0),
+        egui::FontId::monospace(13.0),
+        Color32::from_rgb(40, 90, 200),
+    );
+    plate.union(field)
+}
+
+/// The frame time and backend, bottom right of the views (not on a phone), and how to bring back
+/// a hidden panel.
+pub fn frame_time(ui: &Ui, info: &FrameInfo<'_>) {
     if info.compact {
         return;
     }

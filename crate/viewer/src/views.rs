@@ -8,9 +8,10 @@ use glam::{DQuat, DVec3, Mat4, Vec4};
 use physcam_core::page::PanePlace;
 use physcam_core::{CameraId, FOV_Y, Session, grid};
 
+use crate::overlay::{self, FrameInfo};
 use crate::panel::ViewOptions;
 use crate::render::{self, View};
-use crate::style::{AXIS_COLORS, AXIS_NAMES, AxisState, axis_states, camera_color};
+use crate::style::{AXIS_COLORS, camera_color};
 
 /// A pane's projection: world → pixels.
 struct Projector {
@@ -62,8 +63,8 @@ fn view_of(session: &Session, eye: DVec3, orientation: DQuat, rect: Rect, option
     }
 }
 
-/// What [`show`] reports: the camera whose pane was clicked, the selected camera's pane (where
-/// the HUD goes) and every pane's place.
+/// What [`show`] reports: the camera whose pane was clicked, the selected camera's pane and every
+/// pane's place with its overlays.
 pub struct Shown {
     /// The camera whose pane was clicked, if any.
     pub clicked: Option<CameraId>,
@@ -75,8 +76,9 @@ pub struct Shown {
     pub mount: Option<Rect>,
 }
 
-/// Draws every pane into `rect`; with `text` false, the scenes and frames only (the first frame:
-/// text laid out for the first time is slow in wasm, and the scene should not wait for it).
+/// Draws every pane into `rect`; with `hud` `None`, the scenes and frames only (the first frame:
+/// text laid out for the first time is slow in wasm, and the scene should not wait for it). Each
+/// overlay keeps to a quarter of its pane and off the others ([`crate::mount::MAX_SHARE`]).
 pub fn show(
     ui: &Ui,
     rect: Rect,
@@ -84,7 +86,7 @@ pub fn show(
     session: &Session,
     options: &ViewOptions,
     gpu_ready: bool,
-    text: bool,
+    hud: Option<&FrameInfo<'_>>,
 ) -> Shown {
     let cameras = session.cameras.all();
     let overview = session.overview_pose();
@@ -105,11 +107,12 @@ pub fn show(
     let mut places = Vec::with_capacity(n);
     let zoom = ui.ctx().zoom_factor();
     let css = |r: Rect| [r.left() * zoom, r.top() * zoom, r.width() * zoom, r.height() * zoom];
-    let place = |shows: &str, r: Rect| PanePlace { shows: shows.to_owned(), rect: css(r), mount: None };
+    let place = |shows: &str, r: Rect| PanePlace { shows: shows.to_owned(), rect: css(r), ..PanePlace::default() };
     let painter = ui.painter();
+    let inset_of = |r: Rect| if r.left() - rect.left() < 2.0 && r.top() - rect.top() < 2.0 { options.label_inset } else { 0.0 };
     for (i, c) in cameras.iter().enumerate() {
         let r = to_rect(i);
-        places.push(place(&c.name, r));
+        let mut placed = place(&c.name, r);
         let world = c.rig.display_world();
         let field = &c.rig.params.field;
         let scale = c.rig.scale();
@@ -119,24 +122,27 @@ pub fn show(
         if c.id == selected {
             selected_rect = r;
         }
-        if text {
-            let inset = if r.left() - rect.left() < 2.0 && r.top() - rect.top() < 2.0 { options.label_inset } else { 0.0 };
-            pane_label(painter, r, c, i, c.id == selected && n > 1, inset);
-            if c.id == selected {
-                mount = mount_diagram(painter, r, session, options);
-                if let Some(place) = places.last_mut() {
-                    place.mount = mount.map(css);
-                }
+        if let Some(info) = hud {
+            let clipped = painter.with_clip_rect(r);
+            let label_rect = pane_label(&clipped, r, c, i, c.id == selected && n > 1, inset_of(r));
+            placed.label = Some(css(label_rect));
+            let shown = if c.id == selected {
+                let hud = overlay::hud(&clipped, r, label_rect, session, info);
+                mount = crate::mount::diagram(&clipped, r, hud.bottom().max(label_rect.bottom()), session, options);
+                placed.mount = mount.map(css);
+                hud
             } else {
-                painter.text(
+                clipped.text(
                     r.left_bottom() + egui::vec2(8.0, -8.0),
                     egui::Align2::LEFT_BOTTOM,
                     format!("{:.2} m/s", c.rig.state_world().speed()),
                     egui::FontId::monospace(14.0),
                     Color32::from_gray(20),
-                );
-            }
+                )
+            };
+            placed.hud = Some(css(shown));
         }
+        places.push(placed);
         if response.clicked() && response.interact_pointer_pos().is_some_and(|p| r.contains(p)) {
             clicked = Some(c.id);
         }
@@ -144,27 +150,32 @@ pub fn show(
     if let Some((eye, orientation)) = overview {
         let i = cameras.len();
         let r = to_rect(i);
-        places.push(place("overview", r));
+        let mut placed = place("overview", r);
         let view = view_of(session, eye, orientation, r, options, [0.0, 1.0, 0.0]);
         paint_scene(painter, r, view, i, gpu_ready);
-        if text {
+        if hud.is_some() {
             let projector = Projector { view_proj: view.view_proj(), rect: r };
             let clipped = painter.with_clip_rect(r);
-            overview_overlay(&clipped, &projector, session, eye);
             let kind = session.viewpoints.overview.label();
-            let inset = if r.left() - rect.left() < 2.0 && r.top() - rect.top() < 2.0 { options.label_inset } else { 0.0 };
-            label(painter, r, &format!("overview · {kind}"), Color32::from_gray(30), false, inset);
+            let label_rect = label(&clipped, r, &format!("overview · {kind}"), Color32::from_gray(30), false, inset_of(r));
+            let legend = overview_legend(&clipped, r, label_rect.bottom() + 6.0);
+            let mut keep_clear = vec![label_rect];
+            keep_clear.extend(legend);
+            placed.names = overview_overlay(&clipped, &projector, session, eye, &keep_clear).into_iter().map(css).collect();
+            placed.label = Some(css(label_rect));
+            placed.legend = legend.map(css);
         }
+        places.push(placed);
     }
     Shown { clicked, selected: selected_rect, panes: places, mount }
 }
 
 /// A camera's pane label: its name, and its preset where that differs.
-fn pane_label(painter: &egui::Painter, r: Rect, c: &physcam_core::Camera, slot: usize, framed: bool, inset: f32) {
+fn pane_label(painter: &egui::Painter, r: Rect, c: &physcam_core::Camera, slot: usize, framed: bool, inset: f32) -> Rect {
     let preset = c.preset.unwrap_or("custom");
     let same = c.name.replace(' ', "-") == preset;
     let text = if same { c.name.clone() } else { format!("{} · {preset}", c.name) };
-    label(painter, r, &text, camera_color(slot), framed, inset);
+    label(painter, r, &text, camera_color(slot), framed, inset)
 }
 
 fn paint_scene(painter: &egui::Painter, r: Rect, view: View, slot: usize, gpu_ready: bool) {
@@ -175,23 +186,86 @@ fn paint_scene(painter: &egui::Painter, r: Rect, view: View, slot: usize, gpu_re
     }
 }
 
-/// A pane's label, top left, on a light plate; the selected pane also gets a frame.
-fn label(painter: &egui::Painter, r: Rect, text: &str, color: Color32, framed: bool, inset: f32) {
+/// A pane's label, top left, on a light plate, shortened with "…" to fit the pane; the selected
+/// pane also gets a frame. Returns the plate.
+fn label(painter: &egui::Painter, r: Rect, text: &str, color: Color32, framed: bool, inset: f32) -> Rect {
     if framed {
         painter.rect_stroke(r.shrink(1.5), 0.0, Stroke::new(3.0, color), egui::StrokeKind::Inside);
     }
-    let galley = painter.layout_no_wrap(text.to_owned(), egui::FontId::proportional(16.0), Color32::from_gray(15));
+    let font = egui::FontId::proportional(if r.width() < 360.0 { 14.0 } else { 16.0 });
+    let room = r.width() - 16.0 - inset - 26.0;
+    let mut shown = text.to_owned();
+    let mut galley = painter.layout_no_wrap(shown.clone(), font.clone(), Color32::from_gray(15));
+    while galley.size().x > room && shown.chars().count() > 1 {
+        shown = shown
+            .trim_end_matches('…')
+            .chars()
+            .collect::<Vec<_>>()
+            .split_last()
+            .map(|(_, rest)| rest.iter().collect::<String>())
+            .unwrap_or_default();
+        shown = format!("{}…", shown.trim_end());
+        galley = painter.layout_no_wrap(shown.clone(), font.clone(), Color32::from_gray(15));
+    }
     let plate = Rect::from_min_size(r.left_top() + egui::vec2(8.0 + inset, 8.0), galley.size() + egui::vec2(26.0, 8.0));
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(215));
     painter.circle_filled(plate.left_center() + egui::vec2(10.0, 0.0), 5.0, color);
     painter.galley(plate.min + egui::vec2(20.0, 4.0), galley, Color32::from_gray(15));
+    plate
 }
 
-/// Every camera's trail (fading with age) and frustum; the selected camera's input force,
-/// velocity and spring rest pose X₀ (a cross joined to the camera by its rail's colour).
-fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, eye: DVec3) {
+/// The overview's legend under its label at `top`: a swatch and a word for each thing drawn, in
+/// as many rows as the pane's width needs; none where that would cover more than a quarter of it.
+fn overview_legend(painter: &egui::Painter, r: Rect, top: f32) -> Option<Rect> {
+    let entries = [
+        (Color32::from_rgb(200, 30, 30), "force"),
+        (Color32::from_rgb(150, 0, 120), "torque axis"),
+        (Color32::from_rgb(20, 20, 20), "velocity"),
+        (AXIS_COLORS[2], "rest X₀, θ₀"),
+    ];
+    let font = egui::FontId::proportional(12.0);
+    let dark = Color32::from_gray(20);
+    let galleys: Vec<_> = entries.iter().map(|(_, t)| painter.layout_no_wrap((*t).to_owned(), font.clone(), dark)).collect();
+    let width = r.width() - 16.0;
+    // Rows: entries flowed left to right, each a swatch (16) and its word.
+    let mut rows: Vec<Vec<usize>> = vec![Vec::new()];
+    let mut x = 0.0;
+    for (i, g) in galleys.iter().enumerate() {
+        let w = 20.0 + g.size().x + 10.0;
+        if x + w > width - 10.0 && !rows.last().is_some_and(Vec::is_empty) {
+            rows.push(Vec::new());
+            x = 0.0;
+        }
+        rows.last_mut().unwrap_or_else(|| unreachable!()).push(i);
+        x += w;
+    }
+    let row_h = 16.0;
+    let w = rows.iter().map(|row| row.iter().map(|&i| 30.0 + galleys[i].size().x).sum::<f32>()).fold(0.0, f32::max) + 6.0;
+    let plate = Rect::from_min_size(Pos2::new(r.left() + 8.0, top), egui::vec2(w.min(width), 6.0 + row_h * rows.len() as f32));
+    if plate.area() > crate::mount::MAX_SHARE * r.area() || plate.bottom() > r.bottom() - 8.0 {
+        return None;
+    }
+    painter.rect_filled(plate, 3.0, Color32::from_white_alpha(190));
+    for (k, row) in rows.iter().enumerate() {
+        let y = plate.top() + 3.0 + row_h * (k as f32 + 0.5);
+        let mut x = plate.left() + 5.0;
+        for &i in row {
+            painter.line_segment([Pos2::new(x, y), Pos2::new(x + 14.0, y)], Stroke::new(3.0, entries[i].0));
+            painter.galley(Pos2::new(x + 20.0, y - galleys[i].size().y / 2.0), galleys[i].clone(), dark);
+            x += 30.0 + galleys[i].size().x;
+        }
+    }
+    Some(plate)
+}
+
+/// Every camera's trail (fading with age) and frustum with its name (names moved apart where
+/// they would overlap each other or `keep_clear`); the selected camera's input force, velocity
+/// and spring rest pose X₀ (a cross joined to the camera by its rail's colour). Returns where the
+/// names are.
+fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, eye: DVec3, keep_clear: &[Rect]) -> Vec<Rect> {
     let selected = session.cameras.selected().id;
     let now = session.cameras.all().iter().filter_map(|c| c.trail.iter().last().map(|(t, _)| *t)).fold(0.0, f64::max);
+    let mut names: Vec<Rect> = Vec::new();
     for (i, c) in session.cameras.all().iter().enumerate() {
         let color = camera_color(i);
         let window = c.trail.window().max(1.0);
@@ -204,7 +278,7 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
         let size = (s.position.distance(eye) * 0.06).max(1e-3);
         frustum(painter, pr, s.position, s.orientation, size, Stroke::new(if c.id == selected { 3.0 } else { 2.0 }, color));
         if let Some(p) = pr.point(s.position) {
-            painter.text(p + egui::vec2(8.0, -8.0), egui::Align2::LEFT_BOTTOM, &c.name, egui::FontId::proportional(14.0), color);
+            names.push(name_tag(painter, p, &c.name, color, &names, keep_clear, pr.rect));
         }
         if c.id != selected {
             continue;
@@ -233,11 +307,30 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
             }
         }
     }
-    let legend = "red: input force · purple: input torque (its axis) · black: velocity · cross: spring rest point X₀; a thin line: where a static gimbal rests (θ₀)";
-    let galley = painter.layout(legend.to_owned(), egui::FontId::proportional(13.0), Color32::from_gray(20), pr.rect.width() - 24.0);
-    let plate = Rect::from_min_size(pr.rect.left_top() + egui::vec2(8.0, 40.0), galley.size() + egui::vec2(10.0, 6.0));
-    painter.rect_filled(plate, 3.0, Color32::from_white_alpha(190));
-    painter.galley(plate.min + egui::vec2(5.0, 3.0), galley, Color32::from_gray(20));
+    names
+}
+
+/// A camera's name beside its frustum at `p`, moved up (then down) in steps of its height until
+/// it overlaps none of `taken` and `keep_clear` and stays in `pane`. Returns where it is.
+fn name_tag(painter: &egui::Painter, p: Pos2, name: &str, color: Color32, taken: &[Rect], keep_clear: &[Rect], pane: Rect) -> Rect {
+    let galley = painter.layout_no_wrap(name.to_owned(), egui::FontId::proportional(14.0), color);
+    let size = galley.size() + egui::vec2(6.0, 2.0);
+    let right = Rect::from_min_size(p + egui::vec2(8.0, -8.0 - size.y), size);
+    let left = right.translate(egui::vec2(-16.0 - size.x, 0.0));
+    let free = |r: &Rect| pane.shrink(2.0).contains_rect(*r) && !taken.iter().chain(keep_clear).any(|t| t.intersects(*r));
+    // Right of the frustum, else left of it, each at the frustum's height and then further up
+    // and down a line at a time.
+    let at = (0..40)
+        .flat_map(|k: i32| {
+            let dy = (k + 1) / 2 * if k % 2 == 1 { -1 } else { 1 };
+            let dy = dy as f32 * (size.y + 2.0);
+            [right.translate(egui::vec2(0.0, dy)), left.translate(egui::vec2(0.0, dy))]
+        })
+        .find(|r| free(r))
+        .unwrap_or(right);
+    painter.rect_filled(at, 2.0, Color32::from_white_alpha(150));
+    painter.galley(at.min + egui::vec2(3.0, 1.0), galley, color);
+    at
 }
 
 /// A camera as a small pyramid: apex at the eye, the image rectangle `size` ahead.
@@ -256,125 +349,5 @@ fn frustum(painter: &egui::Painter, pr: &Projector, p: DVec3, q: DQuat, size: f6
 fn cross(painter: &egui::Painter, pr: &Projector, at: DVec3, size: f64, stroke: Stroke) {
     for d in [DVec3::X, DVec3::Y, DVec3::Z] {
         pr.line(painter, at - d * size, at + d * size, stroke);
-    }
-}
-
-/// The mount of the selected camera, bottom left of its pane: three rails (a track with a block
-/// that slides by the spring's deflection) and three gimbals (a ring with a tick turned by it),
-/// each drawn by its state — free: hollow; static: filled; locked: crossed; braked: doubled — in
-/// its own colour, with the input on each axis as a bar, and a legend. Returns where it is drawn.
-fn mount_diagram(painter: &egui::Painter, pane: Rect, session: &Session, options: &ViewOptions) -> Option<Rect> {
-    if !options.physics {
-        return None;
-    }
-    let c = session.cameras.selected();
-    let s = c.rig.state();
-    let states = axis_states(&c.rig.params, s.static_mask, c.last_drive.brake);
-    // Full size where the pane has room for it in 40 % of its height, else compact (smaller
-    // rows, same 12 px text): legible on a projector either way.
-    let compact = pane.height() * 0.4 < 196.0;
-    let (font_px, row_h, name_w) = if compact { (12.0, 15.0, 84.0) } else { (13.5, 22.0, 100.0) };
-    let glyph_x = 8.0 + name_w + 30.0;
-    let state_x = glyph_x + 42.0;
-    let bar_x = state_x + 92.0;
-    // Without the input bars where the pane is too narrow for them.
-    let bars = pane.width() - 16.0 >= bar_x + 40.0;
-    let legend_rows = if bars { 1.0 } else { 2.0 };
-    let (w, h) = (if bars { bar_x + 40.0 } else { state_x + 60.0 }, 30.0 + row_h * 6.0 + 8.0 + 18.0 * legend_rows);
-    let r = Rect::from_min_size(Pos2::new(pane.left() + 8.0, pane.bottom() - h - 8.0), egui::vec2(w, h));
-    if r.top() < pane.top() + 40.0 || r.right() > pane.right() - 8.0 {
-        return None; // too small a pane for it
-    }
-    painter.rect_filled(r, 6.0, Color32::from_white_alpha(215));
-    let font = egui::FontId::proportional(font_px);
-    let dark = Color32::from_gray(20);
-    let title_y = r.top() + 14.0;
-    painter.text(Pos2::new(r.left() + 8.0, title_y), egui::Align2::LEFT_CENTER, ground_title(session), font.clone(), dark);
-    if bars {
-        painter.text(Pos2::new(r.left() + bar_x, title_y), egui::Align2::CENTER_CENTER, "input", font.clone(), dark);
-    }
-    let drive = c.last_drive.wrench;
-    let gains = &session.live.gains;
-    let scale = if compact { 0.75 } else { 1.0 };
-    for i in 0..6 {
-        let y = r.top() + 30.0 + row_h * (i as f32 + 0.5);
-        let color = AXIS_COLORS[i];
-        painter.text(Pos2::new(r.left() + 8.0, y), egui::Align2::LEFT_CENTER, AXIS_NAMES[i], font.clone(), color);
-        let centre = Pos2::new(r.left() + glyph_x, y);
-        if i < 3 {
-            // The track and the block, moved by the deflection (±0.5 rig m at the ends).
-            painter.line_segment([centre - egui::vec2(24.0, 0.0), centre + egui::vec2(24.0, 0.0)], Stroke::new(2.0, color));
-            let dx = (s.linear_deflection[i] / 0.5).clamp(-1.0, 1.0) as f32 * 20.0;
-            glyph(painter, Rect::from_center_size(centre + egui::vec2(dx, 0.0), egui::vec2(14.0, 11.0) * scale), states[i], color);
-        } else {
-            let a = (s.angular_deflection[i - 3].clamp(-1.5, 1.5) as f32) - std::f32::consts::FRAC_PI_2;
-            let radius = 9.0 * scale;
-            painter.circle_stroke(centre, radius, Stroke::new(2.0, color));
-            let tip = centre + egui::vec2(a.cos(), a.sin()) * radius;
-            glyph(painter, Rect::from_center_size(tip, egui::vec2(9.0, 9.0) * scale), states[i], color);
-        }
-        painter.text(Pos2::new(r.left() + state_x, y), egui::Align2::LEFT_CENTER, states[i].label(), font.clone(), dark);
-        if !bars {
-            continue;
-        }
-        // The input on this axis, as a bar (full at the keyboard's gain).
-        let (value, full) = if i < 3 { (drive.force[i], gains.key_force) } else { (drive.torque[i - 3], gains.key_torque) };
-        let frac = (value / full.max(1e-9)).clamp(-1.0, 1.0) as f32;
-        let bar_c = Pos2::new(r.left() + bar_x, y);
-        painter.line_segment([bar_c - egui::vec2(28.0, 0.0), bar_c + egui::vec2(28.0, 0.0)], Stroke::new(1.0, Color32::from_gray(160)));
-        painter.rect_filled(Rect::from_two_pos(bar_c - egui::vec2(0.0, 4.0), bar_c + egui::vec2(frac * 28.0, 4.0)), 1.0, color);
-    }
-    let mut legend_y = r.bottom() - 13.0 - 18.0 * (legend_rows - 1.0);
-    let mut lx = r.left() + 8.0;
-    for state in [AxisState::Free, AxisState::Static, AxisState::Locked, AxisState::Braked] {
-        let g = painter.layout_no_wrap(state.label().to_owned(), font.clone(), dark);
-        let width = g.size().x;
-        if lx + 16.0 + width > r.right() {
-            lx = r.left() + 8.0;
-            legend_y += 18.0;
-        }
-        glyph(painter, Rect::from_center_size(Pos2::new(lx + 6.0, legend_y), egui::vec2(12.0, 10.0)), state, dark);
-        painter.galley(Pos2::new(lx + 16.0, legend_y - g.size().y / 2.0), g, dark);
-        lx += 26.0 + width;
-    }
-    Some(r)
-}
-
-/// The diagram's title, with the ground contact (not in the paper): whether the floor holds the
-/// selected camera, and whether it stands on it now.
-fn ground_title(session: &Session) -> &'static str {
-    use physcam_dynamics::DistanceField;
-    let c = session.cameras.selected();
-    let ground = session.scene().and_then(|sc| sc.ground());
-    match (c.rig.params.floor, ground) {
-        (false, _) => "the mount · no ground",
-        (true, None) => "the mount",
-        (true, Some(g)) => {
-            let lowest = g / c.rig.scale() + c.rig.params.size.y * 0.5;
-            if c.rig.state().position.y <= lowest + 1e-9 { "the mount · on the ground" } else { "the mount" }
-        }
-    }
-}
-
-/// A state's glyph: free hollow, static filled, locked crossed, braked doubled.
-fn glyph(painter: &egui::Painter, r: Rect, state: AxisState, color: Color32) {
-    match state {
-        AxisState::Free => {
-            painter.rect_filled(r, 2.0, Color32::WHITE);
-            painter.rect_stroke(r, 2.0, Stroke::new(2.0, color), egui::StrokeKind::Inside);
-        }
-        AxisState::Static => {
-            painter.rect_filled(r, 2.0, color);
-        }
-        AxisState::Locked => {
-            painter.rect_filled(r, 2.0, Color32::from_gray(70));
-            painter.line_segment([r.left_top(), r.right_bottom()], Stroke::new(2.0, color));
-            painter.line_segment([r.right_top(), r.left_bottom()], Stroke::new(2.0, color));
-        }
-        AxisState::Braked => {
-            painter.rect_filled(r, 2.0, Color32::WHITE);
-            painter.rect_stroke(r, 2.0, Stroke::new(1.5, color), egui::StrokeKind::Inside);
-            painter.rect_stroke(r.shrink(3.0), 1.0, Stroke::new(1.5, color), egui::StrokeKind::Inside);
-        }
     }
 }
