@@ -90,6 +90,8 @@ interface Physcam {
   cameras(): PageCamera[];
   /** Where each view is, and where the selected camera's mount diagram is drawn. */
   panes(): PanePlace[];
+  /** What the plot dock draws now: each camera's line as runs, split where a camera jumped. */
+  plot(): PagePlot;
   /** Replaces the cameras with 1–4 views (preset names, parameter documents or `{name, preset | params}`), all under the live input from the selected camera's pose; throws for a bad list. */
   compare(views: (string | ParamsDocument | { name: string; preset?: string; params?: ParamsDocument })[]): Promise<PageCamera[]>;
   /** Opens a lesson document (or the built-in one) at a step; throws with its first problem, and nothing changes. */
@@ -505,6 +507,10 @@ type PageCamera = {
    */
   trail: number,
   /**
+   * Runs its trail is drawn in (a new run where the camera jumped).
+   */
+  trailRuns: number,
+  /**
    * Its parameter document.
    */
   params: JsonValue,
@@ -601,6 +607,39 @@ type PanePlace = {
 };
 
 /**
+ * `plot()`: what the plot dock draws now, one entry per camera.
+ */
+type PagePlot = {
+  /**
+   * The quantity shown, with its unit (as its selector says).
+   */
+  quantity: string,
+  /**
+   * Seconds of history shown.
+   */
+  window: number,
+  /**
+   * Each camera's line.
+   */
+  lines: Array<PagePlotLine>,
+};
+
+/**
+ * One camera's line on the plot: runs of `[seconds before now, value]`, each drawn as one
+ * polyline; a new run where the camera jumped (a seek, a loop, a reset, a viewpoint).
+ */
+type PagePlotLine = {
+  /**
+   * The camera's name.
+   */
+  camera: string,
+  /**
+   * The runs, oldest first.
+   */
+  runs: Array<Array<[number, number]>>,
+};
+
+/**
  * Where the panel and its button are this frame, CSS pixels, for `layout()`.
  */
 type PageLayout = {
@@ -612,6 +651,14 @@ type PageLayout = {
    * The button that opens the panel (over the view) or closes it (in its header).
    */
   panelButton: [number, number, number, number] | null,
+  /**
+   * How far the panel's sections are scrolled, CSS px.
+   */
+  panelScroll: number,
+  /**
+   * The plot dock's `[x, y, w, h]`, or `null` while it is not shown.
+   */
+  dock: [number, number, number, number] | null,
   /**
    * Laid out as on a phone: the view on the whole screen, the panel a drawer over it.
    */

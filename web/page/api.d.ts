@@ -87,6 +87,8 @@ interface Physcam {
   cameras(): PageCamera[];
   /** Where each view is, and where the selected camera's mount diagram is drawn. */
   panes(): PanePlace[];
+  /** What the plot dock draws now: each camera's line as runs, split where a camera jumped. */
+  plot(): PagePlot;
   /** Replaces the cameras with 1–4 views (preset names, parameter documents or `{name, preset | params}`), all under the live input from the selected camera's pose; throws for a bad list. */
   compare(views: (string | ParamsDocument | { name: string; preset?: string; params?: ParamsDocument })[]): Promise<PageCamera[]>;
   /** Opens a lesson document (or the built-in one) at a step; throws with its first problem, and nothing changes. */

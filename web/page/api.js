@@ -73,6 +73,7 @@ const api = {
   // The classroom: every camera, a comparison, lessons, viewpoints, the overview, the UI scale.
   cameras: () => wasm.api_cameras(),
   panes: () => wasm.api_panes(),
+  plot: () => wasm.api_plot(),
   // Where the panel and its button are (CSS px; `panel` null while hidden), and the canvas's
   // pixel ratio and sizes.
   layout: () => ({ ...wasm.api_layout(), ...bufferInfo($('physcam_canvas')) }),

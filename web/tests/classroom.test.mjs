@@ -372,6 +372,42 @@ describe('the panel stays put', () => {
   });
 });
 
+// The panel and the dock stay put (#28): the dock keeps the height it starts with, and a re-record
+// — its start, its pass, its end — does not scroll the panel under a pointer resting on it (the
+// timeline's rows came and went above the pointer, and the scroll was pulled back as the contents
+// shrank). Scrolled to the end, where any shrinking would show. One backend.
+describe('the panel and the dock stay put through a re-record', () => {
+  let browser;
+  before(async () => { browser = await launch('webgl2'); });
+  after(async () => { await browser?.close(); });
+
+  test('the dock keeps its height and the panel its scroll', async () => {
+    const page = await open(browser, 'webgl2');
+    const layout = () => page.evaluate(() => window.physcam.layout());
+    const docks = [];
+    for (let i = 0; i < 12; i++) { await frames(page, 10); docks.push((await layout()).dock?.[3]); }
+    assert.ok(docks.every((h) => h && Math.abs(h - docks[0]) < 1), `the dock keeps its height: ${docks}`);
+    await page.evaluate(() => window.physcam.record.start());
+    await holdSim(page, 'KeyW', 0.6);
+    const take = await page.evaluate(() => window.physcam.record.stop());
+    // The pointer rests on the panel, scrolled to its end.
+    await page.mouse.move(160, 500);
+    for (let i = 0; i < 10; i++) { await page.mouse.wheel(0, 400); await frames(page, 2); }
+    await frames(page, 10);
+    const scrolled = (await layout()).panelScroll;
+    assert.ok(scrolled > 100, `the panel is scrolled (${scrolled} px)`);
+    const during = [];
+    const pass = page.evaluate((t) => window.physcam.rerecord(t, { channels: ['orientation'] }), take);
+    for (let i = 0; i < 6; i++) { await frames(page, 5); during.push((await layout()).panelScroll); }
+    await pass;
+    for (let i = 0; i < 4; i++) { await frames(page, 5); during.push((await layout()).panelScroll); }
+    assert.ok(during.every((y) => Math.abs(y - scrolled) < 1), `the scroll stays at ${scrolled}: ${during}`);
+    assert.ok(Math.abs((await layout()).dock[3] - docks[0]) < 1, 'the dock still has its height');
+    saveArtifact('webgl2-panel-after-rerecord.png', await page.screenshot());
+    assert.deepEqual(page.errors, []);
+  });
+});
+
 // Sliders with the resolution of their range (#28): a log-scale value (the mass: 0.01 kg to 1e6 kg)
 // changes by at most ×1.5 for a 10 px drag, and Shift drags finer. Where the mass slider is: the
 // desktop layout at UI scale 1 (the rail's left half, "Mass and inertia" open by default).

@@ -84,6 +84,33 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
+    test('a seek breaks the plotted line and the trail: no spike, no straight line across', async () => {
+      const page = await open(browser, backend);
+      const take = await recordFlight(page);
+      // Play at 1× to just past the push (moving fast), then seek back to the start (at rest)
+      // and play on from there.
+      await page.evaluate((t) => { window.physcam.replay(t, { speed: 1 }); }, take);
+      await page.waitForFunction(() => window.physcam.playback().t > 0.9, null, { timeout: 60000 });
+      const samples = take.path.samples;
+      const runsBefore = (await page.evaluate(() => window.physcam.plot())).lines[0].runs.length;
+      const trailBefore = (await page.evaluate(() => window.physcam.cameras()))[0].trailRuns;
+      await page.evaluate((t) => window.physcam.seek(t), samples[2][0]);
+      await frames(page, 20);
+      const plot = await page.evaluate(() => window.physcam.plot());
+      assert.equal(plot.quantity, 'speed (m/s)');
+      const runs = plot.lines[0].runs.filter((r) => r.length);
+      assert.ok(runs.length > runsBefore, `the seek starts a new run (${runsBefore} → ${runs.length})`);
+      assert.ok((await page.evaluate(() => window.physcam.cameras()))[0].trailRuns > trailBefore, 'and a new trail run');
+      // Within a run the speed changes as the flight did, a frame at a time: no step in it is a
+      // large part of the flight's whole range (the jump from full speed to rest would be all of it).
+      const values = runs.flat().map(([, v]) => v);
+      const range = Math.max(...values) - Math.min(...values);
+      assert.ok(range > 0.2, `the plot shows the flight (${range} m/s)`);
+      const steps = runs.flatMap((r) => r.slice(1).map(([, v], i) => Math.abs(v - r[i][1])));
+      assert.ok(Math.max(...steps) < 0.5 * range, `largest step within a run ${Math.max(...steps)} of ${range}`);
+      assert.deepEqual(page.errors, []);
+    });
+
     test('re-record orientation only: positions stay to the bit; export a valid glb', async () => {
       const page = await open(browser, backend);
       const take = await recordFlight(page);

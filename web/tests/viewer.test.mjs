@@ -78,6 +78,25 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('acceleration control held forward from a downward view stays on the ground; without the floor it goes under', async () => {
+      const page = await open(browser, backend);
+      // Home is the gallery doorway, pitched 1.3° down: 5 s of W at acceleration control covers
+      // about ½·a·t² ≈ 175 m, 4 m of drop from 1.6 m eye height — under the ground unless it holds.
+      await preset(page, 'acceleration-control');
+      assert.ok(forward(await state(page))[1] < -0.01, 'the view looks down');
+      await holdSim(page, 'KeyW', 5);
+      const held = await state(page);
+      assert.ok(held.position[1] >= 0, `the camera ends at or above the ground: y = ${held.position[1]}`);
+      assert.ok(norm(held.velocity) > 5, `still flying along the ground: ${norm(held.velocity)} m/s`);
+      // The paper's dynamics as written ("floor": false): the same input goes below the ground.
+      await preset(page, 'acceleration-control', (p) => ({ ...p, floor: false }));
+      await holdSim(page, 'KeyW', 5);
+      const under = await state(page);
+      assert.ok(under.position[1] < 0, `without the floor it dives: y = ${under.position[1]}`);
+      assert.deepEqual(page.errors, []);
+      await page.context().close();
+    });
+
     test('velocity control stops after release', async () => {
       const page = await open(browser, backend);
       await preset(page, 'velocity-control');

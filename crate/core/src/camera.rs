@@ -57,6 +57,7 @@ impl Camera {
     /// Adds a plot sample and a trail point of the rig's state now under `drive`, at session
     /// time `now` (the plots run on the session's clock, so a reset does not clear them).
     pub fn record_sample(&mut self, drive: &Drive, now: f64) {
+        let jump = self.rig.take_jump();
         let s = self.rig.state();
         let scale = self.rig.scale();
         let p = &self.rig.params;
@@ -84,7 +85,11 @@ impl Camera {
             deflection,
             angular_velocity: s.angular_velocity.to_array(),
             static_mask: s.static_mask,
+            jump,
         });
+        if jump {
+            self.trail.break_here();
+        }
         self.trail.push(now, s.position * scale);
     }
 

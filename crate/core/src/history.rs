@@ -27,6 +27,9 @@ pub struct Sample {
     pub angular_velocity: [f64; 3],
     /// Static axes mask (bits 0–2 linear, 3–5 angular).
     pub static_mask: u8,
+    /// The camera was put here (a seek, a take's loop, a reset, a viewpoint) rather than moving
+    /// here: a plot's line is not drawn from the sample before.
+    pub jump: bool,
 }
 
 /// The last `window_s` seconds of samples, and the moments the parameters changed.
@@ -95,6 +98,13 @@ impl History {
         self.samples.iter()
     }
 
+    /// The samples as the plots draw them: runs of continuous motion, split where the camera
+    /// jumped, oldest first.
+    #[must_use]
+    pub fn runs(&self) -> Vec<Vec<Sample>> {
+        split_at_jumps(self.samples.iter().copied())
+    }
+
     /// Number of samples held.
     #[must_use]
     pub fn len(&self) -> usize {
@@ -112,4 +122,16 @@ impl History {
         self.samples.clear();
         self.markers.clear();
     }
+}
+
+/// `samples` split into runs of continuous motion: a new run at each sample marked as a jump.
+pub fn split_at_jumps(samples: impl IntoIterator<Item = Sample>) -> Vec<Vec<Sample>> {
+    let mut runs: Vec<Vec<Sample>> = Vec::new();
+    for s in samples {
+        match runs.last_mut() {
+            Some(run) if !s.jump => run.push(s),
+            _ => runs.push(vec![s]),
+        }
+    }
+    runs
 }

@@ -37,7 +37,10 @@ impl Overview {
 #[derive(Clone, Debug)]
 pub struct Trail {
     window_s: f64,
-    points: VecDeque<(f64, DVec3)>,
+    /// Time, position, and whether the camera jumped to it (no line from the point before).
+    points: VecDeque<(f64, DVec3, bool)>,
+    /// The next point starts a new run.
+    broken: bool,
 }
 
 impl Default for Trail {
@@ -50,7 +53,7 @@ impl Trail {
     /// An empty trail keeping `window_s` seconds.
     #[must_use]
     pub fn new(window_s: f64) -> Self {
-        Self { window_s, points: VecDeque::new() }
+        Self { window_s, points: VecDeque::new(), broken: false }
     }
 
     /// Seconds kept.
@@ -71,18 +74,38 @@ impl Trail {
             return;
         }
         let several = self.points.len() > 1;
+        let jump = std::mem::take(&mut self.broken);
         match self.points.back_mut() {
-            Some(last) if several && last.1.distance(position) < 1e-3 => last.0 = t,
-            _ => self.points.push_back((t, position)),
+            Some(last) if several && !jump && last.1.distance(position) < 1e-3 => last.0 = t,
+            _ => self.points.push_back((t, position, jump)),
         }
-        while self.points.front().is_some_and(|(ft, _)| *ft < t - self.window_s) && self.points.len() > 1 {
+        while self.points.front().is_some_and(|(ft, _, _)| *ft < t - self.window_s) && self.points.len() > 1 {
             self.points.pop_front();
         }
     }
 
     /// The points, oldest first, with their times.
-    pub fn iter(&self) -> impl Iterator<Item = &(f64, DVec3)> {
-        self.points.iter()
+    pub fn iter(&self) -> impl Iterator<Item = (f64, DVec3)> + '_ {
+        self.points.iter().map(|&(t, p, _)| (t, p))
+    }
+
+    /// The next point is where the camera was put, not where it moved: no line joins it to the
+    /// one before.
+    pub fn break_here(&mut self) {
+        self.broken = true;
+    }
+
+    /// The points as the overview draws them: runs of continuous motion, oldest first.
+    #[must_use]
+    pub fn runs(&self) -> Vec<Vec<(f64, DVec3)>> {
+        let mut runs: Vec<Vec<(f64, DVec3)>> = Vec::new();
+        for &(t, p, jump) in &self.points {
+            match runs.last_mut() {
+                Some(run) if !jump => run.push((t, p)),
+                _ => runs.push(vec![(t, p)]),
+            }
+        }
+        runs
     }
 
     /// Number of points.
@@ -100,5 +123,6 @@ impl Trail {
     /// Forgets the trail (the camera jumped).
     pub fn clear(&mut self) {
         self.points.clear();
+        self.broken = false;
     }
 }

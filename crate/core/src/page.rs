@@ -187,6 +187,8 @@ pub struct PageCamera {
     pub static_mask: u8,
     /// Points in its trail.
     pub trail: usize,
+    /// Runs its trail is drawn in (a new run where the camera jumped).
+    pub trail_runs: usize,
     /// Its parameter document.
     pub params: serde_json::Value,
 }
@@ -238,8 +240,35 @@ pub struct PageLayout {
     pub panel: Option<[f32; 4]>,
     /// The button that opens the panel (over the view) or closes it (in its header).
     pub panel_button: Option<[f32; 4]>,
+    /// How far the panel's sections are scrolled, CSS px.
+    pub panel_scroll: f32,
+    /// The plot dock's `[x, y, w, h]`, or `null` while it is not shown.
+    pub dock: Option<[f32; 4]>,
     /// Laid out as on a phone: the view on the whole screen, the panel a drawer over it.
     pub compact: bool,
     /// The first screen's hint how to fly is shown (until the first input).
     pub hint: bool,
+}
+
+/// `plot()`: what the plot dock draws now, one entry per camera.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PagePlot {
+    /// The quantity shown, with its unit (as its selector says).
+    pub quantity: String,
+    /// Seconds of history shown.
+    pub window: f64,
+    /// Each camera's line.
+    pub lines: Vec<PagePlotLine>,
+}
+
+/// One camera's line on the plot: runs of `[seconds before now, value]`, each drawn as one
+/// polyline; a new run where the camera jumped (a seek, a loop, a reset, a viewpoint).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PagePlotLine {
+    /// The camera's name.
+    pub camera: String,
+    /// The runs, oldest first.
+    pub runs: Vec<Vec<[f64; 2]>>,
 }

@@ -23,6 +23,9 @@ pub struct Rig {
     recorder: Option<Recorder>,
     /// A take that ended on its own (parameters changed, the camera was reset).
     ended: Option<Recorder>,
+    /// The camera was put somewhere rather than moving there (placed, reset, a take's seek or
+    /// loop) since the last plot sample: its plots and trail do not join across it.
+    jumped: bool,
 }
 
 impl Default for Rig {
@@ -36,7 +39,7 @@ impl Rig {
     #[must_use]
     pub fn new(params: Params) -> Self {
         let home = CameraState::at_rest(DVec3::new(0.0, 1.6, 8.0), DQuat::IDENTITY);
-        Self { params, stepper: FixedStepper::new(home, DEFAULT_STEP), scale: 1.0, home, recorder: None, ended: None }
+        Self { params, stepper: FixedStepper::new(home, DEFAULT_STEP), scale: 1.0, home, recorder: None, ended: None, jumped: false }
     }
 
     /// Metres of world per rig metre.
@@ -60,12 +63,25 @@ impl Rig {
         let mut s = CameraState::at_rest(position / self.scale, orientation.normalize());
         s.time = self.stepper.state().time;
         self.stepper.reset(s);
+        self.jumped = true;
     }
 
     /// Puts the camera back home, at rest (a take being recorded ends there).
     pub fn reset(&mut self) {
         self.end_take();
         self.stepper.reset(self.home);
+        self.jumped = true;
+    }
+
+    /// Says the state shown next is not where the camera moved to but where it was put (a
+    /// take's seek or loop): the plots and trail break there.
+    pub fn mark_jump(&mut self) {
+        self.jumped = true;
+    }
+
+    /// Whether the camera jumped since the last call (the next plot sample starts a new line).
+    pub fn take_jump(&mut self) -> bool {
+        std::mem::take(&mut self.jumped)
     }
 
     /// Shows `state` (rig units at `scale`, a take's) without stepping: the player drives it.

@@ -7,7 +7,7 @@
 use ts_rs::{Config, TS};
 
 use crate::page::{
-    PageCamera, PageDevice, PageInterface, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePreset, PageState, PageStats,
+    PageCamera, PageDevice, PageInterface, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PagePlotLine, PagePreset, PageState, PageStats,
     PanePlace,
 };
 use crate::viewpoint::Viewpoint;
@@ -32,6 +32,8 @@ pub fn value_declarations() -> String {
         declaration::<PageLesson>(&cfg),
         declaration::<Viewpoint>(&cfg),
         declaration::<PanePlace>(&cfg),
+        declaration::<PagePlot>(&cfg),
+        declaration::<PagePlotLine>(&cfg),
         declaration::<PageLayout>(&cfg),
     ];
     decls.join("\n")

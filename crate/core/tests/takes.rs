@@ -246,3 +246,52 @@ fn the_glb_export_parses_and_its_animation_samples_are_the_path() {
     let row: Vec<f64> = csv.lines().nth(5).unwrap().split(',').map(|x| x.parse().unwrap()).collect();
     assert_eq!(row, take.path[4].values().to_vec());
 }
+
+/// Whether every step between consecutive trail points in each run is one the camera could have
+/// flown: at most its top speed over the time between them (a frame of 1/60 s at 1× here), with
+/// a margin for the speed changing within the frame.
+fn runs_are_continuous(s: &Session, top_speed: f64) -> bool {
+    s.cameras.selected().trail.runs().iter().all(|run| run.windows(2).all(|w| w[0].1.distance(w[1].1) <= 1.5 * top_speed * (w[1].0 - w[0].0) + 1e-9))
+}
+
+#[test]
+fn a_seek_a_loop_and_a_reset_break_the_plot_and_the_trail_where_motion_does_not() {
+    let mut s = session();
+    let take = recorded(&mut s, 240);
+    let top_speed = take.path.windows(2).map(|w| w[0].position.distance(w[1].position) / (w[1].t - w[0].t)).fold(0.0, f64::max);
+    assert!(top_speed > 0.1, "the take moves: {top_speed}");
+    let runs = |s: &Session| (s.cameras.selected().history.runs().len(), s.cameras.selected().trail.runs().len());
+    s.play(1.0, false);
+    let (plot_at_play, trail_at_play) = runs(&s);
+    for _ in 0..120 {
+        s.advance(&[], true, 1.0 / 60.0);
+    }
+    // Playing is motion: no new run.
+    assert_eq!(runs(&s), (plot_at_play, trail_at_play), "playing adds no break");
+    // Seek back from 2 s to 0.5 s: the camera is put there, so a new run starts at that sample.
+    s.seek(0.5);
+    let after_seek = runs(&s);
+    assert_eq!(after_seek, (plot_at_play + 1, trail_at_play + 1), "a seek breaks the plot and the trail");
+    let last = s.cameras.selected().history.runs().last().unwrap().clone();
+    assert!(last.len() == 1 && last[0].jump, "the seek's sample starts its run");
+    for _ in 0..30 {
+        s.advance(&[], true, 1.0 / 60.0);
+    }
+    assert_eq!(runs(&s), after_seek, "playing on from the seek is one run");
+    // A loop: the 4 s take looping at 1× for 5 s goes back to its start once.
+    s.takes.playback_mut().unwrap().looping = true;
+    let before_loop = runs(&s);
+    let frames_to_loop = ((take.duration() - 1.0) * 60.0).ceil() as usize + 30;
+    for _ in 0..frames_to_loop {
+        s.advance(&[], true, 1.0 / 60.0);
+    }
+    assert_eq!(runs(&s), (before_loop.0 + 1, before_loop.1 + 1), "the loop back to the start is one break");
+    assert!(runs_are_continuous(&s, top_speed), "no trail run jumps farther than the camera flies");
+    // A reset off the timeline: the plot breaks (the trail starts over).
+    s.stop_playback();
+    let before_reset = runs(&s).0;
+    s.cameras.reset_all();
+    s.advance(&[], true, 1.0 / 60.0);
+    assert_eq!(runs(&s).0, before_reset + 1, "a reset breaks the plot");
+    assert_eq!(runs(&s).1, 1, "the trail starts over at the reset");
+}

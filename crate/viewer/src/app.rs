@@ -308,7 +308,7 @@ impl eframe::App for ViewerApp {
             let mut cx =
                 Context { session: &mut self.session, platform: self.platform.as_ref(), view: &mut self.view, takes: &mut self.takes };
             let (rect, close, close_rect) = self.panel.show(ui, self.screen.compact, &mut cx);
-            self.screen.panel_at(&ctx, rect);
+            self.screen.panel_at(&ctx, rect, self.panel.scroll);
             self.screen.button_at(&ctx, close_rect);
             if close {
                 self.panel_visible = false;
@@ -324,11 +324,16 @@ impl eframe::App for ViewerApp {
             let session = &self.session;
             let dock = &mut self.dock;
             let most = (height * 0.3).max(60.0);
-            egui::Panel::bottom("plots")
+            let shown = egui::Panel::bottom("plots")
                 .resizable(true)
                 .default_size(190.0f32.min(most))
                 .size_range(60.0..=most)
                 .show(ui, |ui| dock.ui(ui, session));
+            self.screen.dock_at(&ctx, Some(shown.response.rect));
+            self.bridge.borrow_mut().snapshot.plot = shown.inner;
+        } else {
+            self.screen.dock_at(&ctx, None);
+            self.bridge.borrow_mut().snapshot.plot = physcam_core::page::PagePlot::default();
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.view(ui, dt, time, text));
         self.handle_events();

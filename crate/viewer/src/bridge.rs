@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use physcam_core::Command as SessionCommand;
 use physcam_core::Viewpoint;
-use physcam_core::page::{PageCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PageState, PageStats, PanePlace};
+use physcam_core::page::{PageCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PageState, PageStats, PanePlace};
 use physcam_scene::Scene;
 
 /// A request from the page: a change of the session (applied by [`physcam_core::Session::apply`])
@@ -77,6 +77,8 @@ pub struct Snapshot {
     pub layout: PageLayout,
     /// `motion()`'s Rust half.
     pub motion: Option<PageMotion>,
+    /// `plot()`: what the dock draws.
+    pub plot: PagePlot,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.

@@ -5,7 +5,8 @@
 
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Line, Plot, PlotPoint, PlotPoints, Text, VLine};
-use physcam_core::{Sample, Session};
+use physcam_core::page::{PagePlot, PagePlotLine};
+use physcam_core::{Sample, Session, history::split_at_jumps};
 
 use crate::style::{AXIS_NAMES, camera_color};
 
@@ -100,11 +101,12 @@ struct Trace {
     marks: Vec<(f64, String)>,
 }
 
-/// A line to draw: points `[s before now, value]` and the marks in the window.
+/// A line to draw: runs of points `[s before now, value]` (a new run where the camera jumped)
+/// and the marks in the window.
 struct Series {
     name: String,
     color: Color32,
-    points: Vec<[f64; 2]>,
+    runs: Vec<Vec<[f64; 2]>>,
     marks: Vec<(f64, String)>,
 }
 
@@ -134,8 +136,8 @@ fn legend_entry(ui: &mut Ui, color: Color32, name: &str) {
 }
 
 impl Dock {
-    /// Draws the dock's controls and plot.
-    pub fn ui(&mut self, ui: &mut Ui, session: &Session) {
+    /// Draws the dock's controls and plot; returns what it drew.
+    pub fn ui(&mut self, ui: &mut Ui, session: &Session) -> PagePlot {
         ui.horizontal_wrapped(|ui| {
             ui.label(RichText::new("Plots").strong());
             egui::ComboBox::from_id_salt("dock quantity").selected_text(self.quantity.label()).show_ui(ui, |ui| {
@@ -233,9 +235,17 @@ impl Dock {
                 }
             }
         }
+        let drawn = PagePlot {
+            quantity: q.label().to_owned(),
+            window,
+            lines: traces.iter().map(|tr| PagePlotLine { camera: tr.name.clone(), runs: tr.runs.clone() }).collect(),
+        };
         plot.show(ui, |p| {
             for tr in traces {
-                p.line(Line::new(tr.name, PlotPoints::from(tr.points)).color(tr.color).width(2.5));
+                // One polyline per run: a jump (a seek, a loop, a reset) is a gap, not a spike.
+                for run in tr.runs {
+                    p.line(Line::new(tr.name.clone(), PlotPoints::from(run)).color(tr.color).width(2.5));
+                }
             }
             for (i, (t, labels, color)) in marks.iter().enumerate() {
                 let text = labels.join(" / ");
@@ -254,6 +264,7 @@ impl Dock {
                 );
             }
         });
+        drawn
     }
 
     /// One camera's line over the window ending at `now` (x: seconds before it) and its marks there.
@@ -271,7 +282,10 @@ impl Dock {
         Series {
             name,
             color,
-            points: samples.filter(|s| s.t >= now - window && s.t <= now).map(|s| [s.t - now, q.value(s, axis)]).collect(),
+            runs: split_at_jumps(samples.filter(|s| s.t >= now - window && s.t <= now).copied())
+                .into_iter()
+                .map(|run| run.iter().map(|s| [s.t - now, q.value(s, axis)]).collect())
+                .collect(),
             marks: marks.iter().filter(|(t, _)| *t >= now - window && *t <= now).cloned().collect(),
         }
     }

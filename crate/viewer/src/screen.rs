@@ -63,9 +63,15 @@ impl Screen {
         (ctx.content_rect().width() - BUTTON_PX - 8.0).clamp(200.0, DRAWER_MAX)
     }
 
-    /// Records where the panel is (points).
-    pub fn panel_at(&mut self, ctx: &egui::Context, rect: Rect) {
+    /// Records where the panel is and how far its sections are scrolled (points).
+    pub fn panel_at(&mut self, ctx: &egui::Context, rect: Rect, scroll: f32) {
         self.layout.panel = Some(css(ctx, rect));
+        self.layout.panel_scroll = scroll * ctx.zoom_factor();
+    }
+
+    /// Records where the plot dock is (points), or that it is not shown.
+    pub fn dock_at(&mut self, ctx: &egui::Context, rect: Option<Rect>) {
+        self.layout.dock = rect.map(|r| css(ctx, r));
     }
 
     /// Records where the panel's button is (points).

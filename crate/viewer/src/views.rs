@@ -264,15 +264,17 @@ fn overview_legend(painter: &egui::Painter, r: Rect, top: f32) -> Option<Rect> {
 /// names are.
 fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, eye: DVec3, keep_clear: &[Rect]) -> Vec<Rect> {
     let selected = session.cameras.selected().id;
-    let now = session.cameras.all().iter().filter_map(|c| c.trail.iter().last().map(|(t, _)| *t)).fold(0.0, f64::max);
+    let now = session.cameras.all().iter().filter_map(|c| c.trail.iter().last().map(|(t, _)| t)).fold(0.0, f64::max);
     let mut names: Vec<Rect> = Vec::new();
     for (i, c) in session.cameras.all().iter().enumerate() {
         let color = camera_color(i);
         let window = c.trail.window().max(1.0);
-        let points: Vec<_> = c.trail.iter().copied().collect();
-        for w in points.windows(2) {
-            let age = ((now - w[1].0) / window).clamp(0.0, 1.0) as f32;
-            pr.line(painter, w[0].1, w[1].1, Stroke::new(2.5, color.gamma_multiply(1.0 - 0.8 * age)));
+        // A jump (a seek, a loop, a reset) starts a new run: no line across it.
+        for run in c.trail.runs() {
+            for w in run.windows(2) {
+                let age = ((now - w[1].0) / window).clamp(0.0, 1.0) as f32;
+                pr.line(painter, w[0].1, w[1].1, Stroke::new(2.5, color.gamma_multiply(1.0 - 0.8 * age)));
+            }
         }
         let s = c.rig.display_world();
         let size = (s.position.distance(eye) * 0.06).max(1e-3);

@@ -76,6 +76,7 @@ impl Session {
                     speed: s.speed(),
                     static_mask: s.static_mask,
                     trail: c.trail.len(),
+                    trail_runs: c.trail.runs().len(),
                     params: c.rig.params.to_value(),
                 }
             })

@@ -163,7 +163,7 @@ impl Session {
         self.classroom.stop_script();
         let p = Playback::play(take, camera, speed, looping, &ScaledField { scene: self.world.field(), scale });
         self.takes.playback = Some(p);
-        self.show_playback();
+        self.show_playback(true);
     }
 
     /// Re-records `channels` of the current take on the selected camera with its parameters,
@@ -180,7 +180,7 @@ impl Session {
         let scale = take.scene.scale;
         let camera = self.cameras.selected_id();
         self.takes.playback = Some(Playback::overdub(take, camera, channels, &params, &ScaledField { scene: self.world.field(), scale }));
-        self.show_playback();
+        self.show_playback(true);
         Ok(())
     }
 
@@ -214,7 +214,7 @@ impl Session {
         let Some(p) = self.takes.playback.as_mut() else { return };
         let scale = p.take.scene.scale;
         p.seek(t, &ScaledField { scene: self.world.field(), scale });
-        self.show_playback();
+        self.show_playback(true);
     }
 
     /// Takes the take off the timeline (Esc): a re-recording keeps what it recorded, the rest of
@@ -238,8 +238,11 @@ impl Session {
     pub(crate) fn tick_playback(&mut self, live: &Drive, frame_dt: f64) {
         let Some(p) = self.takes.playback.as_mut() else { return };
         let scale = p.take.scene.scale;
+        let before = p.time;
         let tick = p.advance(frame_dt, live, &ScaledField { scene: self.world.field(), scale });
-        self.show_playback();
+        // A loop goes back to the start: a jump, not motion.
+        let looped = p.time < before;
+        self.show_playback(looped);
         match tick {
             Tick::Running => {}
             Tick::Ended => {
@@ -257,13 +260,17 @@ impl Session {
         }
     }
 
-    /// Puts the timeline's state on its camera, with a plot sample.
-    pub(crate) fn show_playback(&mut self) {
+    /// Puts the timeline's state on its camera, with a plot sample; `jump`: the timeline went
+    /// there at once (a start, a seek, a loop), so the plots and trail do not join it.
+    pub(crate) fn show_playback(&mut self, jump: bool) {
         let now = self.cameras.elapsed();
         let Some(p) = self.takes.playback() else { return };
         let (state, scale, drive, id) = (*p.state(), p.take.scene.scale, p.drive(), p.camera);
         if let Some(c) = self.cameras.get_mut(id) {
             c.rig.show(&state, scale);
+            if jump {
+                c.rig.mark_jump();
+            }
             c.last_drive = drive;
             c.record_sample(&drive, now);
         }

@@ -55,7 +55,7 @@ impl Viewpoints {
                 let mut max = DVec3::splat(f64::NEG_INFINITY);
                 for c in cameras.all() {
                     let p = c.rig.display_world().position;
-                    for q in c.trail.iter().map(|(_, q)| *q).chain(std::iter::once(p)) {
+                    for q in c.trail.iter().map(|(_, q)| q).chain(std::iter::once(p)) {
                         min = min.min(q);
                         max = max.max(q);
                     }

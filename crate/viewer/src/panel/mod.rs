@@ -78,6 +78,12 @@ pub trait Section {
 /// The panel: its sections, in order.
 pub struct Panel {
     sections: Vec<Box<dyn Section>>,
+    /// The tallest the scrolled contents were while the pointer was over the panel: kept as
+    /// blank space at their end, so that contents shrinking (a section's rows going) cannot pull
+    /// the scroll back and move what is under the pointer.
+    tallest: f32,
+    /// How far the sections are scrolled, in points.
+    pub scroll: f32,
 }
 
 impl Default for Panel {
@@ -103,6 +109,8 @@ impl Default for Panel {
                 Box::new(sharing::Sharing::default()),
                 Box::new(plots::Plots),
             ],
+            tallest: 0.0,
+            scroll: 0.0,
         }
     }
 }
@@ -150,17 +158,26 @@ impl Panel {
             ui.label(RichText::new(crate::screen::FLY_TOUCH.trim_start_matches("How to fly: ")).small());
             ui.label(RichText::new("Shift+Tab hides the panel · PageDown / PageUp step a lesson · Ctrl+R records · Esc stops").small());
         });
-        egui::ScrollArea::vertical().auto_shrink([false; 2]).show(ui, |ui| {
+        let panel = ui.max_rect();
+        let pointer_here = ui.ctx().pointer_latest_pos().is_some_and(|p| panel.contains(p));
+        let tallest = &mut self.tallest;
+        let sections = &mut self.sections;
+        let scrolled = egui::ScrollArea::vertical().auto_shrink([false; 2]).show(ui, |ui| {
+            let top = ui.min_rect().top();
             ui.label(RichText::new("The camera is a rigid body on a mount with friction and springs (Turner et al. 1991).").small());
             ui.separator();
-            for section in &mut self.sections {
+            for section in sections.iter_mut() {
                 egui::CollapsingHeader::new(section.title()).default_open(section.open_by_default()).show(ui, |ui| section.ui(ui, cx));
             }
             ui.separator();
             ui.label(
                 "Shift+Tab or the × button hides this panel. Keys: W/S A/D R/F move, arrows turn (yaw, pitch), Q/E roll, Space brake; a key's push grows over its ramp time, so a tap is small. Ctrl+R records a take, Esc stops a take or a lesson's input, PageDown/PageUp step through a lesson, Ctrl +/− scale the UI. Mouse: left-drag look, right-drag move, wheel forward. Touch: one finger looks, two move, spread them to go forward.",
             );
+            let height = ui.min_rect().bottom() - top;
+            *tallest = if pointer_here { tallest.max(height) } else { height };
+            ui.add_space(*tallest - height);
         });
+        self.scroll = scrolled.state.clamped_offset().y;
         (close.clicked(), close.rect)
     }
 }

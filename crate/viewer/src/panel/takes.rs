@@ -110,12 +110,19 @@ impl Takes {
                 }
             }
         });
-        if let Some(p) = session.takes.playback() {
-            let (mut t, duration, mut speed, mut looping) = (p.time, p.duration(), p.speed, p.looping);
-            let scrub = ui.add_enabled(overdub.is_none(), egui::Slider::new(&mut t, 0.0..=duration.max(1e-6)).suffix(" s").text("time"));
-            if scrub.changed() {
-                session.seek(t);
-            }
+        // The timeline's rows are there whether or not the take is on it (greyed while it is
+        // not), so that playing or a re-record ending moves nothing under the pointer.
+        let on_timeline = session.takes.playback().map(|p| (p.time, p.duration(), p.speed, p.looping));
+        let duration = session.takes.current().map_or(0.0, physcam_dynamics::take::Take::duration);
+        let (mut t, duration, mut speed, mut looping) = on_timeline.unwrap_or((0.0, duration, 1.0, false));
+        let scrub = ui.add_enabled(
+            on_timeline.is_some() && overdub.is_none(),
+            egui::Slider::new(&mut t, 0.0..=duration.max(1e-6)).suffix(" s").text("time"),
+        );
+        if scrub.changed() {
+            session.seek(t);
+        }
+        ui.add_enabled_ui(on_timeline.is_some(), |ui| {
             ui.horizontal(|ui| {
                 if ui.add(egui::Slider::new(&mut speed, 0.25..=4.0).logarithmic(true).suffix("×").text("speed")).changed()
                     && let Some(p) = session.takes.playback_mut()
@@ -128,16 +135,22 @@ impl Takes {
                     p.looping = looping;
                 }
             });
-        }
+        });
         ui.separator();
         // Re-recording some channels.
+        // The same rows while re-recording (greyed), so that its start and end move nothing.
         if let Some(ch) = overdub {
-            ui.label(
-                RichText::new(format!("● re-recording {} — the take gives the rest", ch.names().join(", ")))
-                    .color(egui::Color32::from_rgb(200, 30, 30)),
+            ui.add(
+                egui::Label::new(
+                    RichText::new(format!("● re-recording {} — the take gives the rest", ch.names().join(", ")))
+                        .color(egui::Color32::from_rgb(200, 30, 30)),
+                )
+                .truncate(),
             );
         } else {
-            ui.label("Re-record, with the live input and this camera's parameters:");
+            ui.add(egui::Label::new("Re-record, with the live input and this camera's parameters:").truncate());
+        }
+        ui.add_enabled_ui(overdub.is_none(), |ui| {
             ui.horizontal(|ui| {
                 if ui.selectable_label(self.channels == Channels::POSITION, "position").clicked() {
                     self.channels = Channels::POSITION;
@@ -170,7 +183,7 @@ impl Takes {
                     session.post(Level::Error, e);
                 }
             });
-        }
+        });
         // Exports.
         let kept = session.takes.current_is_kept();
         let mut keep = false;

@@ -141,3 +141,10 @@ pub fn api_ui_scale() -> f32 {
 pub fn api_panes() -> JsValue {
     to_js(&bridge().borrow().snapshot.panes)
 }
+
+/// `physcam.plot()`.
+#[wasm_bindgen]
+#[must_use]
+pub fn api_plot() -> JsValue {
+    to_js(&bridge().borrow().snapshot.plot)
+}
