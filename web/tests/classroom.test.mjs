@@ -39,6 +39,7 @@ async function showPanel(page, shown) {
   for (let i = 0; i < 5; i++) {
     await frames(page, 3);
     if (Boolean(await page.evaluate(() => window.physcam.layout().panel)) === shown) return;
+    await page.focus('#physcam_canvas'); // keys go to the view (a lesson's buttons may have had the focus)
     await page.keyboard.press('Shift+Tab');
   }
   assert.fail(`the panel would not ${shown ? 'show' : 'hide'}`);

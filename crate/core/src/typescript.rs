@@ -7,8 +7,8 @@
 use ts_rs::{Config, TS};
 
 use crate::page::{
-    PageCamera, PageDevice, PageInterface, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PagePlotLine, PagePreset, PageState, PageStats,
-    PanePlace,
+    PageCamera, PageDevice, PageInterface, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PagePlotLine,
+    PagePreset, PageState, PageStats, PanePlace,
 };
 use crate::viewpoint::Viewpoint;
 

@@ -251,7 +251,12 @@ fn the_glb_export_parses_and_its_animation_samples_are_the_path() {
 /// flown: at most its top speed over the time between them (a frame of 1/60 s at 1× here), with
 /// a margin for the speed changing within the frame.
 fn runs_are_continuous(s: &Session, top_speed: f64) -> bool {
-    s.cameras.selected().trail.runs().iter().all(|run| run.windows(2).all(|w| w[0].1.distance(w[1].1) <= 1.5 * top_speed * (w[1].0 - w[0].0) + 1e-9))
+    s.cameras
+        .selected()
+        .trail
+        .runs()
+        .iter()
+        .all(|run| run.windows(2).all(|w| w[0].1.distance(w[1].1) <= 1.5 * top_speed * (w[1].0 - w[0].0) + 1e-9))
 }
 
 #[test]

@@ -30,7 +30,7 @@ pub use builder::checker_png;
 pub use bvh::Bvh;
 #[cfg(feature = "writer")]
 pub use default_scene::{GRASS_PNG, default_scene, default_scene_glb, grass_decoder, grass_texture};
-pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, load, load_decoded, load_with};
+pub use load::{EncodedImage, ImageDecoder, encoded_images, external_uris, image_skipped, load, load_decoded, load_with};
 pub use material::{AlphaMode, Material, Sampler, TextureRef, Wrap};
 #[cfg(all(feature = "writer", not(target_arch = "wasm32")))]
 pub use materials_scene::{materials_glb, rgba_png};

@@ -223,10 +223,18 @@ impl ViewerApp {
         if let Some(id) = shown.clicked {
             self.session.cameras.select(id);
         }
+        // What the views' overlays cover (points), for the frame time to keep off.
+        let zoom = ui.ctx().zoom_factor();
+        let covered: Vec<egui::Rect> = shown
+            .panes
+            .iter()
+            .flat_map(|p| [p.label, p.hud, p.mount, p.legend].into_iter().flatten().chain(p.names.iter().copied()))
+            .map(|[x, y, w, h]| egui::Rect::from_min_size(egui::pos2(x, y) / zoom, egui::vec2(w, h) / zoom))
+            .collect();
         self.bridge.borrow_mut().snapshot.panes = shown.panes;
         self.screen.note_input(ui.ctx(), &self.session.live.last);
         if text {
-            overlay::frame_time(ui, &info);
+            overlay::frame_time(ui, &info, &covered);
             overlay::take_badge(ui, rect, &self.session);
             overlay::messages(ui, rect, &self.session, time, shown.mount);
             if !self.screen.input_seen {
@@ -284,7 +292,12 @@ impl eframe::App for ViewerApp {
             self.view.dock = false;
             self.view.physics = false;
         }
-        if ctx.input(|i| i.key_pressed(egui::Key::Tab) && i.modifiers.shift) {
+        // The modifiers the key was pressed with, not those held at the frame's end: a quick
+        // Shift+Tab on a slow frame releases Shift before the frame reads it.
+        let shift_tab = |i: &egui::InputState| {
+            i.events.iter().any(|e| matches!(e, egui::Event::Key { key: egui::Key::Tab, pressed: true, modifiers, .. } if modifiers.shift))
+        };
+        if ctx.input(shift_tab) {
             self.panel_visible = !self.panel_visible;
         }
         if self.view.presenter {

@@ -8,7 +8,9 @@ use std::sync::Arc;
 
 use physcam_core::Command as SessionCommand;
 use physcam_core::Viewpoint;
-use physcam_core::page::{PageCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PageState, PageStats, PanePlace};
+use physcam_core::page::{
+    PageCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PageState, PageStats, PanePlace,
+};
 use physcam_scene::Scene;
 
 /// A request from the page: a change of the session (applied by [`physcam_core::Session::apply`])

@@ -124,21 +124,27 @@ impl Default for Dock {
     }
 }
 
-/// A swatch and a camera's name as one widget, so that a wrapping row never parts them.
-fn legend_entry(ui: &mut Ui, color: Color32, name: &str) {
+/// A swatch and a camera's name as one widget, where the row has room for it; false where not.
+fn legend_entry(ui: &mut Ui, color: Color32, name: &str) -> bool {
     let text_color = ui.visuals().text_color();
     let galley = ui.painter().layout_no_wrap(name.to_owned(), egui::TextStyle::Body.resolve(ui.style()), text_color);
     let size = egui::vec2(18.0 + 6.0 + galley.size().x, galley.size().y);
+    if size.x > ui.available_width() {
+        return false;
+    }
     let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
     let swatch = egui::Rect::from_center_size(egui::pos2(rect.left() + 9.0, rect.center().y), egui::vec2(18.0, 4.0));
     ui.painter().rect_filled(swatch, 1.0, color);
     ui.painter().galley(egui::pos2(rect.left() + 24.0, rect.top()), galley, text_color);
+    true
 }
 
 impl Dock {
     /// Draws the dock's controls and plot; returns what it drew.
     pub fn ui(&mut self, ui: &mut Ui, session: &Session) -> PagePlot {
-        ui.horizontal_wrapped(|ui| {
+        // One row, so that the plot keeps the dock's height: the window in a menu, and the legend
+        // (each camera's colour, as on its pane's label) as far as there is room for it.
+        ui.horizontal(|ui| {
             ui.label(RichText::new("Plots").strong());
             egui::ComboBox::from_id_salt("dock quantity").selected_text(self.quantity.label()).show_ui(ui, |ui| {
                 for q in Quantity::ALL {
@@ -150,11 +156,11 @@ impl Dock {
                     ui.selectable_value(&mut self.axis, i, *name);
                 }
             }
-            ui.separator();
-            for w in [10.0, 30.0, 60.0] {
-                ui.selectable_value(&mut self.window, w, format!("{w:.0} s"));
-            }
-            ui.separator();
+            egui::ComboBox::from_id_salt("dock window").width(0.0).selected_text(format!("{:.0} s", self.window)).show_ui(ui, |ui| {
+                for w in [10.0, 30.0, 60.0] {
+                    ui.selectable_value(&mut self.window, w, format!("{w:.0} s"));
+                }
+            });
             let label = if self.paused.is_some() { "▶ resume" } else { "pause" };
             if ui.button(label).on_hover_text("Freeze the plot to talk about it; the cameras go on.").clicked() {
                 self.paused = match self.paused {
@@ -162,10 +168,12 @@ impl Dock {
                     None => Some(Self::capture(session)),
                 };
             }
-            // The legend, outside the data: one swatch per camera, kept with its name when the row wraps.
+            // The legend, outside the data: one swatch per camera with its name.
             ui.separator();
             for (i, c) in session.cameras.all().iter().enumerate() {
-                legend_entry(ui, camera_color(i), &c.name);
+                if !legend_entry(ui, camera_color(i), &c.name) {
+                    break;
+                }
             }
         });
         let (q, axis, window) = (self.quantity, self.axis, self.window);
@@ -214,7 +222,9 @@ impl Dock {
                 if (v - v.round()).abs() < 1e-9 { format!("{v:.0}") } else { format!("{v:.1}") }
             })])
             .x_grid_spacer(egui_plot::uniform_grid_spacer(move |_| [window / 20.0, window / 10.0, window / 5.0]))
-            .height((ui.available_height() - 4.0).max(60.0));
+            // All the height the dock has: less would shrink the dock a little every frame (its
+            // size is what its contents took).
+            .height(ui.available_height().max(40.0));
         if q.per_axis() {
             plot = plot.include_y(-min);
         } else {

@@ -30,14 +30,21 @@ pub fn hud(painter: &egui::Painter, rect: egui::Rect, label: egui::Rect, session
     let mode = if camera.preset.is_some() { String::new() } else { format!("\n{mode}") };
     let long = format!("{short}{mode}\nforce {:.2} N · torque {:.3} N·m", drive.wrench.force.length(), drive.wrench.torque.length());
     let font = egui::FontId::monospace(if rect.width() < 600.0 { 12.5 } else { 14.0 });
-    let mut galley = painter.layout_no_wrap(if info.compact { short.clone() } else { long }, font.clone(), Color32::from_gray(15));
-    if !info.compact && (galley.size().x + 12.0) * (galley.size().y + 8.0) > 0.1 * rect.area() {
-        galley = painter.layout_no_wrap(short, font, Color32::from_gray(15));
-    }
+    // The fullest text that fits the pane's width and a tenth of its area: all of it, one line,
+    // or the speed alone in a small pane.
+    let speed_only = format!("{:.2} m/s{brake}", s.speed());
+    let texts = if info.compact { vec![short, speed_only] } else { vec![long, short, speed_only] };
+    let fits = |g: &std::sync::Arc<egui::Galley>| {
+        let size = g.size() + egui::vec2(12.0, 8.0);
+        size.x <= rect.width() - 16.0 && size.x * size.y <= 0.1 * rect.area()
+    };
+    let galleys: Vec<_> = texts.into_iter().map(|t| painter.layout_no_wrap(t, font.clone(), Color32::from_gray(15))).collect();
+    let Some(galley) = galleys.iter().find(|g| fits(g)).or(galleys.last()).cloned() else { return egui::Rect::NOTHING };
     let size = galley.size() + egui::vec2(12.0, 8.0);
-    // Top right, right of the label where there is room; else under the label.
+    // Top right, right of the label where there is room; else under the label, inside the pane.
     let right = egui::pos2(rect.right() - size.x - 8.0, rect.top() + 8.0);
-    let at = if right.x >= label.right() + 8.0 { right } else { egui::pos2(label.left(), label.bottom() + 6.0) };
+    let under = egui::pos2(label.left().min(rect.right() - size.x - 8.0).max(rect.left() + 2.0), label.bottom() + 6.0);
+    let at = if right.x >= label.right() + 8.0 { right } else { under };
     let plate = egui::Rect::from_min_size(at, size);
     let painter = painter.with_clip_rect(rect);
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(200));
@@ -57,27 +64,28 @@ pub fn hud(painter: &egui::Painter, rect: egui::Rect, label: egui::Rect, session
 }
 
 /// The frame time and backend, bottom right of the views (not on a phone), and how to bring back
-/// a hidden panel.
-pub fn frame_time(ui: &Ui, info: &FrameInfo<'_>) {
+/// a hidden panel; each only where it covers none of the views' overlays (`covered`).
+pub fn frame_time(ui: &Ui, info: &FrameInfo<'_>, covered: &[egui::Rect]) {
     if info.compact {
         return;
     }
-    let frame = format!("{:.2} ms/frame · {}", info.frame_ms, info.backend);
-    ui.painter().text(
-        ui.max_rect().right_bottom() + egui::vec2(-8.0, -6.0),
-        egui::Align2::RIGHT_BOTTOM,
-        frame,
+    let painter = ui.painter();
+    let corner = ui.max_rect().right_bottom();
+    let put = |at: egui::Pos2, text: String, font: egui::FontId, color: Color32| {
+        let galley = painter.layout_no_wrap(text, font, color);
+        let rect = egui::Align2::RIGHT_BOTTOM.anchor_size(at, galley.size());
+        if !covered.iter().any(|c| c.intersects(rect)) {
+            painter.galley(rect.min, galley, color);
+        }
+    };
+    put(
+        corner + egui::vec2(-8.0, -6.0),
+        format!("{:.2} ms/frame · {}", info.frame_ms, info.backend),
         egui::FontId::monospace(12.0),
         Color32::from_gray(30),
     );
     if !info.panel_visible {
-        ui.painter().text(
-            ui.max_rect().right_bottom() + egui::vec2(-8.0, -24.0),
-            egui::Align2::RIGHT_BOTTOM,
-            "Shift+Tab: panel",
-            egui::FontId::proportional(14.0),
-            Color32::from_gray(40),
-        );
+        put(corner + egui::vec2(-8.0, -24.0), "Shift+Tab: panel".into(), egui::FontId::proportional(14.0), Color32::from_gray(40));
     }
 }
 

@@ -193,25 +193,25 @@ fn label(painter: &egui::Painter, r: Rect, text: &str, color: Color32, framed: b
         painter.rect_stroke(r.shrink(1.5), 0.0, Stroke::new(3.0, color), egui::StrokeKind::Inside);
     }
     let font = egui::FontId::proportional(if r.width() < 360.0 { 14.0 } else { 16.0 });
-    let room = r.width() - 16.0 - inset - 26.0;
-    let mut shown = text.to_owned();
-    let mut galley = painter.layout_no_wrap(shown.clone(), font.clone(), Color32::from_gray(15));
-    while galley.size().x > room && shown.chars().count() > 1 {
-        shown = shown
-            .trim_end_matches('…')
-            .chars()
-            .collect::<Vec<_>>()
-            .split_last()
-            .map(|(_, rest)| rest.iter().collect::<String>())
-            .unwrap_or_default();
-        shown = format!("{}…", shown.trim_end());
-        galley = painter.layout_no_wrap(shown.clone(), font.clone(), Color32::from_gray(15));
-    }
+    let galley = fitted(painter, text, font, Color32::from_gray(15), r.width() - 16.0 - inset - 26.0);
     let plate = Rect::from_min_size(r.left_top() + egui::vec2(8.0 + inset, 8.0), galley.size() + egui::vec2(26.0, 8.0));
     painter.rect_filled(plate, 4.0, Color32::from_white_alpha(215));
     painter.circle_filled(plate.left_center() + egui::vec2(10.0, 0.0), 5.0, color);
     painter.galley(plate.min + egui::vec2(20.0, 4.0), galley, Color32::from_gray(15));
     plate
+}
+
+/// `text` on one line, shortened with "…" until it is at most `room` wide.
+fn fitted(painter: &egui::Painter, text: &str, font: egui::FontId, color: Color32, room: f32) -> std::sync::Arc<egui::Galley> {
+    let mut shown = text.to_owned();
+    let mut galley = painter.layout_no_wrap(shown.clone(), font.clone(), color);
+    while galley.size().x > room && shown.chars().count() > 1 {
+        let mut chars: Vec<char> = shown.trim_end_matches('…').chars().collect();
+        chars.pop();
+        shown = format!("{}…", chars.into_iter().collect::<String>().trim_end());
+        galley = painter.layout_no_wrap(shown.clone(), font.clone(), color);
+    }
+    galley
 }
 
 /// The overview's legend under its label at `top`: a swatch and a word for each thing drawn, in
@@ -279,8 +279,10 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
         let s = c.rig.display_world();
         let size = (s.position.distance(eye) * 0.06).max(1e-3);
         frustum(painter, pr, s.position, s.orientation, size, Stroke::new(if c.id == selected { 3.0 } else { 2.0 }, color));
-        if let Some(p) = pr.point(s.position) {
-            names.push(name_tag(painter, p, &c.name, color, &names, keep_clear, pr.rect));
+        if let Some(p) = pr.point(s.position)
+            && let Some(tag) = name_tag(painter, p, &c.name, color, &names, keep_clear, pr.rect)
+        {
+            names.push(tag);
         }
         if c.id != selected {
             continue;
@@ -314,25 +316,29 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
 
 /// A camera's name beside its frustum at `p`, moved up (then down) in steps of its height until
 /// it overlaps none of `taken` and `keep_clear` and stays in `pane`. Returns where it is.
-fn name_tag(painter: &egui::Painter, p: Pos2, name: &str, color: Color32, taken: &[Rect], keep_clear: &[Rect], pane: Rect) -> Rect {
-    let galley = painter.layout_no_wrap(name.to_owned(), egui::FontId::proportional(14.0), color);
+fn name_tag(painter: &egui::Painter, p: Pos2, name: &str, color: Color32, taken: &[Rect], keep_clear: &[Rect], pane: Rect) -> Option<Rect> {
+    let galley = fitted(painter, name, egui::FontId::proportional(14.0), color, pane.width() - 12.0);
     let size = galley.size() + egui::vec2(6.0, 2.0);
     let right = Rect::from_min_size(p + egui::vec2(8.0, -8.0 - size.y), size);
     let left = right.translate(egui::vec2(-16.0 - size.x, 0.0));
     let free = |r: &Rect| pane.shrink(2.0).contains_rect(*r) && !taken.iter().chain(keep_clear).any(|t| t.intersects(*r));
     // Right of the frustum, else left of it, each at the frustum's height and then further up
-    // and down a line at a time.
-    let at = (0..40)
-        .flat_map(|k: i32| {
-            let dy = (k + 1) / 2 * if k % 2 == 1 { -1 } else { 1 };
-            let dy = dy as f32 * (size.y + 2.0);
-            [right.translate(egui::vec2(0.0, dy)), left.translate(egui::vec2(0.0, dy))]
-        })
-        .find(|r| free(r))
-        .unwrap_or(right);
+    // and down a line at a time; in a pane too small for that, anywhere along its edges; in one
+    // too small for any free place, no name (the camera's colour is its pane's label's).
+    let line = size.y + 2.0;
+    let near = (0..40).flat_map(|k: i32| {
+        let dy = ((k + 1) / 2 * if k % 2 == 1 { -1 } else { 1 }) as f32 * line;
+        [right.translate(egui::vec2(0.0, dy)), left.translate(egui::vec2(0.0, dy))]
+    });
+    let rows = ((pane.height() / line) as i32).max(1);
+    let edges = (0..rows).flat_map(|k| {
+        let y = pane.top() + 2.0 + k as f32 * line;
+        [Rect::from_min_size(egui::pos2(pane.left() + 4.0, y), size), Rect::from_min_size(egui::pos2(pane.right() - 4.0 - size.x, y), size)]
+    });
+    let at = near.chain(edges).find(|r| free(r))?;
     painter.rect_filled(at, 2.0, Color32::from_white_alpha(150));
     painter.galley(at.min + egui::vec2(3.0, 1.0), galley, color);
-    at
+    Some(at)
 }
 
 /// A camera as a small pyramid: apex at the eye, the image rectangle `size` ahead.

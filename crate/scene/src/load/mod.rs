@@ -128,6 +128,12 @@ fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result
         .ok_or_else(|| fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched")))
 }
 
+/// The warning for image `index` left out of the scene, and why.
+#[must_use]
+pub fn image_skipped(index: usize, why: &str) -> String {
+    format!("image {index} skipped (drawn untextured): {why}")
+}
+
 /// Loads a glTF with external files supplied by the caller, keyed by the URI as written in the file.
 /// Images are decoded here (the `image` crate: PNG, JPEG, WebP; a wasm build has no decoders and
 /// draws them untextured, with a warning: the page uses [`load_decoded`]).
@@ -196,7 +202,7 @@ pub fn load_decoded(bytes: &[u8], external: &HashMap<String, Vec<u8>>, decode: &
                 image_slot.insert(image.index(), scene.textures.len());
                 scene.textures.push(t);
             }
-            Err(e) => scene.warnings.push(format!("image {} skipped (drawn untextured): {e}", image.index())),
+            Err(e) => scene.warnings.push(image_skipped(image.index(), &e.to_string())),
         }
     }
     scene.materials.push(Material::default());

@@ -67,7 +67,11 @@ pub fn api_load_scene(
     errors: Vec<String>,
 ) -> Result<String, JsError> {
     let decoded = Decoded { sizes, pixels, errors };
-    show(physcam_scene::load_decoded(bytes, &external(names, &files), &mut |i, _| decoded.texture(i)), name, url)
+    show(
+        physcam_scene::load_decoded(bytes, &external(names, &files), &mut |i, _| decoded.texture(i)).map(|s| decoded.explain(s)),
+        name,
+        url,
+    )
 }
 
 /// The page's decoding of a scene's images (see [`api_load_scene`]).
@@ -84,6 +88,18 @@ impl Decoded {
             (_, Some(&[width, height]), Some(p)) => Ok(physcam_scene::Texture { width, height, rgba: p.to_vec() }),
             _ => Err("the page did not decode it".into()),
         }
+    }
+
+    /// The page's reason for each image it could not have (its file's fetch failed: which file,
+    /// what the server answered) in place of the reader's, which knows only that no bytes came.
+    fn explain(&self, mut scene: Scene) -> Scene {
+        for (i, why) in self.errors.iter().enumerate().filter(|(_, e)| !e.is_empty()) {
+            let skipped = physcam_scene::image_skipped(i, "");
+            if let Some(w) = scene.warnings.iter_mut().find(|w| w.starts_with(&skipped)) {
+                *w = physcam_scene::image_skipped(i, why);
+            }
+        }
+        scene
     }
 }
 
@@ -128,7 +144,7 @@ pub fn api_parse_scene(
 ) -> Result<Vec<u8>, JsError> {
     let decoded = Decoded { sizes, pixels, errors };
     physcam_scene::load_decoded(bytes, &external(names, &files), &mut |i, _| decoded.texture(i))
-        .map(|s| s.to_transfer())
+        .map(|s| decoded.explain(s).to_transfer())
         .map_err(|e| JsError::new(&e.to_string()))
 }
 
