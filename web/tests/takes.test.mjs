@@ -101,13 +101,19 @@ for (const backend of ['webgl2', 'webgpu']) {
       const runs = plot.lines[0].runs.filter((r) => r.length);
       assert.ok(runs.length > runsBefore, `the seek starts a new run (${runsBefore} → ${runs.length})`);
       assert.ok((await page.evaluate(() => window.physcam.cameras()))[0].trailRuns > trailBefore, 'and a new trail run');
-      // Within a run the speed changes as the flight did, a frame at a time: no step in it is a
-      // large part of the flight's whole range (the jump from full speed to rest would be all of it).
+      // Within a run the speed changes no faster than the flight could change it: the take's own
+      // top acceleration (from its path's speeds) over the time between two plotted samples, with
+      // a margin. The seek's jump, from full speed to rest in no time, would break that.
+      const speeds = samples.slice(1).map((q, i) => [q[0], Math.hypot(q[1] - samples[i][1], q[2] - samples[i][2], q[3] - samples[i][3]) / (q[0] - samples[i][0])]);
+      const accel = Math.max(...speeds.slice(1).map(([t, v], i) => Math.abs(v - speeds[i][1]) / (t - speeds[i][0])));
       const values = runs.flat().map(([, v]) => v);
-      const range = Math.max(...values) - Math.min(...values);
-      assert.ok(range > 0.2, `the plot shows the flight (${range} m/s)`);
-      const steps = runs.flatMap((r) => r.slice(1).map(([, v], i) => Math.abs(v - r[i][1])));
-      assert.ok(Math.max(...steps) < 0.5 * range, `largest step within a run ${Math.max(...steps)} of ${range}`);
+      assert.ok(Math.max(...values) > 0.2, `the plot shows the flight (${Math.max(...values)} m/s)`);
+      for (const r of runs) {
+        for (let i = 1; i < r.length; i++) {
+          const [dt, dv] = [r[i][0] - r[i - 1][0], Math.abs(r[i][1] - r[i - 1][1])];
+          assert.ok(dv <= 1.5 * accel * dt + 0.05, `a step of ${dv} m/s in ${dt} s within a run (the take accelerates at most ${accel} m/s²)`);
+        }
+      }
       assert.deepEqual(page.errors, []);
     });
 

@@ -57,7 +57,8 @@ for (const backend of ['webgl2', 'webgpu']) {
 
     test('holding W moves forward along the view; acceleration control keeps drifting', async () => {
       const page = await open(browser, backend);
-      await preset(page, 'acceleration-control');
+      // Without the ground: the view looks 1.3° down, and sliding on the ground has friction.
+      await preset(page, 'acceleration-control', (p) => ({ ...p, floor: false }));
       const s0 = await state(page);
       await hold(page, 'w', 1000);
       const s1 = await state(page);
