@@ -1,0 +1,79 @@
+//! physcam's server: serves the site (`dist/`, with its precompressed copies) and rooms, where a
+//! class follows the lecturer's page over WebSockets (`/room/CODE`, [`physcam_protocol`]). The same
+//! code runs `cargo xtask serve`, the browser tests and the standalone server (`src/main.rs`).
+//!
+//! Rooms are independent of each other and live in this process's memory: a restarted server has
+//! none until each lecturer's page opens its room again (with its code and token), and its
+//! students and phones reconnect to it. Several machines shard rooms by code (docs/rooms.md).
+
+mod connection;
+mod rooms;
+mod site;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::Router;
+use axum::extract::{Path, State, WebSocketUpgrade};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+
+pub use rooms::Rooms;
+
+/// What the server serves.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// URL prefix → folder, `/` last (the site).
+    pub roots: Vec<(String, PathBuf)>,
+    /// A room with no one in it this long is closed.
+    pub idle: Duration,
+}
+
+impl Config {
+    /// The site in `dist`, rooms closing after 10 minutes empty.
+    #[must_use]
+    pub fn site(dist: PathBuf) -> Self {
+        Self { roots: vec![("/".into(), dist)], idle: Duration::from_secs(600) }
+    }
+}
+
+/// The whole service: rooms (`POST /rooms` opens one, `GET /rooms` says the server has them,
+/// `/room/CODE` is its WebSocket) and the site. Spawns the task that closes idle rooms.
+pub fn router(config: &Config) -> (Router, Arc<Rooms>) {
+    let rooms = Arc::new(Rooms::new(config.idle));
+    tokio::spawn(Rooms::sweep(Arc::downgrade(&rooms)));
+    let api = Router::new().route("/rooms", get(available).post(open)).route("/room/{code}", get(join)).with_state(rooms.clone());
+    (site::router(&config.roots).merge(api), rooms)
+}
+
+/// Serves `config` on `listener` until the process ends (or the future is dropped).
+///
+/// # Errors
+/// The listener fails.
+pub async fn serve(listener: tokio::net::TcpListener, config: Config) -> std::io::Result<()> {
+    let (app, _rooms) = router(&config);
+    axum::serve(listener, app).await
+}
+
+/// `GET /rooms`: this server has rooms (a static host answers 404, and the page says rooms are off).
+async fn available() -> impl IntoResponse {
+    axum::Json(serde_json::json!({ "version": physcam_protocol::VERSION }))
+}
+
+/// `POST /rooms`: a new room's code and the lecturer's token.
+async fn open(State(rooms): State<Arc<Rooms>>) -> Response {
+    match rooms.open() {
+        Ok((code, token)) => axum::Json(serde_json::json!({ "code": code, "token": token })).into_response(),
+        Err(why) => (axum::http::StatusCode::SERVICE_UNAVAILABLE, why).into_response(),
+    }
+}
+
+/// `GET /room/CODE`: the room's WebSocket.
+async fn join(ws: WebSocketUpgrade, Path(code): Path<String>, State(rooms): State<Arc<Rooms>>) -> Response {
+    // The frame limit above the protocol's, so that an oversize message is read, refused with its
+    // reason and closed here rather than dropped by the transport without one.
+    ws.max_message_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
+        .max_frame_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
+        .on_upgrade(move |socket| connection::run(socket, code, rooms))
+}
