@@ -20,6 +20,7 @@ pub mod page;
 pub mod panes;
 pub mod playback;
 pub mod rig;
+pub mod room;
 pub mod session;
 pub mod share;
 pub mod storage;

@@ -272,3 +272,65 @@ pub struct PagePlotLine {
     /// The runs, oldest first.
     pub runs: Vec<Vec<[f64; 2]>>,
 }
+
+/// `room()`: this page's room.
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PageRoom {
+    /// The room's code.
+    pub code: String,
+    /// `lecturer`, `student` or `phone`.
+    #[serde(rename = "as")]
+    pub role: String,
+    /// The join link (the lecturer's token is not in it).
+    pub url: String,
+    /// Connected and welcomed.
+    pub connected: bool,
+    /// A student showing the lecturer's cameras (others: true).
+    pub following: bool,
+    /// Everyone in the room.
+    pub members: Vec<PageRoomMember>,
+    /// Phones asking the lecturer to drive (not yet allowed).
+    pub requests: Vec<PageRoomRequest>,
+    /// Why the last connection ended, when the server said.
+    pub closed_because: Option<String>,
+    /// A student: the lecturer's lesson (`{title, step, source}`) and take (`{name, t, duration}`), or nulls.
+    pub lecturer: serde_json::Value,
+}
+
+/// One member of the room.
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PageRoomMember {
+    /// Its id.
+    pub id: u32,
+    /// Its name.
+    pub name: String,
+    /// `lecturer`, `student` or `phone`.
+    #[serde(rename = "as")]
+    pub role: String,
+    /// A student following the lecturer; a phone allowed to drive.
+    pub following: bool,
+}
+
+/// A phone asking to drive.
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PageRoomRequest {
+    /// Its member id (for `allowPhone`).
+    pub id: u32,
+    /// Its name.
+    pub name: String,
+}
+
+/// `classCameras()`: a flying student's camera, as the lecturer's overview draws it.
+#[derive(Clone, Debug, PartialEq, Serialize, TS)]
+#[serde(rename_all = "camelCase")]
+pub struct PageClassCamera {
+    /// The student's name (and the camera's, where it flies several).
+    pub name: String,
+    /// Position, world m.
+    pub position: [f64; 3],
+    /// Orientation `[w, x, y, z]`.
+    pub orientation: [f64; 4],
+}

@@ -73,6 +73,15 @@ impl Rig {
         self.jumped = true;
     }
 
+    /// Shows the camera at `position` (world m) with `orientation`, moving at `velocity` (world
+    /// m/s), without stepping: a follower shows the lecturer's camera there (not a jump).
+    pub fn show_pose(&mut self, position: DVec3, orientation: DQuat, velocity: DVec3) {
+        let mut s = CameraState::at_rest(position / self.scale, orientation.normalize());
+        s.linear_velocity = velocity / self.scale;
+        s.time = self.stepper.state().time;
+        self.stepper.reset(s);
+    }
+
     /// Says the state shown next is not where the camera moved to but where it was put (a
     /// take's seek or loop): the plots and trail break there.
     pub fn mark_jump(&mut self) {

@@ -7,8 +7,8 @@
 use ts_rs::{Config, TS};
 
 use crate::page::{
-    PageCamera, PageDevice, PageInterface, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PagePlotLine,
-    PagePreset, PageState, PageStats, PanePlace,
+    PageCamera, PageClassCamera, PageDevice, PageInterface, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot,
+    PagePlotLine, PagePreset, PageRoom, PageRoomMember, PageRoomRequest, PageState, PageStats, PanePlace,
 };
 use crate::viewpoint::Viewpoint;
 
@@ -34,6 +34,10 @@ pub fn value_declarations() -> String {
         declaration::<PanePlace>(&cfg),
         declaration::<PagePlot>(&cfg),
         declaration::<PagePlotLine>(&cfg),
+        declaration::<PageRoom>(&cfg),
+        declaration::<PageRoomMember>(&cfg),
+        declaration::<PageRoomRequest>(&cfg),
+        declaration::<PageClassCamera>(&cfg),
         declaration::<PageLayout>(&cfg),
     ];
     decls.join("\n")

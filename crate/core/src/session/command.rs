@@ -136,6 +136,30 @@ pub enum Command {
     /// The phone's motion sensors.
     Motion(MotionEvent),
     SetMotionCalibration(Box<MotionCalibration>),
+    // ---- the room
+    /// Open room `code` as its lecturer with `token` (the server's answer to `POST /rooms`).
+    OpenRoom {
+        code: String,
+        token: String,
+        name: String,
+    },
+    /// Join room `code` as a student or a phone.
+    JoinRoom {
+        code: String,
+        role: physcam_protocol::Role,
+        name: String,
+    },
+    LeaveRoom,
+    /// A student follows the lecturer (true) or flies on its own (false).
+    Follow(bool),
+    /// The lecturer allows a phone to drive.
+    AllowPhone(u32),
+    /// The room's socket opened.
+    RoomOpened,
+    /// The room's socket closed, with the server's reason if it gave one.
+    RoomClosed(Option<String>),
+    /// A message from the room's socket.
+    RoomMessage(String),
     // ---- messages
     /// A problem the shell met (a file that could not be read, no WebHID): shown as an error.
     Error(String),
@@ -253,6 +277,25 @@ impl Session {
                 MotionEvent::Message(text) => return Err(text),
             },
             Command::SetMotionCalibration(c) => self.set_motion_calibration(*c),
+            Command::OpenRoom { code, token, name } => self.open_room(code, token, name),
+            Command::JoinRoom { code, role, name } => self.join_room(&code, role, name)?,
+            Command::LeaveRoom => self.leave_room(),
+            Command::Follow(following) => self.follow(following)?,
+            Command::AllowPhone(id) => self.allow_phone(id)?,
+            Command::RoomOpened => {
+                if let Some(r) = self.room.as_mut() {
+                    r.opened();
+                }
+            }
+            Command::RoomClosed(reason) => {
+                if let Some(r) = self.room.as_mut() {
+                    r.closed(reason.clone());
+                }
+                if let Some(reason) = reason.filter(|r| !r.is_empty()) {
+                    self.post(Level::Error, format!("The room closed the connection: {reason}."));
+                }
+            }
+            Command::RoomMessage(text) => self.room_message(&text),
             Command::Error(text) => return Err(text),
         }
         Ok(())

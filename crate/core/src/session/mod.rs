@@ -17,6 +17,7 @@ mod library;
 mod page;
 mod places;
 mod recording;
+mod rooms;
 mod sharing;
 mod takes;
 mod viewpoints;
@@ -71,6 +72,8 @@ pub struct Session {
     pub library: Library,
     /// The live input sources (the devices) and their calibrations.
     pub live: LiveInput,
+    /// The room this page is in, if any.
+    pub room: Option<crate::room::RoomLink>,
     world: World,
     messages: Messages,
     clock: f64,
@@ -89,6 +92,7 @@ impl Session {
             viewpoints: Viewpoints::default(),
             library: Library::new(storage),
             live: LiveInput::default(),
+            room: None,
             world: World::default(),
             messages: Messages::default(),
             clock: 0.0,
@@ -152,7 +156,14 @@ impl Session {
         if let Some(scripted) = self.script_drive(frame_dt) {
             drive = scripted;
         }
-        self.step_cameras(&drive, frame_dt);
+        let drive = self.with_phones(drive);
+        if self.following() {
+            let now = self.cameras.tick(frame_dt);
+            self.show_lecturer(now);
+        } else {
+            self.step_cameras(&drive, frame_dt);
+        }
+        self.tell_room(frame_dt, &drive);
         drive
     }
 

@@ -1,0 +1,209 @@
+//! The session in a room, with the server's relaying done by hand (the server's own behaviour is
+//! tested in crate/server): a following student shows the lecturer's setup and cameras, moving
+//! smoothly at its own frame rate and, once the lecturer's cameras are still, at their poses; a
+//! student flying on its own reaches the lecturer's class; an allowed phone's drive moves the
+//! lecturer's camera, and stops within half a second of the phone going quiet.
+#![allow(missing_docs, clippy::unwrap_used)]
+
+use glam::{DQuat, DVec3};
+use physcam_core::storage::MemoryStorage;
+use physcam_core::{Command, Session};
+use physcam_dynamics::presets;
+use physcam_input::keyboard::Key;
+use physcam_protocol::{ClientMessage, Member, Role, ServerMessage, read_client, write};
+
+const CODE: &str = "ABCD2345";
+const TOKEN: &str = "0123456789abcdef0123456789abcdef";
+
+fn session() -> Session {
+    Session::new(Box::new(MemoryStorage::default()))
+}
+
+/// The page connected: its hello out, the server's welcome in.
+fn connect(s: &mut Session, id: u32, role: Role) {
+    s.apply(Command::RoomOpened);
+    let out = s.room.as_mut().unwrap().take_outbox();
+    assert!(matches!(read_client(&out[0]).unwrap(), ClientMessage::Hello { role: r, .. } if r == role));
+    s.room_message(&write(&ServerMessage::Welcome { version: physcam_protocol::VERSION, code: CODE.into(), id, role }));
+}
+
+/// What the server would pass on from `from`'s outbox to the lecturer or the students.
+fn relay(from: &mut Session, from_id: u32) -> Vec<String> {
+    from.room
+        .as_mut()
+        .unwrap()
+        .take_outbox()
+        .into_iter()
+        .filter_map(|text| match read_client(&text).unwrap() {
+            ClientMessage::State { state } => Some(write(&ServerMessage::State { state })),
+            ClientMessage::Poses { cameras } => Some(write(&ServerMessage::Poses { id: from_id, name: "Bo".into(), cameras })),
+            ClientMessage::Drive(drive) => Some(write(&ServerMessage::Drive { id: from_id, drive })),
+            _ => None,
+        })
+        .collect()
+}
+
+fn frame(s: &mut Session, t: &mut f64, dt: f64) {
+    *t += dt;
+    s.set_clock(*t);
+    s.advance(&[], true, dt);
+}
+
+fn pose(s: &Session, i: usize) -> (DVec3, DQuat) {
+    let w = s.cameras.all()[i].rig.display_world();
+    (w.position, w.orientation)
+}
+
+#[test]
+fn a_following_student_shows_the_lecturers_cameras_smoothly_and_exactly_at_rest() {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    lecturer.compare(vec![("fast".into(), presets::velocity_control()), ("slow".into(), presets::tripod())]).unwrap();
+    let mut student = session();
+    student.join_room(CODE, Role::Student, "Bo".into()).unwrap();
+    connect(&mut student, 2, Role::Student);
+    // The lecturer at 60 frames a second, the student at 45, each on its own clock (the student's
+    // 3.7 s behind); messages arrive at once.
+    let (mut tl, mut ts) = (0.0, 3.7);
+    let mut last: Option<DVec3> = None;
+    let mut top_step: f64 = 0.0;
+    let mut lecturer_top: f64 = 0.0;
+    for i in 0..240 {
+        lecturer.live.keyboard.set(Key::Forward, i < 90);
+        lecturer.live.keyboard.set(Key::YawLeft, (30..60).contains(&i));
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        lecturer_top = lecturer_top.max(lecturer.cameras.all()[0].rig.display_world().linear_velocity.length());
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        if i % 4 != 3 {
+            frame(&mut student, &mut ts, 1.0 / 45.0);
+            let p = pose(&student, 0).0;
+            if let Some(q) = last {
+                top_step = top_step.max(p.distance(q));
+            }
+            last = Some(p);
+        }
+    }
+    lecturer.live.keyboard.set(Key::Forward, false);
+    lecturer.live.keyboard.set(Key::YawLeft, false);
+    // The same views, by name and parameters.
+    let names = |s: &Session| s.cameras.all().iter().map(|c| (c.name.clone(), c.rig.params.clone())).collect::<Vec<_>>();
+    assert_eq!(names(&student), names(&lecturer));
+    // Smooth: no frame of the student's moves its camera further than the lecturer's top speed
+    // covers in one of its frames (1/45 s), with a margin — no catching up in jumps.
+    assert!(lecturer_top > 0.5, "the lecturer flew ({lecturer_top} m/s)");
+    assert!(top_step <= 1.5 * lecturer_top / 45.0 + 1e-9, "a frame's step {top_step} m at {lecturer_top} m/s");
+    // Still: the student's cameras are where the lecturer's are, to a millimetre and a milliradian.
+    for _ in 0..60 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        frame(&mut student, &mut ts, 1.0 / 45.0);
+    }
+    for i in 0..2 {
+        let ((pl, ql), (ps, qs)) = (pose(&lecturer, i), pose(&student, i));
+        assert!(pl.distance(ps) <= 1e-3, "camera {i}: {pl} vs {ps}");
+        assert!(ql.angle_between(qs) <= 1e-3, "camera {i}: {} rad apart", ql.angle_between(qs));
+    }
+    // A late joiner is in step from the first state it gets.
+    let mut late = session();
+    late.join_room(CODE, Role::Student, "Cy".into()).unwrap();
+    connect(&mut late, 3, Role::Student);
+    frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+    frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+    frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+    for text in relay(&mut lecturer, 1) {
+        late.room_message(&text);
+    }
+    let mut tc = 100.0;
+    frame(&mut late, &mut tc, 1.0 / 60.0);
+    assert_eq!(names(&late), names(&lecturer));
+    assert!(pose(&late, 1).0.distance(pose(&lecturer, 1).0) <= 1e-3);
+}
+
+#[test]
+fn a_student_flying_on_its_own_reaches_the_lecturers_class_and_rejoins() {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    let mut student = session();
+    student.join_room(CODE, Role::Student, "Bo".into()).unwrap();
+    connect(&mut student, 2, Role::Student);
+    let (mut tl, mut ts) = (0.0, 0.0);
+    frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+    for text in relay(&mut lecturer, 1) {
+        student.room_message(&text);
+    }
+    frame(&mut student, &mut ts, 1.0 / 60.0);
+    let start = pose(&student, 0).0;
+    student.follow(false).unwrap();
+    let out = student.room.as_mut().unwrap().take_outbox();
+    assert!(out.iter().any(|t| read_client(t).unwrap() == ClientMessage::Following { following: false }));
+    student.live.keyboard.set(Key::Forward, true);
+    let mut poses = 0;
+    for _ in 0..60 {
+        frame(&mut student, &mut ts, 1.0 / 60.0);
+        let sent = relay(&mut student, 2);
+        poses += sent.len();
+        for text in sent {
+            lecturer.room_message(&text);
+        }
+    }
+    assert!((9..=11).contains(&poses), "about 10 Hz: {poses} in 1 s");
+    assert!(pose(&student, 0).0.distance(start) > 0.1, "the student flies under its own keys");
+    let class = lecturer.class_cameras();
+    assert_eq!(class.len(), 1);
+    assert_eq!(class[0].name, "Bo");
+    assert!((DVec3::from_array(class[0].position) - pose(&student, 0).0).length() < 0.5, "the lecturer sees where it is");
+    lecturer.room_message(&write(&ServerMessage::Landed { id: 2 }));
+    assert!(lecturer.class_cameras().is_empty(), "following again, it leaves the class's cameras");
+    assert!(student.follow(true).is_ok() && lecturer.follow(true).is_err(), "following is a student's");
+}
+
+#[test]
+fn an_allowed_phones_drive_moves_the_lecturers_camera_and_stops_when_it_goes_quiet() {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    lecturer.cameras.set_params(presets::velocity_control());
+    let mut phone = session();
+    phone.join_room(CODE, Role::Phone, "phone".into()).unwrap();
+    connect(&mut phone, 5, Role::Phone);
+    let request = Member { id: 5, name: "phone".into(), role: Role::Phone, following: true, allowed: false };
+    lecturer.room_message(&write(&ServerMessage::Members { members: vec![request.clone()] }));
+    assert_eq!(lecturer.page_room("https://x/").unwrap().requests.len(), 1, "the lecturer sees the request");
+    lecturer.allow_phone(5).unwrap();
+    assert!(lecturer.room.as_mut().unwrap().take_outbox().iter().any(|t| read_client(t).unwrap() == ClientMessage::Allow { id: 5 }));
+    assert!(lecturer.allow_phone(9).is_err(), "no such phone");
+    lecturer.room_message(&write(&ServerMessage::Members { members: vec![Member { allowed: true, ..request }] }));
+    // The phone flies forward with its keys (its touch pads and motion sum the same way) for 1 s.
+    phone.live.keyboard.set(Key::Forward, true);
+    let (mut tl, mut tp) = (0.0, 0.0);
+    let start = pose(&lecturer, 0).0;
+    let mut drives = 0;
+    for _ in 0..60 {
+        frame(&mut phone, &mut tp, 1.0 / 60.0);
+        let sent = relay(&mut phone, 5);
+        drives += sent.len();
+        for text in sent {
+            lecturer.room_message(&text);
+        }
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+    }
+    assert!(drives >= 30, "at least 30 Hz: {drives} in 1 s");
+    let moved = pose(&lecturer, 0).0.distance(start);
+    assert!(moved > 0.1, "the lecturer's camera moved {moved} m under the phone");
+    // Quiet: within 0.5 s its drive is zero (velocity control then stops the camera).
+    let mut zero_after = None;
+    for i in 1..=60 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        if zero_after.is_none() && lecturer.cameras.all()[0].last_drive.wrench.force.length() == 0.0 {
+            zero_after = Some(f64::from(i) / 60.0);
+        }
+    }
+    let after = zero_after.expect("the drive went to zero");
+    assert!(after <= 0.5 + 1.0 / 60.0, "zero after {after} s");
+}
