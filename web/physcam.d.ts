@@ -92,6 +92,22 @@ interface Physcam {
   panes(): PanePlace[];
   /** What the plot dock draws now: each camera's line as runs, split where a camera jumped. */
   plot(): PagePlot;
+
+  // ---- rooms
+  /** Opens a room as its lecturer (needs the room server: `cargo xtask serve` or physcam-server); resolves once connected. */
+  openRoom(options?: { name?: string }): Promise<PageRoom>;
+  /** Joins a lecturer's room as a student (follows it) or as a phone (its 3D mouse, once allowed); throws for a bad code or a refusal. */
+  joinRoom(code: string, options?: { as?: 'student' | 'phone'; name?: string }): Promise<PageRoom>;
+  /** Leaves the room. */
+  leaveRoom(): Promise<void>;
+  /** This page's room, or null. */
+  room(): PageRoom | null;
+  /** A student: follow the lecturer (true) or fly on its own from where its cameras are (false). */
+  follow(on?: boolean): Promise<PageRoom | null>;
+  /** The lecturer: let phone `id` (from `room().requests`) drive its cameras. */
+  allowPhone(id: number): Promise<PageRoom | null>;
+  /** The lecturer: its flying students' cameras (its overview draws them). */
+  classCameras(): PageClassCamera[];
   /** Replaces the cameras with 1–4 views (preset names, parameter documents or `{name, preset | params}`), all under the live input from the selected camera's pose; throws for a bad list. */
   compare(views: (string | ParamsDocument | { name: string; preset?: string; params?: ParamsDocument })[]): Promise<PageCamera[]>;
   /** Opens a lesson document (or the built-in one) at a step; throws with its first problem, and nothing changes. */
@@ -637,6 +653,102 @@ type PagePlotLine = {
    * The runs, oldest first.
    */
   runs: Array<Array<[number, number]>>,
+};
+
+/**
+ * `room()`: this page's room.
+ */
+type PageRoom = {
+  /**
+   * The room's code.
+   */
+  code: string,
+  /**
+   * `lecturer`, `student` or `phone`.
+   */
+  as: string,
+  /**
+   * The join link (the lecturer's token is not in it).
+   */
+  url: string,
+  /**
+   * Connected and welcomed.
+   */
+  connected: boolean,
+  /**
+   * A student showing the lecturer's cameras (others: true).
+   */
+  following: boolean,
+  /**
+   * Everyone in the room.
+   */
+  members: Array<PageRoomMember>,
+  /**
+   * Phones asking the lecturer to drive (not yet allowed).
+   */
+  requests: Array<PageRoomRequest>,
+  /**
+   * Why the last connection ended, when the server said.
+   */
+  closedBecause: string | null,
+  /**
+   * A student: the lecturer's lesson (`{title, step, source}`) and take (`{name, t, duration}`), or nulls.
+   */
+  lecturer: JsonValue,
+};
+
+/**
+ * One member of the room.
+ */
+type PageRoomMember = {
+  /**
+   * Its id.
+   */
+  id: number,
+  /**
+   * Its name.
+   */
+  name: string,
+  /**
+   * `lecturer`, `student` or `phone`.
+   */
+  as: string,
+  /**
+   * A student following the lecturer; a phone allowed to drive.
+   */
+  following: boolean,
+};
+
+/**
+ * A phone asking to drive.
+ */
+type PageRoomRequest = {
+  /**
+   * Its member id (for `allowPhone`).
+   */
+  id: number,
+  /**
+   * Its name.
+   */
+  name: string,
+};
+
+/**
+ * `classCameras()`: a flying student's camera, as the lecturer's overview draws it.
+ */
+type PageClassCamera = {
+  /**
+   * The student's name (and the camera's, where it flies several).
+   */
+  name: string,
+  /**
+   * Position, world m.
+   */
+  position: [number, number, number],
+  /**
+   * Orientation `[w, x, y, z]`.
+   */
+  orientation: [number, number, number, number],
 };
 
 /**

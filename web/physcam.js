@@ -17,6 +17,7 @@ import { publishTakes, takeStore } from './page/kept-takes.js';
 import { watchGpu, webgl2Available } from './page/gpu.js';
 import { $, markReady, setWasm, showFatal, wasm } from './page/status.js';
 import { openLessonUrl, openTakeUrl } from './page/urls.js';
+import { joinRoom, roomFromPanel, roomsAvailable } from './page/room.js';
 
 // Before the wasm reads it: eframe's points-per-pixel is the ratio the page draws at.
 capPixelRatio();
@@ -32,6 +33,7 @@ window.physcamPage = {
   copyText, download, downloadBytes, takeStore, fullscreen,
   // The panel's motion controls (the reason of a refusal is shown over the view by motion.js).
   enableMotion: () => { enableMotion().catch(() => {}); }, disableMotion, motionStatus: () => JSON.stringify(motionStatus()),
+  room: roomFromPanel,
 };
 
 installApi();
@@ -66,6 +68,13 @@ async function main() {
     const lessonUrl = new URLSearchParams(location.search).get('lesson') || hash.get('lesson');
     const step = Math.max(0, (parseInt(hash.get('step') || new URLSearchParams(location.search).get('step') || '1', 10) || 1) - 1);
     if (lessonUrl) openLessonUrl(lessonUrl, step);
+    // `?room=CODE` joins the lecturer's room (`&as=phone`: as its wireless 3D mouse).
+    roomsAvailable().then((why) => wasm.api_rooms_off(why ?? undefined));
+    const room = new URLSearchParams(location.search).get('room');
+    if (room) {
+      const q = new URLSearchParams(location.search);
+      joinRoom(room, { as: q.get('as') === 'phone' ? 'phone' : 'student', name: q.get('name') || '' }).catch((e) => wasm.api_room_error(e.message));
+    }
     markReady(backend);
   };
   watchGpu($('physcam_canvas'));

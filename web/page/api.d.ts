@@ -89,6 +89,22 @@ interface Physcam {
   panes(): PanePlace[];
   /** What the plot dock draws now: each camera's line as runs, split where a camera jumped. */
   plot(): PagePlot;
+
+  // ---- rooms
+  /** Opens a room as its lecturer (needs the room server: `cargo xtask serve` or physcam-server); resolves once connected. */
+  openRoom(options?: { name?: string }): Promise<PageRoom>;
+  /** Joins a lecturer's room as a student (follows it) or as a phone (its 3D mouse, once allowed); throws for a bad code or a refusal. */
+  joinRoom(code: string, options?: { as?: 'student' | 'phone'; name?: string }): Promise<PageRoom>;
+  /** Leaves the room. */
+  leaveRoom(): Promise<void>;
+  /** This page's room, or null. */
+  room(): PageRoom | null;
+  /** A student: follow the lecturer (true) or fly on its own from where its cameras are (false). */
+  follow(on?: boolean): Promise<PageRoom | null>;
+  /** The lecturer: let phone `id` (from `room().requests`) drive its cameras. */
+  allowPhone(id: number): Promise<PageRoom | null>;
+  /** The lecturer: its flying students' cameras (its overview draws them). */
+  classCameras(): PageClassCamera[];
   /** Replaces the cameras with 1–4 views (preset names, parameter documents or `{name, preset | params}`), all under the live input from the selected camera's pose; throws for a bad list. */
   compare(views: (string | ParamsDocument | { name: string; preset?: string; params?: ParamsDocument })[]): Promise<PageCamera[]>;
   /** Opens a lesson document (or the built-in one) at a step; throws with its first problem, and nothing changes. */

@@ -6,6 +6,7 @@ import { bufferInfo } from '../screen.js';
 import { disableMotion, enableMotion, motionStatus } from '../motion.js';
 import { hidRequest } from './hid.js';
 import { listTakes, putTake } from './kept-takes.js';
+import { joinRoom, leaveRoom, openRoom } from './room.js';
 import { $, frames, isReady, nextFrame, ready, wasm } from './status.js';
 
 const api = {
@@ -102,6 +103,14 @@ const api = {
   disableMotion: async () => { disableMotion(); await frames(2); return api.motion(); },
   recentreMotion: () => wasm.motion_recentre(),
   keepTake: (take) => putTake(typeof take === 'string' ? take : JSON.stringify(take)),
+  // Rooms: the class follows the lecturer, flies on its own, and a phone drives.
+  openRoom: (options) => openRoom(options),
+  joinRoom: (code, options) => joinRoom(code, options),
+  leaveRoom: () => leaveRoom(),
+  room: () => wasm.api_room(),
+  follow: async (on = true) => { wasm.api_follow(Boolean(on)); await frames(2); return wasm.api_room(); },
+  allowPhone: async (id) => { wasm.api_allow_phone(id); await frames(2); return wasm.api_room(); },
+  classCameras: () => wasm.api_class_cameras(),
   __panicForTest: () => wasm.api_test_panic(),
 };
 /** Puts `window.physcam` on the page: `ready` now, every other member guarded until it resolves. */

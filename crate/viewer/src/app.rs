@@ -182,6 +182,12 @@ impl ViewerApp {
             b.snapshot.viewpoints = self.session.viewpoints.all().to_vec();
         }
         b.snapshot.lesson = self.session.page_lesson();
+        let page = self.platform.page_url();
+        b.snapshot.room = self.session.page_room(page.split(['?', '#']).next().unwrap_or_default());
+        b.snapshot.class_cameras = self.session.class_cameras();
+        if let Some(out) = self.session.room.as_mut().map(physcam_core::room::RoomLink::take_outbox) {
+            b.room_outbox.extend(out);
+        }
         b.snapshot.ui_scale = self.view.ui_scale;
         b.snapshot.playback = Some(self.session.page_playback());
         b.snapshot.motion = Some(self.session.page_motion());

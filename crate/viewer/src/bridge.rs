@@ -9,7 +9,8 @@ use std::sync::Arc;
 use physcam_core::Command as SessionCommand;
 use physcam_core::Viewpoint;
 use physcam_core::page::{
-    PageCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PageState, PageStats, PanePlace,
+    PageCamera, PageClassCamera, PageLayout, PageLesson, PageMessage, PageMotion, PagePlayback, PagePlot, PageRoom, PageState, PageStats,
+    PanePlace,
 };
 use physcam_scene::Scene;
 
@@ -31,6 +32,7 @@ pub enum Command {
     TakeList(Vec<TakeEntry>),
     /// Set the UI scale (1..=2.5).
     SetUiScale(f32),
+
     /// Test hook: panic inside the app, to check the panic overlay.
     Panic,
 }
@@ -81,6 +83,10 @@ pub struct Snapshot {
     pub motion: Option<PageMotion>,
     /// `plot()`: what the dock draws.
     pub plot: PagePlot,
+    /// `room()`.
+    pub room: Option<PageRoom>,
+    /// `classCameras()`.
+    pub class_cameras: Vec<PageClassCamera>,
 }
 
 /// A take kept in the browser (IndexedDB), as the page lists it.
@@ -103,6 +109,8 @@ pub struct Bridge {
     pub commands: Vec<Command>,
     /// The latest published state.
     pub snapshot: Snapshot,
+    /// What the session has said to the room since the page last took it.
+    pub room_outbox: Vec<String>,
 }
 
 /// A handle both sides hold.

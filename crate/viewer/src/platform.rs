@@ -54,6 +54,9 @@ pub trait Platform {
     fn enable_motion(&self) {}
     /// Stops the motion source.
     fn disable_motion(&self) {}
+    /// The room's socket: `"open"` a room as lecturer (`arg`: the name), `"join"` one (`arg`: the
+    /// code), `"leave"`.
+    fn room(&self, _op: &str, _arg: &str) {}
 }
 
 /// The browser's side of the phone's motion (`motion()`'s first three fields).

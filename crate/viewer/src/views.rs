@@ -311,6 +311,28 @@ fn overview_overlay(painter: &egui::Painter, pr: &Projector, session: &Session, 
             }
         }
     }
+    // The lecturer's flying students: each a named frustum with its trail, in one colour apart
+    // from the cameras'.
+    let class = Color32::from_rgb(120, 60, 170);
+    for student in session.room.iter().flat_map(|r| r.class.values()) {
+        for run in student.trail.runs() {
+            for w in run.windows(2) {
+                pr.line(painter, w[0].1, w[1].1, Stroke::new(1.5, class.gamma_multiply(0.6)));
+            }
+        }
+        for (k, c) in student.cameras.iter().enumerate() {
+            let position = DVec3::from_array(c.position);
+            let [w, x, y, z] = c.orientation;
+            let size = (position.distance(eye) * 0.05).max(1e-3);
+            frustum(painter, pr, position, DQuat::from_xyzw(x, y, z, w).normalize(), size, Stroke::new(2.0, class));
+            if k == 0
+                && let Some(p) = pr.point(position)
+                && let Some(tag) = name_tag(painter, p, &student.name, class, &names, keep_clear, pr.rect)
+            {
+                names.push(tag);
+            }
+        }
+    }
     names
 }
 

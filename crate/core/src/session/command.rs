@@ -150,6 +150,8 @@ pub enum Command {
         name: String,
     },
     LeaveRoom,
+    /// Whether the page's server has rooms: why they are off (`None`: they are on).
+    RoomsOff(Option<String>),
     /// A student follows the lecturer (true) or flies on its own (false).
     Follow(bool),
     /// The lecturer allows a phone to drive.
@@ -280,6 +282,7 @@ impl Session {
             Command::OpenRoom { code, token, name } => self.open_room(code, token, name),
             Command::JoinRoom { code, role, name } => self.join_room(&code, role, name)?,
             Command::LeaveRoom => self.leave_room(),
+            Command::RoomsOff(why) => self.rooms_off = why,
             Command::Follow(following) => self.follow(following)?,
             Command::AllowPhone(id) => self.allow_phone(id)?,
             Command::RoomOpened => {

@@ -74,6 +74,8 @@ pub struct Session {
     pub live: LiveInput,
     /// The room this page is in, if any.
     pub room: Option<crate::room::RoomLink>,
+    /// Why this page has no rooms (served without a room server), once the page has asked.
+    pub rooms_off: Option<String>,
     world: World,
     messages: Messages,
     clock: f64,
@@ -93,6 +95,7 @@ impl Session {
             library: Library::new(storage),
             live: LiveInput::default(),
             room: None,
+            rooms_off: None,
             world: World::default(),
             messages: Messages::default(),
             clock: 0.0,

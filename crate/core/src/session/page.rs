@@ -52,7 +52,28 @@ impl Session {
                 ignored: self.live.motion.ignored,
             }
         });
-        mice.chain(motion).collect()
+        // The lecturer's allowed phones while their drive is fresh: force and torque in mN, mN·m.
+        let phones = self.room.iter().filter(|r| r.role == physcam_protocol::Role::Lecturer).flat_map(|r| {
+            r.phones.iter().filter(|(_, (_, at))| self.clock - at <= crate::room::DRIVE_STALE_S).map(|(id, (d, _))| {
+                let name = r.members.iter().find(|m| m.id == *id).map_or_else(|| format!("phone {id}"), |m| m.name.clone());
+                let milli = |v: f64| (v * 1000.0).round() as i32;
+                PageDevice {
+                    name: format!("room phone: {name}"),
+                    layout: "room",
+                    raw: [
+                        milli(d.force[0]),
+                        milli(d.force[1]),
+                        milli(d.force[2]),
+                        milli(d.torque[0]),
+                        milli(d.torque[1]),
+                        milli(d.torque[2]),
+                    ],
+                    reports: 0,
+                    ignored: 0,
+                }
+            })
+        });
+        mice.chain(motion).chain(phones).collect()
     }
 
     /// `window.physcam.cameras()`: every camera, in view order.

@@ -141,7 +141,7 @@ impl Session {
         }
         self.cameras.select_index(shared.selected);
         self.viewpoints.overview = shared.overview;
-        self.live.gains = shared.gains.clone();
+        self.live.gains = shared.gains;
     }
 
     /// What the room hears from this page this frame: the lecturer's state, a flying student's

@@ -13,6 +13,7 @@ mod log_slider;
 pub mod motion;
 mod plots;
 mod presets;
+mod room;
 mod scene;
 mod sharing;
 mod spacemouse;
@@ -107,6 +108,7 @@ impl Default for Panel {
                 Box::new(motion::Motion),
                 Box::new(takes::Takes::default()),
                 Box::new(sharing::Sharing::default()),
+                Box::new(room::Room::default()),
                 Box::new(plots::Plots),
             ],
             tallest: 0.0,

@@ -37,6 +37,8 @@ extern "C" {
     fn js_disable_motion();
     #[wasm_bindgen(js_namespace = physcamPage, js_name = motionStatus)]
     fn js_motion_status() -> String;
+    #[wasm_bindgen(js_namespace = physcamPage, js_name = room)]
+    fn js_room(op: &str, arg: &str);
 }
 
 /// The browser as the app's [`Platform`].
@@ -68,6 +70,9 @@ impl Platform for Browser {
     }
     fn disable_motion(&self) {
         js_disable_motion();
+    }
+    fn room(&self, op: &str, arg: &str) {
+        js_room(op, arg);
     }
     fn coarse_pointer(&self) -> bool {
         web_sys::window().and_then(|w| w.match_media("(pointer: coarse)").ok().flatten()).is_some_and(|q| q.matches())

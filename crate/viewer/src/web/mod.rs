@@ -15,6 +15,7 @@ use physcam_dynamics::Params;
 mod browser;
 mod classroom;
 mod motion;
+mod room;
 mod scenes;
 
 #[wasm_bindgen]
