@@ -217,6 +217,7 @@ fn test() -> Result {
             "tests/screens.test.mjs",
             "tests/api.test.mjs",
             "tests/big.test.mjs",
+            "tests/rooms.test.mjs",
         ],
     )
 }

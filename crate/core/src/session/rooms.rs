@@ -159,15 +159,11 @@ impl Session {
             }
             Role::Student => {
                 if self.room.as_ref().is_some_and(|r| !r.following) && self.room.as_mut().is_some_and(|r| r.due(frame_dt, POSES_EVERY_S)) {
-                    let cameras = self
-                        .cameras
-                        .all()
-                        .iter()
-                        .map(|c| {
-                            let s = c.rig.display_world();
-                            Pose { name: c.name.clone(), position: s.position.to_array(), orientation: quat(s.orientation) }
-                        })
-                        .collect();
+                    // The selected camera: the one the student flies (the lecturer draws one
+                    // frustum per student).
+                    let c = self.cameras.selected();
+                    let s = c.rig.display_world();
+                    let cameras = vec![Pose { name: c.name.clone(), position: s.position.to_array(), orientation: quat(s.orientation) }];
                     if let Some(r) = self.room.as_mut() {
                         r.send(&ClientMessage::Poses { cameras });
                     }

@@ -84,6 +84,15 @@ impl Section for Room {
                 if following != room.following {
                     cx.session.apply(physcam_core::Command::Follow(following));
                 }
+                // What the lecturer is showing besides its cameras.
+                let lesson = &room.lecturer["lesson"];
+                if let Some(title) = lesson["title"].as_str() {
+                    ui.label(format!("The lecturer's lesson: {title}, step {}", lesson["step"].as_u64().unwrap_or(0) + 1));
+                }
+                let take = &room.lecturer["take"];
+                if let (Some(name), Some(t), Some(d)) = (take["name"].as_str(), take["t"].as_f64(), take["duration"].as_f64()) {
+                    ui.label(format!("The lecturer plays the take {name}: {t:.1} of {d:.1} s"));
+                }
             }
             _ => {
                 let allowed = room.members.iter().any(|m| {

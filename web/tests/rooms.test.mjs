@@ -1,0 +1,140 @@
+// Rooms in the browser, against the room server that serves the page (cargo xtask test runs
+// physcam-server): a lecturer opens a room, two students follow it (one joining late), fly on their
+// own and show up in the lecturer's overview, and a phone page (a phone's screen and touch, its
+// tilt from synthetic deviceorientation events) asks to drive, is allowed, turns the lecturer's
+// camera and stops when it goes. The transport and the session do not depend on the backend: one
+// is run (the overview's screenshot is looked at).
+import { describe, test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { launch, open, frames, saveArtifact, forward } from './helpers.mjs';
+
+const PHONE = { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true };
+const cameras = (page) => page.evaluate(() => window.physcam.cameras());
+const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+const angle = (a, b) => 2 * Math.acos(Math.min(1, Math.abs(a.reduce((s, v, i) => s + v * b[i], 0))));
+
+/** Waits until `check(page)` holds (it returns a truthy value), up to `ms`. */
+async function until(page, check, ms = 10000, what = 'condition') {
+  const end = Date.now() + ms;
+  for (;;) {
+    const v = await check(page);
+    if (v) return v;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
+    await frames(page, 2);
+  }
+}
+
+/** The followers' cameras are at the lecturer's: names, and poses to 1 mm / 1 mrad. */
+async function inStep(lecturer, student) {
+  const [a, b] = [await cameras(lecturer), await cameras(student)];
+  return a.length === b.length && a.every((c, i) => c.name === b[i].name && dist(c.position, b[i].position) <= 1e-3 && angle(c.orientation, b[i].orientation) <= 1e-3);
+}
+
+// Every page keeps its animation frames while another is in front (a class is several screens).
+const EVERY_PAGE_DRAWS = ['--disable-background-timer-throttling', '--disable-renderer-backgrounding', '--disable-backgrounding-occluded-windows'];
+
+describe('rooms', () => {
+  let browser;
+  before(async () => { browser = await launch('webgl2', EVERY_PAGE_DRAWS); });
+  after(async () => { await browser?.close(); });
+
+  test('a lecturer, two students and a phone', async () => {
+    const lecturer = await open(browser, 'webgl2');
+    const room = await lecturer.evaluate(() => window.physcam.openRoom({ name: 'Ada' }));
+    assert.match(room.code, /^[2-9A-HJKMNP-Z]{8}$/);
+    assert.equal(room.as, 'lecturer');
+    assert.ok(room.connected && room.url.endsWith(`?room=${room.code}`), JSON.stringify(room));
+    await lecturer.evaluate(() => window.physcam.compare(['velocity-control', 'tripod']));
+
+    // A student follows from the link: the same views, and the cameras where the lecturer's are.
+    const bo = await open(browser, 'webgl2', { query: `room=${room.code}&name=Bo`, focusAt: null });
+    await until(bo, async (p) => (await p.evaluate(() => window.physcam.room()))?.connected, 10000, 'Bo connected');
+    await until(bo, (p) => inStep(lecturer, p), 10000, 'Bo in step');
+    // The lecturer flies: the student's cameras move along; once still, they are at its poses.
+    await lecturer.bringToFront();
+    await lecturer.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+    await lecturer.keyboard.down('KeyW');
+    await lecturer.waitForTimeout(700);
+    await lecturer.keyboard.up('KeyW');
+    await frames(lecturer, 60); // velocity control comes to rest
+    await until(bo, (p) => inStep(lecturer, p), 10000, 'Bo in step after the flight');
+    const moved = dist((await cameras(lecturer))[0].position, (await cameras(bo))[0].position);
+    assert.ok(moved <= 1e-3, `${moved} m apart`);
+
+    // A late joiner through the API is in step within a second.
+    // (Counted in the student's own frames: three pages drawing in software here run at a few
+    // frames a second, so wall time says more about this machine than about the room.)
+    const cy = await open(browser, 'webgl2', { focusAt: null });
+    const frameNow = () => cy.evaluate(() => window.physcam.stats().frames);
+    const joined = await frameNow();
+    await cy.evaluate((code) => window.physcam.joinRoom(code, { name: 'Cy' }), room.code);
+    await until(cy, (p) => inStep(lecturer, p), 20000, 'Cy in step');
+    const took = (await frameNow()) - joined;
+    assert.ok(took <= 60, `in step ${took} frames after joining (a second at 60 Hz)`);
+    const members = (await lecturer.evaluate(() => window.physcam.room())).members;
+    assert.deepEqual(members.map((m) => [m.name, m.as]).sort(), [['Ada', 'lecturer'], ['Bo', 'student'], ['Cy', 'student']]);
+
+    // Both fly on their own: the lecturer's overview shows them, named, where they are.
+    for (const [page, key] of [[bo, 'KeyW'], [cy, 'KeyS']]) {
+      await page.bringToFront();
+      const r = await page.evaluate(() => window.physcam.follow(false));
+      assert.equal(r.following, false);
+      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await page.keyboard.down(key);
+      await page.waitForTimeout(800);
+      await page.keyboard.up(key);
+      await frames(page, 30);
+    }
+    await lecturer.bringToFront();
+    await lecturer.evaluate(() => window.physcam.setOverview('top-down'));
+    const flying = await until(lecturer, async (p) => { const c = await p.evaluate(() => window.physcam.classCameras()); return c.length === 2 && c; }, 10000, 'two flying students');
+    assert.deepEqual(flying.map((c) => c.name).sort(), ['Bo', 'Cy']);
+    const boAt = (await cameras(bo))[0].position;
+    await until(lecturer, async (p) => dist((await p.evaluate(() => window.physcam.classCameras())).find((c) => c.name === 'Bo').position, boAt) < 0.05, 5000, "Bo's pose at the lecturer");
+    const overview = (await lecturer.evaluate(() => window.physcam.panes())).find((p) => p.shows === 'overview');
+    assert.ok(overview.names.length >= 4, `the overview names both cameras and both students: ${overview.names.length}`);
+    saveArtifact('rooms-lecturer-overview-two-students.png', await lecturer.screenshot());
+    // Following again, a student leaves the lecturer's class and is back in step.
+    await bo.evaluate(() => window.physcam.follow(true));
+    await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.classCameras())).length === 1, 5000, 'Bo landed');
+    await until(bo, (p) => inStep(lecturer, p), 5000, 'Bo following again');
+
+    // A phone page asks to drive; once allowed, its tilt turns the lecturer's selected camera.
+    const phoneContext = await browser.newContext(PHONE);
+    const phone = await open(browser, 'webgl2', { context: phoneContext, query: `room=${room.code}&as=phone&name=phone`, focusAt: null });
+    await until(phone, async (p) => (await p.evaluate(() => window.physcam.room()))?.connected, 10000, 'the phone connected');
+    const request = await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.room())).requests[0], 5000, "the phone's request");
+    assert.equal(request.name, 'phone');
+    await phone.evaluate(() => window.physcam.enableMotion());
+    const tilt = (beta) => phone.evaluate((b) => window.dispatchEvent(new DeviceOrientationEvent('deviceorientation', { alpha: 20, beta: b, gamma: 0 })), beta);
+    await tilt(60);
+    await frames(phone, 5);
+    const before = (await cameras(lecturer))[0];
+    // Not allowed yet: nothing reaches the lecturer.
+    for (let i = 0; i < 10; i++) { await tilt(40); await frames(phone, 2); }
+    assert.ok(angle(before.orientation, (await cameras(lecturer))[0].orientation) < 1e-6, 'a phone drives only once allowed');
+    await lecturer.evaluate((id) => window.physcam.allowPhone(id), request.id);
+    await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.room())).requests.length === 0, 5000, 'allowed');
+    const pump = setInterval(() => { tilt(40).catch(() => {}); }, 33);
+    const driving = await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.state())).devices.find((d) => d.name === 'room phone: phone'), 5000, "the phone in the lecturer's devices");
+    assert.equal(driving.layout, 'room');
+    await until(lecturer, async () => angle(before.orientation, (await cameras(lecturer))[0].orientation) > 0.01, 5000, "the phone turning the lecturer's camera");
+    // The phone goes: within half a second its drive is gone from the lecturer's devices.
+    clearInterval(pump);
+    await phoneContext.close();
+    const gone = Date.now();
+    await until(lecturer, async (p) => !(await p.evaluate(() => window.physcam.state())).devices.some((d) => d.name.startsWith('room phone')), 3000, 'the phone gone');
+    assert.ok(Date.now() - gone < 1500, `gone after ${Date.now() - gone} ms (0.5 s and the page's frames)`);
+    for (const p of [lecturer, bo, cy]) assert.deepEqual(p.errors, []);
+  });
+
+  test('a bad code is refused with the reason, and nothing changes', async () => {
+    const page = await open(browser, 'webgl2', { focusAt: null });
+    const e = await page.evaluate(() => window.physcam.joinRoom('O0O0').then(() => null, (x) => x.message));
+    assert.match(e, /^`O0O0` is not a room code/);
+    assert.equal(await page.evaluate(() => window.physcam.room()), null);
+    const e2 = await page.evaluate(() => window.physcam.joinRoom('ABCDEFGH', { as: 'lecturer' }).then(() => null, (x) => x.message));
+    assert.match(e2, /is not a way to join a room/);
+    assert.deepEqual(page.errors, []);
+  });
+});
