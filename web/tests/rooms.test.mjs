@@ -120,11 +120,14 @@ describe('rooms', () => {
     assert.equal(driving.layout, 'room');
     await until(lecturer, async () => angle(before.orientation, (await cameras(lecturer))[0].orientation) > 0.01, 5000, "the phone turning the lecturer's camera");
     // The phone goes: within half a second its drive is gone from the lecturer's devices.
+    // (Counted in the lecturer's frames, as above: a page here draws a few frames a second.)
     clearInterval(pump);
+    const lecturerFrames = () => lecturer.evaluate(() => window.physcam.stats().frames);
+    const gone = await lecturerFrames();
     await phoneContext.close();
-    const gone = Date.now();
-    await until(lecturer, async (p) => !(await p.evaluate(() => window.physcam.state())).devices.some((d) => d.name.startsWith('room phone')), 3000, 'the phone gone');
-    assert.ok(Date.now() - gone < 1500, `gone after ${Date.now() - gone} ms (0.5 s and the page's frames)`);
+    await until(lecturer, async (p) => !(await p.evaluate(() => window.physcam.state())).devices.some((d) => d.name.startsWith('room phone')), 10000, 'the phone gone');
+    const after = (await lecturerFrames()) - gone;
+    assert.ok(after <= 30, `gone ${after} lecturer frames after the phone closed (half a second at 60 Hz)`);
     for (const p of [lecturer, bo, cy]) assert.deepEqual(p.errors, []);
   });
 
