@@ -249,3 +249,31 @@ fn a_static_tilt_gimbal_holds_its_tilt_while_the_camera_pans_round() {
     let (right, back) = (s.orientation * DVec3::X, s.orientation * DVec3::Z);
     assert!(right.y.abs() < 1e-6 && back.y.abs() < 1e-6, "level again: {right:?} {back:?}");
 }
+
+#[test]
+fn a_level_head_with_a_constant_yaw_moment_is_exact_per_axis() {
+    // With I_y = I_z the yaw moment J(θ) = I_y cos²θ + I_z sin²θ is constant, so J' = 0 and the
+    // head's equations decouple: I_x θ'' = τ − k θ' and J ψ'' = 0. With I_x = 1, k = 1 N·m·s/rad,
+    // τ = ½ N·m from rest: θ' = ½ (1 − e^{−t}), θ = ½ (t − 1 + e^{−t}), while the frictionless yaw
+    // keeps ψ' = 1 rad/s, ψ = t. The free head's flow and the viscous step then commute, so the
+    // stable step is exact, as the per-axis steps of every other mount are.
+    let mut p = presets::acceleration_control();
+    p.locks.horizon = true;
+    p.floor = false;
+    p.inertia = Some(DVec3::new(1.0, 2.0, 2.0));
+    p.angular = AxisFriction { viscous: DVec3::new(1.0, 0.0, 0.0), ..AxisFriction::FREE };
+    let start = CameraState { angular_velocity: DVec3::Y, ..CameraState::default() };
+    for dt in [1e-3, 1e-2] {
+        let t = 2.0;
+        let s = run(&p, &push(DVec3::ZERO, DVec3::new(0.5, 0.0, 0.0)), t, dt, start);
+        let pitch = 0.5 * (t - 1.0 + (-t).exp());
+        let pitch_rate = 0.5 * (1.0 - (-t).exp());
+        let want = DQuat::from_rotation_y(t) * DQuat::from_rotation_x(pitch);
+        let angle = 2.0 * (s.orientation.conjugate() * want).xyz().length().asin();
+        let up = s.orientation.inverse() * DVec3::Y;
+        let (rate, yaw_rate) = (s.angular_velocity.x, s.angular_velocity.dot(up));
+        assert!(angle < 1e-9, "dt = {dt}: orientation off by {angle:e} rad");
+        assert!((rate - pitch_rate).abs() < 1e-9, "dt = {dt}: pitch rate {rate} vs {pitch_rate}");
+        assert!((yaw_rate - 1.0).abs() < 1e-9, "dt = {dt}: yaw rate {yaw_rate}");
+    }
+}

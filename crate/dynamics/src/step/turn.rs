@@ -146,7 +146,8 @@ pub(super) fn rotate_free(state: &CameraState, mount: &Mount<'_>, inertia: DVec3
 /// (Störmer–Verlet in θ with `p_ψ` fixed, then `θ'` set from the energy, so `A` keeps energy and
 /// `p_ψ` to rounding) and `B` the mount's exact viscous step of both rates with `J` held. With an
 /// axis static, or with the paper's scheme, each axis is solved on its own with the coupling held
-/// constant over the step (as the paper holds the gyroscopic term).
+/// constant over the step (as the paper holds the gyroscopic term); so is a head whose `J` is
+/// constant (`I_y = I_z`), where there is no coupling and the per-axis steps are exact.
 #[inline(always)]
 pub(super) fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec3, torque: DVec3) -> Turned {
     // World up in the body frame (in the body y–z plane), straight from the quaternion when it is
@@ -169,7 +170,10 @@ pub(super) fn rotate_level(state: &CameraState, mount: &Mount<'_>, inertia: DVec
     let kinds = classify(mount.holds.head, &mount.params.angular, head_rate, head_torque, mount.brake);
     // dJ/dθ = 2 (I_z − I_y) sin θ cos θ, with (cos θ, −sin θ) = (up.y, up.z).
     let slope = |up: DVec3| -2.0 * (inertia.z - inertia.y) * up.y * up.z;
-    let step = if mount.params.integrator == Integrator::Stable && kinds.fixed() & 0b11 == 0 {
+    // With I_y = I_z, J is constant: the head's flows commute and the per-axis steps below are
+    // exact, where the split would be second order only.
+    let varying = inertia.y != inertia.z;
+    let step = if mount.params.integrator == Integrator::Stable && kinds.fixed() & 0b11 == 0 && varying {
         // Störmer–Verlet for the free head with the mount's step B in the middle of its drift:
         // K(h/2) D(h/2) B(h) D(h/2) K(h/2), where K kicks p_θ by the generalised force
         // ½ J'(θ) ψ'² = p_ψ² J'/(2 J²) and D drifts θ and ψ. The sequence is a palindrome of exact
