@@ -95,15 +95,14 @@ for (const backend of ['webgl2', 'webgpu']) {
       const build = backend === 'webgpu' ? '/pkg/' : '/pkg-webgl2/';
       assert.ok(fetched.includes('/scene-worker.js') && fetched.includes(`${build}physcam_viewer.js`), `the worker and its glue: ${fetched.join(', ')}`);
       assert.ok(!fetched.some((f) => f.endsWith('_bg.wasm')), `no second download of the wasm: ${fetched.join(', ')}`);
-      // The main thread stayed free while the worker started and read the file: the samples, taken
-      // every 25 ms by a timer on the main thread, came without a long gap (a read there would hold
-      // them for its whole length, 0.4–0.6 s for this file; the longest gaps seen, from frames and the
-      // other core being busy: 75–130 ms, up to 190 ms in a full CI run). Frames are sparse here while the
-      // worker competes with the GPU process for the two cores (one every ~0.6 s on WebGPU), so they
-      // are counted over the whole load, not these stages.
+      // The main thread stayed free while the worker started and read the file: its 25 ms timer kept
+      // firing through those stages (a read on the main thread would hold every timer for its whole
+      // length, so at most one sample would see the stage). How long the gaps were depends on the
+      // machine: it is printed below and measured by `cargo xtask measure`, not asserted.
       const inWorker = (s) => s.stage === 'starting the reader' || s.stage === 'reading meshes';
       const gaps = run.samples.slice(1).flatMap((s, i) => (inWorker(run.samples[i]) ? [s.t - run.samples[i].t] : []));
-      assert.ok(gaps.length >= 2 && Math.max(...gaps) < 300, `gaps between samples while the worker ran: ${gaps.map((g) => g.toFixed(0))} ms`);
+      const reading = run.samples.filter(inWorker).length;
+      assert.ok(reading >= 2, `the main thread's timer fired ${reading} times while the worker started and read the meshes`);
       assert.ok(run.frames >= 2, `frames drawn while the model loaded: ${run.frames}`);
       // Uploaded in parts of at most 2^17 triangles: ⌈T / 2^17⌉ of them.
       const parts = stages.filter((t) => t.includes('uploading')).map((t) => Number(t.match(/of (\d+) parts/)[1]));

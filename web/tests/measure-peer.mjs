@@ -8,13 +8,20 @@ import { launch, url, BASE } from './helpers.mjs';
 const MODEL = '/measure/knot.glb';
 const RUNS = Number(process.env.PEER_RUNS || 5);
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.length >> 1]; };
-// The median interval between 40 animation frames, in the page.
-const interval = (page) => page.evaluate(async () => {
+// Animation frames' times: `n` of them, or as many as come in `ms` (a software GPU draws a few a
+// second, so a count alone would bound nothing).
+const frames = (page, n, ms) => page.evaluate(async ([n, ms]) => {
+  const t0 = performance.now();
   const t = [];
-  for (let i = 0; i < 41; i++) t.push(await new Promise((r) => requestAnimationFrame(r)));
+  while (t.length < n && performance.now() - t0 < ms) t.push(await new Promise((r) => requestAnimationFrame(r)));
+  return t;
+}, [n, ms]);
+// The median interval between 40 animation frames (or those of 4 s), in the page.
+const interval = async (page) => {
+  const t = await frames(page, 41, 4000);
   const d = t.slice(1).map((x, i) => x - t[i]).sort((a, b) => a - b);
-  return d[d.length >> 1];
-});
+  return d[d.length >> 1] ?? NaN;
+};
 
 async function physcam(browser, backend) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -29,7 +36,7 @@ async function physcam(browser, backend) {
     if (t.firstFrameTriangles !== n) throw new Error(`the first frame showed ${t.firstFrameTriangles} triangles, not the model`);
     return t.firstFrame;
   }, triangles);
-  await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
+  await frames(page, 130, 8000);
   const frameMs = (await page.evaluate(() => window.physcam.stats())).frameMs;
   const intervalMs = await interval(page);
   await page.close();

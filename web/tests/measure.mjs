@@ -4,6 +4,16 @@
 // window: short enough for a software GPU's ~4 frames a second).
 import { launch, url } from './helpers.mjs';
 
+// Animation frames' times: `n` of them, or as many as come in `ms` (a software GPU draws a few a
+// second, so a count alone would bound nothing).
+const frames = (page, n, ms) => page.evaluate(async ([n, ms]) => {
+  const t0 = performance.now();
+  const t = [];
+  while (t.length < n && performance.now() - t0 < ms) t.push(await new Promise((r) => requestAnimationFrame(r)));
+  return t;
+}, [n, ms]);
+const medianInterval = (t) => { const d = t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b); return d[d.length >> 1] ?? NaN; };
+
 for (const backend of ['webgl2', 'webgpu']) {
   const browser = await launch(backend);
   const firsts = [];
@@ -21,20 +31,15 @@ for (const backend of ['webgl2', 'webgpu']) {
       download = await page.evaluate(() => performance.getEntriesByType('resource').concat(performance.getEntriesByType('navigation'))
         .reduce((acc, e) => ({ transfer: acc.transfer + (e.transferSize || 0), body: acc.body + (e.decodedBodySize || 0),
           wasm: e.name.endsWith('.wasm') ? e.transferSize : acc.wasm }), { transfer: 0, body: 0, wasm: 0 }));
-      await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
+      await frames(page, 130, 8000);
       frame = await page.evaluate(() => window.physcam.stats());
-      // Frame intervals seen by the page over 60 frames (display pacing, for context).
-      frame.intervalMs = await page.evaluate(async () => {
-        const t = [];
-        for (let i = 0; i <= 60; i++) t.push(await new Promise((r) => requestAnimationFrame(r)));
-        const d = t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b);
-        return d[d.length >> 1];
-      });
+      // Frame intervals seen by the page over 60 frames or 4 s (display pacing, for context).
+      frame.intervalMs = medianInterval(await frames(page, 61, 4000));
     }
     if (run === RUNS - 1) {
       // CPU per frame with 1 and with 4 views side by side (and the overview) on the default scene.
       const median = async () => {
-        await page.evaluate(async () => { for (let i = 0; i < 130; i++) await new Promise((r) => requestAnimationFrame(r)); });
+        await frames(page, 130, 8000);
         return (await page.evaluate(() => window.physcam.stats())).frameMs;
       };
       frame.views1 = await median();
