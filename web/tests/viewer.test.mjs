@@ -436,6 +436,31 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a camera with the smallest inertia stays at rest, finite and stepping (#30)', async () => {
+      // inertia 1e-6 on every axis, frictionless, then with springs of 1e6: no input, no force, so
+      // the camera stays where the scene put it, and the clock runs.
+      const page = await open(browser, backend);
+      for (const springs of [false, true]) {
+        const before = await page.evaluate((springs) => {
+          const p = window.physcam.params();
+          p.inertia = [1e-6, 1e-6, 1e-6];
+          p.angular.viscous = [0, 0, 0];
+          p.linear.viscous = [0, 0, 0];
+          if (springs) Object.assign(p.angular, { spring: [1e6, 1e6, 1e6], static_torque: [1e6, 1e6, 1e6], static_speed: [1e6, 1e6, 1e6] });
+          window.physcam.setParams(p);
+          return window.physcam.state();
+        }, springs);
+        await waitSim(page, 0.5);
+        const s = await state(page);
+        assert.ok(s.t > before.t, `the clock ran: ${before.t} → ${s.t}`);
+        assert.deepEqual([s.position, s.orientation], [before.position, before.orientation], `springs ${springs}: at rest where it was`);
+        for (const v of [...s.velocity, ...s.angularVelocity]) assert.equal(v, 0);
+      }
+      const lost = (await page.evaluate(() => window.physcam.messages())).filter((m) => /finite/.test(m.text));
+      assert.deepEqual(lost, []);
+      await page.context().close();
+    });
+
     test('a model on a server that does not allow this page (CORS) says so', async () => {
       const page = await open(browser, backend);
       // The same test server under another name is another origin, and it sends no CORS headers.
