@@ -56,6 +56,55 @@ pub async fn serve(listener: tokio::net::TcpListener, config: Config) -> std::io
     axum::serve(listener, app).await
 }
 
+/// Serves `config` over HTTPS on `listener` with `tls` ([`tls_config`]), until the process ends.
+///
+/// # Errors
+/// The listener fails.
+pub async fn serve_tls(listener: std::net::TcpListener, config: Config, tls: TlsConfig) -> std::io::Result<()> {
+    let (app, _rooms) = router(&config);
+    listener.set_nonblocking(true)?;
+    axum_server::from_tcp_rustls(listener, tls)?.serve(app.into_make_service()).await
+}
+
+/// A certificate and its key, ready to serve HTTPS.
+pub type TlsConfig = axum_server::tls_rustls::RustlsConfig;
+
+/// The TLS setup from the PEM certificate chain in `cert` and the private key in `key`.
+///
+/// # Errors
+/// A file cannot be read or is not a certificate and key that fit each other: the message's first
+/// sentence says which file and what is wrong.
+pub async fn tls_config(cert: &std::path::Path, key: &std::path::Path) -> std::io::Result<TlsConfig> {
+    use std::io::{Error, ErrorKind};
+    // One process-wide provider; a second install (tests, a restart in-process) is harmless. ring
+    // has no post-quantum key exchange (hence the deprecation): what a class's LAN page needs is a
+    // secure context, and ring builds without cmake.
+    #[allow(deprecated)]
+    let _ = rustls::crypto::ring::default_provider().install_default();
+    let read = |path: &std::path::Path, what: &str| {
+        std::fs::read(path).map_err(|e| Error::new(e.kind(), format!("The TLS {what} {} cannot be read: {e}.", path.display())))
+    };
+    let (cert_pem, key_pem) = (read(cert, "certificate")?, read(key, "key")?);
+    if !String::from_utf8_lossy(&cert_pem).contains("-----BEGIN CERTIFICATE-----") {
+        return Err(Error::new(
+            ErrorKind::InvalidData,
+            format!("The TLS certificate {} is not a PEM certificate (no BEGIN CERTIFICATE).", cert.display()),
+        ));
+    }
+    if !String::from_utf8_lossy(&key_pem).contains("PRIVATE KEY-----") {
+        return Err(Error::new(
+            ErrorKind::InvalidData,
+            format!("The TLS key {} is not a PEM private key (no BEGIN … PRIVATE KEY).", key.display()),
+        ));
+    }
+    axum_server::tls_rustls::RustlsConfig::from_pem(cert_pem, key_pem).await.map_err(|e| {
+        Error::new(
+            ErrorKind::InvalidData,
+            format!("The TLS certificate {} and key {} do not make a TLS setup: {e}.", cert.display(), key.display()),
+        )
+    })
+}
+
 /// `GET /rooms`: this server has rooms (a static host answers 404, and the page says rooms are off).
 async fn available() -> impl IntoResponse {
     axum::Json(serde_json::json!({ "version": physcam_protocol::VERSION }))
