@@ -5,6 +5,7 @@
 //! - `cargo xtask dist` — the same without serving.
 //! - `cargo xtask test` — every test: native (`cargo test`), shader validation, and the browser tests in
 //!   headless Chromium for WebGPU and WebGL2 (installing Chromium and the npm packages when missing).
+//! - `cargo xtask measure room` — a room with 100 students on loopback: latencies, CPU, memory.
 //! - `cargo xtask measure` — wasm size, time to first frame and CPU time per frame, for both backends;
 //!   ns per physics step native and as wasm.
 
@@ -44,8 +45,10 @@ fn main() -> ExitCode {
         Some("test") => test(),
         // `measure step`: only the physics step's cost (a minute instead of a quarter hour).
         Some("measure") if args.get(1).map(String::as_str) == Some("step") => browser_prerequisites().and_then(|()| step_cost()),
+        // `measure room`: a room with 100 students and a phone on loopback (native, seconds).
+        Some("measure") if args.get(1).map(String::as_str) == Some("room") => room_figures(),
         Some("measure") => measure(),
-        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure [step]".into()),
+        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure [step | room]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -270,6 +273,7 @@ fn measure() -> Result {
     peer(&dist)?;
     browser_tests(&dist, "tests/measure-peer.mjs", &[])?;
     step_cost()?;
+    room_figures()?;
     step("takes: size per minute, seeking in a 10-minute take (native)");
     run(Command::new(env!("CARGO")).current_dir(root()).args([
         "run",
@@ -282,6 +286,24 @@ fn measure() -> Result {
         "--example",
         "take_figures",
     ]))
+}
+
+/// A room's figures: the release server in its own process, a lecturer, 100 students and a phone
+/// on loopback (crate/server/examples/room_figures.rs).
+fn room_figures() -> Result {
+    step("rooms: a lecturer, 100 students and a phone on loopback");
+    let root = root();
+    run(Command::new(env!("CARGO")).current_dir(&root).args([
+        "build",
+        "--quiet",
+        "--release",
+        "-p",
+        "physcam-server",
+        "--bins",
+        "--example",
+        "room_figures",
+    ]))?;
+    run(&mut Command::new(root.join("target/release/examples/room_figures")))
 }
 
 /// ns per prepared physics step, native (release) and as wasm (the shipped `wasm-release` profile

@@ -52,7 +52,13 @@ pub fn router(config: &Config) -> (Router, Arc<Rooms>) {
 /// # Errors
 /// The listener fails.
 pub async fn serve(listener: tokio::net::TcpListener, config: Config) -> std::io::Result<()> {
+    use axum::serve::ListenerExt;
     let (app, _rooms) = router(&config);
+    // Poses and drives are small messages sent often: without TCP_NODELAY each waits on the
+    // previous one's delayed acknowledgement (tens of milliseconds).
+    let listener = listener.tap_io(|tcp| {
+        let _ = tcp.set_nodelay(true);
+    });
     axum::serve(listener, app).await
 }
 
@@ -63,7 +69,9 @@ pub async fn serve(listener: tokio::net::TcpListener, config: Config) -> std::io
 pub async fn serve_tls(listener: std::net::TcpListener, config: Config, tls: TlsConfig) -> std::io::Result<()> {
     let (app, _rooms) = router(&config);
     listener.set_nonblocking(true)?;
-    axum_server::from_tcp_rustls(listener, tls)?.serve(app.into_make_service()).await
+    // TCP_NODELAY as in `serve`.
+    let acceptor = axum_server::tls_rustls::RustlsAcceptor::new(tls).acceptor(axum_server::accept::NoDelayAcceptor);
+    axum_server::from_tcp(listener)?.acceptor(acceptor).serve(app.into_make_service()).await
 }
 
 /// A certificate and its key, ready to serve HTTPS.
@@ -122,7 +130,11 @@ async fn open(State(rooms): State<Arc<Rooms>>) -> Response {
 async fn join(ws: WebSocketUpgrade, Path(code): Path<String>, State(rooms): State<Arc<Rooms>>) -> Response {
     // The frame limit above the protocol's, so that an oversize message is read, refused with its
     // reason and closed here rather than dropped by the transport without one.
+    // Buffers of 8 KiB instead of 128 KiB: a member's messages are a few kB (they grow for a
+    // bigger one), and a room holds up to 200 members.
     ws.max_message_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
         .max_frame_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
+        .read_buffer_size(8 << 10)
+        .write_buffer_size(8 << 10)
         .on_upgrade(move |socket| connection::run(socket, code, rooms))
 }
