@@ -5,6 +5,8 @@
 //! - `cargo xtask dist` — the same without serving.
 //! - `cargo xtask test` — every test: native (`cargo test`), shader validation, and the browser tests in
 //!   headless Chromium for WebGPU and WebGL2 (installing Chromium and the npm packages when missing).
+//! - `cargo xtask measure open` — first and repeat visits on both backends for three models, beside
+//!   the three.js peer: the open-time table.
 //! - `cargo xtask measure room` — a room with 100 students on loopback: latencies, CPU, memory.
 //! - `cargo xtask measure` — wasm size, time to first frame and CPU time per frame, for both backends;
 //!   ns per physics step native and as wasm.
@@ -47,8 +49,10 @@ fn main() -> ExitCode {
         Some("measure") if args.get(1).map(String::as_str) == Some("step") => browser_prerequisites().and_then(|()| step_cost()),
         // `measure room`: a room with 100 students and a phone on loopback (native, seconds).
         Some("measure") if args.get(1).map(String::as_str) == Some("room") => room_figures(),
+        // `measure open`: first and repeat visits, both backends, three models, beside three.js.
+        Some("measure") if args.get(1).map(String::as_str) == Some("open") => open_figures(),
         Some("measure") => measure(),
-        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure [step | room]".into()),
+        _ => Err("usage: cargo xtask serve [--port N] | dist | test | measure [step | room | open]".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -228,7 +232,7 @@ fn test() -> Result {
 /// The three.js peer (`web/peer/`, bundled with esbuild) and the model both open, in `dist/`.
 fn peer(dist: &Path) -> Result {
     let root = root();
-    step("building the three.js peer (esbuild) and the 120 k-triangle model both open");
+    step("building the three.js peer (esbuild) and the models both open (the knot, the CAD-like assembly)");
     let out = dist.join("peer");
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     // three-viewer: the load-time peer; three-look: the materials comparison (files.test.mjs).
@@ -242,11 +246,20 @@ fn peer(dist: &Path) -> Result {
             format!("--outfile={}", out.join(format!("{name}.js")).display()),
         ]))?;
     }
-    let model = dist.join("measure/knot.glb");
     run(Command::new(env!("CARGO"))
         .current_dir(&root)
         .args(["run", "--quiet", "-p", "physcam-scene", "--features", "writer", "--example", "write_measure_model", "--"])
-        .arg(&model))
+        .arg(dist.join("measure/knot.glb"))
+        .arg(dist.join("measure/cad.glb")))
+}
+
+/// The open-time table: first and repeat visit, both backends, the default scene, the knot and
+/// the CAD-like model, interleaved with the three.js peer (web/tests/measure-open.mjs).
+fn open_figures() -> Result {
+    let dist = dist()?;
+    browser_prerequisites()?;
+    peer(&dist)?;
+    browser_tests(&dist, "tests/measure-open.mjs", &[])
 }
 
 fn measure() -> Result {

@@ -207,3 +207,21 @@ fn an_allowed_phones_drive_moves_the_lecturers_camera_and_stops_when_it_goes_qui
     let after = zero_after.expect("the drive went to zero");
     assert!(after <= 0.5 + 1.0 / 60.0, "zero after {after} s");
 }
+
+#[test]
+fn the_lecturers_overview_from_above_frames_its_flying_students() {
+    // A student 200 m away: the overview from above, which frames the lecturer's own cameras,
+    // widens until the student is inside its view (|x − centre| ≤ height · tan(fov/2)).
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    lecturer.apply(Command::SetOverview(physcam_core::overview::Overview::TopDown));
+    let (before, _) = lecturer.overview_pose().unwrap();
+    let far = physcam_protocol::Pose { name: "camera 1".into(), position: [200.0, 1.6, -40.0], orientation: [1.0, 0.0, 0.0, 0.0] };
+    lecturer.room_message(&write(&ServerMessage::Poses { id: 2, name: "Bo".into(), cameras: vec![far] }));
+    let (eye, look) = lecturer.overview_pose().unwrap();
+    assert!(eye.y > before.y, "it rose to take the student in: {} → {}", before.y, eye.y);
+    let reach = (eye.y - 1.6) * f64::from(physcam_core::FOV_Y * 0.5).tan();
+    assert!((eye.x - 200.0).abs() <= reach && (eye.z + 40.0).abs() <= reach, "the student at (200, −40) within {reach} m of {eye}");
+    assert!((look * DVec3::NEG_Z).y < -0.999, "still looking straight down");
+}

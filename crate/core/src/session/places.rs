@@ -50,9 +50,11 @@ impl Session {
         self.cameras.place_all(v.position(), v.orientation());
     }
 
-    /// Where the overview looks from (world m) and its orientation, if it is on.
+    /// Where the overview looks from (world m) and its orientation, if it is on: from above it
+    /// frames the lecturer's flying students too.
     #[must_use]
     pub fn overview_pose(&self) -> Option<(glam::DVec3, glam::DQuat)> {
-        self.viewpoints.overview_pose(&self.cameras)
+        let class: Vec<glam::DVec3> = self.class_cameras().iter().map(|c| glam::DVec3::from_array(c.position)).collect();
+        self.viewpoints.overview_pose(&self.cameras, &class)
     }
 }

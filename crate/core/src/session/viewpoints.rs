@@ -43,10 +43,11 @@ impl Viewpoints {
     }
 
     /// Where the overview looks from (world m) and its orientation, if it is on: from above,
-    /// framing every camera and trail (at least a few metres of rig size across), or behind and
-    /// above the selected camera, level, following it.
+    /// framing every camera and trail and the points in `also` (a room's flying students; at
+    /// least a few metres of rig size across), or behind and above the selected camera, level,
+    /// following it.
     #[must_use]
-    pub fn overview_pose(&self, cameras: &Cameras) -> Option<(DVec3, DQuat)> {
+    pub fn overview_pose(&self, cameras: &Cameras, also: &[DVec3]) -> Option<(DVec3, DQuat)> {
         let scale = cameras.selected().rig.scale();
         match self.overview {
             Overview::Off => None,
@@ -59,6 +60,10 @@ impl Viewpoints {
                         min = min.min(q);
                         max = max.max(q);
                     }
+                }
+                for &q in also.iter().filter(|q| q.is_finite()) {
+                    min = min.min(q);
+                    max = max.max(q);
                 }
                 let centre = (min + max) * 0.5;
                 // Half the side to show: the cameras' spread with a margin, at least 1 rig m.

@@ -1,0 +1,89 @@
+// `cargo xtask measure open`: how fast a page opens, first visit and repeat visit, on both
+// backends, for the default scene, the project's 120 k-triangle model (one mesh) and a CAD-like
+// one (340 nodes, meshes and materials), physcam interleaved with the three.js peer (GLTFLoader +
+// OrbitControls). Times are taken in the page: navigation → the first frame that shows the whole
+// model (physcam: `physcamTimings.firstFrame` once that frame showed the model; the peer: after its
+// first render()). A first visit is a fresh browser context; a repeat visit opens the page again
+// in the same context (the HTTP cache and the compiled-code cache warm). Not a test: a table.
+import { launch, url, BASE } from './helpers.mjs';
+
+const RUNS = Number(process.env.OPEN_RUNS || 5);
+const MODELS = [
+  { name: 'default scene', query: '' },
+  { name: 'knot, 120 k triangles, 1 mesh', query: 'scene=/measure/knot.glb', file: '/measure/knot.glb' },
+  { name: 'CAD-like, 118 k triangles, 340 meshes', query: 'scene=/measure/cad.glb', file: '/measure/cad.glb' },
+];
+
+// Navigation → the first frame with the model, in one page.
+async function physcam(page, backend, model) {
+  await page.goto(url(backend, { query: model.query }), { timeout: 120000 });
+  await page.evaluate(() => window.physcam.ready);
+  return page.evaluate(async (wantModel) => {
+    // The model is shown once the scene is no longer the default one (or at once for the default).
+    for (;;) {
+      const t = window.physcamTimings;
+      const s = window.physcam.stats();
+      if (t?.firstFrame !== undefined && (!wantModel || (s.triangles > 0 && t.firstFrameTriangles === s.triangles))) return t.firstFrame;
+      if (wantModel && t?.firstFrame !== undefined && t.firstFrameTriangles !== s.triangles && s.triangles > 0 && s.uploading === null) {
+        throw new Error(`the first frame showed ${t.firstFrameTriangles} triangles, the model has ${s.triangles}`);
+      }
+      await new Promise((r) => requestAnimationFrame(r));
+    }
+  }, !!model.file);
+}
+
+async function peer(page, model) {
+  await page.goto(`${BASE}peer/three-viewer.html?scene=${model.file}`, { timeout: 120000 });
+  await page.waitForFunction(() => window.peer && (window.peer.firstFrame !== undefined || window.peer.error), null, { timeout: 120000 });
+  const p = await page.evaluate(() => window.peer);
+  if (p.error) throw new Error(`the three.js peer failed: ${p.error}`);
+  return p.firstFrame;
+}
+
+// A first visit and a repeat visit in one fresh context: [first, repeat] ms.
+async function visits(browser, open) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const out = [];
+  for (let i = 0; i < 2; i++) {
+    const page = await context.newPage();
+    out.push(await open(page));
+    await page.close();
+  }
+  await context.close();
+  return out;
+}
+
+const stats = (v) => {
+  const s = [...v].sort((a, b) => a - b);
+  return `${s[s.length >> 1].toFixed(0)} (${s[0].toFixed(0)}–${s.at(-1).toFixed(0)})`;
+};
+const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
+
+const rows = [];
+for (const backend of ['webgpu', 'webgl2']) {
+  const browser = await launch(backend);
+  for (const model of MODELS) {
+    const ours = { first: [], repeat: [] };
+    const theirs = { first: [], repeat: [] };
+    for (let i = 0; i < RUNS; i++) {
+      const [a, b] = await visits(browser, (page) => physcam(page, backend, model));
+      ours.first.push(a);
+      ours.repeat.push(b);
+      if (model.file) {
+        const [c, d] = await visits(browser, (page) => peer(page, model));
+        theirs.first.push(c);
+        theirs.repeat.push(d);
+      }
+    }
+    for (const visit of ['first', 'repeat']) {
+      const ratio = model.file ? `×${(median(ours[visit]) / median(theirs[visit])).toFixed(2)}` : '—';
+      rows.push(`| ${backend} | ${model.name} | ${visit} | ${stats(ours[visit])} | ${model.file ? stats(theirs[visit]) : '—'} | ${ratio} |`);
+    }
+    console.log(rows.slice(-2).join('\n'));
+  }
+  await browser.close();
+}
+console.log(`\nnavigation → first frame with the whole model, ms, median (range) of ${RUNS} interleaved loads each\n`);
+console.log('| backend | model | visit | physcam | three.js | physcam ÷ three.js |');
+console.log('|---|---|---|---|---|---|');
+console.log(rows.join('\n'));
