@@ -33,6 +33,8 @@ pub use messages::{Level, Message};
 pub use overview::{Overview, Trail};
 pub use panes::{Pane, grid};
 pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
-pub use session::{BlendState, Cameras, Classroom, Command, Event, Library, MAX_CAMERAS, Routing, Session, Takes, Viewpoints};
+pub use session::{
+    BlendState, Cameras, Classroom, Command, Event, LecturersLesson, Library, MAX_CAMERAS, Routing, Session, Takes, Viewpoints,
+};
 pub use share::{ShareError, Shared, SharedView};
 pub use viewpoint::Viewpoint;

@@ -225,3 +225,31 @@ fn the_lecturers_overview_from_above_frames_its_flying_students() {
     assert!((eye.x - 200.0).abs() <= reach && (eye.z + 40.0).abs() <= reach, "the student at (200, −40) within {reach} m of {eye}");
     assert!((look * DVec3::NEG_Z).y < -0.999, "still looking straight down");
 }
+
+#[test]
+fn a_following_student_shows_the_lecturers_lesson_step_and_not_while_it_flies() {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    let mut student = session();
+    student.join_room(CODE, Role::Student, "Bo".into()).unwrap();
+    connect(&mut student, 2, Role::Student);
+    let lesson = physcam_core::lesson::builtin();
+    lecturer.start_lesson(lesson.clone());
+    lecturer.lesson_step(2).unwrap();
+    let (mut tl, mut ts) = (0.0, 0.0);
+    for _ in 0..4 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        frame(&mut student, &mut ts, 1.0 / 60.0);
+    }
+    let shown = student.lecturers_lesson().expect("the lecturer's step");
+    assert_eq!((shown.title.as_str(), shown.step, shown.count), (lesson.title.as_str(), 2, lesson.steps.len()));
+    assert_eq!((shown.step_title.as_str(), shown.text.as_str()), (lesson.steps[2].title.as_str(), lesson.steps[2].text.as_str()));
+    assert!(student.classroom.lesson().is_none(), "shown, not opened: the student's own setup is the lecturer's");
+    student.follow(false).unwrap();
+    assert_eq!(student.lecturers_lesson(), None, "flying on its own, it shows its own page");
+    assert_eq!(lecturer.lecturers_lesson(), None, "the lecturer has its own lesson bar");
+}

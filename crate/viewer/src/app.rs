@@ -338,6 +338,8 @@ impl eframe::App for ViewerApp {
         let height = ui.available_rect_before_wrap().height();
         if self.session.classroom.lesson().is_some() {
             egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show(ui, &mut self.session, height * 0.25));
+        } else if let Some(lesson) = self.session.lecturers_lesson() {
+            egui::Panel::top("lesson").show(ui, |ui| crate::lesson_bar::show_lecturers(ui, &lesson, height * 0.25));
         }
         if self.view.dock && text {
             let session = &self.session;

@@ -1,5 +1,6 @@
 //! The lesson's bar over the views: the step, its text, what to look at, the step's input, and
-//! previous / next / close.
+//! previous / next / close; on a student's page that follows, the lecturer's step (the lecturer
+//! turns the pages).
 
 use physcam_core::Session;
 
@@ -49,4 +50,16 @@ pub fn show(ui: &mut egui::Ui, session: &mut Session, text_height: f32) {
     if close {
         session.close_lesson();
     }
+}
+
+/// The lecturer's lesson step on a following student's page: the same words, no buttons.
+pub fn show_lecturers(ui: &mut egui::Ui, lesson: &physcam_core::LecturersLesson, text_height: f32) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label(egui::RichText::new(format!("the lecturer's lesson · step {} of {}", lesson.step + 1, lesson.count)).size(15.0));
+        ui.separator();
+        ui.label(egui::RichText::new(&lesson.step_title).size(20.0).strong());
+    });
+    egui::ScrollArea::vertical().max_height(text_height.max(40.0)).auto_shrink([false, true]).show(ui, |ui| {
+        ui.label(egui::RichText::new(&lesson.text).size(16.0));
+    });
 }

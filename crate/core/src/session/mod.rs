@@ -21,6 +21,7 @@ mod rooms;
 mod sharing;
 mod takes;
 mod viewpoints;
+pub use rooms::LecturersLesson;
 
 use std::sync::Arc;
 

@@ -195,13 +195,46 @@ impl Session {
                 [s.position.x, s.position.y, s.position.z, q[0], q[1], q[2], q[3], v.x, v.y, v.z]
             })
             .collect();
-        let lesson = self.classroom.lesson().map(|(l, step)| json!({ "title": l.title, "step": step, "source": self.classroom.source() }));
+        // The step's words too: a student shows them without having the lesson's document.
+        let lesson = self.classroom.lesson().map(|(l, step)| {
+            let s = &l.steps[step];
+            json!({ "title": l.title, "step": step, "count": l.steps.len(), "stepTitle": s.title, "text": s.text, "source": self.classroom.source() })
+        });
         let take = self.takes.playback().map(|p| json!({ "name": p.take.name, "t": p.time, "duration": p.duration() }));
         json!({ "t": self.cameras.elapsed(), "setup": self.shared().to_value(), "poses": poses, "lesson": lesson, "take": take })
     }
 }
 
+/// The lecturer's lesson step as a student's page shows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LecturersLesson {
+    /// The lesson's title.
+    pub title: String,
+    /// The step (0-based) and how many there are.
+    pub step: usize,
+    /// How many steps the lesson has.
+    pub count: usize,
+    /// The step's title.
+    pub step_title: String,
+    /// The step's text.
+    pub text: String,
+}
+
 impl Session {
+    /// For a student following its lecturer: the lecturer's lesson step, if it has a lesson open.
+    #[must_use]
+    pub fn lecturers_lesson(&self) -> Option<LecturersLesson> {
+        let r = self.room.as_ref().filter(|r| r.role == Role::Student && r.following)?;
+        let l = &r.extras["lesson"];
+        Some(LecturersLesson {
+            title: l["title"].as_str()?.to_owned(),
+            step: usize::try_from(l["step"].as_u64()?).ok()?,
+            count: usize::try_from(l["count"].as_u64()?).ok()?,
+            step_title: l["stepTitle"].as_str().unwrap_or_default().to_owned(),
+            text: l["text"].as_str().unwrap_or_default().to_owned(),
+        })
+    }
+
     /// `room()`: this page's room for the page, its join link under `page_url` (the page's
     /// address without query or fragment).
     #[must_use]
