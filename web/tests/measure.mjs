@@ -19,7 +19,7 @@ for (const backend of ['webgl2', 'webgpu']) {
   const firsts = [];
   let frame = null;
   let download = null;
-  const RUNS = 5;
+  const RUNS = Number(process.env.MEASURE_RUNS || 5);
   for (let run = 0; run < RUNS; run++) {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     const t0 = Date.now();

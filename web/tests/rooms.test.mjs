@@ -128,6 +128,16 @@ describe('rooms', () => {
     await until(lecturer, async (p) => !(await p.evaluate(() => window.physcam.state())).devices.some((d) => d.name.startsWith('room phone')), 10000, 'the phone gone');
     const after = (await lecturerFrames()) - gone;
     assert.ok(after <= 30, `gone ${after} lecturer frames after the phone closed (half a second at 60 Hz)`);
+
+    // The lecturer opens the built-in lesson at its second step: a following student's page shows
+    // the step's words in its lesson bar, and its views follow the step's.
+    const step = await lecturer.evaluate(() => window.physcam.lesson(undefined, { step: 1 }));
+    await until(bo, async (p) => (await p.evaluate(() => window.physcam.room())).lecturer?.lesson?.stepTitle === step.stepTitle, 10000, "the lecturer's step at Bo");
+    await until(bo, (p) => inStep(lecturer, p), 10000, "Bo in step with the lesson's views");
+    assert.equal(await bo.evaluate(() => window.physcam.lessonState()), null, "shown, not opened: Bo's page follows the lecturer's");
+    await bo.bringToFront();
+    await frames(bo, 3);
+    saveArtifact('rooms-student-follows-a-lesson.png', await bo.screenshot());
     for (const p of [lecturer, bo, cy]) assert.deepEqual(p.errors, []);
   });
 
