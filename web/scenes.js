@@ -19,6 +19,10 @@ export function attach(module, build, wasmModule) {
 
 /** Files larger than this are parsed in the worker (about 10 ms per MB on the main thread here). */
 const WORKER_BYTES = 4 << 20;
+/** The same for `?scene=`'s load while the page opens: nothing is shown yet, so there is no
+ *  flight to keep smooth, and starting a worker (its own instance of the wasm) costs more than
+ *  the parse up to about this size. */
+const OPENING_WORKER_BYTES = 24 << 20;
 
 const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
 
@@ -40,7 +44,7 @@ export function prefetchScene(src) {
  *  path). The app's request for that URL (`loadSceneUrl`) joins it instead of loading again. */
 let early = null;
 export function loadSceneEarly(src) {
-  const promise = loadScene(src);
+  const promise = loadScene(src, undefined, { opening: true });
   promise.catch(() => {}); // said by the app (the load reports its errors to it)
   early = { url: new URL(src, location.href).href, promise };
 }
@@ -135,9 +139,9 @@ async function readBody(response, load) {
 
 // ---- loading ----------------------------------------------------------------------------
 /** Loads a scene from a URL or bytes; resolves with `{triangles, bounds, warnings}` once it is shown. */
-export async function loadScene(src, name) {
+export async function loadScene(src, name, { opening = false } = {}) {
   cancel(current, 'cancelled: another scene was opened');
-  const load = { serial: ++serial, abort: new AbortController(), name: name || 'scene', worker: null, cancelled: null };
+  const load = { serial: ++serial, abort: new AbortController(), name: name || 'scene', worker: null, cancelled: null, opening };
   current = load;
   try {
     return await run(load, src);
@@ -237,7 +241,7 @@ async function run(load, src) {
   const t = window.physcamTimings;
   t.sceneFetched = performance.now();
   let info;
-  if (size > WORKER_BYTES) {
+  if (size > (load.opening ? OPENING_WORKER_BYTES : WORKER_BYTES)) {
     const parsed = await inWorker(load, owned ? bytes : bytes.slice(), names, files, compressed, json.includes('"images"') && unfetched);
     check(load);
     info = JSON.parse(wasm.api_load_parsed(parsed, name, url ?? undefined));

@@ -8,11 +8,13 @@
 import { launch, url, BASE } from './helpers.mjs';
 
 const RUNS = Number(process.env.OPEN_RUNS || 5);
-const MODELS = [
+// OPEN_ONLY=cad (a part of a model's name) measures that model only.
+const ALL_MODELS = [
   { name: 'default scene', query: '' },
   { name: 'knot, 120 k triangles, 1 mesh', query: 'scene=/measure/knot.glb', file: '/measure/knot.glb' },
   { name: 'CAD-like, 118 k triangles, 340 meshes', query: 'scene=/measure/cad.glb', file: '/measure/cad.glb' },
 ];
+const MODELS = ALL_MODELS.filter((m) => !process.env.OPEN_ONLY || m.name.includes(process.env.OPEN_ONLY));
 
 // Navigation → the first frame with the model, in one page.
 async function physcam(page, backend, model) {

@@ -21,6 +21,12 @@ const REQUESTED_SCENE_WAIT_MS: f64 = 4000.0;
 /// has at most `physcam_scene::MAX_MESH_TRIANGLES` triangles, well within it on a software GPU).
 const UPLOAD_BUDGET_MS: f64 = 25.0;
 
+/// The same while no scene is shown yet (the loading screen is up, so there is no flight to keep
+/// smooth): a model of many small meshes goes up in one or two frames instead of one frame for
+/// every few meshes, each frame costing a whole draw. Bounded still, so the loading screen's
+/// progress moves for a very big model.
+const FIRST_UPLOAD_BUDGET_MS: f64 = 250.0;
+
 thread_local! {
     /// The default scene made ahead of the app ([`make_default_scene_early`]) until the app takes it.
     static EARLY: RefCell<Early> = const { RefCell::new(Early::NotMade) };
@@ -137,8 +143,9 @@ impl Scenes {
         if let Some(pending) = self.pending.take() {
             self.load(frame, session, pending);
         }
+        let budget = if session.scene().is_none() { FIRST_UPLOAD_BUDGET_MS } else { UPLOAD_BUDGET_MS };
         if let (Some(rs), Some((upload, _))) = (frame.wgpu_render_state(), self.uploading.as_mut())
-            && render::continue_upload(rs, upload, UPLOAD_BUDGET_MS)
+            && render::continue_upload(rs, upload, budget)
             && let Some((_, pending)) = self.uploading.take()
         {
             let text = format!("loaded {} ({} triangles)", pending.name, pending.scene.triangle_count());
