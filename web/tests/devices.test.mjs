@@ -259,8 +259,9 @@ for (const backend of ['webgl2']) {
         window.__pads = [{ id: 'Xbox pad', connected: true, mapping: 'standard', axes: [0, -1, 0, 0], buttons: Array.from({ length: 17 }, () => button(0)) }];
       });
       await page.waitForTimeout(500);
-      await page.evaluate(() => { window.__pads = []; });
-      await frames(page, 2);
+      const f0 = await page.evaluate(() => { window.__pads = []; return window.physcam.stats().frames; });
+      // Two of the app's own frames since (a loaded machine's animation frames need not be the app's).
+      await page.waitForFunction((f) => window.physcam.stats().frames >= f + 2, f0, { timeout: 10000, polling: 'raf' });
       const s1 = await state(page);
       assert.ok(dot(sub(s1.position, s0.position), forward(s0)) > 0);
       await page.waitForTimeout(400);

@@ -133,7 +133,10 @@ describe('rooms', () => {
     // the step's words in its lesson bar, and its views follow the step's.
     const step = await lecturer.evaluate(() => window.physcam.lesson(undefined, { step: 1 }));
     await until(bo, async (p) => (await p.evaluate(() => window.physcam.room())).lecturer?.lesson?.stepTitle === step.stepTitle, 10000, "the lecturer's step at Bo");
-    await until(bo, (p) => inStep(lecturer, p), 10000, "Bo in step with the lesson's views");
+    // (The step's scripted input keeps the cameras moving: the views' names, not their poses.)
+    const names = async (p) => (await cameras(p)).map((c) => c.name).join(', ');
+    const lessonViews = await names(lecturer);
+    await until(bo, async (p) => (await names(p)) === lessonViews, 10000, `Bo showing the lesson's views (${lessonViews})`);
     assert.equal(await bo.evaluate(() => window.physcam.lessonState()), null, "shown, not opened: Bo's page follows the lecturer's");
     await bo.bringToFront();
     await frames(bo, 3);
