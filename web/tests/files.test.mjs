@@ -218,7 +218,12 @@ for (const backend of ['webgl2', 'webgpu']) {
       await frames(page, 8);
       await page.waitForTimeout(4500); // the "loaded" message fades
       const s = await page.evaluate(() => window.physcam.state());
-      const [x, y, w, h] = (await page.evaluate(() => window.physcam.panes()))[0].rect;
+      const pane = (await page.evaluate(() => window.physcam.panes()))[0];
+      const [x, y, w, h] = pane.rect;
+      // What physcam draws over its view (the mount diagram, the HUD, the label): no object is
+      // compared where one of them is.
+      const overlays = [pane.mount, pane.hud, pane.label].filter(Boolean).map(([ox, oy, ow, oh]) => [ox - x, oy - y, ow, oh]);
+      const covered = ([px, py], half) => overlays.some(([ox, oy, ow, oh]) => px + half >= ox && px - half <= ox + ow && py + half >= oy && py - half <= oy + oh);
       const ours = decodePng(await page.screenshot({ clip: { x, y, width: w, height: h } }));
       // three.js: GLTFLoader + MeshStandardMaterial, physcam's sky as environment and its sun.
       const ctx = await browser.newContext({ viewport: { width: w, height: h } });
@@ -256,6 +261,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       const rows = [];
       let worst = 0;
       for (const [name, p, half] of places) {
+        if (covered(pixel(p), half)) { rows.push(`${name}: under an overlay in physcam's view, not compared`); continue; }
         const a = mean(ours, pixel(p), half);
         const b = mean(theirs, pixel(p), half);
         const d = Math.max(...a.map((v, i) => Math.abs(v - b[i])));
@@ -266,6 +272,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       // Same light, same maps: each object's mean colour within 8 % of three.js's (measured: 5 %, the
       // roughest gold, where PMREM's blur and the analytic sky lobe differ most).
       assert.ok(worst <= 0.08 * 255, rows.join('\n'));
+      assert.ok(rows.filter((r) => r.includes('Δ')).length >= 13, `most objects compared:\n${rows.join('\n')}`);
       assert.deepEqual(page.errors, []);
       await page.context().close();
     });
