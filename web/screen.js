@@ -34,6 +34,7 @@ export function capPixelRatio() {
  *  it in CSS pixels. Called after eframe's runner started (so its observer runs first; eframe's own
  *  handler of a ratio change scales the buffer from its start ratio, and this one runs after it). */
 export function keepBufferSized(canvas) {
+  let kept = null; // the size fit() left, to see a later change by someone else
   const fit = () => {
     const rect = canvas.getBoundingClientRect();
     const r = pixelRatio();
@@ -44,13 +45,16 @@ export function keepBufferSized(canvas) {
       canvas.width = w;
       canvas.height = h;
     }
+    kept = [canvas.width, canvas.height];
   };
   new ResizeObserver(fit).observe(canvas, { box: 'content-box' });
   // A change of ratio is looked for each frame: a `(resolution: Ndppx)` media query's change event
   // does not fire everywhere (not under Chromium's device emulation), and a property read is cheap.
   let last = screenRatio();
+  // And the buffer itself: after a change of ratio eframe may size it again a frame later (on
+  // WebGL2, from its start ratio: twice too big), with no resize for the observer to see.
   const watchRatio = () => {
-    if (screenRatio() !== last) {
+    if (screenRatio() !== last || (kept && (canvas.width !== kept[0] || canvas.height !== kept[1]))) {
       last = screenRatio();
       fit();
     }

@@ -144,8 +144,13 @@ impl Dock {
     pub fn ui(&mut self, ui: &mut Ui, session: &Session) -> PagePlot {
         // One row, so that the plot keeps the dock's height: the window in a menu, and the legend
         // (each camera's colour, as on its pane's label) as far as there is room for it.
+        // A narrow dock (a pane beside the panel at a large UI scale) drops the heading and shows
+        // the pause as an icon, so that no control is cut off.
+        let narrow = ui.available_width() < 320.0;
         ui.horizontal(|ui| {
-            ui.label(RichText::new("Plots").strong());
+            if !narrow {
+                ui.label(RichText::new("Plots").strong());
+            }
             egui::ComboBox::from_id_salt("dock quantity").selected_text(self.quantity.label()).show_ui(ui, |ui| {
                 for q in Quantity::ALL {
                     ui.selectable_value(&mut self.quantity, q, q.label()).on_hover_text(q.hover());
@@ -161,7 +166,12 @@ impl Dock {
                     ui.selectable_value(&mut self.window, w, format!("{w:.0} s"));
                 }
             });
-            let label = if self.paused.is_some() { "▶ resume" } else { "pause" };
+            let label = match (self.paused.is_some(), narrow) {
+                (true, false) => "▶ resume",
+                (false, false) => "pause",
+                (true, true) => "▶",
+                (false, true) => "⏸",
+            };
             if ui.button(label).on_hover_text("Freeze the plot to talk about it; the cameras go on.").clicked() {
                 self.paused = match self.paused {
                     Some(_) => None,
