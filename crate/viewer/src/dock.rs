@@ -170,7 +170,7 @@ impl Dock {
                 (true, false) => "▶ resume",
                 (false, false) => "pause",
                 (true, true) => "▶",
-                (false, true) => "⏸",
+                (false, true) => "||",
             };
             if ui.button(label).on_hover_text("Freeze the plot to talk about it; the cameras go on.").clicked() {
                 self.paused = match self.paused {
