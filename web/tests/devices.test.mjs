@@ -152,7 +152,8 @@ for (const backend of ['webgl2']) {
     test('unplugging mid-push removes the force at once', async () => {
       const page = await open(browser, backend, { init: hidMock([COMPACT]) });
       await page.waitForFunction(() => window.physcam.state().devices.length === 1);
-      await preset(page, 'acceleration-control');
+      // No ground: its contact is a force too, and this is about the device's.
+      await preset(page, 'acceleration-control', (p) => ({ ...p, floor: false }));
       await send(page, 0, 1, [0, -350, 0]);
       await page.waitForTimeout(500);
       await page.evaluate(() => window.__hid.unplug(0));
@@ -252,7 +253,9 @@ for (const backend of ['webgl2']) {
         navigator.getGamepads = () => window.__pads;
       })();`;
       const page = await open(browser, backend, { init });
-      await preset(page, 'acceleration-control');
+      // No ground: its contact is a force too (the doorway view looks a little down, and a full
+      // stick for half a second on a slow machine reaches it), and this is about the pad's.
+      await preset(page, 'acceleration-control', (p) => ({ ...p, floor: false }));
       const s0 = await state(page);
       await page.evaluate(() => {
         const button = (v) => ({ value: v, pressed: v > 0.5, touched: v > 0 });
