@@ -57,6 +57,15 @@ export const frames = (page, n = 2) => page.evaluate(async (n) => {
   for (let i = 0; i < n; i++) await new Promise((r) => requestAnimationFrame(r));
 }, n);
 
+/** Animation frames' times: `n` of them, or as many as come in `ms` (a software GPU draws a few a
+ *  second, so a count alone would bound nothing). */
+export const frameTimes = (page, n, ms) => page.evaluate(async ([n, ms]) => {
+  const t0 = performance.now();
+  const t = [];
+  while (t.length < n && performance.now() - t0 < ms) t.push(await new Promise((r) => requestAnimationFrame(r)));
+  return t;
+}, [n, ms]);
+
 export async function preset(page, name, edit = (p) => p) {
   await page.evaluate(({ name, edit }) => {
     const p = window.physcam.presets().find((x) => x.name === name).params;

@@ -3,19 +3,11 @@
 // each: navigation → the first frame showing the model, the median CPU time per frame, and the
 // median interval between frames (on a software GPU mostly the time it takes to draw one).
 // Not a test: figures and their ratios for the notes.
-import { launch, url, BASE } from './helpers.mjs';
+import { launch, url, BASE, frameTimes as frames } from './helpers.mjs';
 
 const MODEL = '/measure/knot.glb';
 const RUNS = Number(process.env.PEER_RUNS || 5);
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s[s.length >> 1]; };
-// Animation frames' times: `n` of them, or as many as come in `ms` (a software GPU draws a few a
-// second, so a count alone would bound nothing).
-const frames = (page, n, ms) => page.evaluate(async ([n, ms]) => {
-  const t0 = performance.now();
-  const t = [];
-  while (t.length < n && performance.now() - t0 < ms) t.push(await new Promise((r) => requestAnimationFrame(r)));
-  return t;
-}, [n, ms]);
 // The median interval between 40 animation frames (or those of 4 s), in the page.
 const interval = async (page) => {
   const t = await frames(page, 41, 4000);

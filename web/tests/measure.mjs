@@ -2,16 +2,8 @@
 // Navigation → first rendered frame with the scene (physcam.ready), and the median CPU time of the
 // app's frame (input, physics, panel, publishing) over 120 frames on the default scene (the app's
 // window: short enough for a software GPU's ~4 frames a second).
-import { launch, url } from './helpers.mjs';
+import { launch, url, frameTimes as frames } from './helpers.mjs';
 
-// Animation frames' times: `n` of them, or as many as come in `ms` (a software GPU draws a few a
-// second, so a count alone would bound nothing).
-const frames = (page, n, ms) => page.evaluate(async ([n, ms]) => {
-  const t0 = performance.now();
-  const t = [];
-  while (t.length < n && performance.now() - t0 < ms) t.push(await new Promise((r) => requestAnimationFrame(r)));
-  return t;
-}, [n, ms]);
 const medianInterval = (t) => { const d = t.slice(1).map((v, i) => v - t[i]).sort((a, b) => a - b); return d[d.length >> 1] ?? NaN; };
 
 for (const backend of ['webgl2', 'webgpu']) {

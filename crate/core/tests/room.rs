@@ -43,6 +43,17 @@ fn relay(from: &mut Session, from_id: u32) -> Vec<String> {
         .collect()
 }
 
+/// A lecturer (member 1, Ada) with its room open and a student (member 2, Bo) in it, both connected.
+fn lecturer_and_student() -> (Session, Session) {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    let mut student = session();
+    student.join_room(CODE, Role::Student, "Bo".into()).unwrap();
+    connect(&mut student, 2, Role::Student);
+    (lecturer, student)
+}
+
 fn frame(s: &mut Session, t: &mut f64, dt: f64) {
     *t += dt;
     s.set_clock(*t);
@@ -126,12 +137,7 @@ fn a_following_student_shows_the_lecturers_cameras_smoothly_and_exactly_at_rest(
 
 #[test]
 fn a_student_flying_on_its_own_reaches_the_lecturers_class_and_rejoins() {
-    let mut lecturer = session();
-    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
-    connect(&mut lecturer, 1, Role::Lecturer);
-    let mut student = session();
-    student.join_room(CODE, Role::Student, "Bo".into()).unwrap();
-    connect(&mut student, 2, Role::Student);
+    let (mut lecturer, mut student) = lecturer_and_student();
     let (mut tl, mut ts) = (0.0, 0.0);
     frame(&mut lecturer, &mut tl, 1.0 / 60.0);
     for text in relay(&mut lecturer, 1) {
@@ -228,12 +234,7 @@ fn the_lecturers_overview_from_above_frames_its_flying_students() {
 
 #[test]
 fn a_following_student_shows_the_lecturers_lesson_step_and_not_while_it_flies() {
-    let mut lecturer = session();
-    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
-    connect(&mut lecturer, 1, Role::Lecturer);
-    let mut student = session();
-    student.join_room(CODE, Role::Student, "Bo".into()).unwrap();
-    connect(&mut student, 2, Role::Student);
+    let (mut lecturer, mut student) = lecturer_and_student();
     let lesson = physcam_core::lesson::builtin();
     lecturer.start_lesson(lesson.clone());
     lecturer.lesson_step(2).unwrap();
