@@ -2,8 +2,9 @@
 // physcam-server): a lecturer opens a room, two students follow it (one joining late), fly on their
 // own and show up in the lecturer's overview, and a phone page (a phone's screen and touch, its
 // tilt from synthetic deviceorientation events) asks to drive, is allowed, turns the lecturer's
-// camera and stops when it goes. The transport and the session do not depend on the backend: one
-// is run (the overview's screenshot is looked at).
+// camera while showing it, and stops when it goes. The class is mixed, as a real one is: the
+// lecturer and one student on WebGPU, the other student and the phone on WebGL2 (one browser,
+// launched for WebGPU, opens both); the screenshots are looked at.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { launch, open, frames, saveArtifact, forward } from './helpers.mjs';
@@ -35,11 +36,11 @@ const EVERY_PAGE_DRAWS = ['--disable-background-timer-throttling', '--disable-re
 
 describe('rooms', () => {
   let browser;
-  before(async () => { browser = await launch('webgl2', EVERY_PAGE_DRAWS); });
+  before(async () => { browser = await launch('webgpu', EVERY_PAGE_DRAWS); });
   after(async () => { await browser?.close(); });
 
   test('a lecturer, two students and a phone', async () => {
-    const lecturer = await open(browser, 'webgl2');
+    const lecturer = await open(browser, 'webgpu');
     const room = await lecturer.evaluate(() => window.physcam.openRoom({ name: 'Ada' }));
     assert.match(room.code, /^[2-9A-HJKMNP-Z]{8}$/);
     assert.equal(room.as, 'lecturer');
@@ -64,7 +65,7 @@ describe('rooms', () => {
     // A late joiner through the API is in step within a second.
     // (Counted in the student's own frames: three pages drawing in software here run at a few
     // frames a second, so wall time says more about this machine than about the room.)
-    const cy = await open(browser, 'webgl2', { focusAt: null });
+    const cy = await open(browser, 'webgpu', { focusAt: null });
     const frameNow = () => cy.evaluate(() => window.physcam.stats().frames);
     const joined = await frameNow();
     await cy.evaluate((code) => window.physcam.joinRoom(code, { name: 'Cy' }), room.code);
@@ -98,6 +99,29 @@ describe('rooms', () => {
     await bo.evaluate(() => window.physcam.follow(true));
     await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.classCameras())).length === 1, 5000, 'Bo landed');
     await until(bo, (p) => inStep(lecturer, p), 5000, 'Bo following again');
+    const backends = await Promise.all([lecturer, bo, cy].map((p) => p.evaluate(() => window.physcam.stats().backend)));
+    assert.deepEqual(backends, ['webgpu', 'webgl2', 'webgpu'], 'the class is mixed');
+
+    // The lecturer records a take and plays it: a following student's page shows the take on the
+    // timeline, its time running, and its cameras moving along the path.
+    await lecturer.bringToFront();
+    await lecturer.evaluate(() => window.physcam.record.start());
+    await lecturer.keyboard.down('KeyW');
+    await lecturer.waitForTimeout(600);
+    await lecturer.keyboard.up('KeyW');
+    const take = await lecturer.evaluate(() => window.physcam.record.stop());
+    await lecturer.evaluate((t) => { window.physcam.replay(t, { loop: true }); }, take);
+    const shownTake = await until(bo, async (p) => (await p.evaluate(() => window.physcam.room())).lecturer?.take, 10000, "the lecturer's take at Bo");
+    assert.equal(shownTake.name, take.name);
+    const later = await until(bo, async (p) => { const t = (await p.evaluate(() => window.physcam.room())).lecturer?.take; return t && t.t !== shownTake.t && t; }, 10000, "the take's time running at Bo");
+    assert.ok(later.duration > 0.3 && !later.paused, JSON.stringify(later));
+    const onPath = (await cameras(bo))[0].position;
+    await until(bo, async (p) => dist((await cameras(p))[0].position, onPath) > 1e-3, 10000, "Bo's camera moving along the take");
+    await bo.bringToFront();
+    await frames(bo, 3);
+    saveArtifact('rooms-student-sees-the-lecturers-take.png', await bo.screenshot());
+    await lecturer.evaluate(() => window.physcam.stop());
+    await until(bo, async (p) => (await p.evaluate(() => window.physcam.room())).lecturer?.take == null, 10000, 'the take off the timeline at Bo');
 
     // A phone page asks to drive; once allowed, its tilt turns the lecturer's selected camera.
     const phoneContext = await browser.newContext(PHONE);
@@ -119,9 +143,15 @@ describe('rooms', () => {
     const driving = await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.state())).devices.find((d) => d.name === 'room phone: phone'), 5000, "the phone in the lecturer's devices");
     assert.equal(driving.layout, 'room');
     await until(lecturer, async () => angle(before.orientation, (await cameras(lecturer))[0].orientation) > 0.01, 5000, "the phone turning the lecturer's camera");
+    // The phone shows the view it drives: level again (no torque), it is at the lecturer's cameras.
+    clearInterval(pump);
+    const me = (await phone.evaluate(() => window.physcam.room())).members.find((m) => m.as === 'phone');
+    assert.equal(me.following, true, 'the phone knows it is allowed');
+    for (let i = 0; i < 5; i++) { await tilt(60); await frames(phone, 2); }
+    await until(phone, (p) => inStep(lecturer, p), 15000, "the phone's view at the lecturer's cameras");
+    saveArtifact('rooms-phone-driving.png', await phone.screenshot());
     // The phone goes: within half a second its drive is gone from the lecturer's devices.
     // (Counted in the lecturer's frames, as above: a page here draws a few frames a second.)
-    clearInterval(pump);
     const lecturerFrames = () => lecturer.evaluate(() => window.physcam.stats().frames);
     const gone = await lecturerFrames();
     await phoneContext.close();

@@ -34,7 +34,8 @@ pub use overview::{Overview, Trail};
 pub use panes::{Pane, grid};
 pub use rig::{REFERENCE_SCENE_SIZE_M, Rig};
 pub use session::{
-    BlendState, Cameras, Classroom, Command, Event, LecturersLesson, Library, MAX_CAMERAS, Routing, Session, Takes, Viewpoints,
+    BlendState, Cameras, Classroom, Command, Event, LecturersLesson, LecturersTake, Library, MAX_CAMERAS, PhonePairing, Routing, Session,
+    Takes, Viewpoints,
 };
 pub use share::{ShareError, Shared, SharedView};
 pub use viewpoint::Viewpoint;

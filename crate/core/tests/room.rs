@@ -254,3 +254,89 @@ fn a_following_student_shows_the_lecturers_lesson_step_and_not_while_it_flies() 
     assert_eq!(student.lecturers_lesson(), None, "flying on its own, it shows its own page");
     assert_eq!(lecturer.lecturers_lesson(), None, "the lecturer has its own lesson bar");
 }
+
+#[test]
+fn a_following_student_shows_the_lecturers_take_on_its_timeline_and_its_cameras_on_the_path() {
+    // The lecturer records a second of flying forward and plays it: the student's page shows the
+    // take (name, time advancing with the lecturer's) and its camera where the take puts the
+    // lecturer's; once the lecturer pauses, exactly there.
+    let (mut lecturer, mut student) = lecturer_and_student();
+    lecturer.cameras.set_params(presets::velocity_control());
+    let (mut tl, mut ts) = (0.0, 0.0);
+    lecturer.start_recording().unwrap();
+    lecturer.live.keyboard.set(Key::Forward, true);
+    for _ in 0..60 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        frame(&mut student, &mut ts, 1.0 / 60.0);
+    }
+    lecturer.live.keyboard.set(Key::Forward, false);
+    lecturer.stop_recording().expect("a take");
+    lecturer.play(1.0, false);
+    let mut seen = Vec::new();
+    for _ in 0..30 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        frame(&mut student, &mut ts, 1.0 / 60.0);
+        if let Some(take) = student.lecturers_take() {
+            seen.push(take.time);
+        }
+    }
+    let shown = student.lecturers_take().expect("the lecturer's take");
+    let playing = lecturer.takes.playback().unwrap();
+    assert_eq!(shown.name, playing.take.name);
+    assert!((shown.duration - playing.duration()).abs() < 1e-9 && !shown.paused && shown.speed == 1.0);
+    assert!(seen.len() >= 20 && seen.windows(2).all(|w| w[1] >= w[0]) && seen.last() > seen.first(), "its time runs: {seen:?}");
+    // Paused: the lecturer's camera still, the student's at its pose.
+    lecturer.takes.playback_mut().unwrap().paused = true;
+    for _ in 0..20 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        frame(&mut student, &mut ts, 1.0 / 60.0);
+    }
+    assert!(student.lecturers_take().unwrap().paused);
+    let (a, b) = (pose(&lecturer, 0), pose(&student, 0));
+    assert!(a.0.distance(b.0) <= 1e-3 && a.1.angle_between(b.1) <= 1e-3, "lecturer {a:?}, student {b:?}");
+    assert_eq!(lecturer.lecturers_take(), None, "the lecturer has its own timeline");
+}
+
+#[test]
+fn a_phone_shows_the_view_it_drives_and_says_whether_it_may() {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    let mut phone = session();
+    phone.join_room(CODE, Role::Phone, "phone".into()).unwrap();
+    assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Connecting(None)));
+    connect(&mut lecturer, 1, Role::Lecturer);
+    connect(&mut phone, 5, Role::Phone);
+    let asking = Member { id: 5, name: "phone".into(), role: Role::Phone, following: true, allowed: false };
+    phone.room_message(&write(&ServerMessage::Members { members: vec![asking.clone()] }));
+    assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Asking));
+    phone.room_message(&write(&ServerMessage::Members { members: vec![Member { allowed: true, ..asking }] }));
+    assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Driving));
+    // The lecturer's camera somewhere else than the phone's start: the phone's view goes there,
+    // and its own keys do not move it (they are the lecturer's 3D mouse).
+    lecturer.cameras.selected_mut().rig.place(DVec3::new(3.0, 2.0, -5.0), DQuat::from_rotation_y(0.7));
+    phone.live.keyboard.set(Key::Forward, true);
+    let (mut tl, mut tp) = (0.0, 0.0);
+    let mut drives = 0;
+    for _ in 0..30 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            phone.room_message(&text);
+        }
+        frame(&mut phone, &mut tp, 1.0 / 60.0);
+        drives += relay(&mut phone, 5).len();
+    }
+    let (a, b) = (pose(&lecturer, 0), pose(&phone, 0));
+    assert!(a.0.distance(b.0) <= 1e-3 && a.1.angle_between(b.1) <= 1e-3, "lecturer {a:?}, phone {b:?}");
+    assert!(drives >= 12, "the phone still sends its drive while it shows the lecturer's view: {drives} in 0.5 s");
+    phone.room.as_mut().unwrap().closed(Some("the server restarted".into()));
+    assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Connecting(Some("the server restarted".into()))));
+}

@@ -9,8 +9,8 @@
 //!   as the page's own document; the server does not read it) and allows phones;
 //! - a student receives that state (the latest only: a slow student skips to it) and, flying on its
 //!   own, publishes its cameras' poses ([`ClientMessage::Poses`]), which reach the lecturer;
-//! - a phone, once allowed, publishes its drive ([`ClientMessage::Drive`]), which reaches the
-//!   lecturer's live input.
+//! - a phone receives the state too (it shows the view it drives) and, once allowed, publishes
+//!   its drive ([`ClientMessage::Drive`]), which reaches the lecturer's live input.
 //!
 //! Everyone receives the member list ([`ServerMessage::Members`]) when it changes.
 
@@ -144,7 +144,7 @@ pub enum ServerMessage {
         #[serde(rename = "as")]
         role: Role,
     },
-    /// The lecturer's latest state (to students).
+    /// The lecturer's latest state (to students, and to phones: a phone shows the view it drives).
     State {
         /// The lecturer's document.
         state: serde_json::Value,

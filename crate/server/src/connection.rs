@@ -130,7 +130,8 @@ async fn member(socket: &mut WebSocket, room: &Room, id: u32, role: Role, bucket
                     return Ok(());
                 }
             }
-            Ok(()) = state.changed(), if role == Role::Student => {
+            // A phone shows the lecturer's view it drives, as a student shows it.
+            Ok(()) = state.changed(), if role != Role::Lecturer => {
                 let text = state.borrow_and_update().clone();
                 if let Some(text) = text && !send(socket, &text).await {
                     return Ok(());

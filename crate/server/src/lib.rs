@@ -134,7 +134,7 @@ async fn join(ws: WebSocketUpgrade, Path(code): Path<String>, State(rooms): Stat
     // bigger one), and a room holds up to 200 members.
     ws.max_message_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
         .max_frame_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
-        .read_buffer_size(8 << 10)
-        .write_buffer_size(8 << 10)
+        .read_buffer_size(2 << 10)
+        .write_buffer_size(0)
         .on_upgrade(move |socket| connection::run(socket, code, rooms))
 }

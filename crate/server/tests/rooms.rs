@@ -287,6 +287,9 @@ async fn a_phone_drives_only_once_allowed_and_its_drive_is_zero_when_it_goes() {
     assert!(members.iter().any(|m| m.id == phone_id && !m.allowed && m.name == "Bo's phone"));
     say(&mut lecturer, &ClientMessage::Allow { id: phone_id }).await;
     until(&mut phone, |m| matches!(m, ServerMessage::Members { members } if members.iter().any(|x| x.id == phone_id && x.allowed))).await;
+    // The phone shows the view it drives: it has the lecturer's state, as a student has it.
+    publish(&mut lecturer, 7).await;
+    assert_eq!(state_n(&until(&mut phone, |m| state_n(m).is_some()).await), Some(7));
     say(&mut phone, &ClientMessage::Drive(push.clone())).await;
     let got = until(&mut lecturer, |m| matches!(m, ServerMessage::Drive { .. })).await;
     assert_eq!(got, ServerMessage::Drive { id: phone_id, drive: push }, "the first drive to arrive is the one after the allow");

@@ -242,7 +242,9 @@ impl ViewerApp {
         if text {
             overlay::frame_time(ui, &info, &covered);
             overlay::take_badge(ui, rect, &self.session);
-            overlay::messages(ui, rect, &self.session, time, shown.mount);
+            // On a phone page the pairing banner holds the bottom; the messages keep above it.
+            let banner = overlay::phone_banner(ui, rect, &self.session);
+            overlay::messages(ui, rect, &self.session, time, banner.or(shown.mount));
             if !self.screen.input_seen {
                 screen::hint(ui, shown.selected, self.screen.touch);
             }

@@ -100,6 +100,10 @@ pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
             None => "▶ take".to_owned(),
         };
         format!("{what}  {:.1} / {:.1} s  ×{:.2}{}   Esc stops", p.time, p.duration(), p.speed, if p.looping { " loop" } else { "" })
+    } else if let Some(t) = session.lecturers_take() {
+        // A follower's cameras show the lecturer's take moving; this says which, and where.
+        let what = if t.paused { "paused: the lecturer's take" } else { "▶ the lecturer's take" };
+        format!("{what} {}  {:.1} / {:.1} s  ×{:.2}{}", t.name, t.time, t.duration, t.speed, if t.looping { " loop" } else { "" })
     } else {
         return;
     };
@@ -134,4 +138,38 @@ pub fn messages(ui: &Ui, rect: egui::Rect, session: &Session, now: f64, mount: O
         ui.painter().galley(r.min + egui::vec2(8.0, 4.0), galley, Color32::WHITE);
         y = r.top() - 6.0;
     }
+}
+
+/// A phone page's pairing with the lecturer, over the bottom of the view: connecting, asking to
+/// drive, or driving (and how). Returns the plate's rect, for the messages to keep above it.
+pub fn phone_banner(ui: &Ui, rect: egui::Rect, session: &Session) -> Option<egui::Rect> {
+    use physcam_core::PhonePairing;
+    let room = session.room.as_ref()?;
+    let lecturer = room.members.iter().find(|m| m.role == physcam_protocol::Role::Lecturer).map_or("the lecturer", |m| m.name.as_str());
+    let (text, color) = match session.phone_pairing()? {
+        PhonePairing::Connecting(None) => (format!("Connecting to room {}…", room.code), Color32::from_gray(60)),
+        PhonePairing::Connecting(Some(why)) => {
+            (format!("Not connected to room {}: {why}. Trying again…", room.code), Color32::from_rgb(150, 20, 20))
+        }
+        PhonePairing::Asking => (
+            format!("Asking {lecturer} to let this phone drive (room {}). They allow it in their panel's Room section.", room.code),
+            Color32::from_rgb(30, 60, 120),
+        ),
+        PhonePairing::Driving if session.live.motion_on => {
+            (format!("Driving {lecturer}'s camera: tilt the phone to turn it, fingers to move it."), Color32::from_rgb(20, 90, 40))
+        }
+        PhonePairing::Driving => (
+            format!("Driving {lecturer}'s camera with your fingers; tap tilt (top left) to turn it by tilting the phone."),
+            Color32::from_rgb(20, 90, 40),
+        ),
+    };
+    let width = (rect.width() - 24.0).max(120.0);
+    let galley = ui.painter().layout(text, egui::FontId::proportional(15.0), Color32::WHITE, width - 20.0);
+    let plate = egui::Rect::from_min_size(
+        egui::pos2(rect.left() + 12.0, rect.bottom() - 12.0 - galley.size().y - 12.0),
+        egui::vec2(width, galley.size().y + 12.0),
+    );
+    ui.painter().rect_filled(plate, 8.0, color.gamma_multiply(0.92));
+    ui.painter().galley(plate.min + egui::vec2(10.0, 6.0), galley, Color32::WHITE);
+    Some(plate)
 }

@@ -21,7 +21,7 @@ mod rooms;
 mod sharing;
 mod takes;
 mod viewpoints;
-pub use rooms::LecturersLesson;
+pub use rooms::{LecturersLesson, LecturersTake, PhonePairing};
 
 use std::sync::Arc;
 

@@ -93,9 +93,10 @@ impl Session {
         drive
     }
 
-    /// Whether the cameras show the lecturer's (a following student with a state to show).
+    /// Whether the cameras show the lecturer's: a following student, or a phone (it shows the
+    /// view it drives), with a state to show.
     pub(crate) fn following(&self) -> bool {
-        self.room.as_ref().is_some_and(|r| r.role == Role::Student && r.following && !r.snapshots.is_empty())
+        self.room.as_ref().is_some_and(|r| (r.role == Role::Phone || (r.role == Role::Student && r.following)) && !r.snapshots.is_empty())
     }
 
     /// A following student's frame: the lecturer's setup where it changed, then its cameras'
@@ -200,7 +201,9 @@ impl Session {
             let s = &l.steps[step];
             json!({ "title": l.title, "step": step, "count": l.steps.len(), "stepTitle": s.title, "text": s.text, "source": self.classroom.source() })
         });
-        let take = self.takes.playback().map(|p| json!({ "name": p.take.name, "t": p.time, "duration": p.duration() }));
+        let take = self.takes.playback().map(|p| {
+            json!({ "name": p.take.name, "t": p.time, "duration": p.duration(), "paused": p.paused, "speed": p.speed, "looping": p.looping })
+        });
         json!({ "t": self.cameras.elapsed(), "setup": self.shared().to_value(), "poses": poses, "lesson": lesson, "take": take })
     }
 }
@@ -220,7 +223,62 @@ pub struct LecturersLesson {
     pub text: String,
 }
 
+/// The take on the lecturer's timeline as a follower's page shows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LecturersTake {
+    /// The take's name.
+    pub name: String,
+    /// Where on its timeline, s.
+    pub time: f64,
+    /// How long it is, s.
+    pub duration: f64,
+    /// Paused there.
+    pub paused: bool,
+    /// Played at this speed.
+    pub speed: f64,
+    /// Played in a loop.
+    pub looping: bool,
+}
+
+/// A phone page's place in pairing with its lecturer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PhonePairing {
+    /// Not connected to the room (yet, or again): why, when the server said.
+    Connecting(Option<String>),
+    /// Asking the lecturer to let it drive.
+    Asking,
+    /// Allowed: its input drives the lecturer's camera.
+    Driving,
+}
+
 impl Session {
+    /// For a following student or a phone: the take on the lecturer's timeline and its time (the
+    /// cameras show it moving: they follow the lecturer's).
+    #[must_use]
+    pub fn lecturers_take(&self) -> Option<LecturersTake> {
+        let r = self.room.as_ref().filter(|r| r.role == Role::Phone || (r.role == Role::Student && r.following))?;
+        let t = &r.extras["take"];
+        Some(LecturersTake {
+            name: t["name"].as_str()?.to_owned(),
+            time: t["t"].as_f64()?,
+            duration: t["duration"].as_f64()?,
+            paused: t["paused"].as_bool().unwrap_or(false),
+            speed: t["speed"].as_f64().unwrap_or(1.0),
+            looping: t["looping"].as_bool().unwrap_or(false),
+        })
+    }
+
+    /// For a phone page: whether it is connected, asking, or driving the lecturer's camera.
+    #[must_use]
+    pub fn phone_pairing(&self) -> Option<PhonePairing> {
+        let r = self.room.as_ref().filter(|r| r.role == Role::Phone)?;
+        if !r.connected {
+            return Some(PhonePairing::Connecting(r.closed_because.clone()));
+        }
+        let allowed = r.members.iter().any(|m| Some(m.id) == r.id && m.allowed);
+        Some(if allowed { PhonePairing::Driving } else { PhonePairing::Asking })
+    }
+
     /// For a student following its lecturer: the lecturer's lesson step, if it has a lesson open.
     #[must_use]
     pub fn lecturers_lesson(&self) -> Option<LecturersLesson> {
