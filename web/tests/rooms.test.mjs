@@ -3,8 +3,9 @@
 // own and show up in the lecturer's overview, and a phone page (a phone's screen and touch, its
 // tilt from synthetic deviceorientation events) asks to drive, is allowed, turns the lecturer's
 // camera while showing it, and stops when it goes. The class is mixed, as a real one is: the
-// lecturer and one student on WebGPU, the other student and the phone on WebGL2 (one browser,
-// launched for WebGPU, opens both); the screenshots are looked at.
+// lecturer on WebGPU, the students and the phone on WebGL2 (one browser, launched for WebGPU,
+// opens both; a second WebGPU page drawing in software here does not get ready beside the first
+// within 90 s); the screenshots are looked at.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { launch, open, frames, saveArtifact, forward } from './helpers.mjs';
@@ -65,7 +66,7 @@ describe('rooms', () => {
     // A late joiner through the API is in step within a second.
     // (Counted in the student's own frames: three pages drawing in software here run at a few
     // frames a second, so wall time says more about this machine than about the room.)
-    const cy = await open(browser, 'webgpu', { focusAt: null });
+    const cy = await open(browser, 'webgl2', { focusAt: null });
     const frameNow = () => cy.evaluate(() => window.physcam.stats().frames);
     const joined = await frameNow();
     await cy.evaluate((code) => window.physcam.joinRoom(code, { name: 'Cy' }), room.code);
@@ -100,20 +101,27 @@ describe('rooms', () => {
     await until(lecturer, async (p) => (await p.evaluate(() => window.physcam.classCameras())).length === 1, 5000, 'Bo landed');
     await until(bo, (p) => inStep(lecturer, p), 5000, 'Bo following again');
     const backends = await Promise.all([lecturer, bo, cy].map((p) => p.evaluate(() => window.physcam.stats().backend)));
-    assert.deepEqual(backends, ['webgpu', 'webgl2', 'webgpu'], 'the class is mixed');
+    assert.deepEqual(backends, ['webgpu', 'webgl2', 'webgl2'], 'the class is mixed');
 
     // The lecturer records a take and plays it: a following student's page shows the take on the
     // timeline, its time running, and its cameras moving along the path.
     await lecturer.bringToFront();
+    // (Held for the lecturer's frames, not wall time: a take of one slow frame loops on the spot.)
     await lecturer.evaluate(() => window.physcam.record.start());
     await lecturer.keyboard.down('KeyW');
-    await lecturer.waitForTimeout(600);
+    await frames(lecturer, 20);
     await lecturer.keyboard.up('KeyW');
     const take = await lecturer.evaluate(() => window.physcam.record.stop());
     await lecturer.evaluate((t) => { window.physcam.replay(t, { loop: true }); }, take);
     const shownTake = await until(bo, async (p) => (await p.evaluate(() => window.physcam.room())).lecturer?.take, 10000, "the lecturer's take at Bo");
     assert.equal(shownTake.name, take.name);
-    const later = await until(bo, async (p) => { const t = (await p.evaluate(() => window.physcam.room())).lecturer?.take; return t && t.t !== shownTake.t && t; }, 10000, "the take's time running at Bo");
+    const seen = [];
+    const later = await until(bo, async (p) => {
+      const t = (await p.evaluate(() => window.physcam.room())).lecturer?.take;
+      const at = await lecturer.evaluate(() => [window.physcam.playback().t, window.physcam.stats().frames]);
+      seen.push([t?.t, ...at]);
+      return t && t.t !== shownTake.t && t;
+    }, 30000, "the take's time running at Bo").catch((e) => { throw new Error(`${e.message}: [Bo's, the lecturer's time, its frames] ${JSON.stringify(seen.slice(-8))}`); });
     assert.ok(later.duration > 0.3 && !later.paused, JSON.stringify(later));
     const onPath = (await cameras(bo))[0].position;
     await until(bo, async (p) => dist((await cameras(p))[0].position, onPath) > 1e-3, 10000, "Bo's camera moving along the take");
@@ -148,7 +156,12 @@ describe('rooms', () => {
     const me = (await phone.evaluate(() => window.physcam.room())).members.find((m) => m.as === 'phone');
     assert.equal(me.following, true, 'the phone knows it is allowed');
     for (let i = 0; i < 5; i++) { await tilt(60); await frames(phone, 2); }
-    await until(phone, (p) => inStep(lecturer, p), 15000, "the phone's view at the lecturer's cameras");
+    // It shows the camera it drives, alone: the lecturer's selected, at its pose.
+    const driven = async () => {
+      const [a, b] = [(await cameras(lecturer)).find((c) => c.selected), await cameras(phone)];
+      return b.length === 1 && b[0].name === a.name && dist(a.position, b[0].position) <= 1e-3 && angle(a.orientation, b[0].orientation) <= 1e-3;
+    };
+    await until(phone, driven, 15000, "the phone's view at the lecturer's selected camera");
     saveArtifact('rooms-phone-driving.png', await phone.screenshot());
     // The phone goes: within half a second its drive is gone from the lecturer's devices.
     // (Counted in the lecturer's frames, as above: a page here draws a few frames a second.)

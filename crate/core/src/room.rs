@@ -80,6 +80,8 @@ pub struct RoomLink {
     pub clock_offset: Option<f64>,
     /// The lecturer's extras a student shows: its lesson and step, its take on the timeline.
     pub extras: Value,
+    /// A phone: which of the lecturer's cameras it shows (the selected: the one it drives).
+    pub lecturer_selected: usize,
     /// Why the last connection ended, when the server said.
     pub closed_because: Option<String>,
     outbox: Vec<String>,
@@ -106,6 +108,7 @@ impl RoomLink {
             snapshots: VecDeque::new(),
             clock_offset: None,
             extras: Value::Null,
+            lecturer_selected: 0,
             closed_because: None,
             outbox: Vec::new(),
             since_sent: f64::INFINITY,

@@ -320,8 +320,11 @@ fn a_phone_shows_the_view_it_drives_and_says_whether_it_may() {
     assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Asking));
     phone.room_message(&write(&ServerMessage::Members { members: vec![Member { allowed: true, ..asking }] }));
     assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Driving));
-    // The lecturer's camera somewhere else than the phone's start: the phone's view goes there,
-    // and its own keys do not move it (they are the lecturer's 3D mouse).
+    // The lecturer compares two cameras and drives the second, somewhere else than the phone's
+    // start: the phone shows that one camera alone, there; its own keys do not move it (they are
+    // the lecturer's 3D mouse).
+    lecturer.compare(vec![("velocity".into(), presets::velocity_control()), ("tripod".into(), presets::tripod())]).unwrap();
+    lecturer.cameras.select_index(1);
     lecturer.cameras.selected_mut().rig.place(DVec3::new(3.0, 2.0, -5.0), DQuat::from_rotation_y(0.7));
     phone.live.keyboard.set(Key::Forward, true);
     let (mut tl, mut tp) = (0.0, 0.0);
@@ -334,7 +337,10 @@ fn a_phone_shows_the_view_it_drives_and_says_whether_it_may() {
         frame(&mut phone, &mut tp, 1.0 / 60.0);
         drives += relay(&mut phone, 5).len();
     }
-    let (a, b) = (pose(&lecturer, 0), pose(&phone, 0));
+    let names: Vec<&str> = phone.cameras.all().iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["tripod"], "the camera it drives, alone");
+    assert_eq!(phone.viewpoints.overview, physcam_core::Overview::Off);
+    let (a, b) = (pose(&lecturer, 1), pose(&phone, 0));
     assert!(a.0.distance(b.0) <= 1e-3 && a.1.angle_between(b.1) <= 1e-3, "lecturer {a:?}, phone {b:?}");
     assert!(drives >= 12, "the phone still sends its drive while it shows the lecturer's view: {drives} in 0.5 s");
     phone.room.as_mut().unwrap().closed(Some("the server restarted".into()));

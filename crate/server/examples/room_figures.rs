@@ -2,7 +2,9 @@
 //! against the release server binary in its own process (so its CPU time and memory are its own).
 //! Prints the lecturer's change → every student has it (p50 / p99), the phone's drive → the
 //! lecturer's socket has it (the page's physics takes it at its next frame), and the server's CPU
-//! and resident memory for the room. A benchmark: it prints figures and asserts nothing about them.
+//! and resident memory: the first room's, and what a second room as busy adds (the process's own
+//! start-up — its threads, allocator arenas, runtime — paid by then: the cost of one more room).
+//! A benchmark: it prints figures and asserts nothing about them.
 #![allow(missing_docs, clippy::unwrap_used, clippy::print_stdout)]
 
 use std::io::{BufRead, BufReader};
@@ -62,6 +64,119 @@ async fn hello(addr: SocketAddr, code: &str, role: Role, name: &str, token: Opti
     }
 }
 
+/// One room's clients.
+struct Class {
+    lecturer: Ws,
+    students: Vec<Ws>,
+    phone: Ws,
+}
+
+/// What a room's traffic gave: latencies (ms), states sent, the most resident memory seen (kB),
+/// the server's CPU time over it (s) and how long it ran (s).
+struct Traffic {
+    states_ms: Vec<f64>,
+    drives_ms: Vec<f64>,
+    sent: usize,
+    rss_max: f64,
+    cpu_s: f64,
+    seconds: f64,
+}
+
+/// Opens a room and fills it: its lecturer, [`STUDENTS`] students, and an allowed phone.
+async fn fill(addr: SocketAddr) -> Class {
+    let mut s = tokio::net::TcpStream::connect(addr).await.unwrap();
+    s.write_all(b"POST /rooms HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\nConnection: close\r\n\r\n").await.unwrap();
+    let mut all = String::new();
+    s.read_to_string(&mut all).await.unwrap();
+    let body: serde_json::Value = serde_json::from_str(all.split("\r\n\r\n").nth(1).unwrap()).unwrap();
+    let (code, token) = (body["code"].as_str().unwrap().to_owned(), body["token"].as_str().unwrap().to_owned());
+    let (mut lecturer, _) = hello(addr, &code, Role::Lecturer, "lecturer", Some(&token)).await;
+    let mut students = Vec::new();
+    for i in 0..STUDENTS {
+        students.push(hello(addr, &code, Role::Student, &format!("student {i}"), None).await.0);
+    }
+    let (phone, phone_id) = hello(addr, &code, Role::Phone, "phone", None).await;
+    lecturer.send(Message::text(write(&ClientMessage::Allow { id: phone_id }))).await.unwrap();
+    Class { lecturer, students, phone }
+}
+
+/// `seconds` of a lecture: the lecturer publishes, every student reads, the phone drives. The
+/// clients stay connected (returned), so that a second room is measured beside a full first one.
+async fn traffic(class: Class, seconds: f64, pid: u32) -> (Class, Traffic) {
+    let Class { mut lecturer, students, mut phone } = class;
+    let start = Instant::now();
+    let micros = move || start.elapsed().as_secs_f64() * 1e6;
+    // Every student reads; each state it sees gives one latency (a student that falls behind
+    // gets the latest state, not each one: what it sees is what it would show).
+    let states_ms = Arc::new(Mutex::new(Vec::new()));
+    let mut readers = Vec::new();
+    for mut ws in students {
+        let out = states_ms.clone();
+        readers.push(tokio::spawn(async move {
+            while let Some(Ok(m)) = ws.next().await {
+                if let Message::Text(t) = m
+                    && let Ok(ServerMessage::State { state }) = read_server(&t)
+                {
+                    if state["end"].as_bool() == Some(true) {
+                        break;
+                    }
+                    if let Some(sent) = state["sent"].as_f64() {
+                        out.lock().unwrap().push((micros() - sent) / 1e3);
+                    }
+                }
+            }
+            ws
+        }));
+    }
+    // The phone drives, its force x carrying the time it was sent.
+    let driving = tokio::spawn(async move {
+        let period = Duration::from_secs_f64(1.0 / DRIVE_HZ);
+        let mut tick = tokio::time::interval(period);
+        while start.elapsed().as_secs_f64() < seconds {
+            tick.tick().await;
+            let d = Drive { force: [micros(), 0.0, 0.0], torque: [0.0; 3], brake: false };
+            phone.send(Message::text(write(&ClientMessage::Drive(d)))).await.unwrap();
+        }
+        phone
+    });
+    let (_, cpu0) = usage(pid);
+    let pad = "x".repeat(STATE_BYTES);
+    let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / STATE_HZ));
+    let mut drives_ms = Vec::new();
+    let mut sent = 0;
+    let mut rss_max = 0.0f64;
+    while start.elapsed().as_secs_f64() < seconds {
+        tokio::select! {
+            _ = tick.tick() => {
+                let state = serde_json::json!({ "sent": micros(), "pad": pad });
+                lecturer.send(Message::text(write(&ClientMessage::State { state }))).await.unwrap();
+                sent += 1;
+                rss_max = rss_max.max(usage(pid).0);
+            }
+            m = lecturer.next() => {
+                if let Some(Ok(Message::Text(t))) = m
+                    && let Ok(ServerMessage::Drive { drive, .. }) = read_server(&t)
+                    && drive.force[0] > 0.0
+                {
+                    drives_ms.push((micros() - drive.force[0]) / 1e3);
+                }
+            }
+        }
+    }
+    let (_, cpu1) = usage(pid);
+    let busy = start.elapsed().as_secs_f64();
+    lecturer.send(Message::text(write(&ClientMessage::State { state: serde_json::json!({ "end": true }) }))).await.unwrap();
+    let mut students = Vec::new();
+    for r in readers {
+        students.push(tokio::time::timeout(Duration::from_secs(5), r).await.unwrap().unwrap());
+    }
+    let phone = driving.await.unwrap();
+    let mut states_ms = states_ms.lock().unwrap().clone();
+    states_ms.sort_by(f64::total_cmp);
+    drives_ms.sort_by(f64::total_cmp);
+    (Class { lecturer, students, phone }, Traffic { states_ms, drives_ms, sent, rss_max, cpu_s: cpu1 - cpu0, seconds: busy })
+}
+
 #[tokio::main(flavor = "multi_thread", worker_threads = 2)]
 async fn main() {
     // The release server beside this example: target/release/examples/.. /physcam-server.
@@ -84,110 +199,40 @@ async fn main() {
     let addr = SocketAddr::from(([127, 0, 0, 1], port));
     let (rss_empty, _) = usage(pid);
 
-    // Open the room.
-    let mut s = tokio::net::TcpStream::connect(addr).await.unwrap();
-    s.write_all(b"POST /rooms HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\nConnection: close\r\n\r\n").await.unwrap();
-    let mut all = String::new();
-    s.read_to_string(&mut all).await.unwrap();
-    let body: serde_json::Value = serde_json::from_str(all.split("\r\n\r\n").nth(1).unwrap()).unwrap();
-    let (code, token) = (body["code"].as_str().unwrap().to_owned(), body["token"].as_str().unwrap().to_owned());
-    let (mut lecturer, _) = hello(addr, &code, Role::Lecturer, "lecturer", Some(&token)).await;
-    let mut students = Vec::new();
-    for i in 0..STUDENTS {
-        students.push(hello(addr, &code, Role::Student, &format!("student {i}"), None).await.0);
-    }
-    let (mut phone, phone_id) = hello(addr, &code, Role::Phone, "phone", None).await;
-    lecturer.send(Message::text(write(&ClientMessage::Allow { id: phone_id }))).await.unwrap();
-
-    let start = Instant::now();
-    let micros = move || start.elapsed().as_secs_f64() * 1e6;
-    // Every student reads; each state it sees gives one latency (a student that falls behind
-    // gets the latest state, not each one: what it sees is what it would show).
-    let state_ms = Arc::new(Mutex::new(Vec::new()));
-    let mut readers = Vec::new();
-    for mut ws in students {
-        let out = state_ms.clone();
-        readers.push(tokio::spawn(async move {
-            while let Some(Ok(m)) = ws.next().await {
-                if let Message::Text(t) = m
-                    && let Ok(ServerMessage::State { state }) = read_server(&t)
-                {
-                    if state["end"].as_bool() == Some(true) {
-                        break;
-                    }
-                    if let Some(sent) = state["sent"].as_f64() {
-                        out.lock().unwrap().push((micros() - sent) / 1e3);
-                    }
-                }
-            }
-        }));
-    }
-    // The phone drives, its force x carrying the time it was sent.
-    let driving = tokio::spawn(async move {
-        let period = Duration::from_secs_f64(1.0 / DRIVE_HZ);
-        let mut tick = tokio::time::interval(period);
-        while start.elapsed().as_secs_f64() < SECONDS {
-            tick.tick().await;
-            let d = Drive { force: [micros(), 0.0, 0.0], torque: [0.0; 3], brake: false };
-            phone.send(Message::text(write(&ClientMessage::Drive(d)))).await.unwrap();
-        }
-        phone
-    });
-    let (_, cpu0) = usage(pid);
-    let pad = "x".repeat(STATE_BYTES);
-    let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / STATE_HZ));
-    let mut drive_ms = Vec::new();
-    let mut sent = 0;
-    let mut rss_busy = 0.0f64;
-    while start.elapsed().as_secs_f64() < SECONDS {
-        tokio::select! {
-            _ = tick.tick() => {
-                let state = serde_json::json!({ "sent": micros(), "pad": pad });
-                lecturer.send(Message::text(write(&ClientMessage::State { state }))).await.unwrap();
-                sent += 1;
-                rss_busy = rss_busy.max(usage(pid).0);
-            }
-            m = lecturer.next() => {
-                if let Some(Ok(Message::Text(t))) = m
-                    && let Ok(ServerMessage::Drive { drive, .. }) = read_server(&t)
-                    && drive.force[0] > 0.0
-                {
-                    drive_ms.push((micros() - drive.force[0]) / 1e3);
-                }
-            }
-        }
-    }
-    let (_, cpu1) = usage(pid);
-    let busy = start.elapsed().as_secs_f64();
-    lecturer.send(Message::text(write(&ClientMessage::State { state: serde_json::json!({ "end": true }) }))).await.unwrap();
-    for r in readers {
-        let _ = tokio::time::timeout(Duration::from_secs(5), r).await;
-    }
-    drop(driving.await);
+    let first = fill(addr).await;
+    let (rss_joined, _) = usage(pid);
+    let (first, a) = traffic(first, SECONDS, pid).await;
+    // A second room as full and as busy, beside the first (still connected).
+    let second = fill(addr).await;
+    let (second, b) = traffic(second, SECONDS / 2.0, pid).await;
+    drop((first, second));
     let _ = server.kill();
     let _ = server.wait();
     let _ = std::fs::remove_dir_all(&dist);
 
-    let mut states = state_ms.lock().unwrap().clone();
-    states.sort_by(f64::total_cmp);
-    drive_ms.sort_by(f64::total_cmp);
-    let expected = sent * STUDENTS;
+    let members = (STUDENTS + 2) as f64;
+    let added = b.rss_max.max(a.rss_max) - a.rss_max;
     println!(
         "room on loopback, 1 lecturer + {STUDENTS} students + 1 phone, {SECONDS} s: the lecturer's change ({STATE_BYTES} B at {STATE_HZ} Hz) → a student has it: \
-         p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms ({} of {expected} deliveries; a student behind skips to the latest); \
+         p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms ({} of {} deliveries; a student behind skips to the latest); \
          the phone's drive ({DRIVE_HZ} Hz) → the lecturer's socket: p50 {:.2} ms, p99 {:.2} ms ({} drives); \
-         server CPU {:.1} % of a core; resident memory {:.1} MB empty, {:.1} MB with the room ({:.1} MB for the room, {:.0} kB a member)",
-        percentile(&states, 0.5),
-        percentile(&states, 0.99),
-        states.last().copied().unwrap_or(f64::NAN),
-        states.len(),
-        percentile(&drive_ms, 0.5),
-        percentile(&drive_ms, 0.99),
-        drive_ms.len(),
-        100.0 * (cpu1 - cpu0) / busy,
+         server CPU {:.1} % of a core; resident memory {:.1} MB empty, {:.1} MB with the first room joined, {:.1} MB with it busy \
+         ({:.1} MB for the first room with the process's start-up, {:.0} kB a member); a second room as busy beside it adds {:.2} MB ({:.1} kB a member)",
+        percentile(&a.states_ms, 0.5),
+        percentile(&a.states_ms, 0.99),
+        a.states_ms.last().copied().unwrap_or(f64::NAN),
+        a.states_ms.len(),
+        a.sent * STUDENTS,
+        percentile(&a.drives_ms, 0.5),
+        percentile(&a.drives_ms, 0.99),
+        a.drives_ms.len(),
+        100.0 * a.cpu_s / a.seconds,
         rss_empty / 1e3,
-        rss_busy / 1e3,
-        (rss_busy - rss_empty) / 1e3,
-        (rss_busy - rss_empty) / (STUDENTS + 2) as f64,
+        rss_joined / 1e3,
+        a.rss_max / 1e3,
+        (a.rss_max - rss_empty) / 1e3,
+        (a.rss_max - rss_empty) / members,
+        added / 1e3,
+        added / members,
     );
 }

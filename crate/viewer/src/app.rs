@@ -241,7 +241,7 @@ impl ViewerApp {
         self.screen.note_input(ui.ctx(), &self.session.live.last);
         if text {
             overlay::frame_time(ui, &info, &covered);
-            overlay::take_badge(ui, rect, &self.session);
+            overlay::take_badge(ui, rect, &self.session, &covered);
             // On a phone page the pairing banner holds the bottom; the messages keep above it.
             let banner = overlay::phone_banner(ui, rect, &self.session);
             overlay::messages(ui, rect, &self.session, time, banner.or(shown.mount));

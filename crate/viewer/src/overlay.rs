@@ -89,8 +89,9 @@ pub fn frame_time(ui: &Ui, info: &FrameInfo<'_>, covered: &[egui::Rect]) {
     }
 }
 
-/// Recording or the timeline, top centre: what is happening and for how long.
-pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
+/// Recording or the timeline, top centre, below the panes' labels and readouts it would cover
+/// (`covered`): what is happening and for how long.
+pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session, covered: &[egui::Rect]) {
     let text = if let Some(secs) = session.recording_seconds() {
         format!("● REC {secs:.1} s   Ctrl+R stops")
     } else if let Some(p) = session.takes.playback() {
@@ -102,15 +103,18 @@ pub fn take_badge(ui: &Ui, rect: egui::Rect, session: &Session) {
         format!("{what}  {:.1} / {:.1} s  ×{:.2}{}   Esc stops", p.time, p.duration(), p.speed, if p.looping { " loop" } else { "" })
     } else if let Some(t) = session.lecturers_take() {
         // A follower's cameras show the lecturer's take moving; this says which, and where.
-        let what = if t.paused { "paused: the lecturer's take" } else { "▶ the lecturer's take" };
-        format!("{what} {}  {:.1} / {:.1} s  ×{:.2}{}", t.name, t.time, t.duration, t.speed, if t.looping { " loop" } else { "" })
+        let what = if t.paused { "the lecturer paused" } else { "▶ the lecturer plays" };
+        format!("{what} “{}”  {:.1} / {:.1} s  ×{:.2}{}", t.name, t.time, t.duration, t.speed, if t.looping { " loop" } else { "" })
     } else {
         return;
     };
     let red = session.recording_seconds().is_some() || session.takes.playback().is_some_and(|p| p.overdub_channels().is_some());
     let color = if red { Color32::from_rgb(170, 20, 20) } else { Color32::from_rgb(30, 60, 120) };
     let galley = ui.painter().layout_no_wrap(text, egui::FontId::proportional(15.0), Color32::WHITE);
-    let r = egui::Rect::from_center_size(egui::pos2(rect.center().x, rect.top() + 20.0), galley.size() + egui::vec2(20.0, 10.0));
+    let mut r = egui::Rect::from_center_size(egui::pos2(rect.center().x, rect.top() + 20.0), galley.size() + egui::vec2(20.0, 10.0));
+    while let Some(below) = covered.iter().filter(|c| c.intersects(r)).map(|c| c.bottom()).reduce(f32::max) {
+        r = r.translate(egui::vec2(0.0, below + 4.0 - r.top()));
+    }
     ui.painter().rect_filled(r, 6.0, color.gamma_multiply(0.92));
     ui.painter().galley(r.min + egui::vec2(10.0, 5.0), galley, Color32::WHITE);
 }

@@ -117,7 +117,11 @@ impl Session {
                 }
             }
         }
-        let Some(poses) = self.room.as_ref().and_then(|r| r.follow_poses(self.clock)) else { return };
+        let Some(mut poses) = self.room.as_ref().and_then(|r| r.follow_poses(self.clock)) else { return };
+        if let Some(r) = self.room.as_ref().filter(|r| r.role == Role::Phone) {
+            // A phone shows the one camera it drives: the lecturer's selected.
+            poses = poses.get(r.lecturer_selected).map(|p| vec![*p]).unwrap_or_default();
+        }
         for (c, p) in self.cameras.all_mut().iter_mut().zip(&poses) {
             let orientation = DQuat::from_xyzw(p[4], p[5], p[6], p[3]).normalize();
             c.rig.show_pose(DVec3::new(p[0], p[1], p[2]), orientation, DVec3::new(p[7], p[8], p[9]));
@@ -127,6 +131,21 @@ impl Session {
     }
 
     fn apply_lecturer_setup(&mut self, shared: &Shared) {
+        if let Some(r) = self.room.as_mut().filter(|r| r.role == Role::Phone) {
+            // A phone is a pad for the lecturer's selected camera: that view alone, full screen.
+            r.lecturer_selected = shared.selected;
+            let (name, params) = shared
+                .views
+                .get(shared.selected)
+                .map_or_else(|| ("camera".to_owned(), shared.params.clone()), |v| (v.name.clone(), v.params.clone()));
+            let same = self.cameras.all().len() == 1 && self.cameras.all()[0].name == name && self.cameras.all()[0].rig.params == params;
+            if !same {
+                self.compare(vec![(name, params)]).unwrap_or_else(|e| self.post(Level::Error, e));
+            }
+            self.viewpoints.overview = crate::overview::Overview::Off;
+            self.live.gains = shared.gains;
+            return;
+        }
         let same_views = shared.views.len() == self.cameras.all().len()
             && shared.views.iter().zip(self.cameras.all()).all(|(v, c)| v.name == c.name && v.params == c.rig.params);
         if !same_views {
