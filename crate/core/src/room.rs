@@ -185,10 +185,19 @@ impl RoomLink {
                 }
             }
             ServerMessage::Members { members } => {
-                let here: Vec<u32> = members.iter().map(|m| m.id).collect();
-                self.class.retain(|id, _| here.contains(id));
-                self.phones.retain(|id, _| members.iter().any(|m| m.id == *id && m.allowed));
                 self.members = members;
+                self.members_changed();
+            }
+            ServerMessage::Member { member } => {
+                match self.members.iter_mut().find(|m| m.id == member.id) {
+                    Some(m) => *m = member,
+                    None => self.members.push(member),
+                }
+                self.members_changed();
+            }
+            ServerMessage::Left { id } => {
+                self.members.retain(|m| m.id != id);
+                self.members_changed();
             }
             ServerMessage::State { state } => self.lecturer_state(state, now),
             ServerMessage::Poses { id, name, cameras } => {
@@ -211,6 +220,13 @@ impl RoomLink {
             }
         }
         Ok(())
+    }
+
+    /// Who left takes its cameras along; a phone no longer allowed pushes no more.
+    fn members_changed(&mut self) {
+        let members = &self.members;
+        self.class.retain(|id, _| members.iter().any(|m| m.id == *id));
+        self.phones.retain(|id, _| members.iter().any(|m| m.id == *id && m.allowed));
     }
 
     fn lecturer_state(&mut self, state: Value, now: f64) {

@@ -12,12 +12,13 @@
 //! - a phone receives the state too (it shows the view it drives) and, once allowed, publishes
 //!   its drive ([`ClientMessage::Drive`]), which reaches the lecturer's live input.
 //!
-//! Everyone receives the member list ([`ServerMessage::Members`]) when it changes.
+//! Everyone receives the member list ([`ServerMessage::Members`]) when it joins, and each change
+//! to it after that ([`ServerMessage::Member`], [`ServerMessage::Left`]).
 
 use serde::{Deserialize, Serialize};
 
 /// The protocol's version: a [`ClientMessage::Hello`] with another is refused.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// The largest message a page may send, bytes.
 pub const MAX_MESSAGE_BYTES: usize = 64 * 1024;
 /// The most messages a connection may send in a second (a burst of that many, refilled over a second).
@@ -149,10 +150,22 @@ pub enum ServerMessage {
         /// The lecturer's document.
         state: serde_json::Value,
     },
-    /// Who is in the room, when that changes.
+    /// Who is in the room: every member, to a member that joined (or fell behind the changes).
     Members {
         /// Every member, in joining order.
         members: Vec<Member>,
+    },
+    /// A member joined, or changed (following, allowed): its entry, new or in place of the old.
+    /// (One member per change, not the whole list: a class of a hundred joining would otherwise
+    /// send each member a list of up to a hundred each time.)
+    Member {
+        /// The entry.
+        member: Member,
+    },
+    /// A member left.
+    Left {
+        /// Its id.
+        id: u32,
     },
     /// A student's cameras (to the lecturer), the latest only.
     Poses {

@@ -114,6 +114,8 @@ async fn member(socket: &mut WebSocket, room: &Room, id: u32, role: Role, bucket
     // Each receiver starts "changed", so a late joiner gets the latest at once.
     let mut roster = room.roster.subscribe();
     roster.mark_changed();
+    // The member list's version this page has (0: none yet, so it gets the whole list first).
+    let mut known = 0;
     let mut state = room.state.subscribe();
     state.mark_changed();
     let mut lecturer = room.lecturer.subscribe();
@@ -125,9 +127,13 @@ async fn member(socket: &mut WebSocket, room: &Room, id: u32, role: Role, bucket
                 handle(room, id, role, read_client(&text)?)?;
             }
             Ok(()) = roster.changed() => {
-                let text = roster.borrow_and_update().clone();
-                if !send(socket, &text).await {
-                    return Ok(());
+                roster.mark_unchanged();
+                let (version, texts) = room.roster_since(known);
+                known = version;
+                for text in texts {
+                    if !send(socket, &text).await {
+                        return Ok(());
+                    }
                 }
             }
             // A phone shows the lecturer's view it drives, as a student shows it.

@@ -130,11 +130,12 @@ async fn open(State(rooms): State<Arc<Rooms>>) -> Response {
 async fn join(ws: WebSocketUpgrade, Path(code): Path<String>, State(rooms): State<Arc<Rooms>>) -> Response {
     // The frame limit above the protocol's, so that an oversize message is read, refused with its
     // reason and closed here rather than dropped by the transport without one.
-    // Buffers of 8 KiB instead of 128 KiB: a member's messages are a few kB (they grow for a
-    // bigger one), and a room holds up to 200 members.
+    // A read buffer of 1 KiB instead of 128 KiB (a student's messages are a few hundred bytes; a
+    // bigger one grows it), and each message written at once rather than gathered: a room holds up
+    // to 200 members, and each keeps its buffers.
     ws.max_message_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
         .max_frame_size(4 * physcam_protocol::MAX_MESSAGE_BYTES)
-        .read_buffer_size(2 << 10)
+        .read_buffer_size(1 << 10)
         .write_buffer_size(0)
         .on_upgrade(move |socket| connection::run(socket, code, rooms))
 }

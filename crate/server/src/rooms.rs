@@ -4,7 +4,7 @@
 //! the latest message per sender): a slow member skips to the newest state and never holds up the
 //! others, and the server's memory per room stays bounded.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::sync::{Arc, Mutex, MutexGuard, Weak};
 use std::time::{Duration, Instant};
 
@@ -25,8 +25,9 @@ pub struct Room {
     members: Mutex<Members>,
     /// The lecturer's latest state, as the students receive it (`ServerMessage::State`'s text).
     pub state: watch::Sender<Option<Arc<str>>>,
-    /// The member list, as everyone receives it (`ServerMessage::Members`'s text).
-    pub roster: watch::Sender<Arc<str>>,
+    /// The member list's version: each member sends the changes after the one it has
+    /// ([`Room::roster_since`]).
+    pub roster: watch::Sender<u64>,
     /// Which lecturer connection is the room's: a new one closes the one before.
     pub lecturer: watch::Sender<u64>,
     /// What waits for the lecturer: the latest poses and drives per member, and who landed.
@@ -35,9 +36,19 @@ pub struct Room {
     pub mail: Notify,
 }
 
+/// How many of the member list's latest changes a room keeps for members that are behind; one
+/// further behind gets the whole list.
+const ROSTER_LOG: usize = 64;
+/// How many entries of the whole list go in its first message (the rest follow one a message).
+const WHOLE_LIST_FIRST: usize = 16;
+
 struct Members {
     next_id: u32,
     list: Vec<Member>,
+    /// The list's version (a change each).
+    version: u64,
+    /// The latest changes (`ServerMessage::Member` / `Left` text), by the version each made.
+    changes: VecDeque<(u64, Arc<str>)>,
     /// When the room last had no one in it (None while someone is).
     empty_since: Option<Instant>,
 }
@@ -170,9 +181,15 @@ impl Room {
         Self {
             code,
             token,
-            members: Mutex::new(Members { next_id: 1, list: Vec::new(), empty_since: Some(Instant::now()) }),
+            members: Mutex::new(Members {
+                next_id: 1,
+                list: Vec::new(),
+                version: 0,
+                changes: VecDeque::new(),
+                empty_since: Some(Instant::now()),
+            }),
             state: watch::Sender::new(None),
-            roster: watch::Sender::new(Arc::from(write(&ServerMessage::Members { members: Vec::new() }))),
+            roster: watch::Sender::new(0),
             lecturer: watch::Sender::new(0),
             inbox: Mutex::new(Inbox::default()),
             mail: Notify::new(),
@@ -188,9 +205,10 @@ impl Room {
         m.next_id += 1;
         let name: String = name.chars().filter(|c| !c.is_control()).take(40).collect();
         let name = if name.trim().is_empty() { format!("{} {id}", role_name(role)) } else { name };
-        m.list.push(Member { id, name, role, following: true, allowed: false });
+        let member = Member { id, name, role, following: true, allowed: false };
+        m.list.push(member.clone());
         m.empty_since = None;
-        self.publish_roster(&m);
+        self.changed(&mut m, &ServerMessage::Member { member });
         drop(m);
         if role == Role::Lecturer {
             self.lecturer.send_modify(|g| *g += 1);
@@ -205,7 +223,9 @@ impl Room {
         if m.list.is_empty() {
             m.empty_since = Some(Instant::now());
         }
-        self.publish_roster(&m);
+        if gone.is_some() {
+            self.changed(&mut m, &ServerMessage::Left { id });
+        }
         drop(m);
         match gone {
             Some(Member { role: Role::Phone, allowed: true, .. }) => {
@@ -222,20 +242,45 @@ impl Room {
         lock(&self.members).list.iter().find(|x| x.id == id).cloned()
     }
 
-    /// Changes member `id` (following, allowed); everyone gets the new list.
+    /// Changes member `id` (following, allowed); everyone gets its new entry.
     pub fn update(&self, id: u32, change: impl FnOnce(&mut Member)) {
         let mut m = lock(&self.members);
         if let Some(x) = m.list.iter_mut().find(|x| x.id == id) {
             let before = x.clone();
             change(x);
             if *x != before {
-                self.publish_roster(&m);
+                let member = x.clone();
+                self.changed(&mut m, &ServerMessage::Member { member });
             }
         }
     }
 
-    fn publish_roster(&self, m: &Members) {
-        self.roster.send_replace(Arc::from(write(&ServerMessage::Members { members: m.list.clone() })));
+    /// Logs a change to the member list and wakes every member's connection to send it.
+    fn changed(&self, m: &mut Members, change: &ServerMessage) {
+        m.version += 1;
+        let version = m.version;
+        m.changes.push_back((version, Arc::from(write(change))));
+        while m.changes.len() > ROSTER_LOG {
+            m.changes.pop_front();
+        }
+        self.roster.send_replace(version);
+    }
+
+    /// What a member that has the list at version `known` is sent to have it now: the changes
+    /// since, or the whole list when it has none yet (`known` 0) or is further behind than the
+    /// log reaches. Returns the version it then has.
+    pub fn roster_since(&self, known: u64) -> (u64, Vec<Arc<str>>) {
+        let m = lock(&self.members);
+        let logged = m.changes.front().is_some_and(|(v, _)| *v <= known + 1);
+        if known == 0 || !logged {
+            // The list's first entries, then one message per further entry: no message larger than
+            // the state's (the socket keeps its largest message's buffer).
+            let (first, rest) = m.list.split_at(m.list.len().min(WHOLE_LIST_FIRST));
+            let mut texts = vec![Arc::from(write(&ServerMessage::Members { members: first.to_vec() }))];
+            texts.extend(rest.iter().map(|member| Arc::from(write(&ServerMessage::Member { member: member.clone() }))));
+            return (m.version, texts);
+        }
+        (m.version, m.changes.iter().filter(|(v, _)| *v > known).map(|(_, t)| t.clone()).collect())
     }
 
     /// Puts `message` for the lecturer as member `id`'s latest (replacing the one before) and
@@ -271,6 +316,37 @@ mod tests {
             let t = new_token().unwrap();
             assert!(t.len() == 32 && t.bytes().all(|b| b.is_ascii_hexdigit()));
         }
+    }
+
+    #[test]
+    fn a_member_behind_gets_the_changes_since_or_the_whole_list_past_the_log() {
+        let room = Room::new("ABCD2345".into(), new_token().unwrap());
+        for i in 0..(ROSTER_LOG + 6) {
+            room.add(Role::Student, &format!("s{i}")).unwrap();
+        }
+        let version = *room.roster.borrow();
+        assert_eq!(version, (ROSTER_LOG + 6) as u64);
+        // The whole list: its first entries, then the others one by one, in order.
+        let whole = |texts: &[Arc<str>]| {
+            let mut list = Vec::new();
+            for t in texts {
+                match physcam_protocol::read_server(t).unwrap() {
+                    ServerMessage::Members { members } => list = members,
+                    ServerMessage::Member { member } => list.push(member),
+                    other => panic!("{other:?}"),
+                }
+            }
+            list.iter().map(|m| m.name.clone()).collect::<Vec<_>>() == (0..ROSTER_LOG + 6).map(|i| format!("s{i}")).collect::<Vec<_>>()
+                && texts.len() == ROSTER_LOG + 6 - WHOLE_LIST_FIRST + 1
+        };
+        let (v, texts) = room.roster_since(0);
+        assert!(v == version && whole(&texts), "a new member: the whole list");
+        let (_, texts) = room.roster_since(version - 2);
+        assert_eq!(texts.len(), 2, "two behind: the two changes");
+        assert!(texts.iter().all(|t| matches!(physcam_protocol::read_server(t), Ok(ServerMessage::Member { .. }))));
+        let (_, texts) = room.roster_since(3);
+        assert!(whole(&texts), "further behind than the log: the whole list");
+        assert!(room.roster_since(version).1.is_empty(), "up to date: nothing");
     }
 
     #[test]

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures_util::{SinkExt, StreamExt};
-use physcam_protocol::{ClientMessage, Drive, MAX_MEMBERS, Pose, Role, ServerMessage, VERSION, read_server, write};
+use physcam_protocol::{ClientMessage, Drive, MAX_MEMBERS, Member, Pose, Role, ServerMessage, VERSION, read_server, write};
 use physcam_server::{Config, Rooms, router};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio_tungstenite::tungstenite::Message;
@@ -72,6 +72,27 @@ async fn next(ws: &mut Ws) -> ServerMessage {
     }
 }
 
+/// The member list as a page keeps it: the whole list it gets first, then each change.
+fn apply_roster(list: &mut Vec<Member>, m: &ServerMessage) {
+    match m {
+        ServerMessage::Members { members } => list.clone_from(members),
+        ServerMessage::Member { member } => match list.iter_mut().find(|x| x.id == member.id) {
+            Some(x) => *x = member.clone(),
+            None => list.push(member.clone()),
+        },
+        ServerMessage::Left { id } => list.retain(|x| x.id != *id),
+        _ => {}
+    }
+}
+
+/// Reads until the member list (kept in `list` from what arrives) satisfies `want`.
+async fn until_roster(ws: &mut Ws, list: &mut Vec<Member>, want: impl Fn(&[Member]) -> bool) {
+    while !want(list) {
+        let m = next(ws).await;
+        apply_roster(list, &m);
+    }
+}
+
 /// Reads until a message matches `want`; returns it.
 async fn until(ws: &mut Ws, want: impl Fn(&ServerMessage) -> bool) -> ServerMessage {
     let deadline = Instant::now() + WAIT;
@@ -128,8 +149,8 @@ async fn a_late_joiner_gets_the_latest_state_at_once_and_then_each_change() {
     publish(&mut lecturer, 51).await;
     assert_eq!(state_n(&until(&mut student, |m| state_n(m).is_some()).await), Some(51));
     // Both see each other in the member list.
-    let roster = until(&mut lecturer, |m| matches!(m, ServerMessage::Members { members } if members.len() == 2)).await;
-    let ServerMessage::Members { members } = roster else { unreachable!() };
+    let mut members = Vec::new();
+    until_roster(&mut lecturer, &mut members, |l| l.len() == 2).await;
     assert_eq!(members.iter().map(|m| (m.name.as_str(), m.role)).collect::<Vec<_>>(), [("Ada", Role::Lecturer), ("Bo", Role::Student)]);
 }
 
@@ -281,12 +302,12 @@ async fn a_phone_drives_only_once_allowed_and_its_drive_is_zero_when_it_goes() {
     let push = Drive { force: [0.0, 0.0, -2.0], torque: [0.0, 0.1, 0.0], brake: false };
     say(&mut phone, &ClientMessage::Drive(push.clone())).await;
     // The lecturer sees the request (a phone not yet allowed), and no drive.
-    let request =
-        until(&mut lecturer, |m| matches!(m, ServerMessage::Members { members } if members.iter().any(|x| x.role == Role::Phone))).await;
-    let ServerMessage::Members { members } = request else { unreachable!() };
+    let mut members = Vec::new();
+    until_roster(&mut lecturer, &mut members, |l| l.iter().any(|x| x.role == Role::Phone)).await;
     assert!(members.iter().any(|m| m.id == phone_id && !m.allowed && m.name == "Bo's phone"));
     say(&mut lecturer, &ClientMessage::Allow { id: phone_id }).await;
-    until(&mut phone, |m| matches!(m, ServerMessage::Members { members } if members.iter().any(|x| x.id == phone_id && x.allowed))).await;
+    let mut phones_list = Vec::new();
+    until_roster(&mut phone, &mut phones_list, |l| l.iter().any(|x| x.id == phone_id && x.allowed)).await;
     // The phone shows the view it drives: it has the lecturer's state, as a student has it.
     publish(&mut lecturer, 7).await;
     assert_eq!(state_n(&until(&mut phone, |m| state_n(m).is_some()).await), Some(7));
@@ -310,14 +331,13 @@ async fn a_flying_students_poses_reach_the_lecturer_and_following_again_lands_it
     say(&mut student, &ClientMessage::Poses { cameras: vec![pose(2.0)] }).await;
     // The lecturer gets the latest pose, and the member list saying the student flies (in
     // either order: they travel on separate channels).
-    let (mut latest, mut flying) = (None, false);
-    while latest.is_none() || !flying {
+    let (mut latest, mut list) = (None, Vec::new());
+    while latest.is_none() || !list.iter().any(|x: &Member| x.id == id && !x.following) {
         match next(&mut lecturer).await {
             m @ ServerMessage::Poses { .. } => {
                 latest = Some(m).filter(|m| matches!(m, ServerMessage::Poses { cameras, .. } if cameras[0].position[0] == 2.0))
             }
-            ServerMessage::Members { members } => flying = members.iter().any(|x| x.id == id && !x.following),
-            _ => {}
+            m => apply_roster(&mut list, &m),
         }
     }
     assert_eq!(latest.unwrap(), ServerMessage::Poses { id, name: "Bo".into(), cameras: vec![pose(2.0)] });
@@ -357,4 +377,24 @@ async fn an_empty_room_closes_after_its_idle_time_and_a_full_room_refuses() {
     assert_eq!(closed(&mut one_more).await, (1008, "the room is full (200 members)".into()));
     publish(&mut lecturer, 1).await;
     assert_eq!(state_n(&until(&mut members[0], |m| state_n(m).is_some()).await), Some(1), "the room still works");
+}
+
+#[tokio::test]
+async fn a_member_gets_the_whole_list_once_and_then_each_change_alone() {
+    // A class joining one by one: each member's messages stay one entry each, not the list.
+    let (addr, _, _) = start(Duration::from_secs(60)).await;
+    let (code, token) = open_room(addr).await;
+    let (mut lecturer, _) = join(addr, &code, Role::Lecturer, "Ada", Some(&token)).await;
+    let first = next(&mut lecturer).await;
+    assert!(matches!(&first, ServerMessage::Members { members } if members.len() == 1), "the whole list first: {first:?}");
+    let (mut bo, bo_id) = join(addr, &code, Role::Student, "Bo", None).await;
+    let joined = next(&mut lecturer).await;
+    assert!(matches!(&joined, ServerMessage::Member { member } if member.id == bo_id && member.name == "Bo"), "{joined:?}");
+    let mut bos = Vec::new();
+    until_roster(&mut bo, &mut bos, |l| l.len() == 2).await;
+    say(&mut bo, &ClientMessage::Following { following: false }).await;
+    let changed = until(&mut lecturer, |m| matches!(m, ServerMessage::Member { .. })).await;
+    assert!(matches!(&changed, ServerMessage::Member { member } if member.id == bo_id && !member.following), "{changed:?}");
+    drop(bo);
+    assert_eq!(until(&mut lecturer, |m| matches!(m, ServerMessage::Left { .. })).await, ServerMessage::Left { id: bo_id });
 }
