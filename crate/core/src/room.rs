@@ -84,6 +84,8 @@ pub struct RoomLink {
     pub lecturer_selected: usize,
     /// Why the last connection ended, when the server said.
     pub closed_because: Option<String>,
+    /// The lecturer: the setup it sent last (its text), so that it sends one when it changes.
+    pub sent_setup: String,
     outbox: Vec<String>,
     since_sent: f64,
 }
@@ -110,6 +112,7 @@ impl RoomLink {
             extras: Value::Null,
             lecturer_selected: 0,
             closed_because: None,
+            sent_setup: String::new(),
             outbox: Vec::new(),
             since_sent: f64::INFINITY,
         }
@@ -128,6 +131,8 @@ impl RoomLink {
         self.snapshots.clear();
         self.clock_offset = None;
         self.closed_because = None;
+        // A restarted server has no setup of this room: the lecturer sends it again.
+        self.sent_setup.clear();
         self.outbox.push(write(&ClientMessage::Hello {
             version: VERSION,
             role: self.role,
@@ -200,6 +205,7 @@ impl RoomLink {
                 self.members_changed();
             }
             ServerMessage::State { state } => self.lecturer_state(state, now),
+            ServerMessage::Setup { setup } => self.setup = Some(setup),
             ServerMessage::Poses { id, name, cameras } => {
                 let entry = self.class.entry(id).or_insert_with(|| ClassMember {
                     name: name.clone(),
@@ -249,9 +255,6 @@ impl RoomLink {
         self.snapshots.push_back(Snapshot { t, poses });
         while self.snapshots.len() > 16 {
             self.snapshots.pop_front();
-        }
-        if let Some(setup) = state.get("setup") {
-            self.setup = Some(setup.clone());
         }
         self.extras = serde_json::json!({ "lesson": state.get("lesson").cloned().unwrap_or(Value::Null), "take": state.get("take").cloned().unwrap_or(Value::Null) });
     }

@@ -36,6 +36,7 @@ fn relay(from: &mut Session, from_id: u32) -> Vec<String> {
         .into_iter()
         .filter_map(|text| match read_client(&text).unwrap() {
             ClientMessage::State { state } => Some(write(&ServerMessage::State { state })),
+            ClientMessage::Setup { setup } => Some(write(&ServerMessage::Setup { setup })),
             ClientMessage::Poses { cameras } => Some(write(&ServerMessage::Poses { id: from_id, name: "Bo".into(), cameras })),
             ClientMessage::Drive(drive) => Some(write(&ServerMessage::Drive { id: from_id, drive })),
             _ => None,
@@ -119,10 +120,11 @@ fn a_following_student_shows_the_lecturers_cameras_smoothly_and_exactly_at_rest(
         assert!(pl.distance(ps) <= 1e-3, "camera {i}: {pl} vs {ps}");
         assert!(ql.angle_between(qs) <= 1e-3, "camera {i}: {} rad apart", ql.angle_between(qs));
     }
-    // A late joiner is in step from the first state it gets.
+    // A late joiner is in step from the first state it gets (and the setup the server kept).
     let mut late = session();
     late.join_room(CODE, Role::Student, "Cy".into()).unwrap();
     connect(&mut late, 3, Role::Student);
+    late.room_message(&write(&ServerMessage::Setup { setup: lecturer.shared().to_value() }));
     frame(&mut lecturer, &mut tl, 1.0 / 60.0);
     frame(&mut lecturer, &mut tl, 1.0 / 60.0);
     frame(&mut lecturer, &mut tl, 1.0 / 60.0);
@@ -345,4 +347,29 @@ fn a_phone_shows_the_view_it_drives_and_says_whether_it_may() {
     assert!(drives >= 12, "the phone still sends its drive while it shows the lecturer's view: {drives} in 0.5 s");
     phone.room.as_mut().unwrap().closed(Some("the server restarted".into()));
     assert_eq!(phone.phone_pairing(), Some(physcam_core::PhonePairing::Connecting(Some("the server restarted".into()))));
+}
+
+#[test]
+fn the_lecturer_sends_its_setup_when_it_changes_and_again_after_a_reconnect() {
+    let mut lecturer = session();
+    lecturer.open_room(CODE.into(), TOKEN.into(), "Ada".into());
+    connect(&mut lecturer, 1, Role::Lecturer);
+    let mut t = 0.0;
+    let mut sent = |s: &mut Session| {
+        for _ in 0..4 {
+            frame(s, &mut t, 1.0 / 60.0);
+        }
+        let out: Vec<ClientMessage> = s.room.as_mut().unwrap().take_outbox().iter().map(|m| read_client(m).unwrap()).collect();
+        let setups = out.iter().filter(|m| matches!(m, ClientMessage::Setup { .. })).count();
+        let states = out.iter().filter(|m| matches!(m, ClientMessage::State { .. })).count();
+        (setups, states >= 1)
+    };
+    assert_eq!(sent(&mut lecturer), (1, true), "the setup first, with the states");
+    assert_eq!(sent(&mut lecturer), (0, true), "unchanged: the states alone");
+    lecturer.cameras.set_params(presets::tripod());
+    assert_eq!(sent(&mut lecturer), (1, true), "changed: the setup again");
+    // The server restarted: the page connects again, and the new server gets the setup.
+    lecturer.room.as_mut().unwrap().closed(None);
+    connect(&mut lecturer, 1, Role::Lecturer);
+    assert_eq!(sent(&mut lecturer), (1, true));
 }

@@ -5,8 +5,9 @@
 //!
 //! A connection starts with the page's [`ClientMessage::Hello`]; the server answers
 //! [`ServerMessage::Welcome`] (or closes with a reason). From then on:
-//! - the lecturer publishes the room's state ([`ClientMessage::State`]: its views, lesson, take,
-//!   as the page's own document; the server does not read it) and allows phones;
+//! - the lecturer publishes the room's state ([`ClientMessage::State`]: its cameras' poses, lesson,
+//!   take, as the page's own document; the server does not read it), its setup when that changes
+//!   ([`ClientMessage::Setup`]: its views and their parameters) and allows phones;
 //! - a student receives that state (the latest only: a slow student skips to it) and, flying on its
 //!   own, publishes its cameras' poses ([`ClientMessage::Poses`]), which reach the lecturer;
 //! - a phone receives the state too (it shows the view it drives) and, once allowed, publishes
@@ -89,10 +90,17 @@ pub enum ClientMessage {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         token: Option<String>,
     },
-    /// The lecturer's state for the students, the page's own document (the server passes it on).
+    /// The lecturer's state for the students, the page's own document (the server passes it on):
+    /// what changes every frame (its cameras' poses, its clock, its lesson step and take).
     State {
         /// The document.
         state: serde_json::Value,
+    },
+    /// The lecturer's setup (its views, their parameters, the selection, the overview), sent when
+    /// it changes: it is most of what a student shows, and seldom changes while the poses do.
+    Setup {
+        /// The setup document (the share link's).
+        setup: serde_json::Value,
     },
     /// A student's cameras while it flies on its own.
     Poses {
@@ -149,6 +157,11 @@ pub enum ServerMessage {
     State {
         /// The lecturer's document.
         state: serde_json::Value,
+    },
+    /// The lecturer's latest setup (to students and phones: on joining, and when it changes).
+    Setup {
+        /// The setup document.
+        setup: serde_json::Value,
     },
     /// Who is in the room: every member, to a member that joined (or fell behind the changes).
     Members {

@@ -25,8 +25,14 @@ const STUDENTS: usize = 100;
 const STATE_HZ: f64 = 20.0;
 const DRIVE_HZ: f64 = 40.0;
 const SECONDS: f64 = 10.0;
-/// About what the page's state document weighs (views, parameters, lesson, take, poses).
-const STATE_BYTES: usize = 4000;
+/// About what the page's state document weighs (its clock, a few cameras' poses, the lesson
+/// step's words, the take), with room to spare: the built-in lesson's steps send up to ~0.8 kB.
+const STATE_BYTES: usize = 1000;
+/// About what the page's setup weighs (views and their parameters, which the page sends as changes
+/// from their presets: the built-in lesson's steps up to ~0.7 kB), generously; and how often it
+/// changes here (a lecturer moving a slider changes it every frame; most of a lecture, seldom).
+const SETUP_BYTES: usize = 2000;
+const SETUP_EVERY_S: f64 = 2.0;
 
 /// The server process's resident memory (kB) and CPU time (s), from /proc.
 fn usage(pid: u32) -> (f64, f64) {
@@ -141,6 +147,8 @@ async fn traffic(class: Class, seconds: f64, pid: u32) -> (Class, Traffic) {
     });
     let (_, cpu0) = usage(pid);
     let pad = "x".repeat(STATE_BYTES);
+    let setup_pad = "y".repeat(SETUP_BYTES);
+    let setup_every = (SETUP_EVERY_S * STATE_HZ).round() as usize;
     let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / STATE_HZ));
     let mut drives_ms = Vec::new();
     let mut sent = 0;
@@ -148,6 +156,10 @@ async fn traffic(class: Class, seconds: f64, pid: u32) -> (Class, Traffic) {
     while start.elapsed().as_secs_f64() < seconds {
         tokio::select! {
             _ = tick.tick() => {
+                if sent % setup_every == 0 {
+                    let setup = serde_json::json!({ "n": sent, "pad": setup_pad });
+                    lecturer.send(Message::text(write(&ClientMessage::Setup { setup }))).await.unwrap();
+                }
                 let state = serde_json::json!({ "sent": micros(), "pad": pad });
                 lecturer.send(Message::text(write(&ClientMessage::State { state }))).await.unwrap();
                 sent += 1;
@@ -213,7 +225,7 @@ async fn main() {
     let members = (STUDENTS + 2) as f64;
     let added = b.rss_max.max(a.rss_max) - a.rss_max;
     println!(
-        "room on loopback, 1 lecturer + {STUDENTS} students + 1 phone, {SECONDS} s: the lecturer's change ({STATE_BYTES} B at {STATE_HZ} Hz) → a student has it: \
+        "room on loopback, 1 lecturer + {STUDENTS} students + 1 phone, {SECONDS} s: the lecturer's change ({STATE_BYTES} B at {STATE_HZ} Hz, its {SETUP_BYTES} B setup every {SETUP_EVERY_S} s) → a student has it: \
          p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms ({} of {} deliveries; a student behind skips to the latest); \
          the phone's drive ({DRIVE_HZ} Hz) → the lecturer's socket: p50 {:.2} ms, p99 {:.2} ms ({} drives); \
          server CPU {:.1} % of a core; resident memory {:.1} MB empty, {:.1} MB with the first room joined, {:.1} MB with it busy \

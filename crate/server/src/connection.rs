@@ -118,10 +118,14 @@ async fn member(socket: &mut WebSocket, room: &Room, id: u32, role: Role, bucket
     let mut known = 0;
     let mut state = room.state.subscribe();
     state.mark_changed();
+    let mut setup = room.setup.subscribe();
+    setup.mark_changed();
     let mut lecturer = room.lecturer.subscribe();
     let me = *lecturer.borrow_and_update();
     loop {
         tokio::select! {
+            // In this order, so that a setup goes out before the state that goes with it.
+            biased;
             incoming = next_text(socket, bucket) => {
                 let Some(text) = incoming? else { return Ok(()) };
                 handle(room, id, role, read_client(&text)?)?;
@@ -137,6 +141,12 @@ async fn member(socket: &mut WebSocket, room: &Room, id: u32, role: Role, bucket
                 }
             }
             // A phone shows the lecturer's view it drives, as a student shows it.
+            Ok(()) = setup.changed(), if role != Role::Lecturer => {
+                let text = setup.borrow_and_update().clone();
+                if let Some(text) = text && !send(socket, &text).await {
+                    return Ok(());
+                }
+            }
             Ok(()) = state.changed(), if role != Role::Lecturer => {
                 let text = state.borrow_and_update().clone();
                 if let Some(text) = text && !send(socket, &text).await {
@@ -163,6 +173,10 @@ async fn member(socket: &mut WebSocket, room: &Room, id: u32, role: Role, bucket
 fn handle(room: &Room, id: u32, role: Role, message: ClientMessage) -> Result<(), Refusal> {
     match (role, message) {
         (_, ClientMessage::Hello { .. }) => Err(Refusal::NotAllowed("a second hello")),
+        (Role::Lecturer, ClientMessage::Setup { setup }) => {
+            room.setup.send_replace(Some(Arc::from(write(&ServerMessage::Setup { setup }))));
+            Ok(())
+        }
         (Role::Lecturer, ClientMessage::State { state }) => {
             room.state.send_replace(Some(Arc::from(write(&ServerMessage::State { state }))));
             Ok(())

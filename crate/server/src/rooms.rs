@@ -25,6 +25,8 @@ pub struct Room {
     members: Mutex<Members>,
     /// The lecturer's latest state, as the students receive it (`ServerMessage::State`'s text).
     pub state: watch::Sender<Option<Arc<str>>>,
+    /// The lecturer's latest setup, as the students receive it (`ServerMessage::Setup`'s text).
+    pub setup: watch::Sender<Option<Arc<str>>>,
     /// The member list's version: each member sends the changes after the one it has
     /// ([`Room::roster_since`]).
     pub roster: watch::Sender<u64>,
@@ -189,6 +191,7 @@ impl Room {
                 empty_since: Some(Instant::now()),
             }),
             state: watch::Sender::new(None),
+            setup: watch::Sender::new(None),
             roster: watch::Sender::new(0),
             lecturer: watch::Sender::new(0),
             inbox: Mutex::new(Inbox::default()),

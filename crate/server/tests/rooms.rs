@@ -398,3 +398,28 @@ async fn a_member_gets_the_whole_list_once_and_then_each_change_alone() {
     drop(bo);
     assert_eq!(until(&mut lecturer, |m| matches!(m, ServerMessage::Left { .. })).await, ServerMessage::Left { id: bo_id });
 }
+
+#[tokio::test]
+async fn the_setup_travels_apart_from_the_state_and_a_late_joiner_gets_it_first() {
+    let (addr, _, _) = start(Duration::from_secs(60)).await;
+    let (code, token) = open_room(addr).await;
+    let (mut lecturer, _) = join(addr, &code, Role::Lecturer, "Ada", Some(&token)).await;
+    say(&mut lecturer, &ClientMessage::Setup { setup: serde_json::json!({ "views": 2 }) }).await;
+    for n in 1..=5 {
+        publish(&mut lecturer, n).await;
+    }
+    tokio::time::sleep(Duration::from_millis(100)).await;
+    let (mut student, _) = join(addr, &code, Role::Student, "Bo", None).await;
+    let mut got = Vec::new();
+    while got.len() < 2 {
+        match next(&mut student).await {
+            ServerMessage::Setup { setup } => got.push(format!("setup {}", setup["views"])),
+            m @ ServerMessage::State { .. } => got.push(format!("state {}", state_n(&m).unwrap())),
+            _ => {}
+        }
+    }
+    assert_eq!(got, ["setup 2", "state 5"], "the setup, then the latest state");
+    // Only the lecturer sets the room up.
+    say(&mut student, &ClientMessage::Setup { setup: serde_json::json!({}) }).await;
+    assert!(closed(&mut student).await.1.contains("a student sends"));
+}

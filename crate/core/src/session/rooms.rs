@@ -171,8 +171,14 @@ impl Session {
         match role {
             Role::Lecturer => {
                 if self.room.as_mut().is_some_and(|r| r.due(frame_dt, STATE_EVERY_S)) {
+                    let setup = self.shared().to_value();
+                    let text = setup.to_string();
                     let state = self.lecturer_state();
                     if let Some(r) = self.room.as_mut() {
+                        if r.sent_setup != text {
+                            r.send(&ClientMessage::Setup { setup });
+                            r.sent_setup = text;
+                        }
                         r.send(&ClientMessage::State { state });
                     }
                 }
@@ -200,8 +206,8 @@ impl Session {
         }
     }
 
-    /// The lecturer's state for its students: the setup (as a share link has it), every camera's
-    /// pose and velocity, the lesson and its step, the take on the timeline.
+    /// The lecturer's state for its students: every camera's pose and velocity, the lesson and
+    /// its step, the take on the timeline (the setup goes as its own message, when it changes).
     #[must_use]
     pub fn lecturer_state(&self) -> Value {
         let poses: Vec<WirePose> = self
@@ -223,7 +229,7 @@ impl Session {
         let take = self.takes.playback().map(|p| {
             json!({ "name": p.take.name, "t": p.time, "duration": p.duration(), "paused": p.paused, "speed": p.speed, "looping": p.looping })
         });
-        json!({ "t": self.cameras.elapsed(), "setup": self.shared().to_value(), "poses": poses, "lesson": lesson, "take": take })
+        json!({ "t": self.cameras.elapsed(), "poses": poses, "lesson": lesson, "take": take })
     }
 }
 
