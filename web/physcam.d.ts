@@ -692,7 +692,8 @@ type PageRoom = {
    */
   closedBecause: string | null,
   /**
-   * A student: the lecturer's lesson (`{title, step, source}`) and take (`{name, t, duration}`), or nulls.
+   * A student or phone: the lecturer's lesson (`{title, step, count, stepTitle, text, source}`)
+   * and take (`{name, t, duration, paused, speed, looping}`), or nulls.
    */
   lecturer: JsonValue,
 };

@@ -294,7 +294,8 @@ pub struct PageRoom {
     pub requests: Vec<PageRoomRequest>,
     /// Why the last connection ended, when the server said.
     pub closed_because: Option<String>,
-    /// A student: the lecturer's lesson (`{title, step, source}`) and take (`{name, t, duration}`), or nulls.
+    /// A student or phone: the lecturer's lesson (`{title, step, count, stepTitle, text, source}`)
+    /// and take (`{name, t, duration, paused, speed, looping}`), or nulls.
     pub lecturer: serde_json::Value,
 }
 
