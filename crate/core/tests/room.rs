@@ -120,6 +120,17 @@ fn a_following_student_shows_the_lecturers_cameras_smoothly_and_exactly_at_rest(
         assert!(pl.distance(ps) <= 1e-3, "camera {i}: {pl} vs {ps}");
         assert!(ql.angle_between(qs) <= 1e-3, "camera {i}: {} rad apart", ql.angle_between(qs));
     }
+    // The lecturer goes to a viewpoint it saved: the student shows that one as the current.
+    lecturer.save_viewpoint("door").unwrap();
+    lecturer.go_to_viewpoint("door").unwrap();
+    for _ in 0..3 {
+        frame(&mut lecturer, &mut tl, 1.0 / 60.0);
+        for text in relay(&mut lecturer, 1) {
+            student.room_message(&text);
+        }
+        frame(&mut student, &mut ts, 1.0 / 45.0);
+    }
+    assert_eq!(student.viewpoints.current().map(|v| v.name.as_str()), Some("door"));
     // A late joiner is in step from the first state it gets (and the setup the server kept).
     let mut late = session();
     late.join_room(CODE, Role::Student, "Cy".into()).unwrap();

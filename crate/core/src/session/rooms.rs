@@ -161,6 +161,8 @@ impl Session {
         }
         self.cameras.select_index(shared.selected);
         self.viewpoints.overview = shared.overview;
+        // The viewpoint the lecturer last went to (the cameras' poses are the lecturer's anyway).
+        self.viewpoints.current = shared.viewpoint.clone();
         self.live.gains = shared.gains;
     }
 
