@@ -84,8 +84,8 @@ pub struct RoomLink {
     pub lecturer_selected: usize,
     /// Why the last connection ended, when the server said.
     pub closed_because: Option<String>,
-    /// The lecturer: the setup it sent last (its text), so that it sends one when it changes.
-    pub sent_setup: String,
+    /// The lecturer: the setup it sent last, so that it sends one when it changes.
+    pub sent_setup: Option<Value>,
     outbox: Vec<String>,
     since_sent: f64,
 }
@@ -112,7 +112,7 @@ impl RoomLink {
             extras: Value::Null,
             lecturer_selected: 0,
             closed_because: None,
-            sent_setup: String::new(),
+            sent_setup: None,
             outbox: Vec::new(),
             since_sent: f64::INFINITY,
         }
@@ -124,6 +124,13 @@ impl RoomLink {
         self.token.as_deref()
     }
 
+    /// Whether this page shows the lecturer's cameras: a following student, or a phone (the view
+    /// it drives).
+    #[must_use]
+    pub fn shows_lecturer(&self) -> bool {
+        self.role == Role::Phone || (self.role == Role::Student && self.following)
+    }
+
     /// The socket opened: say hello (again, after a reconnect: the lecturer's room is opened
     /// again with its code and token, a student resyncs from the next state).
     pub fn opened(&mut self) {
@@ -132,7 +139,7 @@ impl RoomLink {
         self.clock_offset = None;
         self.closed_because = None;
         // A restarted server has no setup of this room: the lecturer sends it again.
-        self.sent_setup.clear();
+        self.sent_setup = None;
         self.outbox.push(write(&ClientMessage::Hello {
             version: VERSION,
             role: self.role,

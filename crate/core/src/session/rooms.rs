@@ -4,12 +4,13 @@
 //! file crosses it with the cameras and the live input.
 
 use glam::{DQuat, DVec3};
-use physcam_dynamics::{Drive, Wrench};
+use physcam_dynamics::{Drive, Params, Wrench};
 use physcam_protocol::{ClientMessage, Drive as WireDrive, Pose, Role};
 use serde_json::{Value, json};
 
 use super::Session;
 use crate::messages::Level;
+use crate::overview::Overview;
 use crate::room::{DRIVE_EVERY_S, POSES_EVERY_S, RoomLink, STATE_EVERY_S, WirePose};
 use crate::share::Shared;
 
@@ -96,7 +97,7 @@ impl Session {
     /// Whether the cameras show the lecturer's: a following student, or a phone (it shows the
     /// view it drives), with a state to show.
     pub(crate) fn following(&self) -> bool {
-        self.room.as_ref().is_some_and(|r| (r.role == Role::Phone || (r.role == Role::Student && r.following)) && !r.snapshots.is_empty())
+        self.room.as_ref().is_some_and(|r| r.shows_lecturer() && !r.snapshots.is_empty())
     }
 
     /// A following student's frame: the lecturer's setup where it changed, then its cameras'
@@ -131,36 +132,28 @@ impl Session {
     }
 
     fn apply_lecturer_setup(&mut self, shared: &Shared) {
-        if let Some(r) = self.room.as_mut().filter(|r| r.role == Role::Phone) {
+        // The lecturer's views (a single camera's parameters are the document's own).
+        let mut views: Vec<(String, Params)> = if shared.views.len() > 1 {
+            shared.views.iter().map(|v| (v.name.clone(), v.params.clone())).collect()
+        } else {
+            vec![(shared.views.first().map_or_else(|| "camera".to_owned(), |v| v.name.clone()), shared.params.clone())]
+        };
+        let selected = shared.selected.min(views.len() - 1);
+        let phone = self.room.as_ref().is_some_and(|r| r.role == Role::Phone);
+        if phone {
             // A phone is a pad for the lecturer's selected camera: that view alone, full screen.
-            r.lecturer_selected = shared.selected;
-            let (name, params) = shared
-                .views
-                .get(shared.selected)
-                .map_or_else(|| ("camera".to_owned(), shared.params.clone()), |v| (v.name.clone(), v.params.clone()));
-            let same = self.cameras.all().len() == 1 && self.cameras.all()[0].name == name && self.cameras.all()[0].rig.params == params;
-            if !same {
-                self.compare(vec![(name, params)]).unwrap_or_else(|e| self.post(Level::Error, e));
-            }
-            self.viewpoints.overview = crate::overview::Overview::Off;
-            self.live.gains = shared.gains;
-            return;
-        }
-        let same_views = shared.views.len() == self.cameras.all().len()
-            && shared.views.iter().zip(self.cameras.all()).all(|(v, c)| v.name == c.name && v.params == c.rig.params);
-        if !same_views {
-            if shared.views.len() > 1 {
-                let views = shared.views.iter().map(|v| (v.name.clone(), v.params.clone())).collect();
-                if let Err(e) = self.compare(views) {
-                    self.post(Level::Error, format!("The lecturer's cameras could not be set up here: {e}."));
-                }
-            } else {
-                self.compare(vec![(shared.views.first().map_or_else(|| "camera".to_owned(), |v| v.name.clone()), shared.params.clone())])
-                    .unwrap_or_else(|e| self.post(Level::Error, e));
+            views = vec![views.swap_remove(selected)];
+            if let Some(r) = self.room.as_mut() {
+                r.lecturer_selected = selected;
             }
         }
-        self.cameras.select_index(shared.selected);
-        self.viewpoints.overview = shared.overview;
+        let same_views = views.len() == self.cameras.all().len()
+            && views.iter().zip(self.cameras.all()).all(|((name, params), c)| *name == c.name && *params == c.rig.params);
+        if !same_views && let Err(e) = self.compare(views) {
+            self.post(Level::Error, format!("The lecturer's cameras could not be set up here: {e}."));
+        }
+        self.cameras.select_index(if phone { 0 } else { selected });
+        self.viewpoints.overview = if phone { Overview::Off } else { shared.overview };
         // The viewpoint the lecturer last went to (the cameras' poses are the lecturer's anyway).
         self.viewpoints.current = shared.viewpoint.clone();
         self.live.gains = shared.gains;
@@ -174,12 +167,11 @@ impl Session {
             Role::Lecturer => {
                 if self.room.as_mut().is_some_and(|r| r.due(frame_dt, STATE_EVERY_S)) {
                     let setup = self.shared().to_value();
-                    let text = setup.to_string();
                     let state = self.lecturer_state();
                     if let Some(r) = self.room.as_mut() {
-                        if r.sent_setup != text {
-                            r.send(&ClientMessage::Setup { setup });
-                            r.sent_setup = text;
+                        if r.sent_setup.as_ref() != Some(&setup) {
+                            r.send(&ClientMessage::Setup { setup: setup.clone() });
+                            r.sent_setup = Some(setup);
                         }
                         r.send(&ClientMessage::State { state });
                     }
@@ -283,7 +275,7 @@ impl Session {
     /// cameras show it moving: they follow the lecturer's).
     #[must_use]
     pub fn lecturers_take(&self) -> Option<LecturersTake> {
-        let r = self.room.as_ref().filter(|r| r.role == Role::Phone || (r.role == Role::Student && r.following))?;
+        let r = self.room.as_ref().filter(|r| r.shows_lecturer())?;
         let t = &r.extras["take"];
         Some(LecturersTake {
             name: t["name"].as_str()?.to_owned(),
