@@ -58,7 +58,9 @@ describe('rooms', () => {
     await lecturer.keyboard.down('KeyW');
     await lecturer.waitForTimeout(700);
     await lecturer.keyboard.up('KeyW');
-    await frames(lecturer, 60); // velocity control comes to rest
+    // Velocity control comes to rest (waited for in speed, not frames: on a fast machine 60 frames
+    // left it creeping, and a follower 0.12 s behind a creeping camera is millimetres off).
+    await until(lecturer, async (p) => (await cameras(p)).every((c) => Math.hypot(...c.velocity) < 1e-4), 30000, 'the lecturer at rest');
     await until(bo, (p) => inStep(lecturer, p), 10000, 'Bo in step after the flight');
     const moved = dist((await cameras(lecturer))[0].position, (await cameras(bo))[0].position);
     assert.ok(moved <= 1e-3, `${moved} m apart`);
