@@ -4,7 +4,7 @@
 // the one in progress, and the progress bar's Cancel keeps the shown scene.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, frames, saveArtifact, gridGlb, ANGLE_SWIFTSHADER } from './helpers.mjs';
+import { launch, open, frames, saveArtifact, gridGlb, ANGLE_SWIFTSHADER, onOneBackend } from './helpers.mjs';
 
 const { glb, triangles } = gridGlb(1.2e6);
 const SMALL = '/fixtures/terrain.glb';
@@ -139,7 +139,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await p.close();
     });
 
-    test('a big file the worker cannot read is refused with the reason, and a missing ?scene= falls back to the default scene', { timeout: 300000 }, async (t) => {
+    test('a big file the worker cannot read is refused with the reason, and a missing ?scene= falls back to the default scene', onOneBackend(backend, { timeout: 300000 }), async (t) => {
       const p = await page(browser, backend);
       t.after(() => p.close().catch(() => {}));
       const before = (await p.evaluate(() => window.physcam.stats())).triangles;
@@ -170,7 +170,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await ctx.close();
     });
 
-    test('a new load cancels the one in progress, and Cancel keeps the scene shown', { timeout: 300000 }, async (t) => {
+    test('a new load cancels the one in progress, and Cancel keeps the scene shown', onOneBackend(backend, { timeout: 300000 }), async (t) => {
       const p = await page(browser, backend);
       t.after(() => p.close().catch(() => {}));
       const small = await p.evaluate((u) => window.physcam.loadScene(u), SMALL);

@@ -4,7 +4,7 @@
 // damaged lesson refused with nothing changed, the floor, and the UI scale.
 import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, frames, holdSim, waitSim, decodePng, regionStats, saveArtifact } from './helpers.mjs';
+import { launch, open, frames, holdSim, waitSim, decodePng, regionStats, saveArtifact, focusCanvas, onOneBackend } from './helpers.mjs';
 
 const cameras = (page) => page.evaluate(() => window.physcam.cameras());
 const panes = (page) => page.evaluate(() => window.physcam.panes());
@@ -82,12 +82,12 @@ for (const backend of ['webgl2', 'webgpu']) {
     after(async () => { await browser?.close(); });
     afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
-    test('two metaphors under one keyboard: acceleration control drifts, velocity control stops', async () => {
+    test('two metaphors under one keyboard: acceleration control drifts, velocity control stops', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const list = await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control']));
       assert.deepEqual(list.map((c) => c.preset), ['acceleration-control', 'velocity-control']);
       assert.deepEqual(list[0].position, list[1].position, 'both start from one place');
-      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await focusCanvas(page, { x: 760, y: 300 });
       await holdSim(page, 'KeyW', 0.8);
       await waitSim(page, 2.0);
       const [accel, velocity] = await cameras(page);
@@ -115,7 +115,7 @@ for (const backend of ['webgl2', 'webgpu']) {
         assert.ok(s.colors > 15 && s.sd > 3, `${p.shows}: the scene is drawn (${s.colors} colours, sd ${s.sd.toFixed(1)})`);
       }
       // Flown apart by one push, each pane shows its own camera's view (one uniform slot each).
-      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await focusCanvas(page, { x: 760, y: 300 });
       await holdSim(page, 'KeyW', 1.0);
       await holdSim(page, 'ArrowLeft', 0.6);
       await waitSim(page, 0.5);
@@ -129,7 +129,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       // The overview: two cameras flown apart under W, each trail drawn in its camera's colour.
       await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control']));
       await page.evaluate(() => window.physcam.setOverview('top-down'));
-      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await focusCanvas(page, { x: 760, y: 300 });
       await holdSim(page, 'KeyW', 0.6);
       await holdSim(page, 'KeyD', 0.6);
       await waitSim(page, 1.0);
@@ -146,7 +146,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
-    test('a comparison link round-trips, and a lesson link opens at its step', async () => {
+    test('a comparison link round-trips, and a lesson link opens at its step', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => window.physcam.compare([
         { name: 'on a rail', preset: 'rail' },
@@ -171,7 +171,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual([...third.errors, ...other.errors, ...page.errors], []);
     });
 
-    test('the built-in lesson steps through with no input device; PageDown and PageUp step', async () => {
+    test('the built-in lesson steps through with no input device; PageDown and PageUp step', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const lesson = await page.evaluate(() => window.physcam.builtinLesson());
       await page.evaluate(() => window.physcam.lesson('builtin'));
@@ -193,7 +193,7 @@ for (const backend of ['webgl2', 'webgpu']) {
         assert.ok(moved, `step ${i + 1} (${step.title}): its input moves a camera (input at ${t0} s when the cameras were read)`);
         if (backend === 'webgl2') saveArtifact(`lesson-step-${i + 1}.png`, await page.screenshot());
       }
-      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await focusCanvas(page, { x: 760, y: 300 });
       await page.evaluate(() => window.physcam.lessonStep(3));
       await page.keyboard.press('PageDown');
       await frames(page, 3);
@@ -205,7 +205,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
-    test('a damaged lesson gives a message and changes nothing', async () => {
+    test('a damaged lesson gives a message and changes nothing', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => window.physcam.compare(['dolly', 'tripod']));
       const before = await page.evaluate(() => window.physcam.shareUrl());
@@ -245,7 +245,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual([...page.errors, ...served.errors, ...missing.errors], []);
     });
 
-    test('resetCameras() puts every camera home; closeLesson() brings back the setup from before the lesson', async () => {
+    test('resetCameras() puts every camera home; closeLesson() brings back the setup from before the lesson', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => window.physcam.compare([{ name: 'slow', preset: 'velocity-control' }, { name: 'walks', preset: 'walkthrough' }]));
       await page.evaluate(() => window.physcam.setOverview('top-down'));
@@ -286,7 +286,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await frames(page, 3);
       const scale = (await page.evaluate(() => window.physcam.state())).scale;
       const lowest = 0.1 * scale; // half the box's height (0.2 rig m) above the ground at y = 0
-      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      await focusCanvas(page, { x: 760, y: 300 });
       await page.keyboard.down('KeyF');
       await page.keyboard.down('KeyW');
       let min = Infinity;
@@ -327,7 +327,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       checkOverlays(await panes(page), 'UI scale 2 with the panel');
       assert.match(await page.evaluate(() => window.physcam.setUiScale(9).then(() => '', (e) => e.message)), /from 1 to 2.5/);
       // Ctrl − and Ctrl + step physcam's scale down and up (not the browser's page zoom), in 1–2.5.
-      await page.click('#physcam_canvas', { position: { x: 900, y: 300 } });
+      await focusCanvas(page, { x: 900, y: 300 });
       await page.keyboard.press('Control+Minus');
       await frames(page, 3);
       const lowered = await page.evaluate(() => window.physcam.uiScale());

@@ -12,7 +12,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
-import { launch, open, frames, saveArtifact, decodePng, encodePng, sideBySide, rotate, BASE } from './helpers.mjs';
+import { launch, open, frames, saveArtifact, decodePng, encodePng, sideBySide, rotate, BASE, onOneBackend } from './helpers.mjs';
 
 const WEB = fileURLToPath(new URL('../', import.meta.url));
 const BIN = join(WEB, 'node_modules/.bin');
@@ -74,7 +74,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       return page;
     }
 
-    test('gltfpack and glTF-Transform output (meshopt, Draco, quantized) loads like the plain file', async () => {
+    test('gltfpack and glTF-Transform output (meshopt, Draco, quantized) loads like the plain file', onOneBackend(backend), async () => {
       const page = await openWithFiles();
       assert.ok(!page.requested.some((p) => p.includes('decoders/') || p.endsWith('gltf-decode.js')), 'nothing decoder-related before a compressed file');
       const plain = {};
@@ -277,7 +277,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('compressed files that cannot be read are refused with the reason first; the old scene stays', async () => {
+    test('compressed files that cannot be read are refused with the reason first; the old scene stays', onOneBackend(backend), async () => {
       const page = await openWithFiles();
       // The decoder cannot be fetched: said, and the default scene stays.
       await page.route('**/decoders/draco_decoder.wasm', (route) => route.fulfill({ status: 404 }));

@@ -25,6 +25,12 @@ export async function launch(backend, extra = []) {
   });
 }
 
+/** Tests whose subject is the same Rust or JS code on either backend (the physics, documents,
+ *  messages, input mapping, file decoding) run on this one; what draws, uploads or starts runs on
+ *  both. (Each page here is drawn in software: a test run twice costs minutes.) */
+export const ONE_BACKEND = 'webgl2';
+export const onOneBackend = (backend, options = {}) => (backend === ONE_BACKEND ? options : { ...options, skip: `the same on either backend: runs on ${ONE_BACKEND}` });
+
 export function url(backend, { query = '', hash = '' } = {}) {
   const q = new URLSearchParams(query);
   if (backend === 'webgl2') q.set('backend', 'webgl2');
@@ -48,8 +54,16 @@ export async function open(browser, backend, { query, hash, init, context, focus
   ]));
   page.errors = errors;
   page.readyInfo = ready;
-  if (focusAt) await page.click('#physcam_canvas', { position: focusAt }); // keyboard focus
+  if (focusAt) await focusCanvas(page, focusAt);
   return page;
+}
+
+/** Clicks the canvas at `at` (in its own pixels) for keyboard focus. A plain mouse click: Playwright's
+ *  `click` first waits for the element to be stable over animation frames, which took seconds of
+ *  the software GPU's slow first frames on every page opened. */
+export async function focusCanvas(page, at = { x: 760, y: 300 }) {
+  const box = await page.evaluate(() => { const r = document.getElementById('physcam_canvas').getBoundingClientRect(); return { x: r.x, y: r.y }; });
+  await page.mouse.click(box.x + at.x, box.y + at.y);
 }
 
 export const state = (page) => page.evaluate(() => window.physcam.state());

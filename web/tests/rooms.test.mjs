@@ -8,8 +8,11 @@
 // within 90 s); the screenshots are looked at.
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, frames, saveArtifact, forward } from './helpers.mjs';
+import { launch, open, frames, saveArtifact, forward, focusCanvas } from './helpers.mjs';
 
+// The students' screens are smaller than the lecturer's: every page here draws in software, each
+// frame's cost is its pixels, and four pages share two cores.
+const STUDENT = { viewport: { width: 960, height: 600 } };
 const PHONE = { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true };
 const cameras = (page) => page.evaluate(() => window.physcam.cameras());
 const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
@@ -49,12 +52,12 @@ describe('rooms', () => {
     await lecturer.evaluate(() => window.physcam.compare(['velocity-control', 'tripod']));
 
     // A student follows from the link: the same views, and the cameras where the lecturer's are.
-    const bo = await open(browser, 'webgl2', { query: `room=${room.code}&name=Bo`, focusAt: null });
+    const bo = await open(browser, 'webgl2', { context: await browser.newContext(STUDENT), query: `room=${room.code}&name=Bo`, focusAt: null });
     await until(bo, async (p) => (await p.evaluate(() => window.physcam.room()))?.connected, 10000, 'Bo connected');
     await until(bo, (p) => inStep(lecturer, p), 10000, 'Bo in step');
     // The lecturer flies: the student's cameras move along; once still, they are at its poses.
     await lecturer.bringToFront();
-    await lecturer.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+    await focusCanvas(lecturer, { x: 760, y: 300 });
     await lecturer.keyboard.down('KeyW');
     await lecturer.waitForTimeout(700);
     await lecturer.keyboard.up('KeyW');
@@ -68,7 +71,7 @@ describe('rooms', () => {
     // A late joiner through the API is in step within a second.
     // (Counted in the student's own frames: three pages drawing in software here run at a few
     // frames a second, so wall time says more about this machine than about the room.)
-    const cy = await open(browser, 'webgl2', { focusAt: null });
+    const cy = await open(browser, 'webgl2', { context: await browser.newContext(STUDENT), focusAt: null });
     const frameNow = () => cy.evaluate(() => window.physcam.stats().frames);
     const joined = await frameNow();
     await cy.evaluate((code) => window.physcam.joinRoom(code, { name: 'Cy' }), room.code);
@@ -83,18 +86,23 @@ describe('rooms', () => {
       await page.bringToFront();
       const r = await page.evaluate(() => window.physcam.follow(false));
       assert.equal(r.following, false);
-      await page.click('#physcam_canvas', { position: { x: 760, y: 300 } });
+      // In the first pane: a click selects the pane's camera, and the selected one is what flies.
+      const [x, y, w, h] = (await page.evaluate(() => window.physcam.panes()))[0].rect;
+      await focusCanvas(page, { x: x + w / 2, y: y + h / 2 });
       await page.keyboard.down(key);
       await page.waitForTimeout(800);
       await page.keyboard.up(key);
-      await frames(page, 30);
+      // At rest (by its speed, as the lecturer above), so that where it is is where it stays.
+      await until(page, async (p) => (await cameras(p)).every((c) => Math.hypot(...c.velocity) < 1e-4), 30000, 'the student at rest');
     }
     await lecturer.bringToFront();
     await lecturer.evaluate(() => window.physcam.setOverview('top-down'));
     const flying = await until(lecturer, async (p) => { const c = await p.evaluate(() => window.physcam.classCameras()); return c.length === 2 && c; }, 10000, 'two flying students');
     assert.deepEqual(flying.map((c) => c.name).sort(), ['Bo', 'Cy']);
     const boAt = (await cameras(bo))[0].position;
-    await until(lecturer, async (p) => dist((await p.evaluate(() => window.physcam.classCameras())).find((c) => c.name === 'Bo').position, boAt) < 0.05, 5000, "Bo's pose at the lecturer");
+    const boSeen = async (p) => (await p.evaluate(() => window.physcam.classCameras())).find((c) => c.name === 'Bo').position;
+    await until(lecturer, async (p) => dist(await boSeen(p), boAt) < 0.05, 5000, "Bo's pose at the lecturer")
+      .catch(async (e) => { throw new Error(`${e.message}: Bo at ${boAt}, now ${(await cameras(bo))[0].position}, seen at ${await boSeen(lecturer)}`); });
     const overview = (await lecturer.evaluate(() => window.physcam.panes())).find((p) => p.shows === 'overview');
     assert.ok(overview.names.length >= 4, `the overview names both cameras and both students: ${overview.names.length}`);
     saveArtifact('rooms-lecturer-overview-two-students.png', await lecturer.screenshot());
@@ -104,6 +112,9 @@ describe('rooms', () => {
     await until(bo, (p) => inStep(lecturer, p), 5000, 'Bo following again');
     const backends = await Promise.all([lecturer, bo, cy].map((p) => p.evaluate(() => window.physcam.stats().backend)));
     assert.deepEqual(backends, ['webgpu', 'webgl2', 'webgl2'], 'the class is mixed');
+    // Cy's part is done: its page goes (one page fewer drawing for what follows).
+    assert.deepEqual(cy.errors, []);
+    await cy.context().close();
 
     // The lecturer records a take and plays it: a following student's page shows the take on the
     // timeline, its time running, and its cameras moving along the path.
@@ -186,7 +197,8 @@ describe('rooms', () => {
     await bo.bringToFront();
     await frames(bo, 3);
     saveArtifact('rooms-student-follows-a-lesson.png', await bo.screenshot());
-    for (const p of [lecturer, bo, cy]) assert.deepEqual(p.errors, []);
+    for (const p of [lecturer, bo]) assert.deepEqual(p.errors, []);
+    for (const c of browser.contexts()) await c.close();
   });
 
   test('a bad code is refused with the reason, and nothing changes', async () => {

@@ -3,7 +3,7 @@
 // `deviceorientation` events), each on both backends.
 import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, open, state, frames, preset, waitSim, forward, rotate, decodePng, saveArtifact, touchscreen } from './helpers.mjs';
+import { launch, open, state, frames, preset, waitSim, forward, rotate, decodePng, saveArtifact, touchscreen, onOneBackend } from './helpers.mjs';
 
 /** The drawing ratio the page documents: the screen's, at most 2 (web/screen.js). */
 const drawn = (dpr) => Math.min(dpr, 2);
@@ -203,7 +203,7 @@ for (const backend of ['webgl2', 'webgpu']) describe(`phone motion on ${backend}
   after(async () => { await browser?.close(); });
   afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
-  test('each tilt turns the camera the documented way; noise gives no drift; the alpha wrap is small; stopped events stop the torque', async () => {
+  test('each tilt turns the camera the documented way; noise gives no drift; the alpha wrap is small; stopped events stop the torque', onOneBackend(backend), async () => {
     const context = await browser.newContext(PHONE);
     const page = await open(browser, backend, { context, init: SENSOR, focusAt: null });
     await preset(page, 'velocity-control');
@@ -288,7 +288,7 @@ for (const backend of ['webgl2', 'webgpu']) describe(`phone motion on ${backend}
     await context.close();
   });
 
-  test('a denied permission and a page without HTTPS say so, and the page keeps working', async () => {
+  test('a denied permission and a page without HTTPS say so, and the page keeps working', onOneBackend(backend), async () => {
     const denied = await browser.newContext(PHONE);
     let page = await open(browser, backend, { context: denied, focusAt: null, init: 'DeviceOrientationEvent.requestPermission = async () => "denied";' });
     assert.equal((await page.evaluate(() => window.physcam.motion())).permission, 'prompt');

@@ -10,7 +10,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
-import { launch, open, state, frames, holdSim, saveArtifact } from './helpers.mjs';
+import { launch, open, state, frames, holdSim, saveArtifact, onOneBackend } from './helpers.mjs';
 
 const ROOT = fileURLToPath(new URL('../../', import.meta.url));
 
@@ -41,7 +41,7 @@ for (const backend of ['webgl2', 'webgpu']) {
     after(async () => { await browser?.close(); });
     afterEach(async () => { for (const c of browser.contexts()) await c.close().catch(() => {}); });
 
-    test('record with the keyboard, replay on the path, scrub, keep, verify in camsim', async () => {
+    test('record with the keyboard, replay on the path, scrub, keep, verify in camsim', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const take = await recordFlight(page);
       assert.equal(take.take, 1);
@@ -117,7 +117,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
-    test('re-record orientation only: positions stay to the bit; export a valid glb', async () => {
+    test('re-record orientation only: positions stay to the bit; export a valid glb', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const take = await recordFlight(page);
       await page.keyboard.down('ArrowUp');
@@ -143,7 +143,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
-    test('?take=URL opens ready to play; a damaged take is refused and changes nothing', async () => {
+    test('?take=URL opens ready to play; a damaged take is refused and changes nothing', onOneBackend(backend), async () => {
       const first = await open(browser, backend);
       const take = await recordFlight(first);
       await first.context().close();

@@ -55,7 +55,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await context.close();
     });
 
-    test('holding W moves forward along the view; acceleration control keeps drifting', async () => {
+    test('holding W moves forward along the view; acceleration control keeps drifting', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       // Without the ground: the view looks 1.3° down, and sliding on the ground has friction.
       await preset(page, 'acceleration-control', (p) => ({ ...p, floor: false }));
@@ -79,7 +79,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('acceleration control held forward from a downward view stays on the ground; without the floor it goes under', async () => {
+    test('acceleration control held forward from a downward view stays on the ground; without the floor it goes under', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       // Home is the gallery doorway, pitched 1.3° down: 5 s of W at acceleration control covers
       // about ½·a·t² ≈ 175 m, 4 m of drop from 1.6 m eye height — under the ground unless it holds.
@@ -98,7 +98,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('velocity control stops after release', async () => {
+    test('velocity control stops after release', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await preset(page, 'velocity-control');
       await hold(page, 'w', 700);
@@ -110,7 +110,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a locked rail does not move', async () => {
+    test('a locked rail does not move', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await preset(page, 'velocity-control', (p) => { p.locks.linear = [false, false, true]; return p; });
       const s0 = await state(page);
@@ -125,7 +125,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('the brake stops the camera faster', async () => {
+    test('the brake stops the camera faster', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await preset(page, 'acceleration-control');
       await hold(page, 'w', 500);
@@ -136,7 +136,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('share URL and setParams round-trip; autosave restores', async () => {
+    test('share URL and setParams round-trip; autosave restores', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const doc = await page.evaluate(() => {
         const p = window.physcam.presets().find((x) => x.name === 'hand-held').params;
@@ -161,7 +161,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a bad document throws and changes nothing', async () => {
+    test('a bad document throws and changes nothing', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const before = await page.evaluate(() => window.physcam.params());
       const message = await page.evaluate(() => {
@@ -175,7 +175,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a bad or newer fragment gives a message and the defaults', async () => {
+    test('a bad or newer fragment gives a message and the defaults', onOneBackend(backend), async () => {
       const defaults = await (async () => {
         const p = await open(browser, backend);
         const d = await p.evaluate(() => window.physcam.presets().find((x) => x.name === 'velocity-control').params);
@@ -196,7 +196,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       }
     });
 
-    test('malformed glTF is refused, the old scene stays and flight goes on', async () => {
+    test('malformed glTF is refused, the old scene stays and flight goes on', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const before = (await page.evaluate(() => window.physcam.stats())).triangles;
       for (const [file, pattern] of [['malformed.glb', /malformed binary glTF/], ['truncated.glb', /truncated|malformed/], ['missing.glb', /404/]]) {
@@ -292,7 +292,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await back.context().close();
     });
 
-    test('members called before ready throw a clear Error', async () => {
+    test('members called before ready throw a clear Error', onOneBackend(backend), async () => {
       const ctx = await browser.newContext({ viewport: { width: 1200, height: 760 } });
       const page = await ctx.newPage();
       await page.bringToFront();
@@ -424,7 +424,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a link with extreme gains is refused and flying stays finite', async () => {
+    test('a link with extreme gains is refused and flying stays finite', onOneBackend(backend), async () => {
       const link = Buffer.from(JSON.stringify({ v: 1, gains: { key_force: 1e60, key_torque: 1e60 } })).toString('base64url');
       const page = await open(browser, backend, { hash: `#p=${link}` });
       const messages = await page.evaluate(() => window.physcam.messages());
@@ -436,7 +436,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a camera with the smallest inertia stays at rest, finite and stepping (#30)', async () => {
+    test('a camera with the smallest inertia stays at rest, finite and stepping (#30)', onOneBackend(backend), async () => {
       // inertia 1e-6 on every axis, frictionless, then with springs of 1e6: no input, no force, so
       // the camera stays where the scene put it, and the clock runs.
       const page = await open(browser, backend);
@@ -461,7 +461,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a model on a server that does not allow this page (CORS) says so', async () => {
+    test('a model on a server that does not allow this page (CORS) says so', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       // The same test server under another name is another origin, and it sends no CORS headers.
       const other = BASE.replace('127.0.0.1', 'localhost');
@@ -473,7 +473,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a model with a vertex 1e20 m out is refused and the old scene stays', async () => {
+    test('a model with a vertex 1e20 m out is refused and the old scene stays', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const before = (await page.evaluate(() => window.physcam.stats())).triangles;
       const error = await page.evaluate(async () => { try { await window.physcam.loadScene('/fixtures/far.glb'); return null; } catch (e) { return e.message; } });
@@ -487,7 +487,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a Rust panic shows the error overlay', async () => {
+    test('a Rust panic shows the error overlay', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       await page.evaluate(() => window.physcam.__panicForTest());
       await page.locator('#fatal').waitFor({ state: 'visible', timeout: 10000 });

@@ -172,7 +172,8 @@ fn bundle_page(root: &Path, dist: &Path) -> Result {
 }
 
 fn serve(dist: &Path, port: u16) -> Result {
-    let port = server::start(vec![("/".into(), dist.to_path_buf())], port)?;
+    // The test fixtures too, so that one browser test can run against this server (PHYSCAM_URL).
+    let port = server::start(vec![("/fixtures/".into(), root().join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())], port)?;
     step(&format!("serving dist/ at http://127.0.0.1:{port}/  (Ctrl+C to stop)"));
     loop {
         std::thread::park();
