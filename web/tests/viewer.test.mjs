@@ -3,7 +3,7 @@
 import { describe, test, before, after, afterEach } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  launch, open, state, frames, preset, hold, holdSim, waitSim, forward, sub, dot, norm, decodePng, regionStats, saveArtifact, BASE,
+  launch, open, state, frames, preset, hold, holdSim, waitSim, forward, sub, dot, norm, decodePng, regionStats, saveArtifact, BASE, onOneBackend,
 } from './helpers.mjs';
 
 for (const backend of ['webgl2', 'webgpu']) {
