@@ -173,9 +173,13 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     let n_l = clamp(dot(n, l), 0.0, 1.0);
     let n_h = clamp(dot(n, h), 0.0, 1.0);
     let v_h = clamp(dot(v, h), 0.0, 1.0);
-    let fresnel = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);
+    // Powers as products: a software rasteriser evaluates `pow` as exp2(log2), per pixel.
+    let m = 1.0 - v_h;
+    let m2 = m * m;
+    let fresnel = f0 + (1.0 - f0) * (m2 * m2 * m);
     let a2 = alpha * alpha;
-    let d = a2 / (PI * pow(n_h * n_h * (a2 - 1.0) + 1.0, 2.0));
+    let dd = n_h * n_h * (a2 - 1.0) + 1.0;
+    let d = a2 / (PI * dd * dd);
     let vis = 0.5 / max(n_l * sqrt(n_v * n_v * (1.0 - a2) + a2) + n_v * sqrt(n_l * n_l * (1.0 - a2) + a2), 1e-6);
     var color = SUN * n_l * (diffuse_color / PI + fresnel * vis * d);
 

@@ -386,7 +386,8 @@ describe('the panel and the dock stay put through a re-record', () => {
     const page = await open(browser, 'webgl2');
     const layout = () => page.evaluate(() => window.physcam.layout());
     const docks = [];
-    for (let i = 0; i < 12; i++) { await frames(page, 10); docks.push((await layout()).dock?.[3]); }
+    // (A dock that grew did so by a few pixels every frame: 32 frames show it.)
+    for (let i = 0; i < 8; i++) { await frames(page, 4); docks.push((await layout()).dock?.[3]); }
     assert.ok(docks.every((h) => h && Math.abs(h - docks[0]) < 1), `the dock keeps its height: ${docks}`);
     await page.evaluate(() => window.physcam.record.start());
     await holdSim(page, 'KeyW', 0.6);
