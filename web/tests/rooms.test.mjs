@@ -10,10 +10,11 @@ import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { launch, open, frames, saveArtifact, forward, focusCanvas } from './helpers.mjs';
 
-// The students' screens are smaller than the lecturer's: every page here draws in software, each
-// frame's cost is its pixels, and four pages share two cores.
+// The students' screens are smaller than the lecturer's, and the phone draws at one pixel a CSS
+// pixel: every page here draws in software, each frame's cost is its pixels, and four pages share
+// two cores (screens.test.mjs draws a phone at its device pixels).
 const STUDENT = { viewport: { width: 960, height: 600 } };
-const PHONE = { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true };
+const PHONE = { viewport: { width: 390, height: 844 }, deviceScaleFactor: 1, isMobile: true, hasTouch: true };
 const cameras = (page) => page.evaluate(() => window.physcam.cameras());
 const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
 const angle = (a, b) => 2 * Math.acos(Math.min(1, Math.abs(a.reduce((s, v, i) => s + v * b[i], 0))));
