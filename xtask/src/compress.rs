@@ -8,6 +8,18 @@ use crate::Result;
 /// Writes `.br` and `.gz` beside each of `dist/`'s files over 1 KB that a browser fetches, as a
 /// real host serves them; returns the wasm's compressed sizes.
 pub fn precompress(dist: &Path) -> Result<(usize, usize)> {
+    let files = fetched(dist);
+    // One thread a file: the two wasm builds' zopfli passes dominate, and run side by side.
+    let sizes = std::thread::scope(|scope| {
+        let jobs: Vec<_> = files.iter().map(|file| scope.spawn(move || compress_beside(file))).collect();
+        jobs.into_iter().map(|j| j.join().unwrap_or_else(|_| Err("a compression thread panicked".into()))).collect::<Result<Vec<_>>>()
+    })?;
+    let wasm = files.iter().zip(sizes).find(|(f, _)| f.ends_with("pkg/physcam_viewer_bg.wasm")).map_or((0, 0), |(_, s)| s);
+    Ok(wasm)
+}
+
+/// The files of `dist/` a browser fetches.
+fn fetched(dist: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = ["index.html", "physcam.d.ts"].iter().map(|f| dist.join(f)).filter(|f| f.exists()).collect();
     // The page's scripts (bundled, or the modules of an unbundled copy), the builds, the decoders.
     for dir in [".", "page", "pkg", "pkg-webgl2", "decoders"] {
@@ -19,13 +31,21 @@ pub fn precompress(dist: &Path) -> Result<(usize, usize)> {
             }
         }
     }
-    // One thread a file: the two wasm builds' zopfli passes dominate, and run side by side.
-    let sizes = std::thread::scope(|scope| {
-        let jobs: Vec<_> = files.iter().map(|file| scope.spawn(move || compress_beside(file))).collect();
-        jobs.into_iter().map(|j| j.join().unwrap_or_else(|_| Err("a compression thread panicked".into()))).collect::<Result<Vec<_>>>()
-    })?;
-    let wasm = files.iter().zip(sizes).find(|(f, _)| f.ends_with("pkg/physcam_viewer_bg.wasm")).map_or((0, 0), |(_, s)| s);
-    Ok(wasm)
+    files
+}
+
+/// Removes the `.br` and `.gz` beside `dist/`'s files (a build's copies are wrong for the next).
+pub fn remove_precompressed(dist: &Path) -> Result {
+    for file in fetched(dist) {
+        let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        for copy in [file.with_file_name(format!("{name}.br")), file.with_file_name(format!("{name}.gz"))] {
+            match std::fs::remove_file(&copy) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(format!("removing {}: {e}", copy.display())),
+                _ => {}
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Writes `file.br` and `file.gz` (files under 1 KB are left as they are); returns (br, gz) sizes.

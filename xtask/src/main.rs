@@ -43,8 +43,8 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let port = args.iter().position(|a| a == "--port").and_then(|i| args.get(i + 1)).and_then(|p| p.parse().ok()).unwrap_or(8080u16);
     let result = match args.first().map(String::as_str) {
-        Some("dist") => dist().map(|_| ()),
-        Some("serve") => dist().and_then(|dir| serve(&dir, port)),
+        Some("dist") => dist(Precompress::Yes).map(|_| ()),
+        Some("serve") => dist(Precompress::Yes).and_then(|dir| serve(&dir, port)),
         Some("test") => test(),
         // `measure step`: only the physics step's cost (a minute instead of a quarter hour).
         Some("measure") if args.get(1).map(String::as_str) == Some("step") => browser_prerequisites().and_then(|()| measure::step_cost()),
@@ -64,8 +64,18 @@ fn main() -> ExitCode {
     }
 }
 
+/// Whether `dist/` gets its `.br` and `.gz` copies.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Precompress {
+    /// As a host serves the site (`dist`, `serve`, `measure`: the download's size is a figure).
+    Yes,
+    /// Not for the browser tests, which fetch over loopback: the best compressors take over a
+    /// minute of a fresh CI run. Stale copies are removed, so that none is served for a new build.
+    No,
+}
+
 /// Builds the wasm in release, runs wasm-bindgen, writes `dist/`.
-fn dist() -> Result<PathBuf> {
+fn dist(precompress: Precompress) -> Result<PathBuf> {
     let root = root();
     step("checking the wasm32 target");
     if have("rustup") {
@@ -113,6 +123,11 @@ fn dist() -> Result<PathBuf> {
     }
     bundle_page(&root, &dist)?;
     let size = std::fs::metadata(dist.join("pkg/physcam_viewer_bg.wasm")).map(|m| m.len()).unwrap_or(0);
+    if precompress == Precompress::No {
+        compress::remove_precompressed(&dist)?;
+        step(&format!("dist/ written: wasm {:.2} MB (not precompressed: the tests fetch over loopback)", size as f64 / 1e6));
+        return Ok(dist);
+    }
     let t = Instant::now();
     let (br, gz) = compress::precompress(&dist)?;
     step(&format!(
@@ -208,7 +223,7 @@ fn test() -> Result {
     let root = root();
     step("native tests (cargo test): dynamics, camsim, input, scene, core, shaders");
     run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
-    let dist = dist()?;
+    let dist = dist(Precompress::No)?;
     browser_prerequisites()?;
     step("type-checking the page API's example against web/physcam.d.ts, what dist ships (tsc)");
     run(Command::new(root.join("web/node_modules/.bin/tsc")).current_dir(root.join("web")).args(["-p", "tests/tsconfig.json"]))?;

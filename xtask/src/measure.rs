@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use crate::{Result, browser_prerequisites, browser_tests, dist, have, root, run, server, step};
+use crate::{Precompress, Result, browser_prerequisites, browser_tests, dist, have, root, run, server, step};
 
 /// A figures script (not a test) against `dist`, with one environment variable set.
 fn figures(dist: &Path, script: &str, (key, value): (&str, &str)) -> Result {
@@ -42,14 +42,14 @@ pub(crate) fn peer(dist: &Path) -> Result {
 /// The open-time table: first and repeat visit, both backends, the default scene, the knot and
 /// the CAD-like model, interleaved with the three.js peer (web/tests/measure-open.mjs).
 pub(crate) fn open_figures() -> Result {
-    let dist = dist()?;
+    let dist = dist(Precompress::Yes)?;
     browser_prerequisites()?;
     peer(&dist)?;
     browser_tests(&dist, "tests/measure-open.mjs", &[])
 }
 
 pub(crate) fn all() -> Result {
-    let dist = dist()?;
+    let dist = dist(Precompress::Yes)?;
     browser_prerequisites()?;
     let size = |name: &str| std::fs::metadata(dist.join(name)).map(|m| m.len() as f64 / 1e6).map_err(|e| format!("{name}: {e}"));
     let gzip9 = {
