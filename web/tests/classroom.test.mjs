@@ -87,7 +87,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       const list = await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control']));
       assert.deepEqual(list.map((c) => c.preset), ['acceleration-control', 'velocity-control']);
       assert.deepEqual(list[0].position, list[1].position, 'both start from one place');
-      await focusCanvas(page, { x: 760, y: 300 });
+      await focusCanvas(page);
       await holdSim(page, 'KeyW', 0.8);
       await waitSim(page, 2.0);
       const [accel, velocity] = await cameras(page);
@@ -115,7 +115,7 @@ for (const backend of ['webgl2', 'webgpu']) {
         assert.ok(s.colors > 15 && s.sd > 3, `${p.shows}: the scene is drawn (${s.colors} colours, sd ${s.sd.toFixed(1)})`);
       }
       // Flown apart by one push, each pane shows its own camera's view (one uniform slot each).
-      await focusCanvas(page, { x: 760, y: 300 });
+      await focusCanvas(page);
       await holdSim(page, 'KeyW', 1.0);
       await holdSim(page, 'ArrowLeft', 0.6);
       await waitSim(page, 0.5);
@@ -129,7 +129,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       // The overview: two cameras flown apart under W, each trail drawn in its camera's colour.
       await page.evaluate(() => window.physcam.compare(['acceleration-control', 'velocity-control']));
       await page.evaluate(() => window.physcam.setOverview('top-down'));
-      await focusCanvas(page, { x: 760, y: 300 });
+      await focusCanvas(page);
       await holdSim(page, 'KeyW', 0.6);
       await holdSim(page, 'KeyD', 0.6);
       await waitSim(page, 1.0);
@@ -193,7 +193,7 @@ for (const backend of ['webgl2', 'webgpu']) {
         assert.ok(moved, `step ${i + 1} (${step.title}): its input moves a camera (input at ${t0} s when the cameras were read)`);
         if (backend === 'webgl2') saveArtifact(`lesson-step-${i + 1}.png`, await page.screenshot());
       }
-      await focusCanvas(page, { x: 760, y: 300 });
+      await focusCanvas(page);
       await page.evaluate(() => window.physcam.lessonStep(3));
       await page.keyboard.press('PageDown');
       await frames(page, 3);
@@ -286,7 +286,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await frames(page, 3);
       const scale = (await page.evaluate(() => window.physcam.state())).scale;
       const lowest = 0.1 * scale; // half the box's height (0.2 rig m) above the ground at y = 0
-      await focusCanvas(page, { x: 760, y: 300 });
+      await focusCanvas(page);
       await page.keyboard.down('KeyF');
       await page.keyboard.down('KeyW');
       let min = Infinity;

@@ -30,6 +30,9 @@ async function until(page, check, ms = 10000, what = 'condition') {
   }
 }
 
+/** Waits until every camera of `page` is at rest (by its speed). */
+const atRest = (page, who) => until(page, async (p) => (await cameras(p)).every((c) => Math.hypot(...c.velocity) < 1e-4), 30000, `${who} at rest`);
+
 /** The followers' cameras are at the lecturer's: names, and poses to 1 mm / 1 mrad. */
 async function inStep(lecturer, student) {
   const [a, b] = [await cameras(lecturer), await cameras(student)];
@@ -58,13 +61,13 @@ describe('rooms', () => {
     await until(bo, (p) => inStep(lecturer, p), 10000, 'Bo in step');
     // The lecturer flies: the student's cameras move along; once still, they are at its poses.
     await lecturer.bringToFront();
-    await focusCanvas(lecturer, { x: 760, y: 300 });
+    await focusCanvas(lecturer);
     await lecturer.keyboard.down('KeyW');
     await lecturer.waitForTimeout(700);
     await lecturer.keyboard.up('KeyW');
     // Velocity control comes to rest (waited for in speed, not frames: on a fast machine 60 frames
     // left it creeping, and a follower 0.12 s behind a creeping camera is millimetres off).
-    await until(lecturer, async (p) => (await cameras(p)).every((c) => Math.hypot(...c.velocity) < 1e-4), 30000, 'the lecturer at rest');
+    await atRest(lecturer, 'the lecturer');
     await until(bo, (p) => inStep(lecturer, p), 10000, 'Bo in step after the flight');
     const moved = dist((await cameras(lecturer))[0].position, (await cameras(bo))[0].position);
     assert.ok(moved <= 1e-3, `${moved} m apart`);
@@ -94,7 +97,7 @@ describe('rooms', () => {
       await page.waitForTimeout(800);
       await page.keyboard.up(key);
       // At rest (by its speed, as the lecturer above), so that where it is is where it stays.
-      await until(page, async (p) => (await cameras(p)).every((c) => Math.hypot(...c.velocity) < 1e-4), 30000, 'the student at rest');
+      await atRest(page, 'the student');
     }
     await lecturer.bringToFront();
     await lecturer.evaluate(() => window.physcam.setOverview('top-down'));

@@ -186,9 +186,14 @@ fn bundle_page(root: &Path, dist: &Path) -> Result {
     Ok(())
 }
 
+/// What the server serves: `dist/`, and the browser tests' fixtures (so that one test file can
+/// also run against `cargo xtask serve`, with PHYSCAM_URL).
+fn site(dist: &Path) -> Vec<(String, PathBuf)> {
+    vec![("/fixtures/".into(), root().join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())]
+}
+
 fn serve(dist: &Path, port: u16) -> Result {
-    // The test fixtures too, so that one browser test can run against this server (PHYSCAM_URL).
-    let port = server::start(vec![("/fixtures/".into(), root().join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())], port)?;
+    let port = server::start(site(dist), port)?;
     step(&format!("serving dist/ at http://127.0.0.1:{port}/  (Ctrl+C to stop)"));
     loop {
         std::thread::park();
@@ -213,7 +218,7 @@ fn browser_prerequisites() -> Result {
 
 fn browser_tests(dist: &Path, script: &str, extra: &[&str]) -> Result {
     let root = root();
-    let port = server::start(vec![("/fixtures/".into(), root.join("web/tests/fixtures")), ("/".into(), dist.to_path_buf())], 0)?;
+    let port = server::start(site(dist), 0)?;
     let url = format!("http://127.0.0.1:{port}/");
     step(&format!("browser tests against {url}"));
     run(Command::new("node").current_dir(root.join("web")).args(extra).arg(script).env("PHYSCAM_URL", &url))
