@@ -112,7 +112,8 @@ for (const backend of ['webgl2', 'webgpu']) {
       const n = Math.sqrt(triangles / 2);
       const least = (n + 1) ** 2 * 32 + triangles * 3 * 4;
       assert.ok(run.after.sceneBytes >= least && run.after.sceneBytes < least * 1.05, `${run.after.sceneBytes} vs ${least}`);
-      assert.equal(run.after.gpuBytes, run.after.sceneBytes, 'the same bytes on the GPU (no textures)');
+      // On the GPU: the same bytes, and its one material's uniform (256 bytes; no textures).
+      assert.equal(run.after.gpuBytes, run.after.sceneBytes + 256, 'the mesh\'s bytes on the GPU and one material uniform');
       // Replaced by itself three times. While one scene replaces another, two copies live in the heap
       // (the new scene, read from the worker's buffer straight out of JS a part at a time, and the old
       // one until the new is up), so after any number of loads it needs about base + 2 × sceneBytes and

@@ -10,6 +10,7 @@
 pub mod app;
 pub mod bridge;
 mod dock;
+mod geometry;
 mod input;
 mod lesson_bar;
 mod materials;

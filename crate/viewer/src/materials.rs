@@ -1,27 +1,18 @@
-//! A scene's meshes and glTF materials on the GPU: vertex and index buffers, each material's
-//! uniform (layout of `Material` in `shaders/scene.wgsl`) and its five maps, each with its glTF sampler. Colour maps (base,
-//! emissive) are uploaded as sRGB textures so sampling decodes them; data maps (metallic-roughness,
-//! normal, occlusion) as linear ones. An image used both ways is uploaded twice.
+//! A scene's glTF materials on the GPU: each material's uniform (layout of `Material` in
+//! `shaders/scene.wgsl`) at its own offset in one buffer, bound with a dynamic offset, and its five
+//! maps, each with its glTF sampler, in a bind group shared by every material with the same maps
+//! (all untextured materials share one). A draw then sets one offset, and binds maps only where
+//! they change: on WebGL2 a bind group of five textures and samplers was eleven calls a draw.
+//! Colour maps (base, emissive) are uploaded as sRGB textures so sampling decodes them; data maps
+//! (metallic-roughness, normal, occlusion) as linear ones. An image used both ways is uploaded twice.
 
 use std::collections::HashMap;
 
-use glam::Vec3;
 use physcam_scene::{AlphaMode, Material, Sampler, Scene, TextureRef, Wrap};
 use wgpu::util::DeviceExt as _;
 
-/// One mesh ready to draw.
-pub struct GpuMesh {
-    pub vertices: wgpu::Buffer,
-    pub indices: wgpu::Buffer,
-    pub index_count: u32,
-    pub material: wgpu::BindGroup,
-    /// Its pipeline and its place in the frame's order.
-    pub draw: Draw,
-    /// Both faces drawn (no culling).
-    pub double_sided: bool,
-    /// Centre of the mesh's bounds (world m), for ordering the meshes by distance.
-    pub centre: Vec3,
-}
+/// Bytes of one material's uniform (16 vec4s).
+const UNIFORM_BYTES: u64 = 256;
 
 /// How a mesh's material draws (glTF `alphaMode`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,9 +35,12 @@ impl Draw {
     }
 }
 
-/// What every material bind group shares.
+/// What every scene's materials share.
 pub struct MaterialShared {
-    pub layout: wgpu::BindGroupLayout,
+    /// Group 1: the material's uniform, at a dynamic offset.
+    pub uniform_layout: wgpu::BindGroupLayout,
+    /// Group 2: the five maps and their samplers.
+    pub maps_layout: wgpu::BindGroupLayout,
     /// 1×1 white, bound where a map is absent (the shader ignores it then).
     white: wgpu::TextureView,
 }
@@ -63,33 +57,36 @@ impl MaterialShared {
             },
             count: None,
         };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("material"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(UNIFORM_BYTES),
                 },
+                count: None,
+            }],
+        });
+        let maps_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("material maps"),
+            entries: &[
+                texture(0),
                 texture(1),
                 texture(2),
                 texture(3),
                 texture(4),
-                texture(5),
+                sampler(5),
                 sampler(6),
                 sampler(7),
                 sampler(8),
                 sampler(9),
-                sampler(10),
             ],
         });
         let white = texture_view(device, queue, 1, 1, 1, &[255; 4], false);
-        Self { layout, white }
+        Self { uniform_layout, maps_layout, white }
     }
 }
 
@@ -175,18 +172,44 @@ fn uniform(m: &Material, bound: [bool; 5]) -> [f32; 64] {
     u
 }
 
-/// A scene's materials on the GPU (bind group, how it draws, double-sided), by material index,
-/// and what its textures take.
-pub struct GpuMaterials {
-    groups: HashMap<usize, (wgpu::BindGroup, Draw, bool)>,
-    pub texture_bytes: u64,
+/// Where a mesh's material is: its uniform's offset, its maps' bind group, and how it draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MaterialSlot {
+    /// Byte offset of its uniform in [`GpuMaterials::uniforms`]' buffer.
+    pub offset: u32,
+    /// Index into [`GpuMaterials::maps`].
+    pub maps: usize,
+    pub draw: Draw,
+    /// Both faces drawn (no culling).
+    pub double_sided: bool,
 }
+
+/// A scene's materials on the GPU, by material index, and what their buffer and textures take.
+pub struct GpuMaterials {
+    /// Every material's uniform, one after another at the device's offset alignment.
+    pub uniforms: wgpu::BindGroup,
+    /// One bind group per distinct set of maps and samplers.
+    pub maps: Vec<wgpu::BindGroup>,
+    slots: HashMap<usize, MaterialSlot>,
+    pub bytes: u64,
+}
+
+impl GpuMaterials {
+    /// The slot of material `index` (`None` for one the scene's meshes do not use).
+    #[must_use]
+    pub fn slot(&self, index: usize) -> Option<MaterialSlot> {
+        self.slots.get(&index).copied()
+    }
+}
+
+/// A material's maps as its bind group is keyed: each bound texture (index, sRGB), and samplers.
+type MapsKey = ([Option<(usize, bool)>; 5], [Sampler; 5]);
 
 /// Uploads the materials `scene`'s meshes use, and their textures. Textures larger than the device
 /// allows are left out (warnings say so).
 pub fn upload_materials(device: &wgpu::Device, queue: &wgpu::Queue, shared: &MaterialShared, scene: &Scene) -> (GpuMaterials, Vec<String>) {
     let mut warnings = Vec::new();
-    let mut texture_bytes = 0u64;
+    let mut bytes = 0u64;
     let max_side = device.limits().max_texture_dimension_2d;
     // (texture index, sRGB) → view, made the first time a material needs it.
     let mut views: HashMap<(usize, bool), Option<wgpu::TextureView>> = HashMap::new();
@@ -204,88 +227,90 @@ pub fn upload_materials(device: &wgpu::Device, queue: &wgpu::Queue, shared: &Mat
                     return None;
                 }
                 let (levels, chain) = image.mip_chain();
-                texture_bytes += chain.len() as u64;
+                bytes += chain.len() as u64;
                 Some(texture_view(device, queue, image.width, image.height, levels, &chain, srgb))
             })
             .clone()
     };
+    let align = u64::from(device.limits().min_uniform_buffer_offset_alignment.max(1));
+    let stride = UNIFORM_BYTES.div_ceil(align) * align;
     let mut samplers: HashMap<Sampler, wgpu::Sampler> = HashMap::new();
-    let mut materials: HashMap<usize, (wgpu::BindGroup, Draw, bool)> = HashMap::new();
+    let mut maps_groups: HashMap<MapsKey, usize> = HashMap::new();
+    let mut maps: Vec<wgpu::BindGroup> = Vec::new();
+    let mut slots: HashMap<usize, MaterialSlot> = HashMap::new();
+    let mut data: Vec<u8> = Vec::new();
     for m in &scene.meshes {
-        materials.entry(m.material).or_insert_with(|| {
-            let material = scene.materials.get(m.material).cloned().unwrap_or_default();
-            let refs = [
-                (material.base_color_texture, true),
-                (material.metallic_roughness_texture, false),
-                (material.normal_texture, false),
-                (material.occlusion_texture, false),
-                (material.emissive_texture, true),
-            ];
-            let maps = refs.map(|(t, srgb)| view(t, srgb));
-            let map_samplers: Vec<wgpu::Sampler> = refs
+        if slots.contains_key(&m.material) {
+            continue;
+        }
+        let material = scene.materials.get(m.material).cloned().unwrap_or_default();
+        let refs = [
+            (material.base_color_texture, true),
+            (material.metallic_roughness_texture, false),
+            (material.normal_texture, false),
+            (material.occlusion_texture, false),
+            (material.emissive_texture, true),
+        ];
+        let bound = refs.map(|(t, srgb)| view(t, srgb));
+        let key: MapsKey = (
+            std::array::from_fn(|i| bound[i].as_ref().and(refs[i].0).map(|t| (t.texture, refs[i].1))),
+            refs.map(|(t, _)| t.map_or_else(Sampler::default, |t| t.sampler)),
+        );
+        let wanted_samplers = key.1;
+        let group = *maps_groups.entry(key).or_insert_with(|| {
+            let views = bound.each_ref().map(|v| v.clone().unwrap_or_else(|| shared.white.clone()));
+            let map_samplers = wanted_samplers.map(|s| samplers.entry(s).or_insert_with(|| gpu_sampler(device, s)).clone());
+            let mut entries: Vec<wgpu::BindGroupEntry> = views
                 .iter()
-                .map(|(t, _)| {
-                    let s = t.map_or_else(Sampler::default, |t| t.sampler);
-                    samplers.entry(s).or_insert_with(|| gpu_sampler(device, s)).clone()
-                })
+                .enumerate()
+                .map(|(i, v)| wgpu::BindGroupEntry { binding: i as u32, resource: wgpu::BindingResource::TextureView(v) })
                 .collect();
-            let data = uniform(&material, maps.each_ref().map(Option::is_some));
-            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("material"),
-                contents: bytemuck::cast_slice(&data),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            let maps = maps.map(|v| v.unwrap_or_else(|| shared.white.clone()));
-            let mut entries = vec![wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }];
-            entries.extend(
-                maps.iter()
-                    .enumerate()
-                    .map(|(i, v)| wgpu::BindGroupEntry { binding: 1 + i as u32, resource: wgpu::BindingResource::TextureView(v) }),
-            );
             entries.extend(
                 map_samplers
                     .iter()
                     .enumerate()
-                    .map(|(i, s)| wgpu::BindGroupEntry { binding: 6 + i as u32, resource: wgpu::BindingResource::Sampler(s) }),
+                    .map(|(i, s)| wgpu::BindGroupEntry { binding: 5 + i as u32, resource: wgpu::BindingResource::Sampler(s) }),
             );
-            let group =
-                device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("material"), layout: &shared.layout, entries: &entries });
-            (group, Draw::of(material.alpha), material.double_sided)
+            maps.push(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("material maps"),
+                layout: &shared.maps_layout,
+                entries: &entries,
+            }));
+            maps.len() - 1
         });
+        let offset = data.len();
+        data.extend_from_slice(bytemuck::cast_slice(&uniform(&material, bound.each_ref().map(Option::is_some))));
+        data.resize(offset + stride as usize, 0);
+        slots.insert(
+            m.material,
+            MaterialSlot {
+                offset: u32::try_from(offset).unwrap_or(u32::MAX),
+                maps: group,
+                draw: Draw::of(material.alpha),
+                double_sided: material.double_sided,
+            },
+        );
     }
-    (GpuMaterials { groups: materials, texture_bytes }, warnings)
-}
-
-/// Uploads one mesh (`None` when it has no triangles).
-pub fn upload_mesh(device: &wgpu::Device, materials: &GpuMaterials, m: &physcam_scene::Mesh) -> Option<GpuMesh> {
-    if m.indices.is_empty() {
-        return None;
+    if data.is_empty() {
+        data.resize(stride as usize, 0); // a scene without meshes: the group still needs a buffer
     }
-    let (group, draw, double_sided) = materials.groups.get(&m.material)?.clone();
-    let mut verts: Vec<f32> = Vec::with_capacity(m.positions.len() * 8);
-    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for i in 0..m.positions.len() {
-        verts.extend_from_slice(&m.positions[i]);
-        verts.extend_from_slice(&m.normals[i]);
-        verts.extend_from_slice(&m.uvs[i]);
-        lo = lo.min(Vec3::from(m.positions[i]));
-        hi = hi.max(Vec3::from(m.positions[i]));
-    }
-    Some(GpuMesh {
-        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("vertices"),
-            contents: bytemuck::cast_slice(&verts),
-            usage: wgpu::BufferUsages::VERTEX,
-        }),
-        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("indices"),
-            contents: bytemuck::cast_slice(&m.indices),
-            usage: wgpu::BufferUsages::INDEX,
-        }),
-        index_count: m.indices.len() as u32,
-        material: group,
-        draw,
-        double_sided,
-        centre: (lo + hi) * 0.5,
-    })
+    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("materials"),
+        contents: &data,
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    bytes += buffer.size();
+    let uniforms = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("materials"),
+        layout: &shared.uniform_layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(UNIFORM_BYTES),
+            }),
+        }],
+    });
+    (GpuMaterials { uniforms, maps, slots, bytes }, warnings)
 }

@@ -9,7 +9,8 @@ use physcam_scene::Scene;
 
 use std::sync::Arc;
 
-use crate::materials::{self, Draw, GpuMaterials, GpuMesh, MaterialShared};
+use crate::geometry::{Chunk, GpuMesh, Packer};
+use crate::materials::{self, Draw, GpuMaterials, MaterialShared};
 
 /// Depth buffer bits requested from eframe (Depth32Float).
 pub const DEPTH_BITS: u8 = 32;
@@ -104,8 +105,9 @@ pub struct Gpu {
     /// side-by-side views do not overwrite each other before the pass draws them.
     slots: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
     materials: MaterialShared,
-    meshes: Vec<GpuMesh>,
-    /// What `meshes` and their textures take on the GPU.
+    /// The shown scene: its geometry, its meshes, their materials.
+    shown: Option<Shown>,
+    /// What the shown scene's buffers and textures take on the GPU.
     bytes: u64,
     srgb_target: bool,
 }
@@ -159,7 +161,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
     });
     let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("mesh"),
-        bind_group_layouts: &[Some(&globals_layout), Some(&materials.layout)],
+        bind_group_layouts: &[Some(&globals_layout), Some(&materials.uniform_layout), Some(&materials.maps_layout)],
         immediate_size: 0,
     });
     let sky_behind = sky_pipeline(device, &sky_layout, &sky_module, target, false);
@@ -174,7 +176,7 @@ pub fn init(rs: &RenderState) -> Option<()> {
         target,
         slots,
         materials,
-        meshes: Vec::new(),
+        shown: None,
         bytes: 0,
         srgb_target: target.is_srgb(),
     };
@@ -259,13 +261,21 @@ fn mesh_pipeline(device: &wgpu::Device, gpu: &Gpu, draw: Draw, double_sided: boo
     })
 }
 
+/// A scene on the GPU.
+struct Shown {
+    chunks: Vec<Chunk>,
+    meshes: Vec<GpuMesh>,
+    materials: GpuMaterials,
+}
+
 /// A scene on its way to the GPU, a few meshes per frame (a big file's would stall one frame for
 /// hundreds of milliseconds); the previous scene is drawn until it is done.
 pub struct Upload {
     scene: Arc<Scene>,
-    materials: GpuMaterials,
+    /// Taken by the shown scene once all meshes are up.
+    materials: Option<GpuMaterials>,
     next: usize,
-    meshes: Vec<GpuMesh>,
+    packer: Packer,
 }
 
 impl Upload {
@@ -282,7 +292,7 @@ pub fn start_upload(rs: &RenderState, scene: Arc<Scene>) -> Result<(Upload, Vec<
     let renderer = rs.renderer.read();
     let gpu = renderer.callback_resources.get::<Gpu>().ok_or("renderer not initialised")?;
     let (materials, warnings) = materials::upload_materials(&rs.device, &rs.queue, &gpu.materials, &scene);
-    Ok((Upload { scene, materials, next: 0, meshes: Vec::new() }, warnings))
+    Ok((Upload { scene, materials: Some(materials), next: 0, packer: Packer::default() }, warnings))
 }
 
 /// Uploads meshes until `budget_ms` has passed (one at least). When all are up, the scene replaces
@@ -290,7 +300,9 @@ pub fn start_upload(rs: &RenderState, scene: Arc<Scene>) -> Result<(Upload, Vec<
 pub fn continue_upload(rs: &RenderState, upload: &mut Upload, budget_ms: f64) -> bool {
     let started = crate::stats::now_ms();
     while let Some(mesh) = upload.scene.meshes.get(upload.next) {
-        upload.meshes.extend(materials::upload_mesh(&rs.device, &upload.materials, mesh));
+        if let Some(slot) = upload.materials.as_ref().and_then(|m| m.slot(mesh.material)) {
+            upload.packer.add(&rs.device, mesh, slot);
+        }
         upload.next += 1;
         if crate::stats::now_ms() - started >= budget_ms {
             break;
@@ -299,16 +311,18 @@ pub fn continue_upload(rs: &RenderState, upload: &mut Upload, budget_ms: f64) ->
     if upload.next < upload.scene.meshes.len() {
         return false;
     }
+    let (chunks, meshes, geometry_bytes) = std::mem::take(&mut upload.packer).finish(&rs.device);
     let mut renderer = rs.renderer.write();
     let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return true };
-    for m in &upload.meshes {
-        let (a, d) = (m.draw as usize, usize::from(m.double_sided));
+    for m in &meshes {
+        let (a, d) = (m.draw() as usize, usize::from(m.material.double_sided));
         if gpu.mesh[a][d].is_none() {
-            gpu.mesh[a][d] = Some(mesh_pipeline(&rs.device, gpu, m.draw, m.double_sided));
+            gpu.mesh[a][d] = Some(mesh_pipeline(&rs.device, gpu, m.draw(), m.material.double_sided));
         }
     }
-    gpu.bytes = upload.materials.texture_bytes + upload.meshes.iter().map(|m| m.vertices.size() + m.indices.size()).sum::<u64>();
-    gpu.meshes = std::mem::take(&mut upload.meshes);
+    let Some(materials) = upload.materials.take() else { return true };
+    gpu.bytes = materials.bytes + geometry_bytes;
+    gpu.shown = Some(Shown { chunks, meshes, materials });
     true
 }
 
@@ -357,36 +371,67 @@ impl CallbackTrait for ViewCallback {
         // Opaque and masked meshes near to far (each mesh as a whole: what is hidden is mostly
         // not shaded), the sky where none is, then blended ones far to near: one sort, blended
         // last and by negated distance.
-        let mut order: Vec<(bool, f32, &GpuMesh)> = gpu
-            .meshes
+        let meshes = gpu.shown.as_ref().map_or(&[][..], |s| &s.meshes[..]);
+        let mut order: Vec<(bool, f32, &GpuMesh)> = meshes
             .iter()
             .map(|m| {
-                let (blended, d) = (m.draw == Draw::Blended, m.centre.distance_squared(self.view.eye));
+                let (blended, d) = (m.draw() == Draw::Blended, m.centre.distance_squared(self.view.eye));
                 (blended, if blended { -d } else { d }, m)
             })
             .collect();
         order.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let solid = order.partition_point(|(blended, ..)| !blended);
-        for (_, _, m) in &order[..solid] {
-            draw_mesh(pass, gpu, m);
+        if let Some(shown) = &gpu.shown {
+            let mut bound = Bound::default();
+            for (_, _, m) in &order[..solid] {
+                draw_mesh(pass, gpu, shown, &mut bound, m);
+            }
         }
         if sky_first.is_none() {
             pass.set_pipeline(&gpu.sky_behind);
             pass.draw(0..3, 0..1);
         }
-        for (_, _, m) in &order[solid..] {
-            draw_mesh(pass, gpu, m);
+        if let Some(shown) = &gpu.shown {
+            let mut bound = Bound::default(); // the sky's pipeline came between
+            for (_, _, m) in &order[solid..] {
+                draw_mesh(pass, gpu, shown, &mut bound, m);
+            }
         }
     }
 }
 
-fn draw_mesh(pass: &mut wgpu::RenderPass<'static>, gpu: &Gpu, m: &GpuMesh) {
-    let Some(pipeline) = &gpu.mesh[m.draw as usize][usize::from(m.double_sided)] else { return };
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(1, &m.material, &[]);
-    pass.set_vertex_buffer(0, m.vertices.slice(..));
-    pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
-    pass.draw_indexed(0..m.index_count, 0, 0..1);
+/// What the pass has bound for the meshes so far: a draw sets only what differs (each set is a
+/// few GL calls on WebGL2, and consecutive meshes mostly share a pipeline, chunk and maps).
+#[derive(Default)]
+struct Bound {
+    pipeline: Option<(usize, usize)>,
+    chunk: Option<usize>,
+    maps: Option<usize>,
+    uniform: Option<u32>,
+}
+
+fn draw_mesh(pass: &mut wgpu::RenderPass<'static>, gpu: &Gpu, shown: &Shown, bound: &mut Bound, m: &GpuMesh) {
+    let key = (m.draw() as usize, usize::from(m.material.double_sided));
+    let Some(pipeline) = &gpu.mesh[key.0][key.1] else { return };
+    let (Some(chunk), Some(maps)) = (shown.chunks.get(m.chunk), shown.materials.maps.get(m.material.maps)) else { return };
+    if bound.pipeline != Some(key) {
+        pass.set_pipeline(pipeline);
+        bound.pipeline = Some(key);
+    }
+    if bound.uniform != Some(m.material.offset) {
+        pass.set_bind_group(1, &shown.materials.uniforms, &[m.material.offset]);
+        bound.uniform = Some(m.material.offset);
+    }
+    if bound.maps != Some(m.material.maps) {
+        pass.set_bind_group(2, maps, &[]);
+        bound.maps = Some(m.material.maps);
+    }
+    if bound.chunk != Some(m.chunk) {
+        pass.set_vertex_buffer(0, chunk.vertices.slice(..));
+        pass.set_index_buffer(chunk.indices.slice(..), wgpu::IndexFormat::Uint32);
+        bound.chunk = Some(m.chunk);
+    }
+    pass.draw_indexed(m.first_index..m.first_index + m.index_count, 0, 0..1);
 }
 
 /// The egui shape that paints the view into `rect` with uniform slot `slot`.

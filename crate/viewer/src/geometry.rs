@@ -1,0 +1,123 @@
+//! A scene's meshes packed into a few shared vertex and index buffers.
+//!
+//! One pair of buffers per mesh cost a buffer creation each and a vertex and index buffer bind per
+//! draw: for a CAD export of hundreds of parts, on WebGL2 most of the first frame's work. Meshes
+//! are appended to a chunk (indices rebased to the chunk's vertices, so every draw has base vertex
+//! 0, which WebGL2 requires) until it holds about [`CHUNK_BYTES`]; a draw then names its chunk and
+//! index range, and consecutive draws from one chunk bind nothing.
+
+use glam::Vec3;
+
+use crate::materials::{Draw, MaterialSlot};
+
+/// About how much a chunk holds before the next mesh starts another (a bigger mesh has a chunk of
+/// its own: each is written in the frame that closes it, so this bounds what one frame uploads).
+const CHUNK_BYTES: usize = 4 << 20;
+
+/// Floats a vertex takes: position, normal, uv.
+pub const VERTEX_FLOATS: usize = 8;
+
+/// One shared pair of buffers.
+pub struct Chunk {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+}
+
+/// One mesh ready to draw: where its triangles are, and how.
+#[derive(Clone, Copy, Debug)]
+pub struct GpuMesh {
+    /// Index into the scene's chunks.
+    pub chunk: usize,
+    /// Its indices in the chunk's index buffer.
+    pub first_index: u32,
+    pub index_count: u32,
+    pub material: MaterialSlot,
+    /// Centre of the mesh's bounds (world m), for ordering the meshes by distance.
+    pub centre: Vec3,
+}
+
+impl GpuMesh {
+    /// Its pipeline and its place in the frame's order.
+    #[must_use]
+    pub fn draw(&self) -> Draw {
+        self.material.draw
+    }
+}
+
+/// Packs meshes into chunks as they are added.
+#[derive(Default)]
+pub struct Packer {
+    vertices: Vec<f32>,
+    indices: Vec<u32>,
+    chunks: Vec<Chunk>,
+    meshes: Vec<GpuMesh>,
+    bytes: u64,
+}
+
+impl Packer {
+    /// Appends `m` (nothing for a mesh without triangles), writing the current chunk first when
+    /// `m` would take it past [`CHUNK_BYTES`].
+    pub fn add(&mut self, device: &wgpu::Device, m: &physcam_scene::Mesh, material: MaterialSlot) {
+        if m.indices.is_empty() {
+            return;
+        }
+        let adds = m.positions.len() * VERTEX_FLOATS * 4 + m.indices.len() * 4;
+        if !self.indices.is_empty() && self.pending_bytes() + adds > CHUNK_BYTES {
+            self.flush(device);
+        }
+        let base = u32::try_from(self.vertices.len() / VERTEX_FLOATS).unwrap_or(u32::MAX);
+        let first_index = u32::try_from(self.indices.len()).unwrap_or(u32::MAX);
+        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        self.vertices.reserve(m.positions.len() * VERTEX_FLOATS);
+        for i in 0..m.positions.len() {
+            self.vertices.extend_from_slice(&m.positions[i]);
+            self.vertices.extend_from_slice(&m.normals[i]);
+            self.vertices.extend_from_slice(&m.uvs[i]);
+            lo = lo.min(Vec3::from(m.positions[i]));
+            hi = hi.max(Vec3::from(m.positions[i]));
+        }
+        self.indices.extend(m.indices.iter().map(|&i| i + base));
+        self.meshes.push(GpuMesh {
+            chunk: self.chunks.len(),
+            first_index,
+            index_count: u32::try_from(m.indices.len()).unwrap_or(u32::MAX),
+            material,
+            centre: (lo + hi) * 0.5,
+        });
+        if self.pending_bytes() >= CHUNK_BYTES {
+            self.flush(device);
+        }
+    }
+
+    fn pending_bytes(&self) -> usize {
+        (self.vertices.len() + self.indices.len()) * 4
+    }
+
+    /// Writes the current chunk's buffers (nothing when it is empty).
+    fn flush(&mut self, device: &wgpu::Device) {
+        use wgpu::util::DeviceExt as _;
+        if self.indices.is_empty() {
+            return;
+        }
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertices"),
+            contents: bytemuck::cast_slice(&self.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("indices"),
+            contents: bytemuck::cast_slice(&self.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        self.bytes += vertices.size() + indices.size();
+        self.chunks.push(Chunk { vertices, indices });
+        self.vertices.clear();
+        self.indices.clear();
+    }
+
+    /// The chunks and meshes, the last chunk written; and what the buffers take.
+    pub fn finish(mut self, device: &wgpu::Device) -> (Vec<Chunk>, Vec<GpuMesh>, u64) {
+        self.flush(device);
+        (self.chunks, self.meshes, self.bytes)
+    }
+}
