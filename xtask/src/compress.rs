@@ -40,7 +40,9 @@ pub fn remove_precompressed(dist: &Path) -> Result {
         let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         for copy in [file.with_file_name(format!("{name}.br")), file.with_file_name(format!("{name}.gz"))] {
             match std::fs::remove_file(&copy) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(format!("could not remove the stale {}: {e}", copy.display())),
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(format!("could not remove the stale {}: {e}", copy.display()));
+                }
                 _ => {}
             }
         }
