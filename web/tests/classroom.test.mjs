@@ -274,7 +274,9 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
-    test('the walkthrough camera stays above the floor, and the UI scale changes text size', async () => {
+    // The floor is physics and the overlays' places egui's layout: the same on either backend (the
+    // four views and the overview are drawn on both above).
+    test('the walkthrough camera stays above the floor, and the UI scale changes text size', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       // Walkthrough with the vertical rail freed: only the floor stops it going down.
       await page.evaluate(() => {

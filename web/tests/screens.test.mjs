@@ -90,7 +90,9 @@ for (const backend of ['webgl2', 'webgpu']) {
       await context.close();
     });
 
-    test('a phone: the view on the whole screen, a button opens and closes the panel, touch flies, rotation keeps the state', async () => {
+    // The phone's layout, drawer, touch and rotation are the page's and egui's, the same on either
+    // backend; drawing at device pixels is the test above, on both.
+    test('a phone: the view on the whole screen, a button opens and closes the panel, touch flies, rotation keeps the state', onOneBackend(backend), async () => {
       const context = await browser.newContext(PHONE);
       const page = await open(browser, backend, { context, focusAt: null });
       await preset(page, 'velocity-control');
