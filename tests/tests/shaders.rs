@@ -32,3 +32,43 @@ fn every_shader_validates() {
     }
     assert!(count >= 2, "found {count} shaders");
 }
+
+/// The WebGL2 build hands wgpu these shaders as naga IR written by `crate/viewer/build.rs`
+/// (postcard) instead of WGSL. The reference is the WGSL: the IR read back must validate and give
+/// wgpu's GL backend the same GLSL, for every entry point, as the module parsed from the WGSL.
+#[test]
+fn prebuilt_ir_gives_the_same_glsl_as_the_wgsl() {
+    use naga::back::glsl;
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let read = |p: &str| std::fs::read_to_string(format!("{root}/{p}")).unwrap();
+    let shaders = [
+        ("scene", read("shaders/common.wgsl") + &read("shaders/scene.wgsl")),
+        ("sky", read("shaders/common.wgsl") + &read("shaders/sky.wgsl")),
+        ("egui", read("patches/egui-wgpu/src/egui.wgsl")),
+    ];
+    let glsl_of = |module: &naga::Module, stage: naga::ShaderStage, entry: &str| -> String {
+        let info = Validator::new(ValidationFlags::all(), Capabilities::empty()).validate(module).unwrap();
+        let options = glsl::Options { version: glsl::Version::Embedded { version: 300, is_webgl: true }, ..Default::default() };
+        let pipeline = glsl::PipelineOptions { shader_stage: stage, entry_point: entry.to_owned(), multiview: None };
+        let mut out = String::new();
+        glsl::Writer::new(&mut out, module, &info, &options, &pipeline, naga::proc::BoundsCheckPolicies::default())
+            .unwrap()
+            .write()
+            .unwrap();
+        out
+    };
+    for (name, source) in &shaders {
+        let parsed = naga::front::wgsl::parse_str(source).unwrap();
+        let bytes = postcard::to_allocvec(&parsed).unwrap();
+        let read_back: naga::Module = postcard::from_bytes(&bytes).unwrap();
+        assert!(!parsed.entry_points.is_empty(), "{name}: no entry points");
+        for ep in &parsed.entry_points {
+            assert_eq!(
+                glsl_of(&read_back, ep.stage, &ep.name),
+                glsl_of(&parsed, ep.stage, &ep.name),
+                "{name}: {} from the IR differs from the WGSL's",
+                ep.name
+            );
+        }
+    }
+}

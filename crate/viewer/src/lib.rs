@@ -18,6 +18,7 @@ mod mount;
 mod overlay;
 pub mod panel;
 pub mod platform;
+mod prebuilt;
 pub mod render;
 mod scenes;
 mod screen;

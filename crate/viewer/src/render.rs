@@ -11,6 +11,7 @@ use std::sync::Arc;
 
 use crate::geometry::{Chunk, GpuMesh, Packer};
 use crate::materials::{self, Draw, GpuMaterials, MaterialShared};
+use crate::prebuilt;
 
 /// Depth buffer bits requested from eframe (Depth32Float).
 pub const DEPTH_BITS: u8 = 32;
@@ -142,18 +143,9 @@ pub fn init(rs: &RenderState) -> Option<()> {
         })
         .collect();
     let target = rs.target_format;
-    let sky_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("sky.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(
-            concat!(include_str!("../../../shaders/common.wgsl"), include_str!("../../../shaders/sky.wgsl")).into(),
-        ),
-    });
-    let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("scene.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(
-            concat!(include_str!("../../../shaders/common.wgsl"), include_str!("../../../shaders/scene.wgsl")).into(),
-        ),
-    });
+    let gl = rs.adapter.get_info().backend == wgpu::Backend::Gl;
+    let sky_module = prebuilt::SKY.module(device, gl);
+    let scene_module = prebuilt::SCENE.module(device, gl);
     let sky_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("sky"),
         bind_group_layouts: &[Some(&globals_layout)],

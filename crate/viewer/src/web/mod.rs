@@ -64,6 +64,9 @@ pub async fn start(canvas_id: String, force_webgl2: bool, scene: Option<String>)
     let mut options = eframe::WebOptions { depth_buffer: crate::render::DEPTH_BITS, ..Default::default() };
     if force_webgl2 && let eframe::egui_wgpu::WgpuSetup::CreateNew(ref mut create) = options.wgpu_options.wgpu_setup {
         create.instance_descriptor.backends = wgpu::Backends::GL;
+        // egui's shader from build-time IR too: no WGSL is parsed in the browser on WebGL2.
+        #[cfg(feature = "webgl")]
+        eframe::egui_wgpu::set_shader_module_hook(crate::prebuilt::egui_module);
     }
     let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
     if scene.is_none() {
