@@ -226,28 +226,9 @@ fn browser_tests(dist: &Path, script: &str, extra: &[&str]) -> Result {
 
 fn test() -> Result {
     let root = root();
-    // The native tests build and run beside the wasm builds: each wasm build ends in a fat-LTO
-    // link on one core, which leaves the other idle. Their output is kept and shown after.
-    step("native tests (cargo test: dynamics, camsim, input, scene, core, shaders), beside the wasm builds");
-    let log_path = root.join("target/native-tests.log");
-    std::fs::create_dir_all(root.join("target")).map_err(|e| format!("cannot create target/: {e}"))?;
-    let log = std::fs::File::create(&log_path).map_err(|e| format!("cannot write {}: {e}", log_path.display()))?;
-    let err_log = log.try_clone().map_err(|e| format!("cannot write {}: {e}", log_path.display()))?;
-    let mut native = Command::new(env!("CARGO"))
-        .current_dir(&root)
-        .args(["test", "--quiet"])
-        .stdout(log)
-        .stderr(err_log)
-        .spawn()
-        .map_err(|e| format!("could not run cargo test: {e}"))?;
-    let built = dist(Precompress::No);
-    let status = native.wait().map_err(|e| format!("cargo test: {e}"))?;
-    step("native tests' output (cargo test --quiet)");
-    print!("{}", std::fs::read_to_string(&log_path).unwrap_or_default());
-    if !status.success() {
-        return Err(format!("the native tests (cargo test) failed with {status}: their output is above and in {}", log_path.display()));
-    }
-    let dist = built?;
+    step("native tests (cargo test): dynamics, camsim, input, scene, core, shaders");
+    run(Command::new(env!("CARGO")).current_dir(&root).args(["test", "--quiet"]))?;
+    let dist = dist(Precompress::No)?;
     browser_prerequisites()?;
     step("type-checking the page API's example against web/physcam.d.ts, what dist ships (tsc)");
     run(Command::new(root.join("web/node_modules/.bin/tsc")).current_dir(root.join("web")).args(["-p", "tests/tsconfig.json"]))?;
