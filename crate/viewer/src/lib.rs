@@ -24,6 +24,7 @@ mod scenes;
 mod screen;
 mod stats;
 mod style;
+mod upload;
 mod views;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

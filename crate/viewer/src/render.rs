@@ -1,16 +1,13 @@
 //! The 3D view, drawn inside egui's render pass through a paint callback (eframe's
 //! `custom3d_wgpu` pattern): a sky and ground grid, then the scene's meshes with depth testing
-//! (their materials: `materials.rs`).
+//! (their materials: `materials.rs`; a scene going up: `upload.rs`).
 
 use bytemuck::{Pod, Zeroable};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState, ScreenDescriptor};
 use glam::{Mat4, Vec3};
-use physcam_scene::Scene;
 
-use std::sync::Arc;
-
-use crate::geometry::{Chunk, GpuMesh, Packer};
-use crate::materials::{self, Draw, GpuMaterials, MaterialShared};
+use crate::geometry::{Chunk, GpuMesh};
+use crate::materials::{Draw, GpuMaterials, MaterialShared};
 use crate::prebuilt;
 
 /// Depth buffer bits requested from eframe (Depth32Float).
@@ -260,62 +257,30 @@ struct Shown {
     materials: GpuMaterials,
 }
 
-/// A scene on its way to the GPU, a few meshes per frame (a big file's would stall one frame for
-/// hundreds of milliseconds); the previous scene is drawn until it is done.
-pub struct Upload {
-    scene: Arc<Scene>,
-    /// Taken by the shown scene once all meshes are up.
-    materials: Option<GpuMaterials>,
-    next: usize,
-    packer: Packer,
-}
-
-impl Upload {
-    /// Meshes uploaded, of all.
-    #[must_use]
-    pub fn progress(&self) -> (usize, usize) {
-        (self.next, self.scene.meshes.len())
-    }
-}
-
-/// Starts uploading `scene`: its materials and textures now, its meshes in [`continue_upload`].
-/// Textures larger than the device allows are drawn without (with a warning returned).
-pub fn start_upload(rs: &RenderState, scene: Arc<Scene>) -> Result<(Upload, Vec<String>), String> {
-    let renderer = rs.renderer.read();
-    let gpu = renderer.callback_resources.get::<Gpu>().ok_or("renderer not initialised")?;
-    let (materials, warnings) = materials::upload_materials(&rs.device, &rs.queue, &gpu.materials, &scene);
-    Ok((Upload { scene, materials: Some(materials), next: 0, packer: Packer::default() }, warnings))
-}
-
-/// Uploads meshes until `budget_ms` has passed (one at least). When all are up, the scene replaces
-/// the one drawn (its buffers are freed) and this returns true.
-pub fn continue_upload(rs: &RenderState, upload: &mut Upload, budget_ms: f64) -> bool {
-    let started = crate::stats::now_ms();
-    while let Some(mesh) = upload.scene.meshes.get(upload.next) {
-        if let Some(slot) = upload.materials.as_ref().and_then(|m| m.slot(mesh.material)) {
-            upload.packer.add(&rs.device, mesh, slot);
+impl Gpu {
+    /// The scene to draw from now on (the one before is freed), with the pipelines it needs.
+    pub(crate) fn show(
+        &mut self,
+        device: &wgpu::Device,
+        chunks: Vec<Chunk>,
+        meshes: Vec<GpuMesh>,
+        materials: GpuMaterials,
+        geometry_bytes: u64,
+    ) {
+        for m in &meshes {
+            let (a, d) = (m.draw() as usize, usize::from(m.material.double_sided));
+            if self.mesh[a][d].is_none() {
+                self.mesh[a][d] = Some(mesh_pipeline(device, self, m.draw(), m.material.double_sided));
+            }
         }
-        upload.next += 1;
-        if crate::stats::now_ms() - started >= budget_ms {
-            break;
-        }
+        self.bytes = materials.bytes + geometry_bytes;
+        self.shown = Some(Shown { chunks, meshes, materials });
     }
-    if upload.next < upload.scene.meshes.len() {
-        return false;
+
+    /// What every scene's materials share.
+    pub(crate) fn materials(&self) -> &MaterialShared {
+        &self.materials
     }
-    let (chunks, meshes, geometry_bytes) = std::mem::take(&mut upload.packer).finish(&rs.device);
-    let mut renderer = rs.renderer.write();
-    let Some(gpu) = renderer.callback_resources.get_mut::<Gpu>() else { return true };
-    for m in &meshes {
-        let (a, d) = (m.draw() as usize, usize::from(m.material.double_sided));
-        if gpu.mesh[a][d].is_none() {
-            gpu.mesh[a][d] = Some(mesh_pipeline(&rs.device, gpu, m.draw(), m.material.double_sided));
-        }
-    }
-    let Some(materials) = upload.materials.take() else { return true };
-    gpu.bytes = materials.bytes + geometry_bytes;
-    gpu.shown = Some(Shown { chunks, meshes, materials });
-    true
 }
 
 /// Bytes of buffers and textures the shown scene holds on the GPU.

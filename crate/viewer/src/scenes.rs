@@ -11,6 +11,7 @@ use physcam_scene::{Scene, SceneError};
 
 use crate::render;
 use crate::stats::now_ms;
+use crate::upload;
 
 /// How long the viewer waits for a requested scene (`?scene=` or the link's) before it shows the
 /// default scene instead, ms. Until then the page's loading screen stays: showing the default scene
@@ -63,7 +64,7 @@ pub struct Scenes {
     /// Parsed before the renderer existed (shown in the first frame that has one).
     pending: Option<Pending>,
     /// Going up to the GPU (shown when all its meshes are up).
-    uploading: Option<(render::Upload, Pending)>,
+    uploading: Option<(upload::Upload, Pending)>,
     /// What the shown scene takes on the GPU.
     gpu_bytes: u64,
     /// While a requested scene is awaited: when (`now_ms`) the default scene is shown anyway.
@@ -107,7 +108,7 @@ impl Scenes {
             self.pending = Some(pending);
             return;
         };
-        match render::start_upload(rs, Arc::clone(&pending.scene)) {
+        match upload::start_upload(rs, Arc::clone(&pending.scene)) {
             Ok((upload, warnings)) => {
                 for w in warnings.into_iter().chain(pending.scene.warnings.iter().cloned()) {
                     session.post(Level::Error, w);
@@ -145,7 +146,7 @@ impl Scenes {
         }
         let budget = if session.scene().is_none() { FIRST_UPLOAD_BUDGET_MS } else { UPLOAD_BUDGET_MS };
         if let (Some(rs), Some((upload, _))) = (frame.wgpu_render_state(), self.uploading.as_mut())
-            && render::continue_upload(rs, upload, budget)
+            && upload::continue_upload(rs, upload, budget)
             && let Some((_, pending)) = self.uploading.take()
         {
             let text = format!("loaded {} ({} triangles)", pending.name, pending.scene.triangle_count());
