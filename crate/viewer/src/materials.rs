@@ -252,11 +252,8 @@ pub fn upload_materials(device: &wgpu::Device, queue: &wgpu::Queue, shared: &Mat
             (material.emissive_texture, true),
         ];
         let bound = refs.map(|(t, srgb)| view(t, srgb));
-        let key: MapsKey = (
-            std::array::from_fn(|i| bound[i].as_ref().and(refs[i].0).map(|t| (t.texture, refs[i].1))),
-            refs.map(|(t, _)| t.map_or_else(Sampler::default, |t| t.sampler)),
-        );
-        let wanted_samplers = key.1;
+        let wanted_samplers = refs.map(|(t, _)| t.map_or_else(Sampler::default, |t| t.sampler));
+        let key: MapsKey = (std::array::from_fn(|i| bound[i].as_ref().and(refs[i].0).map(|t| (t.texture, refs[i].1))), wanted_samplers);
         let group = *maps_groups.entry(key).or_insert_with(|| {
             let views = bound.each_ref().map(|v| v.clone().unwrap_or_else(|| shared.white.clone()));
             let map_samplers = wanted_samplers.map(|s| samplers.entry(s).or_insert_with(|| gpu_sampler(device, s)).clone());

@@ -9,8 +9,8 @@
 
 /// One shader: its WGSL and, in the WebGL2 build, its IR.
 pub struct Shader {
-    pub label: &'static str,
-    pub wgsl: &'static str,
+    label: &'static str,
+    wgsl: &'static str,
     #[cfg(feature = "webgl")]
     ir: &'static [u8],
 }

@@ -328,8 +328,9 @@ impl CallbackTrait for ViewCallback {
         // Opaque and masked meshes near to far (each mesh as a whole: what is hidden is mostly
         // not shaded), the sky where none is, then blended ones far to near: one sort, blended
         // last and by negated distance.
-        let meshes = gpu.shown.as_ref().map_or(&[][..], |s| &s.meshes[..]);
-        let mut order: Vec<(bool, f32, &GpuMesh)> = meshes
+        let shown = gpu.shown.as_ref();
+        let mut order: Vec<(bool, f32, &GpuMesh)> = shown
+            .map_or(&[][..], |s| &s.meshes[..])
             .iter()
             .map(|m| {
                 let (blended, d) = (m.draw() == Draw::Blended, m.centre.distance_squared(self.view.eye));
@@ -338,21 +339,15 @@ impl CallbackTrait for ViewCallback {
             .collect();
         order.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         let solid = order.partition_point(|(blended, ..)| !blended);
-        if let Some(shown) = &gpu.shown {
-            let mut bound = Bound::default();
-            for (_, _, m) in &order[..solid] {
-                draw_mesh(pass, gpu, shown, &mut bound, m);
-            }
+        if let Some(shown) = shown {
+            draw_meshes(pass, gpu, shown, &order[..solid]);
         }
         if sky_first.is_none() {
             pass.set_pipeline(&gpu.sky_behind);
             pass.draw(0..3, 0..1);
         }
-        if let Some(shown) = &gpu.shown {
-            let mut bound = Bound::default(); // the sky's pipeline came between
-            for (_, _, m) in &order[solid..] {
-                draw_mesh(pass, gpu, shown, &mut bound, m);
-            }
+        if let Some(shown) = shown {
+            draw_meshes(pass, gpu, shown, &order[solid..]);
         }
     }
 }
@@ -365,6 +360,14 @@ struct Bound {
     chunk: Option<usize>,
     maps: Option<usize>,
     uniform: Option<u32>,
+}
+
+/// Draws `meshes` in order, from a fresh [`Bound`] (the sky's pipeline may have come between).
+fn draw_meshes(pass: &mut wgpu::RenderPass<'static>, gpu: &Gpu, shown: &Shown, meshes: &[(bool, f32, &GpuMesh)]) {
+    let mut bound = Bound::default();
+    for (_, _, m) in meshes {
+        draw_mesh(pass, gpu, shown, &mut bound, m);
+    }
 }
 
 fn draw_mesh(pass: &mut wgpu::RenderPass<'static>, gpu: &Gpu, shown: &Shown, bound: &mut Bound, m: &GpuMesh) {
