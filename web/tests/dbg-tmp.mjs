@@ -1,0 +1,11 @@
+import { launch } from '/work/main/web/tests/helpers.mjs';
+import { serveCopy } from '/work/main/web/tests/serve-copy.mjs';
+const s = await serveCopy(process.argv[2]);
+const b = await launch(process.env.BACKEND || 'webgpu');
+const c = await b.newContext(); const p = await c.newPage();
+p.on('console', m => console.log('console', m.text().slice(0, 300)));
+p.on('pageerror', e => console.log('err', e.message));
+await p.goto(`http://127.0.0.1:${s.address().port}/`);
+await new Promise(r => setTimeout(r, 8000));
+console.log(await p.evaluate(() => JSON.stringify(window.physcamTimings)));
+await b.close(); s.close();
