@@ -233,20 +233,22 @@ fn test() -> Result {
     step("type-checking the page API's example against web/physcam.d.ts, what dist ships (tsc)");
     run(Command::new(root.join("web/node_modules/.bin/tsc")).current_dir(root.join("web")).args(["-p", "tests/tsconfig.json"]))?;
     measure::peer(&dist)?;
+    // Two files at a time, longest first: a browser test mostly waits for frames, so one file
+    // leaves a core idle; each file has its own browser, and no test reads the clock's speed.
     browser_tests(
         &dist,
-        "tests/viewer.test.mjs",
+        "tests/api.test.mjs",
         &[
             "--test",
-            "--test-concurrency=1",
-            "tests/devices.test.mjs",
+            "--test-concurrency=2",
             "tests/takes.test.mjs",
-            "tests/classroom.test.mjs",
+            "tests/devices.test.mjs",
+            "tests/viewer.test.mjs",
             "tests/files.test.mjs",
+            "tests/classroom.test.mjs",
             "tests/screens.test.mjs",
-            "tests/api.test.mjs",
-            "tests/big.test.mjs",
             "tests/rooms.test.mjs",
+            "tests/big.test.mjs",
         ],
     )
 }
