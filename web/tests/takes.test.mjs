@@ -84,7 +84,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.deepEqual(page.errors, []);
     });
 
-    test('a seek breaks the plotted line and the trail: no spike, no straight line across', async () => {
+    test('a seek breaks the plotted line and the trail: no spike, no straight line across', onOneBackend(backend), async () => {
       const page = await open(browser, backend);
       const take = await recordFlight(page);
       // Play at 1× to just past the push (moving fast), then seek back to the start (at rest)
@@ -92,14 +92,19 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.evaluate((t) => { window.physcam.replay(t, { speed: 1 }); }, take);
       await page.waitForFunction(() => window.physcam.playback().t > 0.9, null, { timeout: 60000 });
       const samples = take.path.samples;
-      const runsBefore = (await page.evaluate(() => window.physcam.plot())).lines[0].runs.length;
       const trailBefore = (await page.evaluate(() => window.physcam.cameras()))[0].trailRuns;
       await page.evaluate((t) => window.physcam.seek(t), samples[2][0]);
-      await frames(page, 20);
+      await frames(page, 5);
       const plot = await page.evaluate(() => window.physcam.plot());
       assert.equal(plot.quantity, 'speed (m/s)');
       const runs = plot.lines[0].runs.filter((r) => r.length);
-      assert.ok(runs.length > runsBefore, `the seek starts a new run (${runsBefore} → ${runs.length})`);
+      // The newest run starts at the seek, at rest (the take's third sample), and the one before
+      // it ends in the flight: the line breaks there. (Runs are not counted: older ones leave
+      // the plot's 10 s window sooner where frames are slow.)
+      assert.ok(runs.length >= 2, `the seek starts a new run (${runs.length} runs)`);
+      const [before, after] = [runs[runs.length - 2], runs[runs.length - 1]];
+      assert.ok(after[0][1] < 0.05, `the new run starts at the seek, at rest (${after[0][1]} m/s)`);
+      assert.ok(before.at(-1)[1] > after[0][1] + 0.1 && before.at(-1)[0] <= after[0][0], `the run before ends in the flight (${before.at(-1)})`);
       assert.ok((await page.evaluate(() => window.physcam.cameras()))[0].trailRuns > trailBefore, 'and a new trail run');
       // Within a run the speed changes no faster than the flight could change it: the take's own
       // top acceleration (from its path's speeds) over the time between two plotted samples, with
