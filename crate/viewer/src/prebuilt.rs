@@ -1,27 +1,27 @@
-//! The renderer's shaders, and on WebGL2 the same shaders as naga IR parsed at build time
+//! The renderer's shaders, and on WebGL2 the same shaders as GLSL written at build time
 //! (`build.rs`), one module per entry point.
 //!
-//! On WebGL2 wgpu translates every shader with naga in the browser; from WGSL that starts with
-//! naga's WGSL front end, on the start's critical path (and V8 compiles the parser's code on its
-//! first call then). Handing wgpu the IR (`ShaderSource::Naga`) skips it; validation and the GLSL
-//! writer still run, as for WGSL. A module with one entry point spares wgpu's GL backend cutting
-//! the module down (a clone, a compaction and a second validation) for each pipeline stage. WebGPU
-//! gets the WGSL (the browser compiles it). Where the IR cannot be read, the WGSL is used: the two
-//! are the same shader.
+//! On WebGL2 wgpu translates every shader with naga in the browser: WGSL parsed, validated and
+//! written as GLSL on the start's critical path, each of naga's functions compiled by V8 on its
+//! first call then. The GLSL that wgpu's GL backend would write is made at build time instead
+//! and handed to it as a passthrough module; our wgpu-hal patch reads the bindings naga's writer
+//! reported from the source's header (`patches/README.md`). WebGPU gets the WGSL (the browser
+//! compiles it). Where the device takes no passthrough modules, the WGSL is used: the two are the
+//! same shader (`tests/tests/shaders.rs`).
 
 use std::sync::OnceLock;
 
 #[cfg(feature = "webgl")]
-mod ir {
-    include!(concat!(env!("OUT_DIR"), "/prebuilt_ir.rs"));
+mod glsl {
+    include!(concat!(env!("OUT_DIR"), "/prebuilt_glsl.rs"));
 }
 
-/// One shader: its WGSL and, in the WebGL2 build, its entry points' IR.
+/// One shader: its WGSL and, in the WebGL2 build, its entry points' GLSL.
 pub struct Shader {
     label: &'static str,
     wgsl: &'static str,
     #[cfg(feature = "webgl")]
-    ir: &'static [(&'static str, &'static [u8])],
+    glsl: &'static [(&'static str, &'static str)],
 }
 
 /// The scene's meshes (`common.wgsl` + `scene.wgsl`).
@@ -29,7 +29,7 @@ pub const SCENE: Shader = Shader {
     label: "scene.wgsl",
     wgsl: concat!(include_str!("../../../shaders/common.wgsl"), include_str!("../../../shaders/scene.wgsl")),
     #[cfg(feature = "webgl")]
-    ir: ir::SCENE,
+    glsl: glsl::SCENE,
 };
 
 /// The sky and ground grid (`common.wgsl` + `sky.wgsl`).
@@ -37,30 +37,31 @@ pub const SKY: Shader = Shader {
     label: "sky.wgsl",
     wgsl: concat!(include_str!("../../../shaders/common.wgsl"), include_str!("../../../shaders/sky.wgsl")),
     #[cfg(feature = "webgl")]
-    ir: ir::SKY,
+    glsl: glsl::SKY,
 };
 
 /// A shader's modules on one device, each made when a pipeline first asks for its entry point:
-/// on WebGL2 one from the IR per entry point, else (or where the IR cannot be read) the WGSL's.
+/// on WebGL2 one from the GLSL per entry point, else the WGSL's.
 pub struct Modules {
     shader: &'static Shader,
     device: wgpu::Device,
-    gl: bool,
+    passthrough: bool,
     wgsl: OnceLock<wgpu::ShaderModule>,
     #[cfg(feature = "webgl")]
-    ir: Vec<OnceLock<Option<wgpu::ShaderModule>>>,
+    glsl: Vec<OnceLock<wgpu::ShaderModule>>,
 }
 
 impl Shader {
-    /// Its modules on `device`; `gl`: wgpu runs on WebGL2 (the IR is used where the build has it).
+    /// Its modules on `device`; `gl`: wgpu runs on WebGL2 (the GLSL is used where the build has it
+    /// and the device takes it).
     pub fn modules(&'static self, device: &wgpu::Device, gl: bool) -> Modules {
         Modules {
             shader: self,
             device: device.clone(),
-            gl,
+            passthrough: gl && takes_glsl(device),
             wgsl: OnceLock::new(),
             #[cfg(feature = "webgl")]
-            ir: self.ir.iter().map(|_| OnceLock::new()).collect(),
+            glsl: self.glsl.iter().map(|_| OnceLock::new()).collect(),
         }
     }
 }
@@ -69,14 +70,13 @@ impl Modules {
     /// The module that has `entry` (the entry point a pipeline stage names).
     pub fn get(&self, entry: &str) -> &wgpu::ShaderModule {
         #[cfg(feature = "webgl")]
-        if self.gl
-            && let Some(i) = self.shader.ir.iter().position(|(name, _)| *name == entry)
-            && let Some(module) = self.ir[i].get_or_init(|| ir_module(&self.device, self.shader.label, self.shader.ir[i].1))
+        if self.passthrough
+            && let Some(i) = self.shader.glsl.iter().position(|(name, _)| *name == entry)
         {
-            return module;
+            return self.glsl[i].get_or_init(|| glsl_module(&self.device, self.shader.label, self.shader.glsl[i]));
         }
         #[cfg(not(feature = "webgl"))]
-        let _ = (self.gl, entry);
+        let _ = (self.passthrough, entry);
         self.wgsl.get_or_init(|| {
             self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(self.shader.label),
@@ -86,21 +86,43 @@ impl Modules {
     }
 }
 
-#[cfg(feature = "webgl")]
-fn ir_module(device: &wgpu::Device, label: &'static str, ir: &[u8]) -> Option<wgpu::ShaderModule> {
-    let module: wgpu::naga::Module = postcard::from_bytes(ir)
-        .map_err(|e| log::warn!("physcam: the prebuilt {label} could not be read ({e}); its WGSL is parsed instead"))
-        .ok()?;
-    Some(device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(label),
-        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
-    }))
+/// The device features the viewer asks for on `adapter`: passthrough shaders on WebGL2, where the
+/// adapter has them (wgpu's GL backend always does).
+pub fn features(adapter: &wgpu::Adapter) -> wgpu::Features {
+    if cfg!(feature = "webgl") && adapter.get_info().backend == wgpu::Backend::Gl {
+        adapter.features() & wgpu::Features::PASSTHROUGH_SHADERS
+    } else {
+        wgpu::Features::empty()
+    }
 }
 
-/// egui's shader as IR for one entry point, for egui-wgpu's renderer on WebGL2 (our patch's
+/// Whether `device` takes the build's GLSL (a WebGL2 build, a device with passthrough shaders).
+fn takes_glsl(device: &wgpu::Device) -> bool {
+    cfg!(feature = "webgl") && device.features().contains(wgpu::Features::PASSTHROUGH_SHADERS)
+}
+
+/// A passthrough module of one entry point's GLSL.
+#[cfg(feature = "webgl")]
+#[allow(unsafe_code)]
+fn glsl_module(device: &wgpu::Device, label: &'static str, (entry, glsl): (&'static str, &'static str)) -> wgpu::ShaderModule {
+    use std::borrow::Cow;
+    let entry_points = [wgpu::PassthroughShaderEntryPoint { name: Cow::Borrowed(entry), workgroup_size: (0, 0, 0) }];
+    let desc = wgpu::ShaderModuleDescriptorPassthrough {
+        label: Some(label),
+        entry_points: Cow::Borrowed(&entry_points),
+        glsl: Some(Cow::Borrowed(glsl)),
+        ..Default::default()
+    };
+    // SAFETY: wgpu passes the source to the driver unchecked; it is naga's own GLSL for this entry
+    // point with wgpu-hal's WebGL2 options (build.rs), compared with wgpu's path from the WGSL by
+    // tests/tests/shaders.rs, and the pipelines using it have explicit layouts.
+    unsafe { device.create_shader_module_passthrough(desc) }
+}
+
+/// egui's shader as GLSL for one entry point, for egui-wgpu's renderer on WebGL2 (our patch's
 /// `set_shader_module_hook`: `patches/README.md`); `None` leaves it to egui-wgpu, from WGSL.
 #[cfg(feature = "webgl")]
 pub fn egui_module(device: &wgpu::Device, entry: &str) -> Option<wgpu::ShaderModule> {
-    let (_, ir) = ir::EGUI.iter().find(|(name, _)| *name == entry)?;
-    ir_module(device, "egui", ir)
+    let (entry, glsl) = *glsl::EGUI.iter().find(|(name, _)| *name == entry)?;
+    takes_glsl(device).then(|| glsl_module(device, "egui", (entry, glsl)))
 }

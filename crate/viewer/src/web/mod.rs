@@ -62,11 +62,20 @@ pub async fn start(canvas_id: String, force_webgl2: bool, scene: Option<String>)
         .ok_or_else(|| format!("no element with id `{canvas_id}`"))?
         .dyn_into::<web_sys::HtmlCanvasElement>()?;
     let mut options = eframe::WebOptions { depth_buffer: crate::render::DEPTH_BITS, ..Default::default() };
-    if force_webgl2 && let eframe::egui_wgpu::WgpuSetup::CreateNew(ref mut create) = options.wgpu_options.wgpu_setup {
-        create.instance_descriptor.backends = wgpu::Backends::GL;
-        // egui's shader from build-time IR too: no WGSL is parsed in the browser on WebGL2.
-        #[cfg(feature = "webgl")]
-        eframe::egui_wgpu::set_shader_module_hook(crate::prebuilt::egui_module);
+    if let eframe::egui_wgpu::WgpuSetup::CreateNew(ref mut create) = options.wgpu_options.wgpu_setup {
+        // Passthrough shaders on WebGL2: the build's GLSL (`prebuilt.rs`).
+        let descriptor = std::sync::Arc::clone(&create.device_descriptor);
+        create.device_descriptor = std::sync::Arc::new(move |adapter| {
+            let mut desc = descriptor(adapter);
+            desc.required_features |= crate::prebuilt::features(adapter);
+            desc
+        });
+        if force_webgl2 {
+            create.instance_descriptor.backends = wgpu::Backends::GL;
+            // egui's shader from the build's GLSL too: no naga runs in the browser on WebGL2.
+            #[cfg(feature = "webgl")]
+            eframe::egui_wgpu::set_shader_module_hook(crate::prebuilt::egui_module);
+        }
     }
     let fragment = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
     if scene.is_none() {
