@@ -32,8 +32,14 @@ pub fn policies() -> naga::proc::BoundsCheckPolicies {
 ///
 /// # Errors
 /// The module does not validate, or naga cannot write it.
-pub fn write(module: &naga::Module, stage: naga::ShaderStage, entry: &str, options: &glsl::Options) -> Result<(String, glsl::ReflectionInfo, naga::valid::ModuleInfo), String> {
-    let info = Validator::new(ValidationFlags::all(), Capabilities::empty()).validate(module).map_err(|e| format!("{entry}: invalid: {e}"))?;
+pub fn write(
+    module: &naga::Module,
+    stage: naga::ShaderStage,
+    entry: &str,
+    options: &glsl::Options,
+) -> Result<(String, glsl::ReflectionInfo, naga::valid::ModuleInfo), String> {
+    let info =
+        Validator::new(ValidationFlags::all(), Capabilities::empty()).validate(module).map_err(|e| format!("{entry}: invalid: {e}"))?;
     let pipeline = glsl::PipelineOptions { shader_stage: stage, entry_point: entry.to_owned(), multiview: None };
     let mut out = String::new();
     let reflection = glsl::Writer::new(&mut out, module, &info, options, &pipeline, policies())

@@ -61,8 +61,7 @@ fn prebuilt_glsl_is_wgpus_glsl_for_the_wgsl() {
     // wgpu-hal's GL backend for one pipeline stage of `module`, with `extra` writer flags.
     let wgpu_glsl = |module: &naga::Module, stage: naga::ShaderStage, entry: &str, extra: glsl::WriterFlags| -> String {
         let info = Validator::new(ValidationFlags::all(), Capabilities::empty()).validate(module).unwrap();
-        let (module, info) =
-            pipeline_constants::process_overrides(module, &info, Some((stage, entry)), &Default::default()).unwrap();
+        let (module, info) = pipeline_constants::process_overrides(module, &info, Some((stage, entry)), &Default::default()).unwrap();
         let options = glsl::Options {
             version: glsl::Version::Embedded { version: 300, is_webgl: true },
             writer_flags: glsl::WriterFlags::ADJUST_COORDINATE_SPACE | glsl::WriterFlags::FORCE_POINT_SIZE | extra,
@@ -96,7 +95,9 @@ fn prebuilt_glsl_is_wgpus_glsl_for_the_wgsl() {
                 header.lines().filter_map(|l| l.strip_prefix("// reflection ")).map(|l| l.split_whitespace().collect()).collect();
             let used = info.get_entry_point(index);
             let has = |kind: &str, group: u32, binding: u32, at: usize| {
-                lines.iter().any(|w| w[0] == kind && w.get(at) == Some(&group.to_string().as_str()) && w.get(at + 1) == Some(&binding.to_string().as_str()))
+                lines.iter().any(|w| {
+                    w[0] == kind && w.get(at) == Some(&group.to_string().as_str()) && w.get(at + 1) == Some(&binding.to_string().as_str())
+                })
             };
             for (handle, var) in parsed.global_variables.iter() {
                 let Some(b) = var.binding.as_ref().filter(|_| !used[handle].is_empty()) else { continue };
@@ -131,7 +132,9 @@ fn prebuilt_glsl_is_wgpus_glsl_for_the_wgsl() {
             // inputs) or bound by name from the header.
             let mut bound: Vec<String> = lines.iter().filter(|w| w[0] == "varying").map(|w| w[2].to_owned()).collect();
             if ep.stage == naga::ShaderStage::Vertex {
-                bound.extend(body.lines().filter_map(|l| l.strip_prefix("layout(location = ")?.split_once(") in ").map(|(n, _)| n.to_owned())));
+                bound.extend(
+                    body.lines().filter_map(|l| l.strip_prefix("layout(location = ")?.split_once(") in ").map(|(n, _)| n.to_owned())),
+                );
                 bound.sort();
                 inputs.sort();
                 assert_eq!(bound, inputs, "{name}: {}: the vertex inputs' locations", ep.name);
