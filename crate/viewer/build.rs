@@ -35,9 +35,7 @@ fn main() {
         };
         listing.push_str(&format!("pub const {}: &[(&str, &str)] = &[\n", name.to_uppercase()));
         for entry in &module.entry_points {
-            let mut one = module.clone();
-            one.entry_points.retain(|e| e.stage == entry.stage && e.name == entry.name);
-            naga::compact::compact(&mut one, naga::compact::KeepUnused::No);
+            let one = webgl2_glsl::entry_point_module(&module, entry);
             let glsl = webgl2_glsl::passthrough_source(&one).unwrap_or_else(|e| panic!("{name}: {e}"));
             let file = format!("{name}.{}.glsl", entry.name);
             if let Err(e) = std::fs::write(out.join(&file), glsl) {

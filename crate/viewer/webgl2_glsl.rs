@@ -28,6 +28,14 @@ pub fn policies() -> naga::proc::BoundsCheckPolicies {
     naga::proc::BoundsCheckPolicies { index: unchecked, buffer: unchecked, image_load: unchecked, binding_array: unchecked }
 }
 
+/// `module` cut down to one of its entry points, as wgpu-hal cuts a module for a pipeline stage.
+pub fn entry_point_module(module: &naga::Module, entry: &naga::EntryPoint) -> naga::Module {
+    let mut one = module.clone();
+    one.entry_points.retain(|e| e.stage == entry.stage && e.name == entry.name);
+    naga::compact::compact(&mut one, naga::compact::KeepUnused::No);
+    one
+}
+
 /// `module`'s entry point `entry` as GLSL with `options`, and the writer's reflection.
 ///
 /// # Errors

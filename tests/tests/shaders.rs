@@ -80,10 +80,7 @@ fn prebuilt_glsl_is_wgpus_glsl_for_the_wgsl() {
         assert!(parsed.entry_points.len() > 1, "{name}: the cut is only worth testing with several entry points");
         for (index, ep) in parsed.entry_points.iter().enumerate() {
             // As build.rs makes it.
-            let mut one = parsed.clone();
-            one.entry_points.retain(|e| e.stage == ep.stage && e.name == ep.name);
-            naga::compact::compact(&mut one, naga::compact::KeepUnused::No);
-            let prebuilt = webgl2_glsl::passthrough_source(&one).unwrap();
+            let prebuilt = webgl2_glsl::passthrough_source(&webgl2_glsl::entry_point_module(&parsed, ep)).unwrap();
             let at = prebuilt.find("#version").unwrap();
             let (header, body) = prebuilt.split_at(at);
             let reference = wgpu_glsl(&parsed, ep.stage, &ep.name, glsl::WriterFlags::empty());
