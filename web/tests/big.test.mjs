@@ -112,8 +112,14 @@ for (const backend of ['webgl2', 'webgpu']) {
       const n = Math.sqrt(triangles / 2);
       const least = (n + 1) ** 2 * 32 + triangles * 3 * 4;
       assert.ok(run.after.sceneBytes >= least && run.after.sceneBytes < least * 1.05, `${run.after.sceneBytes} vs ${least}`);
-      // On the GPU: the same bytes, and its one material's uniform (256 bytes; no textures).
-      assert.equal(run.after.gpuBytes, run.after.sceneBytes + 256, 'the mesh\'s bytes on the GPU and one material uniform');
+      // On the GPU: the same bytes and its one material's uniform (256 bytes; no textures), except
+      // that a chunk of at most 2^16 vertices holds its indices as 16-bit. A full part's 2^16 quads
+      // have more corners than that (32-bit, as in the heap); the last part has T mod 2^17
+      // triangles on far fewer vertices: 2 bytes an index instead of 4 (a buffer's size a
+      // multiple of 4).
+      const last = 3 * (triangles % 2 ** 17);
+      const narrowed = last * 4 - Math.ceil((last * 2) / 4) * 4;
+      assert.equal(run.after.gpuBytes, run.after.sceneBytes + 256 - narrowed, 'the mesh\'s bytes on the GPU and one material uniform');
       // Replaced by itself three times. While one scene replaces another, two copies live in the heap
       // (the new scene, read from the worker's buffer straight out of JS a part at a time, and the old
       // one until the new is up), so after any number of loads it needs about base + 2 × sceneBytes and
@@ -128,8 +134,12 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.ok(again.at(-1).wasmBytes < limit, `wasm heap ${again.map((m) => m.wasmBytes)} vs ${limit}`);
       // Replaced by a small scene: what the scene holds (heap and GPU) goes down with it.
       await p.evaluate((u) => window.physcam.loadScene(u), SMALL);
-      const small = await p.evaluate(() => window.physcam.memory());
+      const small = await p.evaluate(() => ({ ...window.physcam.memory(), triangles: window.physcam.stats().triangles }));
       assert.ok(small.sceneBytes < run.after.sceneBytes / 50 && small.gpuBytes < run.after.gpuBytes / 50, JSON.stringify(small));
+      // Its few vertices share one chunk, whose indices the GPU holds as 16-bit: 2 bytes each
+      // instead of the heap's 4 (an even count here, so no padding), beside its one material's
+      // uniform.
+      assert.equal(small.gpuBytes, small.sceneBytes - 2 * 3 * small.triangles + 256, `16-bit indices on the GPU: ${JSON.stringify(small)}`);
       const longest = Math.max(...run.recent.slice(-Math.min(run.frames, run.recent.length)));
       console.log(`# ${backend}: ${triangles} triangles (${(glb.length / 1e6).toFixed(1)} MB) shown ${run.ms.toFixed(0)} ms after loadScene, `
         + `${run.frames} frames meanwhile, longest app frame ${longest.toFixed(1)} ms, main thread's longest gap while the worker read (${(gaps.reduce((a, b) => a + b, 0) / 1e3).toFixed(1)} s) ${Math.max(...gaps).toFixed(0)} ms; wasm heap ${(run.before.wasmBytes / 1e6).toFixed(0)} → `

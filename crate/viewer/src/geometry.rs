@@ -4,7 +4,8 @@
 //! draw: for a CAD export of hundreds of parts, on WebGL2 most of the first frame's work. Meshes
 //! are appended to a chunk (indices rebased to the chunk's vertices, so every draw has base vertex
 //! 0, which WebGL2 requires) until it holds about [`CHUNK_BYTES`]; a draw then names its chunk and
-//! index range, and consecutive draws from one chunk bind nothing.
+//! index range, and consecutive draws from one chunk bind nothing. A chunk of at most 65 536
+//! vertices keeps its indices as `u16`: half the bytes to upload, hold and fetch.
 
 use glam::Vec3;
 
@@ -21,6 +22,7 @@ pub const VERTEX_FLOATS: usize = 8;
 pub struct Chunk {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
+    pub index_format: wgpu::IndexFormat,
 }
 
 /// One mesh ready to draw: where its triangles are, and how.
@@ -104,13 +106,20 @@ impl Packer {
             contents: bytemuck::cast_slice(&self.vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
+        let narrow: Option<Vec<u16>> = (self.vertices.len() / VERTEX_FLOATS <= 1 << 16)
+            .then(|| self.indices.iter().map(|&i| u16::try_from(i).unwrap_or(u16::MAX)).collect());
+        let (contents, index_format) = match &narrow {
+            Some(n) => (bytemuck::cast_slice(n), wgpu::IndexFormat::Uint16),
+            None => (bytemuck::cast_slice(&self.indices), wgpu::IndexFormat::Uint32),
+        };
+        // (`create_buffer_init` pads an odd count of `u16` to the 4 bytes a buffer's size needs.)
         let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("indices"),
-            contents: bytemuck::cast_slice(&self.indices),
+            contents,
             usage: wgpu::BufferUsages::INDEX,
         });
         self.bytes += vertices.size() + indices.size();
-        self.chunks.push(Chunk { vertices, indices });
+        self.chunks.push(Chunk { vertices, indices, index_format });
         self.vertices.clear();
         self.indices.clear();
     }

@@ -387,7 +387,7 @@ fn draw_mesh(pass: &mut wgpu::RenderPass<'static>, gpu: &Gpu, shown: &Shown, bou
     }
     if bound.chunk != Some(m.chunk) {
         pass.set_vertex_buffer(0, chunk.vertices.slice(..));
-        pass.set_index_buffer(chunk.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.set_index_buffer(chunk.indices.slice(..), chunk.index_format);
         bound.chunk = Some(m.chunk);
     }
     pass.draw_indexed(m.first_index..m.first_index + m.index_count, 0, 0..1);
