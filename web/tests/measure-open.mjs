@@ -3,9 +3,12 @@
 // one (340 nodes, meshes and materials), physcam interleaved with the three.js peer (GLTFLoader +
 // OrbitControls). Times are taken in the page: navigation → the first frame that shows the whole
 // model (physcam: `physcamTimings.firstFrame` once that frame showed the model; the peer: after its
-// first render()). A first visit is a browser with a new profile (nothing cached or compiled); a
-// repeat visit opens the page again in it after a short session (the HTTP cache, V8's compiled
-// code and the GPU's compiled shaders warm). Not a test: a table.
+// first render()). A first visit is a browser with a new profile (nothing cached or compiled), in
+// which a page of the same site has started the backend's GPU side first, as in a browser that is
+// already running (without it, each first visit also paid for the browser's GPU set-up, on WebGPU
+// 55 or 150+ ms by how the GPU process started); a repeat visit opens the page again in it after a
+// short session (the HTTP cache, V8's compiled code and the GPU's compiled shaders warm). Not a
+// test: a table.
 import { launchProfile, url, BASE } from './helpers.mjs';
 
 const RUNS = Number(process.env.OPEN_RUNS || 7);
@@ -47,11 +50,30 @@ async function peer(page, model) {
  *  writes the module's compiled code to its cache. */
 const SESSION_MS = 1000;
 
+/** Starts the backend's GPU side in the browser: a WebGPU device, or a WebGL2 context that has
+ *  drawn. On a document of the same site (one of the page's scripts shown as text, under a URL of
+ *  its own), so that nothing of physcam's or the peer's is cached or compiled by it. */
+async function warmUp(context, backend) {
+  const page = await context.newPage();
+  await page.goto(`${BASE}gltf-decode.js?warm-up`);
+  const ok = await page.evaluate(async (webgpu) => {
+    if (webgpu) return !!(await (await navigator.gpu?.requestAdapter())?.requestDevice());
+    const gl = document.createElement('canvas').getContext('webgl2');
+    gl?.clear(gl.COLOR_BUFFER_BIT);
+    gl?.finish();
+    return !!gl;
+  }, backend === 'webgpu');
+  if (!ok) throw new Error(`the browser gave the warm-up page no ${backend}`);
+  await page.close();
+}
+
 // A first visit and a repeat visit in a browser of their own with a new profile: [first, repeat]
-// ms. The first visit finds nothing compiled (no wasm or JS code cache, no GPU shader cache, no
-// HTTP cache), the repeat visit what the first left, as a visitor who comes back does.
+// ms. The first visit finds nothing of the page's compiled (no wasm or JS code cache, no GPU
+// shader cache, no HTTP cache), the repeat visit what the first left, as a visitor who comes back
+// does.
 async function visits(backend, open) {
   const context = await launchProfile(backend, { viewport: { width: 1280, height: 800 } });
+  await warmUp(context, backend);
   const out = [];
   for (let i = 0; i < 2; i++) {
     const page = await context.newPage();
