@@ -243,11 +243,12 @@ impl ViewerApp {
             overlay::frame_time(ui, &info, &covered);
             overlay::take_badge(ui, rect, &self.session, &covered);
             // On a phone page the pairing banner holds the bottom; the messages keep above it.
+            // The hint first: a message (news, for a few seconds) is drawn over it where they meet.
+            if !self.screen.input_seen {
+                screen::hint(ui, shown.selected, self.screen.touch, shown.mount);
+            }
             let banner = overlay::phone_banner(ui, rect, &self.session);
             overlay::messages(ui, rect, &self.session, time, banner.or(shown.mount));
-            if !self.screen.input_seen {
-                screen::hint(ui, shown.selected, self.screen.touch);
-            }
             if button {
                 let open = screen::open_button(ui, rect);
                 self.screen.button_at(ui.ctx(), open.rect);

@@ -142,13 +142,18 @@ pub const FLY_KEYS: &str = "How to fly: W A S D move · R F up and down · arrow
 pub const FLY_TOUCH: &str = "How to fly: one finger looks around · two fingers move · spread them to go forward\nthe button top left opens the panel; tilt makes the phone's tilt turn the camera";
 
 /// How to fly, over the middle of `pane` until the first input: the keys and the mouse on a
-/// desktop, the fingers on a touch screen.
-pub fn hint(ui: &Ui, pane: Rect, touch: bool) {
+/// desktop, the fingers on a touch screen. Kept above `mount` (the mount diagram) where they would
+/// meet, as in a narrow view, but below the pane's label row.
+pub fn hint(ui: &Ui, pane: Rect, touch: bool, mount: Option<Rect>) {
     let text = if touch { FLY_TOUCH } else { FLY_KEYS };
     let width = (pane.width() - 40.0).max(120.0);
     let galley = ui.painter().layout(text.to_owned(), egui::FontId::proportional(15.0), Color32::WHITE, width);
-    let plate =
-        Rect::from_center_size(egui::pos2(pane.center().x, pane.top() + pane.height() * 0.62), galley.size() + egui::vec2(24.0, 16.0));
+    let size = galley.size() + egui::vec2(24.0, 16.0);
+    let mut centre = pane.top() + pane.height() * 0.62;
+    if let Some(m) = mount.filter(|m| m.intersects(pane)) {
+        centre = centre.min(m.top() - 8.0 - size.y / 2.0).max(pane.top() + 44.0 + size.y / 2.0);
+    }
+    let plate = Rect::from_center_size(egui::pos2(pane.center().x, centre), size);
     ui.painter().rect_filled(plate, 8.0, Color32::from_black_alpha(170));
     ui.painter().galley(plate.min + egui::vec2(12.0, 8.0), galley, Color32::WHITE);
 }
