@@ -12,6 +12,10 @@
 import { launchProfile, url, BASE } from './helpers.mjs';
 
 const RUNS = Number(process.env.OPEN_RUNS || 7);
+// The table's time is bounded (a slow hour here makes every load 1.5–2× longer): each row takes
+// rounds until it has RUNS or has spent its share of OPEN_BUDGET_S, and at least three.
+const BUDGET_MS = Number(process.env.OPEN_BUDGET_S || 300) * 1000;
+const LEAST_RUNS = Math.min(3, RUNS);
 // OPEN_ONLY=cad (a part of a model's name) measures that model only.
 const ALL_MODELS = [
   { name: 'default scene', query: '' },
@@ -97,7 +101,9 @@ for (const backend of ['webgpu', 'webgl2']) {
   for (const model of MODELS) {
     const ours = { first: [], repeat: [] };
     const theirs = { first: [], repeat: [] };
-    for (let i = 0; i < RUNS; i++) {
+    const started = performance.now();
+    const share = BUDGET_MS / (2 * MODELS.length);
+    for (let i = 0; i < RUNS && (i < LEAST_RUNS || performance.now() - started < share); i++) {
       const [a, b] = await visits(backend, (page) => physcam(page, backend, model));
       ours.first.push(a);
       ours.repeat.push(b);
@@ -109,12 +115,12 @@ for (const backend of ['webgpu', 'webgl2']) {
     }
     for (const visit of ['first', 'repeat']) {
       const ratio = model.file ? `×${(median(ours[visit]) / median(theirs[visit])).toFixed(2)}` : '—';
-      rows.push(`| ${backend} | ${model.name} | ${visit} | ${stats(ours[visit])} | ${model.file ? stats(theirs[visit]) : '—'} | ${ratio} |`);
+      rows.push(`| ${backend} | ${model.name} | ${visit} | ${stats(ours[visit])} | ${model.file ? stats(theirs[visit]) : '—'} | ${ratio} | ${ours[visit].length} |`);
     }
     console.log(rows.slice(-2).join('\n'));
   }
 }
-console.log(`\nnavigation → first frame with the whole model, ms, median (range) of ${RUNS} interleaved loads each\n`);
-console.log('| backend | model | visit | physcam | three.js | physcam ÷ three.js |');
-console.log('|---|---|---|---|---|---|');
+console.log(`\nnavigation → first frame with the whole model, ms, median (range) of up to ${RUNS} interleaved loads each (as many as ${(BUDGET_MS / 1000).toFixed(0)} s allowed)\n`);
+console.log('| backend | model | visit | physcam | three.js | physcam ÷ three.js | loads |');
+console.log('|---|---|---|---|---|---|---|');
 console.log(rows.join('\n'));
