@@ -356,6 +356,8 @@ impl super::Device {
         })
     }
 
+    // physcam's patch: with `gles-passthrough-only` the naga path below is never reached.
+    #[cfg_attr(feature = "gles-passthrough-only", allow(unreachable_code, unused_variables))]
     fn create_shader(
         gl: &glow::Context,
         naga_stage: naga::ShaderStage,
@@ -373,7 +375,17 @@ impl super::Device {
                     .map(|a| NonZeroU32::new(a.get().count_ones()).unwrap()),
             };
 
-            let naga = match stage.module.source {
+            let naga: &crate::NagaShader = match stage.module.source {
+                // physcam's patch: with `gles-passthrough-only`, a build that hands the backend
+                // GLSL only leaves naga's writer and validator out of the binary.
+                #[cfg(feature = "gles-passthrough-only")]
+                super::ShaderModuleSource::Naga(_) => {
+                    return Err(crate::PipelineError::Linkage(
+                        map_naga_stage(naga_stage),
+                        "this build compiles GLSL passthrough modules only (wgpu-hal's feature gles-passthrough-only)".to_string(),
+                    ));
+                }
+                #[cfg(not(feature = "gles-passthrough-only"))]
                 super::ShaderModuleSource::Naga(ref naga) => naga,
                 super::ShaderModuleSource::Passthrough { ref source } => {
                     // physcam's patch: the reflection naga's writer would give, read from the
