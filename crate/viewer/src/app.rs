@@ -39,6 +39,8 @@ pub struct ViewerApp {
     last_time: Option<f64>,
     frames: u64,
     messages_published: Option<u64>,
+    /// The fragment the address bar is to show, held until the first frame with a scene is shown.
+    fragment_for_address_bar: Option<String>,
     dock: Dock,
     screen: Screen,
     /// Presses of the pointer so far (which drag an edit belongs to).
@@ -72,6 +74,7 @@ impl ViewerApp {
             last_time: None,
             frames: 0,
             messages_published: None,
+            fragment_for_address_bar: None,
             dock: Dock::default(),
             screen: Screen::default(),
             presses: 0,
@@ -150,7 +153,14 @@ impl ViewerApp {
         self.frames += 1;
         let fragment = self.session.changed_fragment();
         if let Some(fragment) = &fragment {
-            self.platform.set_fragment(fragment);
+            self.fragment_for_address_bar = Some(fragment.clone());
+        }
+        // A frame later at the start: the page's first `history.replaceState` is slow, and the
+        // first frame with the scene is what the start waits for.
+        if self.first_frame_shown()
+            && let Some(fragment) = self.fragment_for_address_bar.take()
+        {
+            self.platform.set_fragment(&fragment);
         }
         let stats = PageStats {
             frame_ms: self.times.median_ms(),
