@@ -54,6 +54,24 @@ export async function launchProfile(backend, options = {}) {
   return context;
 }
 
+/** Starts the backend's GPU side in the browser: a WebGPU device, or a WebGL2 context that has
+ *  drawn. On a document of the same site (one of the page's scripts shown as text, under a URL of
+ *  its own), so that nothing of physcam's or the peer's is cached or compiled by it. `base`: the
+ *  site's address (`cargo xtask serve`'s by default). */
+export async function warmUp(context, backend, base = BASE) {
+  const page = await context.newPage();
+  await page.goto(`${base}gltf-decode.js?warm-up`);
+  const ok = await page.evaluate(async (webgpu) => {
+    if (webgpu) return !!(await (await navigator.gpu?.requestAdapter())?.requestDevice());
+    const gl = document.createElement('canvas').getContext('webgl2');
+    gl?.clear(gl.COLOR_BUFFER_BIT);
+    gl?.finish();
+    return !!gl;
+  }, backend === 'webgpu');
+  if (!ok) throw new Error(`the browser gave the warm-up page no ${backend}`);
+  await page.close();
+}
+
 /** Tests whose subject is the same Rust or JS code on either backend (the physics, documents,
  *  messages, input mapping, file decoding) run on this one; what draws, uploads or starts runs on
  *  both. (Each page here is drawn in software: a test run twice costs minutes.) */

@@ -10,7 +10,7 @@
 // short session (the HTTP cache, V8's compiled JavaScript and the GPU's compiled shaders warm; V8
 // does not keep physcam's compiled wasm: docs/performance.md, "What the start does"). Not a
 // test: a table.
-import { launchProfile, url, BASE } from './helpers.mjs';
+import { launchProfile, url, warmUp, BASE } from './helpers.mjs';
 
 const RUNS = Number(process.env.OPEN_RUNS || 7);
 // The table's time is bounded (a slow hour here makes every load 1.5–2× longer): each row takes
@@ -55,23 +55,6 @@ async function peer(page, model) {
 /** How long the first visit stays open before the repeat visit: a visitor's session, in which V8
  *  writes the page's compiled JavaScript to its cache (a session of 5 s gave the same times). */
 const SESSION_MS = 1000;
-
-/** Starts the backend's GPU side in the browser: a WebGPU device, or a WebGL2 context that has
- *  drawn. On a document of the same site (one of the page's scripts shown as text, under a URL of
- *  its own), so that nothing of physcam's or the peer's is cached or compiled by it. */
-async function warmUp(context, backend) {
-  const page = await context.newPage();
-  await page.goto(`${BASE}gltf-decode.js?warm-up`);
-  const ok = await page.evaluate(async (webgpu) => {
-    if (webgpu) return !!(await (await navigator.gpu?.requestAdapter())?.requestDevice());
-    const gl = document.createElement('canvas').getContext('webgl2');
-    gl?.clear(gl.COLOR_BUFFER_BIT);
-    gl?.finish();
-    return !!gl;
-  }, backend === 'webgpu');
-  if (!ok) throw new Error(`the browser gave the warm-up page no ${backend}`);
-  await page.close();
-}
 
 // A first visit and a repeat visit in a browser of their own with a new profile: [first, repeat]
 // ms. The first visit finds nothing of the page's compiled (no wasm or JS code cache, no GPU

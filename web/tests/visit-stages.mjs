@@ -6,7 +6,7 @@
 // wasm's, the glue's and the scene's responses began and ended. BACKEND=webgl2|webgpu (default
 // webgl2), QUERY added to the URL (default `scene=/measure/knot.glb`, which `cargo xtask measure`
 // writes to `dist/measure/`). Not a test.
-import { launchProfile } from './helpers.mjs';
+import { launchProfile, warmUp } from './helpers.mjs';
 import { copyArgument, serveCopy } from './serve-copy.mjs';
 
 const dir = copyArgument(process.argv[2], 'usage: node tests/visit-stages.mjs DIR');
@@ -21,15 +21,7 @@ const seen = { first: [], repeat: [] };
 
 for (let run = 0; run < Number(process.env.N || 5); run++) {
   const context = await launchProfile(backend, { viewport: { width: 1280, height: 800 } });
-  const warm = await context.newPage();
-  await warm.goto(`${base}gltf-decode.js?warm-up`);
-  await warm.evaluate(async (webgpu) => {
-    if (webgpu) return (await navigator.gpu.requestAdapter())?.requestDevice();
-    const gl = document.createElement('canvas').getContext('webgl2');
-    gl.clear(gl.COLOR_BUFFER_BIT);
-    gl.finish();
-  }, backend === 'webgpu');
-  await warm.close();
+  await warmUp(context, backend, base);
   for (const visit of ['first', 'repeat']) {
     const page = await context.newPage();
     await page.bringToFront();

@@ -152,8 +152,9 @@ impl ViewerApp {
     fn publish(&mut self) {
         self.frames += 1;
         let fragment = self.session.changed_fragment();
-        if let Some(fragment) = &fragment {
-            self.fragment_for_address_bar = Some(fragment.clone());
+        let fragment_changed = fragment.is_some();
+        if fragment.is_some() {
+            self.fragment_for_address_bar = fragment;
         }
         // A frame later at the start: the page's first `history.replaceState` is slow, and the
         // first frame with the scene is what the start waits for.
@@ -176,7 +177,7 @@ impl ViewerApp {
         };
         let messages_changed = self.messages_published != Some(self.session.messages().posted());
         let mut b = self.bridge.borrow_mut();
-        if fragment.is_some() {
+        if fragment_changed {
             b.snapshot.params = self.session.cameras.params().to_value();
             b.snapshot.share_url = self.session.share_url(&self.platform.page_url());
         }

@@ -382,7 +382,7 @@ impl super::Device {
                 super::ShaderModuleSource::Naga(_) => {
                     return Err(crate::PipelineError::Linkage(
                         map_naga_stage(naga_stage),
-                        "this build compiles GLSL passthrough modules only (wgpu-hal's feature gles-passthrough-only)".to_string(),
+                        "the shader module is naga IR, which this build does not compile: it takes GLSL passthrough modules only (wgpu-hal's feature gles-passthrough-only)".to_string(),
                     ));
                 }
                 #[cfg(not(feature = "gles-passthrough-only"))]
