@@ -10,7 +10,7 @@
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 only). Chosen in `main`, before either is fetched.
 import { attach, loadSceneEarly, loadSceneUrl, prefetchScene } from './scenes.js';
-import { capPixelRatio, keepBufferSized } from './screen.js';
+import { capPixelRatio, keepBufferSized, sizeBuffer } from './screen.js';
 import { attachMotion, disableMotion, enableMotion, motionStatus } from './motion.js';
 import { installApi } from './page/api.js';
 import { copyText, download, downloadBytes, fullscreen, pickFile } from './page/files.js';
@@ -54,11 +54,12 @@ async function main() {
   // The build's bytes and glue are on their way before anything else here: index.html asked for
   // them as it was parsed (`physcamEarly`), else they are asked for now.
   const fetchBuild = (pkg) => {
-    const early = window.physcamEarly?.pkg === pkg ? window.physcamEarly.wasm : null;
+    const early = window.physcamEarly?.pkg === pkg ? window.physcamEarly : null;
     // A URL the bundler leaves alone: the glue is the build's, fetched beside it.
     const glue = import(new URL(`./${pkg}/physcam_viewer.js`, import.meta.url).href);
     glue.catch(() => {}); // awaited below
-    return { pkg, wasm: early || fetch(new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url)), glue };
+    const wasm = early?.wasm || fetch(new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url));
+    return { pkg, wasm, compiled: early?.compiled || Promise.resolve(null), glue };
   };
   let build = fetchBuild(hasWebgpu ? 'pkg' : 'pkg-webgl2');
   onFirstFrame = (backend) => {
@@ -97,13 +98,14 @@ async function main() {
     const { pkg } = build;
     window.physcamTimings.build = pkg;
     setWasm(await build.glue);
-    // Compiled here rather than by the glue, so that the scene worker is handed the compiled module
-    // (instead of a second download and compile of its own).
+    // Compiled by the page rather than by the glue, so that the scene worker is handed the compiled
+    // module (instead of a second download and compile of its own): as it downloads where
+    // index.html began it, else here.
     const response = await build.wasm;
     if (!response.ok) throw new Error(`the viewer's wasm could not be fetched: the server answered ${response.status} ${response.statusText}`);
-    const compiled = response.headers.get('Content-Type')?.startsWith('application/wasm')
+    const compiled = (await build.compiled) || (response.headers.get('Content-Type')?.startsWith('application/wasm')
       ? await WebAssembly.compileStreaming(response)
-      : await WebAssembly.compile(await response.arrayBuffer()); // a host that does not say it is wasm
+      : await WebAssembly.compile(await response.arrayBuffer())); // a host that does not say it is wasm
     await wasm.default({ module_or_path: compiled });
     attach(wasm, pkg, compiled);
     attachMotion(wasm);
@@ -112,6 +114,7 @@ async function main() {
     // `?scene=` is parsed now, before the app starts; the app's request for it joins this load, and
     // its first frame shows it.
     if (sceneUrl) await loadSceneEarly(sceneUrl);
+    sizeBuffer($('physcam_canvas'));
     if (pkg === 'pkg-webgl2') prepareWebgl2($('physcam_canvas'));
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
     await wasm.start('physcam_canvas', !adapter, sceneUrl || undefined);

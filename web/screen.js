@@ -36,15 +36,7 @@ export function capPixelRatio() {
 export function keepBufferSized(canvas) {
   let kept = null; // the size fit() left, to see a later change by someone else
   const fit = () => {
-    const rect = canvas.getBoundingClientRect();
-    const r = pixelRatio();
-    const w = Math.max(1, Math.round(rect.width * r));
-    const h = Math.max(1, Math.round(rect.height * r));
-    // eframe's own size where it agrees to a pixel: setting the size clears the buffer.
-    if (Math.abs(canvas.width - w) > 1 || Math.abs(canvas.height - h) > 1) {
-      canvas.width = w;
-      canvas.height = h;
-    }
+    sizeBuffer(canvas);
     kept = [canvas.width, canvas.height];
   };
   new ResizeObserver(fit).observe(canvas, { box: 'content-box' });
@@ -62,6 +54,21 @@ export function keepBufferSized(canvas) {
   };
   requestAnimationFrame(watchRatio);
   fit();
+}
+
+/** Sets `canvas`'s buffer to its CSS size × the drawing ratio (eframe's own size where it agrees to
+ *  a pixel: setting the size clears the buffer). Called once before the renderer's context is made
+ *  too, so that the context is made at the size it draws at: a context's buffer resized after it is
+ *  made waits for the GPU process (docs/performance.md). */
+export function sizeBuffer(canvas) {
+  const rect = canvas.getBoundingClientRect();
+  const r = pixelRatio();
+  const w = Math.max(1, Math.round(rect.width * r));
+  const h = Math.max(1, Math.round(rect.height * r));
+  if (Math.abs(canvas.width - w) > 1 || Math.abs(canvas.height - h) > 1) {
+    canvas.width = w;
+    canvas.height = h;
+  }
 }
 
 /** What `physcam.layout()` reports of the canvas: ratios and sizes now. */

@@ -14,8 +14,11 @@ import path from 'node:path';
 export const BASE = process.env.PHYSCAM_URL || 'http://127.0.0.1:8080/';
 export const ARTIFACTS = new URL('../artifacts/', import.meta.url);
 
+// Without the last: each new context (a window) starts Chromium's own omnibox popup page, a renderer
+// of its own that keeps a core busy through the page's start — a cost no visitor's first visit
+// has, which on two cores slowed every first-visit load (docs/performance.md).
 const BASE_FLAGS = ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync'];
+  '--disable-component-update', '--disable-sync', '--disable-features=PreloadTopChromeWebUI,WebUIOmniboxPopup'];
 // WebGPU that actually draws in headless Chromium needs SwiftShader for both ANGLE and Vulkan.
 const WEBGPU_FLAGS = ['--enable-unsafe-webgpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
   '--enable-features=Vulkan', '--use-vulkan=swiftshader'];

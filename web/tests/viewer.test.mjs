@@ -381,6 +381,33 @@ for (const backend of ['webgl2', 'webgpu']) {
       await ctx.close();
     });
 
+    test('the wasm is compiled as it downloads; a host that does not call it wasm still works, one without it is said', onOneBackend(backend), async () => {
+      // index.html compiles the build as it arrives; the page then has a compiled module before it
+      // asks for one (it no longer reads the response itself).
+      let page = await open(browser, backend);
+      assert.equal(await page.evaluate(async () => (await window.physcamEarly.compiled) instanceof WebAssembly.Module), true, 'compiled by index.html');
+      await page.context().close();
+      // Served as a plain file (a static host without wasm's type): compiled from its bytes.
+      const plain = await browser.newContext({ viewport: { width: 800, height: 500 } });
+      await plain.route('**/*_bg.wasm', async (route) => {
+        const response = await route.fetch();
+        await route.fulfill({ status: 200, body: await response.body(), contentType: 'application/octet-stream' });
+      });
+      page = await open(browser, backend, { context: plain });
+      assert.equal(page.readyInfo.backend, backend);
+      assert.equal(await page.evaluate(async () => await window.physcamEarly.compiled), null, 'left to main, which compiles the bytes');
+      assert.deepEqual(page.errors, []);
+      await plain.close();
+      // Not there at all: the page says what is wrong, first.
+      const missing = await browser.newContext({ viewport: { width: 800, height: 500 } });
+      const gone = await missing.newPage();
+      await gone.route('**/*_bg.wasm', (route) => route.fulfill({ status: 404, body: 'not here' }));
+      await gone.goto(`${BASE}?backend=webgl2`);
+      await gone.locator('#fatal').waitFor({ state: 'visible', timeout: 20000 });
+      assert.match(await gone.locator('#fatal_detail').textContent(), /^the viewer's wasm could not be fetched: the server answered 404/);
+      await missing.close();
+    });
+
     test('starting makes no throwaway WebGL2 context (only the renderer\'s own, on WebGL2)', async () => {
       // Asking for a context to see whether WebGL2 exists cost 30–300 ms of the start (#13).
       const page = await open(browser, backend, {
