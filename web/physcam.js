@@ -9,7 +9,7 @@
 // frame.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 only). Chosen in `main`, before either is fetched.
-import { attach, loadSceneEarly, loadSceneUrl, prefetchScene } from './scenes.js';
+import { attach, loadSceneEarly, loadSceneUrl, prefetchScene, sceneBytesIn } from './scenes.js';
 import { capPixelRatio, keepBufferSized, sizeBuffer } from './screen.js';
 import { attachMotion, disableMotion, enableMotion, motionStatus } from './motion.js';
 import { installApi } from './page/api.js';
@@ -113,11 +113,19 @@ async function main() {
     hidSetup();
     // `?scene=` is parsed now, before the app starts; the app's request for it joins this load, and
     // its first frame shows it.
-    if (sceneUrl) await loadSceneEarly(sceneUrl);
+    // On WebGPU with the bytes in, the app starts first and the parse runs while the browser makes
+    // its GPU device (the app's first wait): in a task of its own, after the app has asked for it.
+    const parseBesideDevice = sceneUrl && pkg === 'pkg' && sceneBytesIn(sceneUrl);
+    if (sceneUrl && !parseBesideDevice) await loadSceneEarly(sceneUrl);
     sizeBuffer($('physcam_canvas'));
     if (pkg === 'pkg-webgl2') prepareWebgl2($('physcam_canvas'));
     // `?scene=` goes to the app, which fetches exactly one scene (this one before the link's).
-    await wasm.start('physcam_canvas', !adapter, sceneUrl || undefined);
+    const starting = wasm.start('physcam_canvas', !adapter, sceneUrl || undefined);
+    if (parseBesideDevice) {
+      await new Promise((r) => setTimeout(r, 0));
+      await loadSceneEarly(sceneUrl);
+    }
+    await starting;
     keepBufferSized($('physcam_canvas'));
     window.physcamTimings.started = performance.now();
   } catch (e) {

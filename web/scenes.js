@@ -35,13 +35,22 @@ const fileName = (url) => decodeURIComponent(url.split('/').pop() || url);
 // (`loadSceneEarly`); the app's request for it (as it starts) joins that load instead of fetching
 // again, and its first frame shows the scene.
 const prefetched = new Map();
+/** The prefetched URLs whose bytes are in. */
+const arrived = new Set();
 export function prefetchScene(src) {
   const url = absoluteUrl(src);
   const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
-  const response = fetch(url, { signal: load.abort.signal }).then(async (r) => ({ response: r, bytes: r.ok ? await readBody(r, load) : null }));
+  const response = fetch(url, { signal: load.abort.signal }).then(async (r) => {
+    const bytes = r.ok ? await readBody(r, load) : null;
+    arrived.add(url);
+    return { response: r, bytes };
+  });
   response.catch(() => {}); // reported when the app asks for it
   prefetched.set(url, response);
 }
+
+/** Whether `?scene=`'s bytes are in (or its fetch answered with an error). */
+export const sceneBytesIn = (src) => arrived.has(absoluteUrl(src));
 
 /** How long the page waits for `?scene=`'s bytes before it starts the app anyway, ms (a big file on
  *  a slow network: the loading screen shows its download, and the app's own wait for it runs). */
@@ -57,6 +66,8 @@ const OPENING_WAIT_MS = 1000;
 let early = null;
 export function loadSceneEarly(src) {
   const url = absoluteUrl(src);
+  // The app asked for it first (it started before this ran): its own request loads it.
+  if (window.physcamTimings.sceneRequested !== undefined) return Promise.resolve();
   const fetched = prefetched.get(url);
   const promise = loadScene(src, undefined, { opening: true });
   promise.catch(() => {}); // said by the app (the load reports its errors to it)

@@ -330,7 +330,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
-    test('a ?scene= model is parsed before the app starts; one that comes late does not hold the start back', async () => {
+    test('a ?scene= model is parsed before the app asks for it (on WebGPU while its device is made); one that comes late does not hold the start back', async () => {
       // The model here before the wasm (the wasm held back 1 s): parsed once the wasm is ready,
       // before the app has started, and in its first frame.
       const early = await browser.newContext({ viewport: { width: 800, height: 500 } });
