@@ -57,6 +57,13 @@ export async function launchProfile(backend, options = {}) {
   return context;
 }
 
+/** How long after a first visit's page is closed a repeat visit begins (`measure open`,
+ *  `visit-stages.mjs`): the browser lets go of that page (its GPU device, its wasm's memory)
+ *  meanwhile, which a visitor who comes back does not wait for. Opened at once, the repeat visit's
+ *  page began a few hundred ms late in three loads of five on WebGPU (its requests at 215–367 ms
+ *  from the navigation instead of 40–100). */
+export const AWAY_MS = 1500;
+
 /** Starts the backend's GPU side in the browser: a WebGPU device, or a WebGL2 context that has
  *  drawn. On a document of the same site (one of the page's scripts shown as text, under a URL of
  *  its own), so that nothing of physcam's or the peer's is cached or compiled by it. `base`: the

@@ -10,7 +10,7 @@
 // short session (the HTTP cache, V8's compiled JavaScript and the GPU's compiled shaders warm; V8
 // does not keep physcam's compiled wasm: docs/performance.md, "What the start does"). Not a
 // test: a table.
-import { launchProfile, url, warmUp, BASE } from './helpers.mjs';
+import { launchProfile, url, warmUp, AWAY_MS, BASE } from './helpers.mjs';
 
 const RUNS = Number(process.env.OPEN_RUNS || 7);
 // The table's time is bounded (a slow hour here makes every load 1.5–2× longer): each row takes
@@ -70,6 +70,7 @@ async function visits(backend, open) {
     out.push(await open(page));
     if (i === 0) await page.waitForTimeout(SESSION_MS);
     await page.close();
+    if (i === 0) await new Promise((r) => setTimeout(r, AWAY_MS));
   }
   await context.close();
   return out;

@@ -6,7 +6,7 @@
 // wasm's, the glue's and the scene's responses began and ended. BACKEND=webgl2|webgpu (default
 // webgl2), QUERY added to the URL (default `scene=/measure/knot.glb`, which `cargo xtask measure`
 // writes to `dist/measure/`). Not a test.
-import { launchProfile, warmUp } from './helpers.mjs';
+import { launchProfile, warmUp, AWAY_MS } from './helpers.mjs';
 import { copyArgument, serveCopy } from './serve-copy.mjs';
 
 const dir = copyArgument(process.argv[2], 'usage: node tests/visit-stages.mjs DIR');
@@ -37,6 +37,7 @@ for (let run = 0; run < Number(process.env.N || 5); run++) {
     console.log(`${visit.padEnd(6)} ${MARKS.filter((k) => t[k] !== undefined).map((k) => `${k} ${t[k].toFixed(0)}`).join(', ')} | ${t.responses.join('; ')}`);
     if (visit === 'first') await page.waitForTimeout(1000); // a visitor's session, as in `measure open`
     await page.close();
+    if (visit === 'first') await new Promise((r) => setTimeout(r, AWAY_MS)); // and away, as there
   }
   await context.close();
 }
