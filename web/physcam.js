@@ -59,7 +59,11 @@ async function main() {
     const glue = import(new URL(`./${pkg}/physcam_viewer.js`, import.meta.url).href);
     glue.catch(() => {}); // awaited below
     const wasm = early?.wasm || fetch(new URL(`./${pkg}/physcam_viewer_bg.wasm`, import.meta.url));
-    return { pkg, wasm, compiled: early?.compiled || Promise.resolve(null), glue };
+    // As index.html compiles its build: as it arrives, or null where the server does not say it
+    // is wasm (or did not answer with it: reported below).
+    const compiled = early?.compiled || wasm.then((r) => (r.ok && r.headers.get('Content-Type')?.startsWith('application/wasm') ? WebAssembly.compileStreaming(r) : null), () => null);
+    compiled.catch(() => {}); // awaited below
+    return { pkg, wasm, compiled, glue };
   };
   let build = fetchBuild(hasWebgpu ? 'pkg' : 'pkg-webgl2');
   onFirstFrame = (backend) => {
@@ -99,13 +103,11 @@ async function main() {
     window.physcamTimings.build = pkg;
     setWasm(await build.glue);
     // Compiled by the page rather than by the glue, so that the scene worker is handed the compiled
-    // module (instead of a second download and compile of its own): as it downloads where
-    // index.html began it, else here.
+    // module (instead of a second download and compile of its own).
     const response = await build.wasm;
     if (!response.ok) throw new Error(`the viewer's wasm could not be fetched: the server answered ${response.status} ${response.statusText}`);
-    const compiled = (await build.compiled) || (response.headers.get('Content-Type')?.startsWith('application/wasm')
-      ? await WebAssembly.compileStreaming(response)
-      : await WebAssembly.compile(await response.arrayBuffer())); // a host that does not say it is wasm
+    // A host that does not say it is wasm: its bytes, compiled whole.
+    const compiled = (await build.compiled) || await WebAssembly.compile(await response.arrayBuffer());
     await wasm.default({ module_or_path: compiled });
     attach(wasm, pkg, compiled);
     attachMotion(wasm);
