@@ -31,17 +31,19 @@ const absoluteUrl = (src) => new URL(src, location.href).href;
 const fileName = (url) => decodeURIComponent(url.split('/').pop() || url);
 
 // ---- `?scene=` ---------------------------------------------------------------------------
-// Fetched at once, in parallel with the wasm, and parsed as soon as the wasm is ready
-// (`loadSceneEarly`); the app's request for it (as it starts) joins that load instead of fetching
-// again, and its first frame shows the scene.
+// Fetched at once, in parallel with the wasm (by index.html as it is parsed), and parsed as soon
+// as the wasm is ready (`loadSceneEarly`); the app's request for it (as it starts) joins that load
+// instead of fetching again, and its first frame shows the scene.
 const prefetched = new Map();
 /** The prefetched URLs whose bytes are in. */
 const arrived = new Set();
 export function prefetchScene(src) {
   const url = absoluteUrl(src);
   const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
-  const response = fetch(url, { signal: load.abort.signal }).then(async (r) => {
-    const bytes = r.ok ? await readBody(r, load) : null;
+  // index.html asked for it as it was parsed, and reads it as it arrives (`physcamEarly.scene`).
+  const early = window.physcamEarly?.scene?.url === url ? window.physcamEarly.scene : null;
+  const response = (early ? early.response : fetch(url, { signal: load.abort.signal })).then(async (r) => {
+    const bytes = r.ok ? await (early ? early.bytes : readBody(r, load)) : null;
     arrived.add(url);
     return { response: r, bytes };
   });

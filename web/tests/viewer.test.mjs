@@ -408,6 +408,59 @@ for (const backend of ['webgl2', 'webgpu']) {
       await missing.close();
     });
 
+    test('a ?scene= file is asked for and read as index.html is parsed; a slow one shows its download on the loading screen', onOneBackend(backend), async () => {
+      // The page's bundle held back 1 s: the model is asked for before it has run (by index.html,
+      // beside the wasm), once, and shown in the first frame.
+      const held = await browser.newContext({ viewport: { width: 800, height: 500 } });
+      const asked = [];
+      held.on('request', (r) => asked.push(new URL(r.url()).pathname));
+      let askedBeforeBundle = null;
+      await held.route('**/physcam.js', async (route) => {
+        await new Promise((r) => setTimeout(r, 1000));
+        askedBeforeBundle = asked.includes('/fixtures/terrain.glb');
+        await route.continue();
+      });
+      let page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', context: held });
+      assert.equal(askedBeforeBundle, true, 'the model was not asked for before the page\'s bundle ran');
+      assert.equal(asked.filter((p) => p === '/fixtures/terrain.glb').length, 1, 'asked for once');
+      assert.equal((await page.evaluate(() => window.physcamTimings)).firstFrameTriangles, 12, 'the first frame shows the model');
+      await held.close();
+      // The body arriving in 64 kB pieces over ~0.6 s: the loading screen names the file and how
+      // much of it is in, and the model is shown whole.
+      page = await open(browser, backend, {
+        query: 'scene=/fixtures/materials.glb',
+        init: () => {
+          window.__loadingTexts = [];
+          new MutationObserver(() => {
+            const text = document.getElementById('loading_text')?.textContent;
+            if (text && text !== window.__loadingTexts.at(-1)) window.__loadingTexts.push(text);
+          }).observe(document, { subtree: true, childList: true, characterData: true });
+          const original = window.fetch;
+          window.fetch = async (input, ...rest) => {
+            const response = await original(input, ...rest);
+            if (!String(input).endsWith('/fixtures/materials.glb')) return response;
+            const bytes = new Uint8Array(await response.arrayBuffer());
+            let at = 0;
+            const body = new ReadableStream({
+              async pull(controller) {
+                await new Promise((r) => setTimeout(r, 50));
+                controller.enqueue(bytes.slice(at, at + 65536));
+                at += 65536;
+                if (at >= bytes.length) controller.close();
+              },
+            });
+            return new Response(body, { status: response.status, headers: response.headers });
+          };
+        },
+      });
+      const texts = await page.evaluate(() => window.__loadingTexts);
+      assert.ok(texts.some((t) => /^materials\.glb: downloading 0\.[1-7] MB of 0\.7 MB$/.test(t)), `the loading screen said: ${JSON.stringify(texts)}`);
+      const shown = await page.evaluate(() => ({ first: window.physcamTimings.firstFrameTriangles, scene: window.physcam.stats().triangles }));
+      assert.ok(shown.first > 12 && shown.first === shown.scene, `first frame ${shown.first} triangles, the scene ${shown.scene}`);
+      assert.deepEqual(page.errors, []);
+      await page.context().close();
+    });
+
     test('starting makes no throwaway WebGL2 context (only the renderer\'s own, on WebGL2)', async () => {
       // Asking for a context to see whether WebGL2 exists cost 30–300 ms of the start (#13).
       const page = await open(browser, backend, {
