@@ -9,7 +9,7 @@
 // frame.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 only). Chosen in `main`, before either is fetched.
-import { attach, loadSceneEarly, loadSceneUrl, prefetchScene, sceneBytesIn } from './scenes.js';
+import { attach, forgetEarlyScene, loadSceneEarly, loadSceneUrl, prefetchScene, sceneBytesIn } from './scenes.js';
 import { capPixelRatio, keepBufferSized, sizeBuffer } from './screen.js';
 import { attachMotion, disableMotion, enableMotion, motionStatus } from './motion.js';
 import { installApi } from './page/api.js';
@@ -41,6 +41,28 @@ window.physcamPage = {
 };
 
 installApi();
+
+/** The build's glue and compiled wasm, once both are in. */
+async function compiledBuild(build) {
+  const glue = await build.glue;
+  // Compiled by the page rather than by the glue, so that the scene worker is handed the compiled
+  // module (instead of a second download and compile of its own).
+  const response = await build.wasm;
+  if (!response.ok) throw new Error(`the viewer's wasm could not be fetched: the server answered ${response.status} ${response.statusText}`);
+  // A host that does not say it is wasm: its bytes, compiled whole.
+  const module = (await build.compiled) || await WebAssembly.compile(await response.arrayBuffer());
+  return { pkg: build.pkg, glue, module };
+}
+
+/** Instantiates a compiled build and hands it to the page's modules. */
+async function instantiate({ pkg, glue, module }) {
+  window.physcamTimings.build = pkg;
+  setWasm(glue);
+  await wasm.default({ module_or_path: module });
+  attach(wasm, pkg, module);
+  attachMotion(wasm);
+  window.physcamTimings.wasmReady = performance.now();
+}
 
 async function main() {
   const query = new URLSearchParams(location.search);
@@ -91,32 +113,46 @@ async function main() {
     // A browser whose WebGPU has no adapter takes the WebGL2 build instead; where it has one, the
     // renderer gets it (page/webgpu.js).
     let adapter = null;
+    let adapterIn = false;
+    let adapterAsked = null;
     if (hasWebgpu) {
       const early = window.physcamEarly?.adapter
         ? window.physcamEarly
         : { adapter: navigator.gpu.requestAdapter(ADAPTER_OPTIONS).catch(() => null), adapterOptions: ADAPTER_OPTIONS };
       shareEarlyAdapter(navigator.gpu, early.adapter, early.adapterOptions);
-      adapter = await early.adapter;
+      adapterAsked = early.adapter.then((a) => {
+        adapterIn = true;
+        window.physcamTimings.adapter = performance.now();
+        return a;
+      });
     }
-    if (hasWebgpu && !adapter) build = fetchBuild('pkg-webgl2');
+    let compiled = compiledBuild(build);
+    let instantiated = false;
+    if (hasWebgpu) {
+      // Whichever comes first. On a first visit the adapter (the GPU process's set-up for this
+      // page) often comes after the wasm is compiled: the wasm is instantiated then, and
+      // `?scene=` parsed in the wait rather than beside the device's making (after the adapter).
+      await Promise.race([adapterAsked, compiled]);
+      if (!adapterIn) {
+        await instantiate(await compiled);
+        instantiated = true;
+        if (!adapterIn && sceneUrl && sceneBytesIn(sceneUrl)) await loadSceneEarly(sceneUrl);
+      }
+      adapter = await adapterAsked;
+      if (!adapter) {
+        forgetEarlyScene(); // parsed, if at all, into the WebGPU build's instance: loaded again below
+        build = fetchBuild('pkg-webgl2');
+        compiled = compiledBuild(build);
+        instantiated = false;
+      }
+    }
+    if (!instantiated) await instantiate(await compiled);
     const { pkg } = build;
-    window.physcamTimings.build = pkg;
-    setWasm(await build.glue);
-    // Compiled by the page rather than by the glue, so that the scene worker is handed the compiled
-    // module (instead of a second download and compile of its own).
-    const response = await build.wasm;
-    if (!response.ok) throw new Error(`the viewer's wasm could not be fetched: the server answered ${response.status} ${response.statusText}`);
-    // A host that does not say it is wasm: its bytes, compiled whole.
-    const compiled = (await build.compiled) || await WebAssembly.compile(await response.arrayBuffer());
-    await wasm.default({ module_or_path: compiled });
-    attach(wasm, pkg, compiled);
-    attachMotion(wasm);
-    window.physcamTimings.wasmReady = performance.now();
     hidSetup();
-    // `?scene=` is parsed now, before the app starts; the app's request for it joins this load, and
-    // its first frame shows it.
-    // On WebGPU with the bytes in, the app starts first and the parse runs while the browser makes
-    // its GPU device (the app's first wait): in a task of its own, after the app has asked for it.
+    // `?scene=` is parsed now (if not yet), before the app starts; the app's request for it joins
+    // this load, and its first frame shows it. On WebGPU with the bytes in, the app starts first
+    // and the parse runs while the browser makes its GPU device (the app's first wait): in a task
+    // of its own, after the app has asked for it.
     const parseBesideDevice = sceneUrl && pkg === 'pkg' && sceneBytesIn(sceneUrl);
     if (sceneUrl && !parseBesideDevice) await loadSceneEarly(sceneUrl);
     sizeBuffer($('physcam_canvas'));

@@ -37,6 +37,8 @@ const fileName = (url) => decodeURIComponent(url.split('/').pop() || url);
 const prefetched = new Map();
 /** The prefetched URLs whose bytes are in. */
 const arrived = new Set();
+/** `?scene=`'s prefetch, kept for a second build's instance (`forgetEarlyScene`). */
+let opening = null;
 export function prefetchScene(src) {
   const url = absoluteUrl(src);
   const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
@@ -49,6 +51,7 @@ export function prefetchScene(src) {
   });
   response.catch(() => {}); // reported when the app asks for it
   prefetched.set(url, response);
+  opening = { url, response };
 }
 
 /** Whether `?scene=`'s bytes are in (or its fetch answered with an error). */
@@ -68,8 +71,9 @@ const OPENING_WAIT_MS = 1000;
 let early = null;
 export function loadSceneEarly(src) {
   const url = absoluteUrl(src);
-  // The app asked for it first (it started before this ran): its own request loads it.
-  if (window.physcamTimings.sceneRequested !== undefined) return Promise.resolve();
+  // The app asked for it first (it started before this ran): its own request loads it. Or it is
+  // loading already.
+  if (window.physcamTimings.sceneRequested !== undefined || early?.url === url) return Promise.resolve();
   const fetched = prefetched.get(url);
   const promise = loadScene(src, undefined, { opening: true });
   promise.catch(() => {}); // said by the app (the load reports its errors to it)
@@ -80,6 +84,18 @@ export function loadSceneEarly(src) {
   // meshes, a big file's parse in the worker) goes on while the app starts.
   const bytesIn = fetched.then(() => {}, () => {});
   return Promise.race([bytesIn, new Promise((r) => setTimeout(r, OPENING_WAIT_MS))]);
+}
+
+/** Forgets the early load: it went to a build the page then gave up (WebGPU without an adapter).
+ *  The next build's load takes the same bytes, unless they went to a worker (fetched again then). */
+export function forgetEarlyScene() {
+  early = null;
+  if (!opening) return;
+  const { url, response } = opening;
+  prefetched.set(url, response.then(async (got) => {
+    if (!got.bytes || got.bytes.byteLength) return got;
+    return { response: await fetch(url), bytes: null };
+  }));
 }
 
 /** The app's request for a scene URL: the early load of the same URL if there is one, else a load. */

@@ -506,6 +506,31 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('on WebGPU the wasm is made ready and ?scene= parsed while the adapter comes; with none, the WebGL2 build shows the model', backend === 'webgpu' ? {} : { skip: 'WebGPU only' }, async () => {
+      // The adapter 1.5 s late (as a first visit's can be, after the wasm): the model is parsed
+      // before it comes, and the first frame shows it.
+      // (An init script is sent as its source: what it reads must be the page's.)
+      const lateAdapter = (none) => `{
+        const original = GPU.prototype.requestAdapter;
+        GPU.prototype.requestAdapter = function (options) {
+          const asked = original.call(this, options);
+          return new Promise((r) => setTimeout(() => r(${none} ? null : asked), 1500));
+        };
+      }`;
+      let page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', init: lateAdapter(false) });
+      let t = await page.evaluate(() => window.physcamTimings);
+      assert.ok(t.wasmReady < t.adapter && t.sceneParsed < t.adapter, `the wasm ready at ${t.wasmReady.toFixed(0)} ms, the model parsed at ${t.sceneParsed?.toFixed(0)}, the adapter in at ${t.adapter.toFixed(0)}`);
+      assert.deepEqual([page.readyInfo.backend, t.firstFrameTriangles, page.errors], ['webgpu', 12, []]);
+      await page.context().close();
+      // No adapter, said only after the WebGPU build was ready and the model parsed into it: the
+      // page takes the WebGL2 build, and the model is loaded into that.
+      page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', init: lateAdapter(true) });
+      t = await page.evaluate(() => window.physcamTimings);
+      assert.deepEqual([page.readyInfo.backend, t.build, t.firstFrameTriangles, page.errors], ['webgl2', 'pkg-webgl2', 12, []]);
+      assert.equal((await page.evaluate(() => window.physcam.messages())).some((m) => /default scene/.test(m.text)), false, 'no default scene shown instead');
+      await page.context().close();
+    });
+
     test('on WebGL2 the extensions physcam never draws with are neither enabled nor listed', backend === 'webgl2' ? {} : { skip: 'WebGL2 only' }, async () => {
       // glow enables every extension it knows (a wait for the GPU process each); page/webgl2.js
       // hides the unused ones from it and from wgpu's feature list.

@@ -2,7 +2,7 @@
 // DIR (a copy of `dist/`, as physcam's server does: `no-cache`, `Last-Modified`, 304) and, N times
 // (default 5), opens a browser with a new profile, starts its GPU side (as `measure open` does),
 // then loads physcam twice in it, a first and a repeat visit, printing for each the page's marks
-// (`physcamTimings`: wasmReady, sceneParsed, sceneRequested, started, firstFrame) and when the
+// (`physcamTimings`: adapter (WebGPU), wasmReady, sceneParsed, sceneRequested, started, firstFrame) and when the
 // wasm's, the glue's and the scene's responses began and ended. BACKEND=webgl2|webgpu (default
 // webgl2), QUERY added to the URL (default `scene=/measure/knot.glb`, which `cargo xtask measure`
 // writes to `dist/measure/`). Not a test.
@@ -15,7 +15,7 @@ const base = `http://127.0.0.1:${server.address().port}/`;
 const backend = process.env.BACKEND || 'webgl2';
 const query = new URLSearchParams(process.env.QUERY ?? 'scene=/measure/knot.glb');
 query.set('backend', backend);
-const MARKS = ['wasmReady', 'sceneParsed', 'sceneRequested', 'started', 'firstFrame'];
+const MARKS = ['adapter', 'wasmReady', 'sceneParsed', 'sceneRequested', 'started', 'firstFrame'];
 const median = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
 const seen = { first: [], repeat: [] };
 
