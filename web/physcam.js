@@ -9,7 +9,7 @@
 // frame.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 only). Chosen in `main`, before either is fetched.
-import { attach, forgetEarlyScene, loadSceneEarly, loadSceneUrl, prefetchScene, sceneBytesIn } from './scenes.js';
+import { attach, forgetEarlyScene, loadSceneEarly, loadSceneUrl, prefetchScene, sceneBytesArrive, sceneBytesIn } from './scenes.js';
 import { capPixelRatio, keepBufferSized, sizeBuffer } from './screen.js';
 import { attachMotion, disableMotion, enableMotion, motionStatus } from './motion.js';
 import { installApi } from './page/api.js';
@@ -131,11 +131,13 @@ async function main() {
     if (hasWebgpu) {
       // Whichever comes first. On a first visit the adapter (the GPU process's set-up for this
       // page) often comes after the wasm is compiled: the wasm is instantiated then, and
-      // `?scene=` parsed in the wait rather than beside the device's making (after the adapter).
+      // `?scene=` parsed in the wait (if its bytes come before the adapter) rather than beside
+      // the device's making (after the adapter).
       await Promise.race([adapterAsked, compiled]);
       if (!adapterIn) {
         await instantiate(await compiled);
         instantiated = true;
+        if (sceneUrl) await Promise.race([adapterAsked, sceneBytesArrive(sceneUrl)]);
         if (!adapterIn && sceneUrl && sceneBytesIn(sceneUrl)) await loadSceneEarly(sceneUrl);
       }
       adapter = await adapterAsked;

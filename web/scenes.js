@@ -56,6 +56,8 @@ export function prefetchScene(src) {
 
 /** Whether `?scene=`'s bytes are in (or its fetch answered with an error). */
 export const sceneBytesIn = (src) => arrived.has(absoluteUrl(src));
+/** Resolves once `?scene=`'s bytes are in (or its fetch failed). */
+export const sceneBytesArrive = (src) => (prefetched.get(absoluteUrl(src)) || Promise.resolve()).then(() => {}, () => {});
 
 /** How long the page waits for `?scene=`'s bytes before it starts the app anyway, ms (a big file on
  *  a slow network: the loading screen shows its download, and the app's own wait for it runs). */

@@ -507,23 +507,40 @@ for (const backend of ['webgl2', 'webgpu']) {
     });
 
     test('on WebGPU the wasm is made ready and ?scene= parsed while the adapter comes; with none, the WebGL2 build shows the model', backend === 'webgpu' ? {} : { skip: 'WebGPU only' }, async () => {
-      // The adapter 1.5 s late (as a first visit's can be, after the wasm): the model is parsed
-      // before it comes, and the first frame shows it.
+      // The adapter late (as a first visit's can be, after the wasm): it comes only once the model
+      // is parsed (or after 10 s: the page waited for it first), and the model's bytes only once
+      // the wasm is ready, so the page parses while it waits for the adapter.
       // (An init script is sent as its source: what it reads must be the page's.)
       const lateAdapter = (none) => `{
         const original = GPU.prototype.requestAdapter;
         GPU.prototype.requestAdapter = function (options) {
           const asked = original.call(this, options);
-          return new Promise((r) => setTimeout(() => r(${none} ? null : asked), 1500));
+          return new Promise((resolve) => {
+            const began = performance.now();
+            const poll = setInterval(() => {
+              if (!window.physcamTimings?.sceneParsed && performance.now() - began < 10000) return;
+              clearInterval(poll);
+              resolve(${none} ? null : asked);
+            }, 20);
+          });
         };
       }`;
-      let page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', init: lateAdapter(false) });
+      const context = await browser.newContext({ viewport: { width: 1200, height: 760 } });
+      await context.route('**/fixtures/terrain.glb', async (route) => {
+        for (;;) {
+          const ready = await context.pages()[0]?.evaluate(() => window.physcamTimings?.wasmReady).catch(() => undefined);
+          if (ready !== undefined) break;
+          await new Promise((r) => setTimeout(r, 20));
+        }
+        await route.continue();
+      });
+      let page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', init: lateAdapter(false), context });
       let t = await page.evaluate(() => window.physcamTimings);
-      assert.ok(t.wasmReady < t.adapter && t.sceneParsed < t.adapter, `the wasm ready at ${t.wasmReady.toFixed(0)} ms, the model parsed at ${t.sceneParsed?.toFixed(0)}, the adapter in at ${t.adapter.toFixed(0)}`);
+      assert.ok(t.wasmReady < t.sceneParsed && t.sceneParsed < t.adapter, `the wasm ready at ${t.wasmReady.toFixed(0)} ms, the model parsed at ${t.sceneParsed?.toFixed(0)}, the adapter in at ${t.adapter.toFixed(0)}`);
       assert.deepEqual([page.readyInfo.backend, t.firstFrameTriangles, page.errors], ['webgpu', 12, []]);
-      await page.context().close();
-      // No adapter, said only after the WebGPU build was ready and the model parsed into it: the
-      // page takes the WebGL2 build, and the model is loaded into that.
+      await context.close();
+      // No adapter, said only once the model was parsed into the WebGPU build: the page takes
+      // the WebGL2 build, and the model is loaded into that.
       page = await open(browser, backend, { query: 'scene=/fixtures/terrain.glb', init: lateAdapter(true) });
       t = await page.evaluate(() => window.physcamTimings);
       assert.deepEqual([page.readyInfo.backend, t.build, t.firstFrameTriangles, page.errors], ['webgl2', 'pkg-webgl2', 12, []]);
