@@ -43,9 +43,9 @@ export function prefetchScene(src) {
   const url = absoluteUrl(src);
   const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
   // index.html asked for it as it was parsed, and reads it as it arrives (`physcamEarly.scene`).
-  const early = window.physcamEarly?.scene?.url === url ? window.physcamEarly.scene : null;
-  const response = (early ? early.response : fetch(url, { signal: load.abort.signal })).then(async (r) => {
-    const bytes = r.ok ? await (early ? early.bytes : readBody(r, load)) : null;
+  const asked = window.physcamEarly?.scene?.url === url ? window.physcamEarly.scene : null;
+  const response = (asked ? asked.response : fetch(url, { signal: load.abort.signal })).then(async (r) => {
+    const bytes = r.ok ? await (asked ? asked.bytes : readBody(r, load)) : null;
     arrived.add(url);
     return { response: r, bytes };
   });
