@@ -26,7 +26,14 @@ const OPENING_WORKER_BYTES = 24 << 20;
 
 const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
 /** A scene's URL as the page's loads key it (relative to the page). */
-const absoluteUrl = (src) => new URL(src, location.href).href;
+/** (Null for text that is no URL, such as a `?scene=` typed by hand: the load says so.) */
+const absoluteUrl = (src) => {
+  try {
+    return new URL(src, location.href).href;
+  } catch (_) {
+    return null;
+  }
+};
 /** The file's name the progress bar and messages show. */
 const fileName = (url) => decodeURIComponent(url.split('/').pop() || url);
 
@@ -41,6 +48,7 @@ const arrived = new Set();
 let opening = null;
 export function prefetchScene(src) {
   const url = absoluteUrl(src);
+  if (!url) return; // said by the load
   const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
   // index.html asked for it as it was parsed, and reads it as it arrives (`physcamEarly.scene`).
   const asked = window.physcamEarly?.scene?.url === url ? window.physcamEarly.scene : null;
@@ -216,6 +224,7 @@ async function run(load, src) {
   let owned = false; // whether the bytes may be handed to the worker (not the caller's buffer)
   if (typeof src === 'string') {
     url = absoluteUrl(src);
+    if (!url) reject(`"${src}" is not a URL a scene can be fetched from`);
     load.name = fileName(url);
     const name = load.name;
     let response;

@@ -461,6 +461,16 @@ for (const backend of ['webgl2', 'webgpu']) {
       await page.context().close();
     });
 
+    test('a ?scene= that is no URL is said, and the default scene shown', onOneBackend(backend), async () => {
+      // (Before, it stopped the page's start: the loading screen stayed.)
+      const page = await open(browser, backend, { query: 'scene=http://%5B' });
+      const messages = (await page.evaluate(() => window.physcam.messages())).map((m) => m.text);
+      assert.ok(messages.some((m) => /^scene not loaded: "http:\/\/\[" is not a URL a scene can be fetched from/.test(m)), JSON.stringify(messages));
+      assert.equal((await page.evaluate(() => window.physcamTimings)).firstFrameTriangles, (await page.evaluate(() => window.physcam.stats())).triangles);
+      assert.deepEqual(page.errors, []);
+      await page.context().close();
+    });
+
     test('starting makes no throwaway WebGL2 context (only the renderer\'s own, on WebGL2)', async () => {
       // Asking for a context to see whether WebGL2 exists cost 30–300 ms of the start (#13).
       const page = await open(browser, backend, {
