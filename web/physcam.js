@@ -9,7 +9,7 @@
 // frame.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 only). Chosen in `main`, before either is fetched.
-import { attach, forgetEarlyScene, loadSceneEarly, loadSceneUrl, prefetchScene, sceneBytesArrive, sceneBytesIn } from './scenes.js';
+import { attach, forgetEarlyScene, loadSceneEarly, loadSceneUrl, prefetchScene, releaseOpeningBytes, sceneBytesArrive, sceneBytesIn } from './scenes.js';
 import { capPixelRatio, keepBufferSized, sizeBuffer } from './screen.js';
 import { attachMotion, disableMotion, enableMotion, motionStatus } from './motion.js';
 import { installApi } from './page/api.js';
@@ -166,6 +166,7 @@ async function main() {
       await loadSceneEarly(sceneUrl);
     }
     await starting;
+    releaseOpeningBytes();
     keepBufferSized($('physcam_canvas'));
     window.physcamTimings.started = performance.now();
   } catch (e) {

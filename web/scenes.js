@@ -52,6 +52,7 @@ export function prefetchScene(src) {
   const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
   // index.html asked for it as it was parsed, and reads it as it arrives (`physcamEarly.scene`).
   const asked = window.physcamEarly?.scene?.url === url ? window.physcamEarly.scene : null;
+  if (asked) window.physcamEarly.scene = null; // its bytes are held here only as long as needed
   const response = (asked ? asked.response : fetch(url, { signal: load.abort.signal })).then(async (r) => {
     const bytes = r.ok ? await (asked ? asked.bytes : readBody(r, load)) : null;
     arrived.add(url);
@@ -107,6 +108,9 @@ export function forgetEarlyScene() {
     return { response: await fetch(url), bytes: null };
   }));
 }
+
+/** Lets go of `?scene=`'s bytes once the app has started (its build is chosen then). */
+export function releaseOpeningBytes() { opening = null; }
 
 /** The app's request for a scene URL: the early load of the same URL if there is one, else a load. */
 export function loadSceneUrl(src) {

@@ -424,6 +424,7 @@ for (const backend of ['webgl2', 'webgpu']) {
       assert.equal(askedBeforeBundle, true, 'the model was not asked for before the page\'s bundle ran');
       assert.equal(asked.filter((p) => p === '/fixtures/terrain.glb').length, 1, 'asked for once');
       assert.equal((await page.evaluate(() => window.physcamTimings)).firstFrameTriangles, 12, 'the first frame shows the model');
+      assert.equal(await page.evaluate(() => window.physcamEarly.scene), null, 'index.html no longer holds the bytes');
       await held.close();
       // The body arriving in 64 kB pieces over ~0.6 s: the loading screen names the file and how
       // much of it is in, and the model is shown whole.
