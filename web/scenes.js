@@ -5,6 +5,8 @@
 // Cancel does the same. The app uploads a big scene a few meshes per frame and shows it when all
 // are up; until then the previous scene stays.
 
+import { takePrefetched } from './opening.js';
+
 let wasm = null;
 let pkg = null;
 let compiled = null;
@@ -25,9 +27,9 @@ const WORKER_BYTES = 4 << 20;
 const OPENING_WORKER_BYTES = 24 << 20;
 
 const nextFrame = () => new Promise((r) => requestAnimationFrame(() => r()));
-/** A scene's URL as the page's loads key it (relative to the page). */
-/** (Null for text that is no URL, such as a `?scene=` typed by hand: the load says so.) */
-const absoluteUrl = (src) => {
+/** A scene's URL as the page's loads key it (relative to the page); null for text that is no
+ *  URL, such as a `?scene=` typed by hand (the load says so). */
+export const absoluteUrl = (src) => {
   try {
     return new URL(src, location.href).href;
   } catch (_) {
@@ -35,90 +37,7 @@ const absoluteUrl = (src) => {
   }
 };
 /** The file's name the progress bar and messages show. */
-const fileName = (url) => decodeURIComponent(url.split('/').pop() || url);
-
-// ---- `?scene=` ---------------------------------------------------------------------------
-// Fetched at once, in parallel with the wasm (by index.html as it is parsed), and parsed as soon
-// as the wasm is ready (`loadSceneEarly`); the app's request for it (as it starts) joins that load
-// instead of fetching again, and its first frame shows the scene.
-const prefetched = new Map();
-/** The prefetched URLs whose bytes are in. */
-const arrived = new Set();
-/** `?scene=`'s prefetch, kept for a second build's instance (`forgetEarlyScene`). */
-let opening = null;
-export function prefetchScene(src) {
-  const url = absoluteUrl(src);
-  if (!url) return; // said by the load
-  const load = { serial: 0, abort: new AbortController(), name: fileName(url) };
-  // index.html asked for it as it was parsed, and reads it as it arrives (`physcamEarly.scene`).
-  const asked = window.physcamEarly?.scene?.url === url ? window.physcamEarly.scene : null;
-  if (asked) window.physcamEarly.scene = null; // its bytes are held here only as long as needed
-  const response = (asked ? asked.response : fetch(url, { signal: load.abort.signal })).then(async (r) => {
-    const bytes = r.ok ? await (asked ? asked.bytes : readBody(r, load)) : null;
-    arrived.add(url);
-    return { response: r, bytes };
-  });
-  response.catch(() => {}); // reported when the app asks for it
-  prefetched.set(url, response);
-  opening = { url, response };
-}
-
-/** Whether `?scene=`'s bytes are in (or its fetch answered with an error). */
-export const sceneBytesIn = (src) => arrived.has(absoluteUrl(src));
-/** Resolves once `?scene=`'s bytes are in (or its fetch failed). */
-export const sceneBytesArrive = (src) => (prefetched.get(absoluteUrl(src)) || Promise.resolve()).then(() => {}, () => {});
-
-/** How long the page waits for `?scene=`'s bytes before it starts the app anyway, ms (a big file on
- *  a slow network: the loading screen shows its download, and the app's own wait for it runs). */
-const OPENING_WAIT_MS = 1000;
-
-/** `?scene=`'s load, begun by `main` as soon as the wasm is ready, before the app starts: its parse
- *  runs before the app's first frame rather than after it. The app's request for that URL
- *  (`loadSceneUrl`) joins it instead of loading again. Resolves once the file's bytes are in (or
- *  its fetch failed), or after `OPENING_WAIT_MS`: the page starts the app then. Started
- *  at once, the app drew frames with no scene while the bytes came, and those frames took the main
- *  thread from reading the response's body (in one load of three the bytes came a few hundred ms
- *  after the wasm was ready, though the server had sent them before). */
-let early = null;
-export function loadSceneEarly(src) {
-  const url = absoluteUrl(src);
-  // The app asked for it first (it started before this ran): its own request loads it. Or it is
-  // loading already.
-  if (window.physcamTimings.sceneRequested !== undefined || early?.url === url) return Promise.resolve();
-  const fetched = prefetched.get(url);
-  const promise = loadScene(src, undefined, { opening: true });
-  promise.catch(() => {}); // said by the app (the load reports its errors to it)
-  early = { url, promise };
-  if (!fetched) return Promise.resolve();
-  // Settled after the load's own wait on the same bytes: a .glb is parsed by then (in that
-  // microtask); what the load still fetches or decodes (a .gltf's files, images, compressed
-  // meshes, a big file's parse in the worker) goes on while the app starts.
-  const bytesIn = fetched.then(() => {}, () => {});
-  return Promise.race([bytesIn, new Promise((r) => setTimeout(r, OPENING_WAIT_MS))]);
-}
-
-/** Forgets the early load: it went to a build the page then gave up (WebGPU without an adapter).
- *  The next build's load takes the same bytes, unless they went to a worker (fetched again then). */
-export function forgetEarlyScene() {
-  early = null;
-  if (!opening) return;
-  const { url, response } = opening;
-  prefetched.set(url, response.then(async (got) => {
-    if (!got.bytes || got.bytes.byteLength) return got;
-    return { response: await fetch(url), bytes: null };
-  }));
-}
-
-/** Lets go of `?scene=`'s bytes once the app has started (its build is chosen then). */
-export function releaseOpeningBytes() { opening = null; }
-
-/** The app's request for a scene URL: the early load of the same URL if there is one, else a load. */
-export function loadSceneUrl(src) {
-  window.physcamTimings.sceneRequested ??= performance.now();
-  const joined = early?.url === absoluteUrl(src) ? early.promise : null;
-  early = null; // joined once: a later request for the same URL loads it again
-  return joined || loadScene(src);
-}
+export const fileName = (url) => decodeURIComponent(url.split('/').pop() || url);
 
 // ---- progress and cancelling -----------------------------------------------------------------
 let serial = 0;
@@ -179,7 +98,7 @@ function progress(p) {
 const mb = (n) => `${(n / 1e6).toFixed(1)} MB`;
 
 /** A response's body, with the progress bar for large ones. */
-async function readBody(response, load) {
+export async function readBody(response, load) {
   const total = Number(response.headers.get('content-length')) || 0; // compressed size, when encoded
   if (!response.body || total < (1 << 20)) return new Uint8Array(await response.arrayBuffer());
   const chunks = [];
@@ -235,8 +154,7 @@ async function run(load, src) {
     // A server slow to answer gets the bar (and its Cancel) after a moment; a quick one never shows it.
     const slow = setTimeout(() => { if (current === load) progress({ name, text: 'waiting for the server', fraction: 0 }); }, 300);
     try {
-      const early = prefetched.get(url);
-      prefetched.delete(url);
+      const early = takePrefetched(url);
       if (early) ({ response, bytes } = await early);
       else response = await fetch(url, { signal: load.abort.signal });
     } catch (e) {

@@ -159,7 +159,7 @@ fn bundle_page(root: &Path, dist: &Path) -> Result {
     if esbuild.exists() {
         step("bundling the page's modules into dist/physcam.js (esbuild)");
         // What an unbundled copy left: not served, not compressed.
-        for stale in ["scenes.js", "screen.js", "motion.js"] {
+        for stale in ["scenes.js", "opening.js", "screen.js", "motion.js"] {
             for ext in ["", ".br", ".gz"] {
                 let _ = std::fs::remove_file(dist.join(format!("{stale}{ext}")));
             }
@@ -179,7 +179,7 @@ fn bundle_page(root: &Path, dist: &Path) -> Result {
     }
     step("npm is not installed: the page's modules are copied unbundled (a few more requests before the first frame)");
     std::fs::create_dir_all(dist.join("page")).map_err(|e| format!("cannot create dist/page: {e}"))?;
-    let mut modules: Vec<PathBuf> = ["physcam.js", "scenes.js", "screen.js", "motion.js"].iter().map(PathBuf::from).collect();
+    let mut modules: Vec<PathBuf> = ["physcam.js", "scenes.js", "opening.js", "screen.js", "motion.js"].iter().map(PathBuf::from).collect();
     for entry in std::fs::read_dir(web.join("page")).map_err(|e| format!("web/page: {e}"))?.flatten() {
         modules.push(Path::new("page").join(entry.file_name()));
     }
