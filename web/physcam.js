@@ -4,9 +4,9 @@
 // `page/hid.js` (3D mice over WebHID), `page/urls.js` (`?take=`, `?lesson=`), `page/gpu.js` (a lost
 // GPU), `page/webgl2.js` (WebGL2's context, its unused extensions hidden), `page/webgpu.js` (the
 // early adapter handed to the renderer), and `scenes.js`, `opening.js` (`?scene=`), `screen.js`,
-// `motion.js`. Parsing and physics are all in Rust; the page only moves bytes and events. `cargo xtask dist` bundles these
-// modules into one `physcam.js` (esbuild), so the page makes no extra request before the first
-// frame.
+// `motion.js`. Parsing and physics are all in Rust; the page only moves bytes and events. `cargo
+// xtask dist` bundles these modules into one `physcam.js` (esbuild), so the page makes no extra
+// request before the first frame.
 // The wasm module's exports: `pkg/` (WebGPU only, smaller) where WebGPU has an adapter, else
 // `pkg-webgl2/` (WebGL2 only). Chosen in `main`, before either is fetched.
 import { attach } from './scenes.js';

@@ -3,8 +3,8 @@
 // (default 5), opens a browser with a new profile, starts its GPU side (as `measure open` does),
 // then loads physcam twice in it, a first and a repeat visit, printing for each the page's marks
 // (`physcamTimings`: adapter (WebGPU), wasmReady, sceneParsed, sceneRequested, started,
-// firstFrame) and when the wasm's, the glue's and the scene's responses began and ended. BACKEND=webgl2|webgpu (default
-// webgl2), QUERY added to the URL (default `scene=/measure/knot.glb`, which `cargo xtask measure`
+// firstFrame) and when the wasm's, the glue's and the scene's responses began and ended.
+// BACKEND=webgl2|webgpu (default webgl2), QUERY added to the URL (default `scene=/measure/knot.glb`, which `cargo xtask measure`
 // writes to `dist/measure/`). Not a test.
 import { launchProfile, warmUp, AWAY_MS } from './helpers.mjs';
 import { copyArgument, serveCopy } from './serve-copy.mjs';
