@@ -87,7 +87,9 @@ fn dist(precompress: Precompress) -> Result<PathBuf> {
     let dist = root.join("dist");
     // Two builds, each with one backend: WebGPU (what a WebGPU browser fetches) and WebGL2 (fetched
     // only where WebGPU is missing; it has no WGSL reader).
-    for (dir, features) in [("pkg", &["--no-default-features", "--features", "webgpu"]), ("pkg-webgl2", &["--no-default-features", "--features", "webgl"])] {
+    for (dir, features) in
+        [("pkg", &["--no-default-features", "--features", "webgpu"]), ("pkg-webgl2", &["--no-default-features", "--features", "webgl"])]
+    {
         step(&format!("building the viewer for {dir}/ (release wasm; a clean build takes a few minutes)"));
         let t = Instant::now();
         run(Command::new(env!("CARGO"))

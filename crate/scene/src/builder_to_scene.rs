@@ -42,8 +42,9 @@ impl GlbBuilder {
             }
             if let Some(m) = node.mesh {
                 let (shape, material) = (&self.meshes[m].shape, self.meshes[m].material);
-                let mesh = world_mesh(&shape.positions, Some(shape.normals.clone()), shape.uvs.clone(), shape.indices.clone(), world)
-                    .map_err(|e| SceneError(format!("mesh {m} primitive 0: {e}")))?;
+                let mesh =
+                    world_mesh(shape.positions.clone(), Some(shape.normals.clone()), shape.uvs.clone(), shape.indices.clone(), world)
+                        .map_err(|e| SceneError(format!("mesh {m} primitive 0: {e}")))?;
                 scene.meshes.push(Mesh { material: material + 1, ..mesh });
             }
             stack.extend(node.children.iter().map(|&c| (c, world)));

@@ -187,7 +187,12 @@ fn sky_pipeline(
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(if first { "sky first" } else { "sky behind" }),
         layout: Some(layout),
-        vertex: wgpu::VertexState { module: modules.get("vs_main"), entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
+        vertex: wgpu::VertexState {
+            module: modules.get("vs_main"),
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
         fragment: Some(wgpu::FragmentState {
             module: modules.get(fragment),
             entry_point: Some(fragment),

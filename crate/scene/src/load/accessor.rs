@@ -6,7 +6,12 @@ use super::*;
 /// An accessor's element shape and component type.
 pub(super) type Layout = (gltf::accessor::Dimensions, gltf::accessor::DataType);
 
-pub(super) fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>], world: Mat4, quantized: bool) -> Result<Mesh, String> {
+pub(super) fn read_primitive(
+    primitive: &gltf::Primitive<'_>,
+    buffers: &[Cow<'_, [u8]>],
+    world: Mat4,
+    quantized: bool,
+) -> Result<Mesh, String> {
     use gltf::Semantic;
     use gltf::accessor::{DataType as T, Dimensions as D};
     for (semantic, accessor) in primitive.attributes() {
@@ -40,13 +45,13 @@ pub(super) fn read_primitive(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>
         Some(a) => read_f32(a, buffers).ok_or("its TEXCOORD_0 data cannot be read")?,
         None => vec![[0.0, 0.0]; n],
     };
-    world_mesh(&positions, normals, uvs, indices, world)
+    world_mesh(positions, normals, uvs, indices, world)
 }
 
 /// A primitive's arrays (indices in range) placed in the world by `world`: normals transformed (or
 /// made, where the file has none), and the winding kept counter-clockwise under a mirroring.
 pub(crate) fn world_mesh(
-    positions: &[[f32; 3]],
+    positions: Vec<[f32; 3]>,
     normals: Option<Vec<[f32; 3]>>,
     uvs: Vec<[f32; 2]>,
     indices: Vec<u32>,
@@ -56,19 +61,35 @@ pub(crate) fn world_mesh(
     if !indices.len().is_multiple_of(3) {
         return Err(format!("{} indices is not a whole number of triangles", indices.len()));
     }
-    let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
-    let world_positions: Vec<[f32; 3]> = positions.iter().map(|p| world.transform_point3(Vec3::from(*p)).to_array()).collect();
-    if world_positions.iter().any(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err("vertex positions are not finite".into());
+    // In place, and not at all under the identity (most files' meshes): in the page these loops
+    // run once, in V8's baseline code, so each pass over a model's vertices shows.
+    let identity = world == Mat4::IDENTITY;
+    let mut world_positions = positions;
+    if !identity {
+        world_positions.iter_mut().for_each(|p| *p = world.transform_point3(Vec3::from(*p)).to_array());
     }
-    if let Some(far) = world_positions.iter().flatten().find(|c| c.abs() > crate::MAX_EXTENT_M) {
+    let mut farthest = 0.0_f32;
+    for &c in world_positions.iter().flatten() {
+        if !c.is_finite() {
+            return Err("vertex positions are not finite".into());
+        }
+        farthest = farthest.max(c.abs());
+    }
+    if farthest > crate::MAX_EXTENT_M {
         return Err(format!(
-            "a vertex lies {far:e} m from the origin, beyond the {:e} m physcam can fly (its size would overflow)",
+            "a vertex lies {farthest:e} m from the origin, beyond the {:e} m physcam can fly (its size would overflow)",
             crate::MAX_EXTENT_M
         ));
     }
     let normals: Vec<[f32; 3]> = match normals {
-        Some(ns) if n > 0 => ns.into_iter().map(|v| (normal_matrix * Vec3::from(v)).normalize_or_zero().to_array()).collect(),
+        Some(mut ns) if n > 0 => {
+            let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
+            ns.iter_mut().for_each(|v| {
+                let v3 = if identity { Vec3::from(*v) } else { normal_matrix * Vec3::from(*v) };
+                *v = v3.normalize_or_zero().to_array();
+            });
+            ns
+        }
         _ => smooth_normals(&world_positions, &indices),
     };
     if normals.len() != n {
@@ -85,7 +106,7 @@ pub(crate) fn world_mesh(
     Ok(Mesh { positions: world_positions, normals, uvs, indices, material: 0 })
 }
 
-pub(super) fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Result<(), String> {
+pub(super) fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Cow<'_, [u8]>]) -> Result<(), String> {
     let Some(view) = a.view() else { return Ok(()) }; // sparse-only accessors read as zeros
     let elem = a.size();
     let stride = view.stride().unwrap_or(elem);
@@ -120,7 +141,7 @@ pub(super) fn check_layout(a: &gltf::Accessor<'_>, core: &[Layout], quantization
 /// An accessor's elements as floats: `f32` as stored, integers as their value, normalized integers
 /// mapped to [0, 1] (unsigned) or [−1, 1] (signed) as glTF §3.11 says (`max(c / 127, −1)` for
 /// bytes). `None` when the data is missing or of another width than `N`.
-pub(super) fn read_f32<const N: usize>(a: gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Option<Vec<[f32; N]>>
+pub(super) fn read_f32<const N: usize>(a: gltf::Accessor<'_>, buffers: &[Cow<'_, [u8]>]) -> Option<Vec<[f32; N]>>
 where
     [f32; N]: gltf::accessor::Item,
     [i8; N]: gltf::accessor::Item,
@@ -139,7 +160,7 @@ where
     {
         return Some(bytemuck::pod_collect_to_vec(bytes));
     }
-    let get = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
+    let get = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|c| &**c);
     let norm = a.normalized();
     fn each<E: Copy, const N: usize>(items: impl Iterator<Item = [E; N]>, f: impl Fn(E) -> f32) -> Vec<[f32; N]> {
         items.map(|v| v.map(&f)).collect()
@@ -158,7 +179,7 @@ where
 /// usual layout): read with one copy, as iterating element by element is slow in the page (wasm's
 /// baseline tier runs each of the iterator's calls). `None` otherwise
 /// (strided, sparse, without a view): the iterator, the reference this fast path is tested against.
-pub(super) fn packed<'b>(a: &gltf::Accessor<'_>, buffers: &'b [Vec<u8>]) -> Option<&'b [u8]> {
+pub(super) fn packed<'b>(a: &gltf::Accessor<'_>, buffers: &'b [Cow<'_, [u8]>]) -> Option<&'b [u8]> {
     let view = a.view()?;
     if !cfg!(target_endian = "little") || a.sparse().is_some() || view.stride().is_some_and(|s| s != a.size()) {
         return None;
@@ -170,13 +191,13 @@ pub(super) fn packed<'b>(a: &gltf::Accessor<'_>, buffers: &'b [Vec<u8>]) -> Opti
 }
 
 /// A primitive's indices as `u32` (`None`: no index accessor).
-pub(super) fn read_indices(primitive: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Option<Vec<u32>> {
+pub(super) fn read_indices(primitive: &gltf::Primitive<'_>, buffers: &[Cow<'_, [u8]>]) -> Option<Vec<u32>> {
     use gltf::accessor::DataType as T;
     let a = primitive.indices()?;
     match (a.data_type(), packed(&a, buffers)) {
         (T::U32, Some(bytes)) => Some(bytemuck::pod_collect_to_vec(bytes)),
         (T::U16, Some(bytes)) => Some(bytes.chunks_exact(2).map(|b| u32::from(u16::from_le_bytes([b[0], b[1]]))).collect()),
-        _ => primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice)).read_indices().map(|i| i.into_u32().collect()),
+        _ => primitive.reader(|b| buffers.get(b.index()).map(|c| &**c)).read_indices().map(|i| i.into_u32().collect()),
     }
 }
 

@@ -1,5 +1,6 @@
 //! glTF 2.0 → [`Scene`].
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 
 use base64::Engine as _;
@@ -35,15 +36,15 @@ fn fail(message: impl Into<String>) -> SceneError {
 /// # Errors
 /// The bytes are not a glTF document.
 pub fn external_uris(bytes: &[u8]) -> Result<Vec<String>, SceneError> {
-    let (gltf, _) = parse_with(bytes, false)?;
-    let mut uris: Vec<String> = gltf
+    let parsed = parse_with(bytes, false)?;
+    let mut uris: Vec<String> = parsed
         .document
         .buffers()
         .filter_map(|b| match b.source() {
             gltf::buffer::Source::Uri(u) if !u.starts_with("data:") => Some(u.to_owned()),
             _ => None,
         })
-        .chain(gltf.document.images().filter_map(|i| match i.source() {
+        .chain(parsed.document.images().filter_map(|i| match i.source() {
             gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => Some(uri.to_owned()),
             _ => None,
         }))
@@ -62,11 +63,11 @@ pub fn load(bytes: &[u8]) -> Result<Scene, SceneError> {
 
 /// The document's buffers: the .glb's binary chunk or external / data-URI files, each checked to
 /// be as long as the file says and to hold its buffer views.
-/// The .glb's binary chunk is moved out of `gltf` (not copied: a model's megabytes).
-fn buffers(gltf: &mut gltf::Gltf, external: &HashMap<String, Vec<u8>>) -> Result<Vec<Vec<u8>>, SceneError> {
-    let mut blob = gltf.blob.take();
-    let doc = &gltf.document;
-    let mut buffers: Vec<Vec<u8>> = Vec::new();
+/// The .glb's binary chunk and the external files are borrowed (not copied: a model's megabytes).
+fn buffers<'a>(parsed: &mut Parsed<'a>, external: &'a HashMap<String, Vec<u8>>) -> Result<Vec<Cow<'a, [u8]>>, SceneError> {
+    let mut blob = parsed.blob.take();
+    let doc = &parsed.document;
+    let mut buffers: Vec<Cow<'a, [u8]>> = Vec::new();
     for buffer in doc.buffers() {
         let data = match buffer.source() {
             gltf::buffer::Source::Bin => blob.take().ok_or_else(|| fail("the .glb has no binary chunk but buffer 0 needs one"))?,
@@ -79,7 +80,7 @@ fn buffers(gltf: &mut gltf::Gltf, external: &HashMap<String, Vec<u8>>) -> Result
     }
     for view in doc.views() {
         let end = view.offset().saturating_add(view.length());
-        if end > buffers.get(view.buffer().index()).map_or(0, Vec::len) {
+        if end > buffers.get(view.buffer().index()).map_or(0, |b| b.len()) {
             return Err(fail(format!("buffer view {} reaches byte {end}, past the end of buffer {}", view.index(), view.buffer().index())));
         }
     }
@@ -87,13 +88,13 @@ fn buffers(gltf: &mut gltf::Gltf, external: &HashMap<String, Vec<u8>>) -> Result
 }
 
 /// An image's encoded bytes: from its buffer view, a data URI or an external file.
-fn image_bytes(image: &gltf::Image<'_>, buffers: &[Vec<u8>], external: &HashMap<String, Vec<u8>>) -> Result<Vec<u8>, SceneError> {
+fn image_bytes(image: &gltf::Image<'_>, buffers: &[Cow<'_, [u8]>], external: &HashMap<String, Vec<u8>>) -> Result<Vec<u8>, SceneError> {
     match image.source() {
         gltf::image::Source::View { view, .. } => {
             let b = &buffers[view.buffer().index()];
             Ok(b[view.offset()..view.offset() + view.length()].to_vec())
         }
-        gltf::image::Source::Uri { uri, .. } => resolve(uri, external, &format!("image {}", image.index())),
+        gltf::image::Source::Uri { uri, .. } => resolve(uri, external, &format!("image {}", image.index())).map(Cow::into_owned),
     }
 }
 
@@ -118,13 +119,13 @@ fn data_uri(uri: &str) -> Result<Vec<u8>, SceneError> {
     base64::engine::general_purpose::STANDARD.decode(data.trim()).map_err(|e| fail(format!("a base64 data URI does not decode: {e}")))
 }
 
-fn resolve(uri: &str, external: &HashMap<String, Vec<u8>>, what: &str) -> Result<Vec<u8>, SceneError> {
+fn resolve<'a>(uri: &str, external: &'a HashMap<String, Vec<u8>>, what: &str) -> Result<Cow<'a, [u8]>, SceneError> {
     if uri.starts_with("data:") {
-        return data_uri(uri);
+        return data_uri(uri).map(Cow::Owned);
     }
     external
         .get(uri)
-        .cloned()
+        .map(|b| Cow::Borrowed(b.as_slice()))
         .ok_or_else(|| fail(format!("{what} `{uri}` is an external file; load the scene from its URL (or as .glb) so it can be fetched")))
 }
 
@@ -161,9 +162,9 @@ pub struct EncodedImage {
 /// # Errors
 /// As [`load_with`], for the document and its buffers.
 pub fn encoded_images(bytes: &[u8], external: &HashMap<String, Vec<u8>>) -> Result<Vec<Result<EncodedImage, String>>, SceneError> {
-    let (mut gltf, _) = parse(bytes)?;
-    let buffers = buffers(&mut gltf, external)?;
-    Ok(gltf
+    let mut parsed = parse(bytes)?;
+    let buffers = buffers(&mut parsed, external)?;
+    Ok(parsed
         .document
         .images()
         .map(|image| {
@@ -184,9 +185,9 @@ pub type ImageDecoder<'a> = dyn FnMut(usize, &[u8]) -> Result<Texture, String> +
 /// # Errors
 /// As [`load_with`].
 pub fn load_decoded(bytes: &[u8], external: &HashMap<String, Vec<u8>>, decode: &mut ImageDecoder<'_>) -> Result<Scene, SceneError> {
-    let (mut gltf, json) = parse(bytes)?;
-    let buffers = buffers(&mut gltf, external)?;
-    let doc = &gltf.document;
+    let mut parsed = parse(bytes)?;
+    let buffers = buffers(&mut parsed, external)?;
+    let (doc, json) = (&parsed.document, &parsed.json);
     let mut scene = Scene::default();
     let mut image_slot: HashMap<usize, usize> = HashMap::new();
     for image in doc.images() {
@@ -206,7 +207,7 @@ pub fn load_decoded(bytes: &[u8], external: &HashMap<String, Vec<u8>>, decode: &
         }
     }
     scene.materials.push(Material::default());
-    scene.materials.extend(crate::material::read_all(&json, &image_slot, &mut scene.warnings));
+    scene.materials.extend(crate::material::read_all(json, &image_slot, &mut scene.warnings));
     let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
         Some(s) => s.nodes().collect(),
         None => doc.nodes().collect(), // no scene: every node is a root, as viewers commonly do

@@ -1,19 +1,30 @@
 //! Before reading a file: parsing it, and refusing what the reader cannot read (required
 //! extensions, missing buffers, sizes beyond the limits) with a message that names it.
 
+use std::borrow::Cow;
+
 use serde::Deserialize as _;
 
 use super::*;
 
-pub(super) fn parse(bytes: &[u8]) -> Result<(gltf::Gltf, serde_json::Value), SceneError> {
+pub(super) fn parse(bytes: &[u8]) -> Result<Parsed<'_>, SceneError> {
     parse_with(bytes, true)
+}
+
+/// A document read and checked: gltf's typed view, the JSON tree it was read from, and a `.glb`'s
+/// binary chunk (gltf's `Glb::from_slice` borrows it from the file's bytes: a model's megabytes,
+/// not copied).
+pub(super) struct Parsed<'a> {
+    pub document: gltf::Document,
+    pub json: serde_json::Value,
+    pub blob: Option<Cow<'a, [u8]>>,
 }
 
 /// `reading`: refuse required extensions this reader does not handle (off when only listing the
 /// files a compressed `.gltf` needs, which the page fetches before decoding it).
 /// Also returns the document as JSON, for what gltf 1.4 does not expose (texture transforms on
 /// every texture).
-pub(super) fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, serde_json::Value), SceneError> {
+pub(super) fn parse_with(bytes: &[u8], reading: bool) -> Result<Parsed<'_>, SceneError> {
     let first = bytes.iter().copied().find(|b| !b.is_ascii_whitespace());
     let is_glb = bytes.starts_with(b"glTF");
     if !is_glb && first != Some(b'{') {
@@ -40,13 +51,13 @@ pub(super) fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, ser
     let kind = if is_glb { "binary glTF (.glb)" } else { "glTF JSON" };
     let (json, blob) = if is_glb {
         let glb = gltf::binary::Glb::from_slice(bytes).map_err(|e| fail(format!("malformed {kind}: {e}")))?;
-        (glb.json, glb.bin.map(std::borrow::Cow::into_owned))
+        (glb.json, glb.bin)
     } else {
         (std::borrow::Cow::Borrowed(bytes), None)
     };
     // Lossy: serde_json reads the bytes as text, bad UTF-8 included, as gltf's reader did.
-    let mut value = serde_json::from_str::<serde_json::Value>(&String::from_utf8_lossy(&json))
-        .map_err(|e| fail(format!("malformed {kind}: {e}")))?;
+    let mut value =
+        serde_json::from_str::<serde_json::Value>(&String::from_utf8_lossy(&json)).map_err(|e| fail(format!("malformed {kind}: {e}")))?;
     references_exist(&value, reading)?;
     give_textures_a_source(&mut value);
     // The typed document is read from the parsed tree, not from the text a second time (a CAD
@@ -55,7 +66,7 @@ pub(super) fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, ser
     let mut root = gltf::json::Root::deserialize(&value).map_err(|e| fail(format!("malformed {kind}: {e}")))?;
     if !reading {
         // Listing files only: a compressed file's placeholders (accessors without data) are expected.
-        return Ok((gltf::Gltf { document: gltf::Document::from_json_without_validation(root), blob }, value));
+        return Ok(Parsed { document: gltf::Document::from_json_without_validation(root), json: value, blob });
     }
     // gltf validates `extensionsRequired` against its own list, which lacks KHR_mesh_quantization:
     // the ones read here are taken off before it validates the rest.
@@ -73,7 +84,7 @@ pub(super) fn parse_with(bytes: &[u8], reading: bool) -> Result<(gltf::Gltf, ser
         }
         e => fail(format!("malformed {kind}: {e}")),
     })?;
-    Ok((gltf::Gltf { document, blob }, value))
+    Ok(Parsed { document, json: value, blob })
 }
 
 /// A texture whose image is only in `EXT_texture_webp` / `EXT_texture_avif` (no PNG or JPEG
@@ -150,10 +161,11 @@ mod tests {
     #[cfg(feature = "writer")]
     fn the_document_read_from_the_tree_is_gltfs_own_reading() {
         let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-        let mut files: Vec<(String, Vec<u8>)> = ["web/assets/default.glb", "web/tests/fixtures/materials.glb", "web/tests/fixtures/terrain.glb", "web/tests/fixtures/far.glb"]
-            .iter()
-            .map(|f| (f.to_string(), std::fs::read(format!("{dir}/{f}")).expect("a committed file")))
-            .collect();
+        let mut files: Vec<(String, Vec<u8>)> =
+            ["web/assets/default.glb", "web/tests/fixtures/materials.glb", "web/tests/fixtures/terrain.glb", "web/tests/fixtures/far.glb"]
+                .iter()
+                .map(|f| (f.to_string(), std::fs::read(format!("{dir}/{f}")).expect("a committed file")))
+                .collect();
         // A .gltf (JSON text with a data URI), and a CAD-like document: many nodes, meshes and
         // materials, names with escapes.
         let mut b = crate::builder::GlbBuilder::new();
@@ -166,14 +178,37 @@ mod tests {
         let doc = b.json(&roots);
         files.push(("built.glb".into(), crate::glb(&doc, &b.bin())));
         let mut text = doc.clone();
-        text["buffers"][0]["uri"] =
-            serde_json::json!(format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(b.bin())));
+        text["buffers"][0]["uri"] = serde_json::json!(format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(b.bin())
+        ));
         files.push(("built.gltf".into(), text.to_string().into_bytes()));
         for (name, bytes) in &files {
-            let (gltf, _) = parse_with(bytes, false).unwrap_or_else(|e| panic!("{name}: {e}"));
-            let read = serde_json::to_value(gltf.document.into_json()).expect("a document serialises");
+            let parsed = parse_with(bytes, false).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let read = serde_json::to_value(parsed.document.into_json()).expect("a document serialises");
             assert_eq!(read, reference(bytes), "{name}");
             assert!(read["meshes"].as_array().is_some_and(|m| !m.is_empty()), "{name} has meshes");
         }
+    }
+
+    #[test]
+    fn a_glb_binary_chunk_and_external_files_are_borrowed_not_copied() {
+        // A model's megabytes: read where they lie (the file's bytes, the caller's files), so that
+        // reading a 100 MB model holds 100 MB, not 200.
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+        let bytes = std::fs::read(format!("{dir}/web/assets/default.glb")).expect("a committed file");
+        let mut parsed = parse(&bytes).expect("the default scene parses");
+        let external = HashMap::new();
+        let buffers = super::super::buffers(&mut parsed, &external).expect("its buffers");
+        let bin = &buffers[0];
+        assert!(matches!(bin, Cow::Borrowed(_)), "the binary chunk is borrowed");
+        let within = bytes.as_ptr_range();
+        assert!(within.contains(&bin.as_ptr()), "from the file's own bytes");
+
+        let text = br#"{"asset":{"version":"2.0"},"buffers":[{"uri":"parts.bin","byteLength":4}]}"#;
+        let mut parsed = parse(text).expect("a .gltf with an external buffer parses");
+        let external = HashMap::from([("parts.bin".to_owned(), vec![1_u8, 2, 3, 4])]);
+        let buffers = super::super::buffers(&mut parsed, &external).expect("its buffers");
+        assert!(matches!(&buffers[0], Cow::Borrowed(b) if b.as_ptr() == external["parts.bin"].as_ptr()), "the caller's file, borrowed");
     }
 }
