@@ -50,10 +50,36 @@ impl GpuMesh {
 #[derive(Default)]
 pub struct Packer {
     vertices: Vec<f32>,
-    indices: Vec<u32>,
+    indices: Indices,
     chunks: Vec<Chunk>,
     meshes: Vec<GpuMesh>,
     bytes: u64,
+}
+
+/// The current chunk's indices, rebased to its vertices: `u16` while those fit them (written so as
+/// the meshes come, rather than narrowed in a second pass over them when the chunk is written).
+enum Indices {
+    Narrow(Vec<u16>),
+    Wide(Vec<u32>),
+}
+
+impl Default for Indices {
+    fn default() -> Self {
+        Self::Narrow(Vec::new())
+    }
+}
+
+impl Indices {
+    fn len(&self) -> usize {
+        match self {
+            Self::Narrow(v) => v.len(),
+            Self::Wide(v) => v.len(),
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 impl Packer {
@@ -67,18 +93,30 @@ impl Packer {
         if !self.indices.is_empty() && self.pending_bytes() + adds > CHUNK_BYTES {
             self.flush(device);
         }
-        let base = u32::try_from(self.vertices.len() / VERTEX_FLOATS).unwrap_or(u32::MAX);
+        let start = self.vertices.len();
+        let base = u32::try_from(start / VERTEX_FLOATS).unwrap_or(u32::MAX);
         let first_index = u32::try_from(self.indices.len()).unwrap_or(u32::MAX);
+        // One pass writing whole vertices: in the page this loop runs once, in V8's baseline code,
+        // where a call per attribute (`extend_from_slice`) was most of its time.
+        self.vertices.resize(start + m.positions.len() * VERTEX_FLOATS, 0.0);
+        let (out, _) = self.vertices[start..].as_chunks_mut::<VERTEX_FLOATS>();
         let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        self.vertices.reserve(m.positions.len() * VERTEX_FLOATS);
-        for i in 0..m.positions.len() {
-            self.vertices.extend_from_slice(&m.positions[i]);
-            self.vertices.extend_from_slice(&m.normals[i]);
-            self.vertices.extend_from_slice(&m.uvs[i]);
-            lo = lo.min(Vec3::from(m.positions[i]));
-            hi = hi.max(Vec3::from(m.positions[i]));
+        for (((v, p), n), uv) in out.iter_mut().zip(&m.positions).zip(&m.normals).zip(&m.uvs) {
+            *v = [p[0], p[1], p[2], n[0], n[1], n[2], uv[0], uv[1]];
+            lo = lo.min(Vec3::from(*p));
+            hi = hi.max(Vec3::from(*p));
         }
-        self.indices.extend(m.indices.iter().map(|&i| i + base));
+        if self.vertices.len() / VERTEX_FLOATS > 1 << 16
+            && let Indices::Narrow(narrow) = &self.indices
+        {
+            // Past what `u16` indices reach: the chunk's indices so far widened, once.
+            self.indices = Indices::Wide(narrow.iter().map(|&i| u32::from(i)).collect());
+        }
+        match &mut self.indices {
+            // (In range: the reader checked each index against its mesh's vertices.)
+            Indices::Narrow(v) => v.extend(m.indices.iter().map(|&i| u16::try_from(i + base).unwrap_or(u16::MAX))),
+            Indices::Wide(v) => v.extend(m.indices.iter().map(|&i| i + base)),
+        }
         self.meshes.push(GpuMesh {
             chunk: self.chunks.len(),
             first_index,
@@ -106,11 +144,9 @@ impl Packer {
             contents: bytemuck::cast_slice(&self.vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
-        let narrow: Option<Vec<u16>> = (self.vertices.len() / VERTEX_FLOATS <= 1 << 16)
-            .then(|| self.indices.iter().map(|&i| u16::try_from(i).unwrap_or(u16::MAX)).collect());
-        let (contents, index_format) = match &narrow {
-            Some(n) => (bytemuck::cast_slice(n), wgpu::IndexFormat::Uint16),
-            None => (bytemuck::cast_slice(&self.indices), wgpu::IndexFormat::Uint32),
+        let (contents, index_format) = match &self.indices {
+            Indices::Narrow(n) => (bytemuck::cast_slice(n), wgpu::IndexFormat::Uint16),
+            Indices::Wide(w) => (bytemuck::cast_slice(w), wgpu::IndexFormat::Uint32),
         };
         // (`create_buffer_init` pads an odd count of `u16` to the 4 bytes a buffer's size needs.)
         let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -121,7 +157,10 @@ impl Packer {
         self.bytes += vertices.size() + indices.size();
         self.chunks.push(Chunk { vertices, indices, index_format });
         self.vertices.clear();
-        self.indices.clear();
+        match &mut self.indices {
+            Indices::Narrow(v) => v.clear(),
+            Indices::Wide(_) => self.indices = Indices::default(),
+        }
     }
 
     /// The chunks and meshes, the last chunk written; and what the buffers take.
