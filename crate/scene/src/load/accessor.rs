@@ -83,11 +83,14 @@ pub(crate) fn world_mesh(
     }
     let normals: Vec<[f32; 3]> = match normals {
         Some(mut ns) if n > 0 => {
-            let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
-            ns.iter_mut().for_each(|v| {
-                let v3 = if identity { Vec3::from(*v) } else { normal_matrix * Vec3::from(*v) };
-                *v = v3.normalize_or_zero().to_array();
-            });
+            // Two loops rather than a branch in one: with the branch, `normalize_or_zero` was
+            // left a call per normal, which the page's baseline code pays for.
+            if identity {
+                ns.iter_mut().for_each(|v| *v = unit_or_zero(Vec3::from(*v)));
+            } else {
+                let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
+                ns.iter_mut().for_each(|v| *v = unit_or_zero(normal_matrix * Vec3::from(*v)));
+            }
             ns
         }
         _ => smooth_normals(&world_positions, &indices),
@@ -104,6 +107,13 @@ pub(crate) fn world_mesh(
         indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
     }
     Ok(Mesh { positions: world_positions, normals, uvs, indices, material: 0 })
+}
+
+/// `v` scaled to unit length, or zero where it has none (glam's `normalize_or_zero`, inlined).
+#[inline(always)]
+fn unit_or_zero(v: Vec3) -> [f32; 3] {
+    let rcp = 1.0 / v.dot(v).sqrt();
+    if rcp.is_finite() && rcp > 0.0 { (v * rcp).to_array() } else { [0.0; 3] }
 }
 
 pub(super) fn check_accessor(a: &gltf::Accessor<'_>, buffers: &[Cow<'_, [u8]>]) -> Result<(), String> {
