@@ -183,16 +183,11 @@ fn sky_pipeline(
     first: bool,
 ) -> wgpu::RenderPipeline {
     let color = [Some(wgpu::ColorTargetState { format: target, blend: None, write_mask: wgpu::ColorWrites::ALL })];
-    let fragment = if first { "fs_main" } else { "fs_behind" };
+    let (vertex, fragment) = (modules.get("vs_main"), if first { "fs_main" } else { "fs_behind" });
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(if first { "sky first" } else { "sky behind" }),
         layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: modules.get("vs_main"),
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
+        vertex: wgpu::VertexState { module: vertex, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers: &[] },
         fragment: Some(wgpu::FragmentState {
             module: modules.get(fragment),
             entry_point: Some(fragment),
