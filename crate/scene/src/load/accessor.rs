@@ -61,8 +61,8 @@ pub(crate) fn world_mesh(
     if !indices.len().is_multiple_of(3) {
         return Err(format!("{} indices is not a whole number of triangles", indices.len()));
     }
-    // In place, and not at all under the identity (a node without a transform): in the page these loops
-    // run once, in V8's baseline code, so each pass over a model's vertices shows.
+    // In place, and not at all under the identity (a node without a transform): in the page
+    // these loops run once, in V8's baseline code, so each pass over a model's vertices shows.
     let identity = world == Mat4::IDENTITY;
     let mut world_positions = positions;
     if !identity {
