@@ -129,6 +129,8 @@ impl Packer {
         }
     }
 
+    /// The current chunk's size as the chunk budget counts it: each index at 4 bytes, narrowed or
+    /// not, so that chunks are cut where they were before indices were written narrow.
     fn pending_bytes(&self) -> usize {
         (self.vertices.len() + self.indices.len()) * 4
     }
