@@ -7,7 +7,7 @@
 // models `cargo xtask measure` writes to `dist/measure/`), TOP / TOPI rows of each list, UNDER=name
 // also sums the time under the first function whose name contains `name` by the function it calls
 // (e.g. UNDER=Renderer::new), TIMELINE=1 prints the first load in 25 ms steps by the start's main
-// stages. The profiler slows wasm by about a third: compare loads profiled alike. Not a test.
+// stages, ABOVE=name sums the time under it by what calls it. The profiler slows wasm by about a third: compare loads profiled alike. Not a test.
 import { launch } from './helpers.mjs';
 import { copyArgument, serveCopy } from './serve-copy.mjs';
 
@@ -17,6 +17,7 @@ const server = await serveCopy(dir, { brotli: false });
 
 const backend = process.env.BACKEND || 'webgl2';
 const UNDER = process.env.UNDER;
+const ABOVE = process.env.ABOVE;
 // The start's stages the timeline names (the outermost one on a sample's stack).
 const STAGES = ['api_load_scene', 'create_surface', 'request_adapter', 'Renderer::new', 'ViewerApp::new', 'ViewerApp as eframe::epi::App>::ui', 'paint_and_update', 'instantiate'];
 // Frames of glue that say nothing about where the time goes.
@@ -24,6 +25,7 @@ const GLUE = /closure|shim|vtable|call_once|invoke|dyn|Box<F|maybe_catch/;
 const self = new Map();
 const inclusive = new Map();
 const under = new Map();
+const above = new Map();
 const timeline = [];
 const add = (m, k, v) => m.set(k, (m.get(k) || 0) + v);
 
@@ -63,6 +65,10 @@ for (let run = 0; run < Number(process.env.N || 3); run++) {
       const at = stack.findIndex((f) => f.includes(UNDER));
       if (at >= 0) add(under, stack.slice(0, at).reverse().find((f) => !GLUE.test(f)) || '(itself)', ms);
     }
+    if (ABOVE) {
+      const at = stack.findIndex((f) => f.includes(ABOVE));
+      if (at >= 0) add(above, stack.slice(at + 1).find((f) => !GLUE.test(f)) || '(root)', ms);
+    }
     if (process.env.TIMELINE && run === 0) {
       const stage = [...stack].reverse().map((f) => STAGES.find((s) => f.includes(s))).find(Boolean);
       const step = Math.floor((t - profile.startTime) / 25000);
@@ -79,6 +85,7 @@ if (process.env.TIMELINE) {
   console.log('\nthe first load, 25 ms a line:');
   for (const [step, m] of timeline.entries()) if (m) console.log(`${String(step * 25).padStart(5)} ms  ${[...m.entries()].sort((a, b) => b[1] - a[1]).slice(0, 3).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(', ')}`);
 }
+if (ABOVE) console.log(`\nabove ${ABOVE}, by what calls it:\n${top(above, 30)}`);
 if (UNDER) console.log(`\nunder ${UNDER}, by what it calls:\n${top(under, 30)}`);
 console.log(`\nself time:\n${top(self, Number(process.env.TOP || 40))}`);
 console.log(`\ninclusive time (glue frames left out):\n${top(new Map([...inclusive].filter(([k]) => !GLUE.test(k))), Number(process.env.TOPI || 80))}`);

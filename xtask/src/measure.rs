@@ -45,7 +45,10 @@ pub(crate) fn open_figures() -> Result {
     let dist = dist(Precompress::Yes)?;
     browser_prerequisites()?;
     peer(&dist)?;
-    browser_tests(&dist, "tests/measure-open.mjs", &[])
+    // Alone, the table takes twice the whole measure's share, so that each row has its seven loads
+    // (three were too few to tell one hour's noise from a change); OPEN_BUDGET_S set by hand wins.
+    let budget = std::env::var("OPEN_BUDGET_S").unwrap_or_else(|_| "480".into());
+    figures(&dist, "tests/measure-open.mjs", ("OPEN_BUDGET_S", &budget))
 }
 
 pub(crate) fn all() -> Result {
