@@ -7,7 +7,9 @@
 // models `cargo xtask measure` writes to `dist/measure/`), TOP / TOPI rows of each list, UNDER=name
 // also sums the time under the first function whose name contains `name` by the function it calls
 // (e.g. UNDER=Renderer::new), TIMELINE=1 prints the first load in 25 ms steps by the start's main
-// stages, ABOVE=name sums the time under it by what calls it. The profiler slows wasm by about a third: compare loads profiled alike. Not a test.
+// stages, ABOVE=name sums the time under it by what calls it (ABOVE_DEPTH=k: by its k nearest
+// callers; WIDTH: characters of a name shown). The profiler slows wasm by about a third: compare
+// loads profiled alike. Not a test.
 import { launch } from './helpers.mjs';
 import { copyArgument, serveCopy } from './serve-copy.mjs';
 
@@ -67,7 +69,7 @@ for (let run = 0; run < Number(process.env.N || 3); run++) {
     }
     if (ABOVE) {
       const at = stack.findIndex((f) => f.includes(ABOVE));
-      if (at >= 0) add(above, stack.slice(at + 1).find((f) => !GLUE.test(f)) || '(root)', ms);
+      if (at >= 0) add(above, stack.slice(at + 1).filter((f) => !GLUE.test(f)).slice(0, Number(process.env.ABOVE_DEPTH || 1)).join(' < ') || '(root)', ms);
     }
     if (process.env.TIMELINE && run === 0) {
       const stage = [...stack].reverse().map((f) => STAGES.find((s) => f.includes(s))).find(Boolean);
@@ -80,7 +82,7 @@ for (let run = 0; run < Number(process.env.N || 3); run++) {
 await browser.close();
 server.close();
 
-const top = (m, k) => [...m.entries()].sort((a, b) => b[1] - a[1]).slice(0, k).map(([n, v]) => `${v.toFixed(1).padStart(8)} ms  ${n.slice(0, 150)}`).join('\n');
+const top = (m, k) => [...m.entries()].sort((a, b) => b[1] - a[1]).slice(0, k).map(([n, v]) => `${v.toFixed(1).padStart(8)} ms  ${n.slice(0, Number(process.env.WIDTH || 150))}`).join('\n');
 if (process.env.TIMELINE) {
   console.log('\nthe first load, 25 ms a line:');
   for (const [step, m] of timeline.entries()) if (m) console.log(`${String(step * 25).padStart(5)} ms  ${[...m.entries()].sort((a, b) => b[1] - a[1]).slice(0, 3).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(', ')}`);
