@@ -80,6 +80,29 @@ impl Indices {
     fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Appends a mesh's `indices` rebased by `base`, once the chunk holds `vertices`: past what
+    /// `u16` reaches, the chunk's indices so far are widened, once.
+    fn extend_rebased(&mut self, indices: &[u32], base: u32, vertices: usize) {
+        if vertices > 1 << 16
+            && let Self::Narrow(narrow) = self
+        {
+            *self = Self::Wide(narrow.iter().map(|&i| u32::from(i)).collect());
+        }
+        match self {
+            // (In range: the reader checked each index against its mesh's vertices.)
+            Self::Narrow(v) => v.extend(indices.iter().map(|&i| u16::try_from(i + base).unwrap_or(u16::MAX))),
+            Self::Wide(v) => v.extend(indices.iter().map(|&i| i + base)),
+        }
+    }
+
+    /// Empty for the next chunk, which starts narrow (a narrow one keeps its allocation).
+    fn clear(&mut self) {
+        match self {
+            Self::Narrow(v) => v.clear(),
+            Self::Wide(_) => *self = Self::default(),
+        }
+    }
 }
 
 impl Packer {
@@ -106,17 +129,7 @@ impl Packer {
             lo = lo.min(Vec3::from(*p));
             hi = hi.max(Vec3::from(*p));
         }
-        if self.vertices.len() / VERTEX_FLOATS > 1 << 16
-            && let Indices::Narrow(narrow) = &self.indices
-        {
-            // Past what `u16` indices reach: the chunk's indices so far widened, once.
-            self.indices = Indices::Wide(narrow.iter().map(|&i| u32::from(i)).collect());
-        }
-        match &mut self.indices {
-            // (In range: the reader checked each index against its mesh's vertices.)
-            Indices::Narrow(v) => v.extend(m.indices.iter().map(|&i| u16::try_from(i + base).unwrap_or(u16::MAX))),
-            Indices::Wide(v) => v.extend(m.indices.iter().map(|&i| i + base)),
-        }
+        self.indices.extend_rebased(&m.indices, base, self.vertices.len() / VERTEX_FLOATS);
         self.meshes.push(GpuMesh {
             chunk: self.chunks.len(),
             first_index,
@@ -159,10 +172,7 @@ impl Packer {
         self.bytes += vertices.size() + indices.size();
         self.chunks.push(Chunk { vertices, indices, index_format });
         self.vertices.clear();
-        match &mut self.indices {
-            Indices::Narrow(v) => v.clear(),
-            Indices::Wide(_) => self.indices = Indices::default(),
-        }
+        self.indices.clear();
     }
 
     /// The chunks and meshes, the last chunk written; and what the buffers take.
